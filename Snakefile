@@ -1,0 +1,20 @@
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+configfile: "config/config.yaml"
+
+
+report: "workflow/report/workflow.rst"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/pose.smk"
+include: "workflow/rules/kinematics.smk"
+
+
+rule all:
+    input:
+        all_outputs,
+    default_target: True

@@ -1,0 +1,30 @@
+# Workflow configuration. Every key, its unit and its default: config/README.md.
+# Keys left out take the defaults of workflow/schemas/config.schema.yaml.
+
+# Cases sheet: one row per case (see config/README.md).
+cases: config/cases.tsv
+
+# Extra directories with skeleton presets (*.yaml); the packaged presets are always available.
+preset_dirs: []
+
+import:
+  # Warn when folded BVH joints move a point of a rigid segment by more than this (m).
+  fold_warn_m: 0.02
+
+kinematics:
+  # Sample rate of kinematics.parquet and every later stage (Hz).
+  analysis_rate_hz: 1000
+  smoothing:
+    # butterworth | wma | gcv_spline | none; one filter for every signal of a case.
+    method: butterworth
+    butterworth:
+      order: 2                # single-pass order; the zero-lag filter has twice this order
+      cutoff_hz: 10.0         # -3 dB point of the combined forward-backward response (Hz)
+      cutoff_selection: fixed # fixed | winter (one cutoff per case by residual analysis)
+    winter:
+      min_cutoff_hz: 1.0
+      max_cutoff_hz: 20.0
+      step_hz: 0.5
+    wma:
+      window_s: 0.05          # weighted moving average width (s)
+      weights: triangular     # triangular | uniform

@@ -1,0 +1,277 @@
+"""Reader for Biovision Hierarchy (BVH) motion files and their forward kinematics.
+
+Conventions of the format, as read here:
+
+- ``CHANNELS`` lists a joint's channels in the order their values appear in each motion line.
+  The rotation channels compose in the listed order as intrinsic rotations:
+  ``Zrotation Yrotation Xrotation`` means ``R_local = Rz(z) @ Ry(y) @ Rx(x)``. Angles are degrees.
+- A joint's local translation is its ``OFFSET`` plus its position channels, if it has any (the
+  root's position channels give its position in the file's world frame; most exporters write a
+  zero root offset).
+- World pose: ``R_j = R_parent @ R_local``, ``p_j = p_parent + R_parent @ t_local``.
+- End sites are kept as joints without channels, named ``<parent>/end``.
+
+The reader tolerates CRLF line endings, tabs and runs of white space, and is strict about
+structure: a motion line with the wrong number of values, a wrong frame count, or a malformed
+hierarchy raises :class:`BvhFormatError` with the file and the line number.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .conventions import elementary_rotation
+
+ROTATION_CHANNELS = {"Xrotation": "x", "Yrotation": "y", "Zrotation": "z"}
+POSITION_CHANNELS = {"Xposition": 0, "Yposition": 1, "Zposition": 2}
+
+
+class BvhFormatError(ValueError):
+    """A BVH file that cannot be read; the message names the file and the line."""
+
+
+@dataclass(frozen=True)
+class BvhJoint:
+    """One joint (or end site) of the hierarchy, in file units and axes."""
+
+    name: str
+    parent: int  # index into BvhMotion.joints, -1 for the root
+    offset: np.ndarray  # (3,)
+    channels: tuple[str, ...]
+    channel_start: int  # column of the first channel in BvhMotion.frames
+
+    @property
+    def is_end_site(self) -> bool:
+        return self.name.endswith("/end")
+
+
+@dataclass(frozen=True)
+class BvhMotion:
+    """A parsed BVH file: hierarchy, frame time and the raw channel values (F, C)."""
+
+    joints: tuple[BvhJoint, ...]
+    frame_time_s: float
+    frames: np.ndarray
+    source: str
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        return tuple(j.name for j in self.joints)
+
+    def index(self, name: str) -> int:
+        try:
+            return self.joint_names.index(name)
+        except ValueError:
+            raise KeyError(f"{self.source}: no joint named {name!r} in the hierarchy") from None
+
+
+def read_bvh(path: str | Path) -> BvhMotion:
+    """Read a BVH file. Raises BvhFormatError (a ValueError) naming the file and line."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8", errors="strict")
+    except UnicodeDecodeError:
+        text = path.read_text(encoding="latin-1")
+    except OSError as exc:
+        raise BvhFormatError(f"{path}: cannot read the file ({exc.strerror})") from exc
+    return parse_bvh(text, source=str(path))
+
+
+def _tokens(lines: list[str], start: int, stop: int):
+    for lineno in range(start, stop):
+        for tok in lines[lineno].split():
+            yield lineno + 1, tok
+
+
+def parse_bvh(text: str, source: str = "<string>") -> BvhMotion:
+    """Parse the text of a BVH file (see :func:`read_bvh`)."""
+    lines = text.replace("\r\n", "\n").replace("\r", "\n").split("\n")
+    motion_line = next(
+        (i for i, line in enumerate(lines) if line.strip().upper() == "MOTION"), None
+    )
+    if motion_line is None:
+        raise BvhFormatError(f"{source}: no MOTION section")
+    joints, n_channels = _parse_hierarchy(lines, motion_line, source)
+    frame_time, frames = _parse_motion(lines, motion_line, n_channels, source)
+    return BvhMotion(tuple(joints), frame_time, frames, source)
+
+
+def _parse_hierarchy(lines, motion_line, source):
+    toks = list(_tokens(lines, 0, motion_line))
+    pos = 0
+
+    def fail(msg, lineno=None):
+        where = f" line {lineno}" if lineno else ""
+        raise BvhFormatError(f"{source}:{where}: {msg}")
+
+    def take(expected=None):
+        nonlocal pos
+        if pos >= len(toks):
+            fail(f"unexpected end of hierarchy (expected {expected or 'more'})", motion_line)
+        lineno, tok = toks[pos]
+        pos += 1
+        if expected is not None and tok.upper() != expected.upper():
+            fail(f"expected {expected!r}, found {tok!r}", lineno)
+        return lineno, tok
+
+    def take_float():
+        lineno, tok = take()
+        try:
+            return float(tok)
+        except ValueError:
+            fail(f"expected a number, found {tok!r}", lineno)
+
+    take("HIERARCHY")
+    joints: list[BvhJoint] = []
+    n_channels = 0
+
+    def parse_joint(name, parent, lineno):
+        nonlocal n_channels
+        if name in (j.name for j in joints):
+            fail(f"joint name {name!r} appears twice", lineno)
+        take("{")
+        take("OFFSET")
+        offset = np.array([take_float() for _ in range(3)])
+        lineno_ch, _ = take("CHANNELS")
+        _, count_tok = take()
+        try:
+            count = int(count_tok)
+        except ValueError:
+            fail(f"channel count {count_tok!r} is not an integer", lineno_ch)
+        channels = []
+        for _ in range(count):
+            lc, ch = take()
+            if ch not in ROTATION_CHANNELS and ch not in POSITION_CHANNELS:
+                fail(
+                    f"joint {name!r} declares {count} channels but {ch!r} is not a channel "
+                    "name (X/Y/Zrotation, X/Y/Zposition)",
+                    lc,
+                )
+            channels.append(ch)
+        if len(set(channels)) != len(channels):
+            fail(f"joint {name!r} lists a channel twice: {channels}", lineno_ch)
+        index = len(joints)
+        joints.append(BvhJoint(name, parent, offset, tuple(channels), n_channels))
+        n_channels += count
+        while True:
+            lineno, tok = take()
+            key = tok.upper()
+            if key == "}":
+                return
+            if key == "JOINT":
+                lc, child = take()
+                parse_joint(child, index, lc)
+            elif key == "END":
+                take("Site")
+                take("{")
+                take("OFFSET")
+                end_offset = np.array([take_float() for _ in range(3)])
+                take("}")
+                joints.append(BvhJoint(f"{name}/end", index, end_offset, (), n_channels))
+            else:
+                fail(f"expected JOINT, End Site or '}}' in joint {name!r}, found {tok!r}", lineno)
+
+    lineno, _ = take("ROOT")
+    _, root = take()
+    parse_joint(root, -1, lineno)
+    if pos != len(toks):
+        fail(f"unexpected {toks[pos][1]!r} after the root joint", toks[pos][0])
+    return joints, n_channels
+
+
+def _parse_motion(lines, motion_line, n_channels, source):
+    i = motion_line + 1
+    header = {}
+    for key in ("frames:", "frame time:"):
+        while i < len(lines) and not lines[i].strip():
+            i += 1
+        line = lines[i].strip() if i < len(lines) else ""
+        if not line.lower().startswith(key):
+            raise BvhFormatError(f"{source}: line {i + 1}: expected '{key}' , found {line!r}")
+        value = line[len(key):].strip()
+        try:
+            header[key] = float(value)
+        except ValueError:
+            raise BvhFormatError(f"{source}: line {i + 1}: {key} {value!r} is not a number") from None
+        i += 1
+    n_frames = header["frames:"]
+    frame_time = header["frame time:"]
+    if n_frames != int(n_frames) or n_frames < 1:
+        raise BvhFormatError(f"{source}: line {motion_line + 2}: Frames must be a positive integer")
+    if not frame_time > 0:
+        raise BvhFormatError(f"{source}: line {motion_line + 3}: Frame Time must be positive")
+    rows = []
+    for lineno in range(i, len(lines)):
+        parts = lines[lineno].split()
+        if not parts:
+            continue
+        if len(parts) != n_channels:
+            raise BvhFormatError(
+                f"{source}: line {lineno + 1}: motion frame {len(rows)} has {len(parts)} values, "
+                f"the hierarchy declares {n_channels} channels"
+            )
+        try:
+            rows.append([float(p) for p in parts])
+        except ValueError:
+            raise BvhFormatError(
+                f"{source}: line {lineno + 1}: motion frame {len(rows)} has a non-numeric value"
+            ) from None
+    if len(rows) != int(n_frames):
+        raise BvhFormatError(
+            f"{source}: header says Frames: {int(n_frames)} but {len(rows)} motion lines follow"
+        )
+    frames = np.asarray(rows, dtype=float).reshape(len(rows), n_channels)
+    if not np.all(np.isfinite(frames)):
+        bad = int(np.argwhere(~np.isfinite(frames))[0, 0])
+        raise BvhFormatError(f"{source}: motion frame {bad} holds a non-finite value")
+    return frame_time, frames
+
+
+def local_transforms(motion: BvhMotion) -> tuple[np.ndarray, np.ndarray]:
+    """Local rotations (F, J, 3, 3) and translations (F, J, 3) of every joint, file units."""
+    n_frames = motion.frames.shape[0]
+    n_joints = len(motion.joints)
+    rot = np.broadcast_to(np.eye(3), (n_frames, n_joints, 3, 3)).copy()
+    trans = np.empty((n_frames, n_joints, 3))
+    for j, joint in enumerate(motion.joints):
+        trans[:, j] = joint.offset
+        r = None
+        for k, ch in enumerate(joint.channels):
+            values = motion.frames[:, joint.channel_start + k]
+            if ch in ROTATION_CHANNELS:
+                e = elementary_rotation(ROTATION_CHANNELS[ch], np.deg2rad(values))
+                r = e if r is None else r @ e
+            else:
+                trans[:, j, POSITION_CHANNELS[ch]] += values
+        if r is not None:
+            rot[:, j] = r
+    return rot, trans
+
+
+def forward_kinematics(motion: BvhMotion, rest: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """World positions (F, J, 3) and rotations (F, J, 3, 3) of every joint and end site.
+
+    File units and axes. With ``rest=True`` every channel is taken as zero (the skeleton's rest
+    pose given by the offsets alone) and F = 1.
+    """
+    if rest:
+        n_joints = len(motion.joints)
+        rot = np.broadcast_to(np.eye(3), (1, n_joints, 3, 3)).copy()
+        trans = np.stack([j.offset for j in motion.joints])[None]
+    else:
+        rot, trans = local_transforms(motion)
+    world_rot = np.empty_like(rot)
+    world_pos = np.empty_like(trans)
+    for j, joint in enumerate(motion.joints):
+        if joint.parent < 0:
+            world_rot[:, j] = rot[:, j]
+            world_pos[:, j] = trans[:, j]
+        else:
+            p = joint.parent
+            world_rot[:, j] = world_rot[:, p] @ rot[:, j]
+            world_pos[:, j] = world_pos[:, p] + np.einsum("fij,fj->fi", world_rot[:, p],
+                                                          trans[:, j])
+    return world_pos, world_rot

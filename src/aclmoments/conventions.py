@@ -1,0 +1,252 @@
+"""Frames, joints, coordinates and sign conventions: the one place that defines them.
+
+World frame
+    Right-handed, z up. Pose files with another up axis are rotated on import.
+
+Segment frames
+    In the rest pose (upright, arms hanging, feet flat) every segment frame is aligned with the
+    world: x anterior, y left, z up. The origin of a segment is its proximal joint centre; the
+    pelvis origin is the mid-point of the two hip joint centres.
+
+Joint angles
+    The rotation of the distal segment relative to the proximal one, ``R_rel = R_prox.T @ R_dist``,
+    is decomposed as an intrinsic Cardan sequence: first about the proximal segment's
+    medio-lateral axis (y, flexion), then about the floating antero-posterior axis (x,
+    ab/adduction), then about the distal segment's longitudinal axis (z, axial rotation), the joint
+    coordinate system of Grood and Suntay. Each hinge's axis direction is chosen per side so that a
+    positive coordinate is the positive clinical angle on both sides:
+
+    ======== ============================== =========================================
+    joint    coordinates (positive)         hinge axes, left side / right side
+    ======== ============================== =========================================
+    hip      flexion, adduction, int_rot    (-y, -x, -z) / (-y, +x, +z)
+    knee     flexion, valgus, int_rotation  (+y, +x, -z) / (+y, -x, +z)
+    ankle    dorsiflexion, inversion, int   (-y, -x, -z) / (-y, +x, +z)
+    shoulder flexion, adduction, int_rot    (-y, -x, -z) / (-y, +x, +z)
+    elbow    flexion, adduction, int_rot    (-y, -x, -z) / (-y, +x, +z)
+    wrist    flexion, adduction, int_rot    (-y, -x, -z) / (-y, +x, +z)
+    lumbar   flexion, lateral_bending (to   (+y, -x, +z)
+    thoracic the left), axial_rotation (to
+    neck     the left)
+    ======== ============================== =========================================
+
+    Moments are those of the proximal segment on the distal one; a positive moment acts to
+    increase the coordinate of the same name.
+
+Root
+    Three slides ``pelvis_x``, ``pelvis_y``, ``pelvis_z`` (world axes, metres, position of the
+    pelvis origin), then three hinges with yaw first: ``pelvis_rotation`` (about world z, turning
+    to the left +), ``pelvis_tilt`` (about the rotated y axis, anterior tilt +),
+    ``pelvis_list`` (about the twice-rotated x axis, right side down +). So the pelvis orientation
+    is ``Rz(rotation) @ Ry(tilt) @ Rx(list)``.
+
+Heading frame (for reporting ground reaction forces)
+    Vertical is world z; anterior is the horizontal direction of travel at initial contact;
+    medial points from the injured foot toward the body's midline.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+SIDES = ("left", "right")
+
+#: Model segments in topological order (every parent before its children).
+SEGMENTS = (
+    "pelvis",
+    "middle_trunk",
+    "upper_trunk",
+    "head",
+    "left_thigh",
+    "left_shank",
+    "left_foot",
+    "right_thigh",
+    "right_shank",
+    "right_foot",
+    "left_upper_arm",
+    "left_forearm",
+    "left_hand",
+    "right_upper_arm",
+    "right_forearm",
+    "right_hand",
+)
+
+#: Model joints: name -> (parent segment, child segment). The child's origin is the joint centre.
+JOINTS = {
+    "lumbar": ("pelvis", "middle_trunk"),
+    "thoracic": ("middle_trunk", "upper_trunk"),
+    "neck": ("upper_trunk", "head"),
+    **{
+        f"{side}_{joint}": (parent if parent in ("pelvis", "upper_trunk") else f"{side}_{parent}",
+                            f"{side}_{child}")
+        for side in SIDES
+        for joint, parent, child in (
+            ("hip", "pelvis", "thigh"),
+            ("knee", "thigh", "shank"),
+            ("ankle", "shank", "foot"),
+            ("shoulder", "upper_trunk", "upper_arm"),
+            ("elbow", "upper_arm", "forearm"),
+            ("wrist", "forearm", "hand"),
+        )
+    },
+}
+
+#: Parent segment of every segment ("world" for the pelvis).
+SEGMENT_PARENT = {"pelvis": "world", **{child: parent for parent, child in JOINTS.values()}}
+
+#: Joint whose centre is each segment's origin (None for the pelvis: the mid-hip point).
+SEGMENT_PROXIMAL_JOINT = {"pelvis": None, **{child: j for j, (_, child) in JOINTS.items()}}
+
+_MIDLINE_AXES = (("flexion", (0, 1, 0)), ("lateral_bending", (-1, 0, 0)),
+                 ("axial_rotation", (0, 0, 1)))
+
+_LIMB_AXES_LEFT = {
+    "hip": (("flexion", (0, -1, 0)), ("adduction", (-1, 0, 0)), ("int_rotation", (0, 0, -1))),
+    "knee": (("flexion", (0, 1, 0)), ("valgus", (1, 0, 0)), ("int_rotation", (0, 0, -1))),
+    "ankle": (("dorsiflexion", (0, -1, 0)), ("inversion", (-1, 0, 0)),
+              ("int_rotation", (0, 0, -1))),
+    "shoulder": (("flexion", (0, -1, 0)), ("adduction", (-1, 0, 0)),
+                 ("int_rotation", (0, 0, -1))),
+    "elbow": (("flexion", (0, -1, 0)), ("adduction", (-1, 0, 0)), ("int_rotation", (0, 0, -1))),
+    "wrist": (("flexion", (0, -1, 0)), ("adduction", (-1, 0, 0)), ("int_rotation", (0, 0, -1))),
+}
+
+
+def _mirror(axis: tuple[int, int, int]) -> tuple[int, int, int]:
+    """Axis of the right side from the left one: mirror in the sagittal plane (y -> -y) and,
+    since a rotation axis is a pseudo-vector, negate: x and z flip, y stays."""
+    return (-axis[0], axis[1], -axis[2])
+
+
+def _joint_axes() -> dict[str, tuple[tuple[str, np.ndarray], ...]]:
+    axes = {}
+    for joint in ("lumbar", "thoracic", "neck"):
+        axes[joint] = tuple((f"{joint}_{name}", np.array(a, float)) for name, a in _MIDLINE_AXES)
+    for side in SIDES:
+        for joint, hinges in _LIMB_AXES_LEFT.items():
+            axes[f"{side}_{joint}"] = tuple(
+                (f"{side}_{joint}_{name}", np.array(a if side == "left" else _mirror(a), float))
+                for name, a in hinges
+            )
+    return axes
+
+
+#: For every joint, its three hinges in Cardan order: (coordinate name, unit axis in the
+#: proximal frame for the first hinge, in the floating frames for the others).
+JOINT_HINGES = _joint_axes()
+
+ROOT_TRANSLATIONS = ("pelvis_x", "pelvis_y", "pelvis_z")
+ROOT_ROTATIONS = (
+    ("pelvis_rotation", np.array([0.0, 0.0, 1.0])),
+    ("pelvis_tilt", np.array([0.0, 1.0, 0.0])),
+    ("pelvis_list", np.array([1.0, 0.0, 0.0])),
+)
+
+#: Every rotational coordinate of the model, in the order of the generalised coordinates.
+ANGLE_COORDINATES = tuple(name for name, _ in ROOT_ROTATIONS) + tuple(
+    name for joint in JOINTS for name, _ in JOINT_HINGES[joint]
+)
+
+#: Every generalised coordinate (root translations first).
+COORDINATES = ROOT_TRANSLATIONS + ANGLE_COORDINATES
+
+
+def coordinate_unit(coord: str) -> str:
+    """'m' for the root translations, 'rad' for every other coordinate."""
+    return "m" if coord in ROOT_TRANSLATIONS else "rad"
+
+
+# --------------------------------------------------------------------------------------------
+# Rotations
+# --------------------------------------------------------------------------------------------
+
+
+def axis_rotation(axis: np.ndarray, angle_rad: np.ndarray) -> np.ndarray:
+    """Rotation matrices about a fixed unit ``axis`` (3,) by ``angle_rad`` (...,): (..., 3, 3)."""
+    axis = np.asarray(axis, float)
+    angle = np.asarray(angle_rad, float)
+    c, s = np.cos(angle)[..., None, None], np.sin(angle)[..., None, None]
+    k = np.array(
+        [[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]]
+    )
+    return np.eye(3) + s * k + (1.0 - c) * (k @ k)
+
+
+def elementary_rotation(axis: str, angle_rad: np.ndarray) -> np.ndarray:
+    """Rotation about the coordinate axis 'x', 'y' or 'z': (..., 3, 3)."""
+    return axis_rotation(np.eye(3)["xyz".index(axis)], angle_rad)
+
+
+def cardan_yxz(rotation: np.ndarray) -> np.ndarray:
+    """Intrinsic y-x-z angles (a, b, c) with ``R = Ry(a) @ Rx(b) @ Rz(c)``.
+
+    ``rotation`` (..., 3, 3) -> (..., 3) radians; b in [-pi/2, pi/2], a and c in (-pi, pi].
+    Gimbal lock is at |b| = pi/2; callers flag |b| close to it.
+    """
+    r = np.asarray(rotation, float)
+    b = np.arcsin(np.clip(-r[..., 1, 2], -1.0, 1.0))
+    a = np.arctan2(r[..., 0, 2], r[..., 2, 2])
+    c = np.arctan2(r[..., 1, 0], r[..., 1, 1])
+    return np.stack([a, b, c], axis=-1)
+
+
+def cardan_zyx(rotation: np.ndarray) -> np.ndarray:
+    """Intrinsic z-y-x angles (a, b, c) with ``R = Rz(a) @ Ry(b) @ Rx(c)``: (..., 3) radians."""
+    r = np.asarray(rotation, float)
+    b = np.arcsin(np.clip(-r[..., 2, 0], -1.0, 1.0))
+    a = np.arctan2(r[..., 1, 0], r[..., 0, 0])
+    c = np.arctan2(r[..., 2, 1], r[..., 2, 2])
+    return np.stack([a, b, c], axis=-1)
+
+
+def joint_rotation(joint: str, angles_rad: np.ndarray) -> np.ndarray:
+    """Relative rotation ``R_prox.T @ R_dist`` of ``joint`` from its three coordinates.
+
+    ``angles_rad`` (..., 3) in the joint's Cardan order -> (..., 3, 3).
+    """
+    angles = np.asarray(angles_rad, float)
+    out = None
+    for i, (_, axis) in enumerate(JOINT_HINGES[joint]):
+        r = axis_rotation(axis, angles[..., i])
+        out = r if out is None else out @ r
+    return out
+
+
+def joint_angles(joint: str, rotation: np.ndarray) -> np.ndarray:
+    """Inverse of :func:`joint_rotation`: the joint's three coordinates (..., 3), radians.
+
+    Every hinge axis is a signed coordinate axis (y, x, z in that order), so the signed Cardan
+    y-x-z angles of the relative rotation are the coordinates times the axis signs.
+    """
+    signs = np.array([axis[k] for k, (_, axis) in zip((1, 0, 2), JOINT_HINGES[joint])])
+    return cardan_yxz(rotation) * signs
+
+
+def root_rotation(angles_rad: np.ndarray) -> np.ndarray:
+    """Pelvis orientation in the world from (rotation, tilt, list) (..., 3): (..., 3, 3)."""
+    angles = np.asarray(angles_rad, float)
+    return (
+        elementary_rotation("z", angles[..., 0])
+        @ elementary_rotation("y", angles[..., 1])
+        @ elementary_rotation("x", angles[..., 2])
+    )
+
+
+def root_angles(rotation: np.ndarray) -> np.ndarray:
+    """Inverse of :func:`root_rotation`: (rotation, tilt, list) (..., 3), radians."""
+    return cardan_zyx(rotation)
+
+
+def minimal_rotation(from_dir: np.ndarray, to_dir: np.ndarray) -> np.ndarray:
+    """The smallest rotation taking unit direction ``from_dir`` onto ``to_dir`` (3, 3).
+
+    Raises ValueError when the directions are opposite (the rotation is not unique).
+    """
+    a = np.asarray(from_dir, float) / np.linalg.norm(from_dir)
+    b = np.asarray(to_dir, float) / np.linalg.norm(to_dir)
+    v = np.cross(a, b)
+    c = float(np.dot(a, b))
+    if c < -1.0 + 1e-9:
+        raise ValueError(f"directions {a} and {b} are opposite: no unique minimal rotation")
+    k = np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+    return np.eye(3) + k + (k @ k) / (1.0 + c)

@@ -1,0 +1,119 @@
+"""Stage files: Parquet tables with the project's metadata, written atomically.
+
+Every stage table is wide, ``time_s`` first (when it is a time series), float64 columns, rows
+sorted, no index. The Parquet schema metadata holds, under the key ``aclmoments``, a JSON object
+with at least ``case_id``, ``stage``, ``units`` (column -> unit), ``frame``, ``params`` and
+``versions`` (the software that made the file).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import tempfile
+from importlib import metadata
+from pathlib import Path
+
+import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+METADATA_KEY = b"aclmoments"
+
+#: Distributions whose versions every output records.
+RECORDED_PACKAGES = ("aclmoments", "numpy", "scipy", "pandas", "pyarrow", "matplotlib",
+                     "mujoco", "pin", "snakemake")
+
+_UNIT_SUFFIXES = (
+    ("_rad_s2", "rad/s^2"), ("_rad_s", "rad/s"), ("_rad", "rad"),
+    ("_m_s2", "m/s^2"), ("_m_s", "m/s"), ("_m", "m"),
+    ("_Nm_kg", "N m/kg"), ("_Nm", "N m"), ("_N", "N"), ("_BW", "body weights"),
+    ("_deg", "deg"), ("_s", "s"), ("_kg_m2", "kg m^2"), ("_kg", "kg"), ("_hz", "Hz"),
+)
+
+
+def unit_of(column: str) -> str:
+    """Unit of a column from its name suffix ('' when it has none, e.g. a flag)."""
+    for suffix, unit in _UNIT_SUFFIXES:
+        if column.endswith(suffix):
+            return unit
+    return ""
+
+
+def software_versions() -> dict[str, str]:
+    """Versions of Python and the recorded packages (missing ones as 'not installed')."""
+    versions = {"python": platform.python_version()}
+    for name in RECORDED_PACKAGES:
+        try:
+            versions[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            versions[name] = "not installed"
+    return versions
+
+
+def write_table(
+    df: pd.DataFrame,
+    path: str | Path,
+    *,
+    case_id: str | None,
+    stage: str,
+    frame: str,
+    params: dict | None = None,
+    extra: dict | None = None,
+) -> None:
+    """Write ``df`` to Parquet with the project metadata, atomically (temp file + rename).
+
+    Refuses NaN in float columns and unsorted ``time_s`` so that no stage writes a silently
+    broken table.
+    """
+    path = Path(path)
+    if "time_s" in df:
+        if df.columns[0] != "time_s":
+            raise ValueError(f"{path}: time_s must be the first column")
+        if not df["time_s"].is_monotonic_increasing:
+            raise ValueError(f"{path}: rows are not sorted by time_s")
+    floats = df.select_dtypes("number")
+    if floats.isna().any().any():
+        bad = floats.columns[floats.isna().any()].tolist()
+        raise ValueError(f"{path}: NaN in columns {bad[:8]}")
+    meta = {
+        "case_id": case_id,
+        "stage": stage,
+        "frame": frame,
+        "units": {c: unit_of(c) for c in df.columns},
+        "params": params or {},
+        "versions": software_versions(),
+        **(extra or {}),
+    }
+    table = pa.Table.from_pandas(df.reset_index(drop=True), preserve_index=False)
+    table = table.replace_schema_metadata(
+        {**(table.schema.metadata or {}), METADATA_KEY: json.dumps(meta, sort_keys=True)}
+    )
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(fd)
+    try:
+        pq.write_table(table, tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def read_table(path: str | Path) -> tuple[pd.DataFrame, dict]:
+    """Read a stage table and its project metadata."""
+    table = pq.read_table(path)
+    raw = (table.schema.metadata or {}).get(METADATA_KEY)
+    meta = json.loads(raw) if raw else {}
+    return table.to_pandas(), meta
+
+
+def write_text_atomic(text: str, path: str | Path) -> None:
+    """Write a text file atomically (temp file + rename)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    with os.fdopen(fd, "w") as fh:
+        fh.write(text)
+    os.replace(tmp, path)

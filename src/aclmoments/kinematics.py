@@ -1,0 +1,178 @@
+"""Smoothed kinematics: coordinates, their velocities and accelerations on the analysis grid.
+
+One filter serves every signal of a case. Signals are smoothed at the pose file's own rate;
+an interpolating quintic spline through the smoothed samples (or the smoothing spline itself,
+for ``gcv_spline``) then gives values, first and second derivatives on a uniform grid at the
+analysis rate, aligned to multiples of the analysis step so that cases share time stamps.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from . import conventions as cv
+from .pose import coordinate_columns
+from .smoothing import smooth_and_differentiate, winter_residual_analysis
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class SmoothingSettings:
+    """How a case's signals are smoothed (see config/README.md for every field)."""
+
+    method: str = "butterworth"
+    butterworth_order: int = 2
+    butterworth_cutoff_hz: float = 10.0
+    cutoff_selection: str = "fixed"  # "fixed" or "winter"
+    winter_min_cutoff_hz: float = 1.0
+    winter_max_cutoff_hz: float = 20.0
+    winter_step_hz: float = 0.5
+    wma_window_s: float = 0.05
+    wma_weights: str = "triangular"
+
+    @classmethod
+    def from_config(cls, smoothing: dict) -> SmoothingSettings:
+        """Build from the ``kinematics.smoothing`` section of config.yaml."""
+        bw = smoothing.get("butterworth", {})
+        wi = smoothing.get("winter", {})
+        wm = smoothing.get("wma", {})
+        return cls(
+            method=smoothing.get("method", cls.method),
+            butterworth_order=int(bw.get("order", cls.butterworth_order)),
+            butterworth_cutoff_hz=float(bw.get("cutoff_hz", cls.butterworth_cutoff_hz)),
+            cutoff_selection=bw.get("cutoff_selection", cls.cutoff_selection),
+            winter_min_cutoff_hz=float(wi.get("min_cutoff_hz", cls.winter_min_cutoff_hz)),
+            winter_max_cutoff_hz=float(wi.get("max_cutoff_hz", cls.winter_max_cutoff_hz)),
+            winter_step_hz=float(wi.get("step_hz", cls.winter_step_hz)),
+            wma_window_s=float(wm.get("window_s", cls.wma_window_s)),
+            wma_weights=wm.get("weights", cls.wma_weights),
+        )
+
+
+def analysis_grid(t_start_s: float, t_end_s: float, rate_hz: float) -> np.ndarray:
+    """Uniform times k / rate_hz (integer k) covering [t_start_s, t_end_s]."""
+    k0 = int(np.ceil(t_start_s * rate_hz - 1e-6))
+    k1 = int(np.floor(t_end_s * rate_hz + 1e-6))
+    if k1 - k0 < 3:
+        raise ValueError(
+            f"the interval {t_start_s:.4f}-{t_end_s:.4f} s holds fewer than 4 samples at "
+            f"{rate_hz} Hz"
+        )
+    return np.arange(k0, k1 + 1) / rate_hz
+
+
+def choose_cutoff_winter(time_s: np.ndarray, signals: np.ndarray,
+                         settings: SmoothingSettings) -> tuple[float, dict]:
+    """One Butterworth cutoff for the case: the median of the per-signal Winter optima.
+
+    Signals that barely move (peak-to-peak below 1e-3 rad or m) are left out.
+    """
+    rate = 1.0 / float(np.median(np.diff(time_s)))
+    top = min(settings.winter_max_cutoff_hz, 0.45 * rate)
+    grid = np.arange(settings.winter_min_cutoff_hz, top + 1e-9, settings.winter_step_hz)
+    moving = np.ptp(signals, axis=0) > 1e-3
+    if not moving.any():
+        raise ValueError("no signal moves: Winter residual analysis has nothing to analyse")
+    result = winter_residual_analysis(
+        signals[:, moving], rate, order=settings.butterworth_order, cutoffs_hz=grid
+    )
+    cutoffs = np.atleast_1d(result.cutoff_hz)
+    cutoff = float(np.median(cutoffs))
+    info = {
+        "winter_cutoffs_hz_min": float(cutoffs.min()),
+        "winter_cutoffs_hz_max": float(cutoffs.max()),
+        "winter_signals": int(moving.sum()),
+    }
+    return cutoff, info
+
+
+def compute_kinematics(
+    pose: pd.DataFrame,
+    *,
+    analysis_rate_hz: float,
+    settings: SmoothingSettings,
+    window_s: tuple[float, float] | None = None,
+) -> tuple[pd.DataFrame, dict]:
+    """Smooth every coordinate of ``pose`` and differentiate it on the analysis grid.
+
+    Parameters
+    ----------
+    pose
+        The import table: ``time_s`` (uniform) and the coordinate columns of pose.parquet.
+    analysis_rate_hz
+        Rate of the output grid.
+    settings
+        The case's filter.
+    window_s
+        Optional (start, end) in the pose file's time; the output is cropped to it after
+        smoothing the whole track (so the window's edges carry no filter transient).
+
+    Returns
+    -------
+    kinematics, info
+        ``time_s`` then ``{coord}_{u}``, ``{coord}_{u}_s``, ``{coord}_{u}_s2`` for every model
+        coordinate (u = m or rad); and a dict of what was done (cutoff used, grid).
+    """
+    columns = coordinate_columns()
+    missing = [c for c in ["time_s", *columns] if c not in pose]
+    if missing:
+        raise ValueError(f"pose table lacks columns {missing}")
+    t = pose["time_s"].to_numpy(float)
+    x = pose[columns].to_numpy(float)
+    t_start, t_end = t[0], t[-1]
+    if window_s is not None:
+        start, end = window_s
+        if not (t[0] - 1e-9 <= start < end <= t[-1] + 1e-9):
+            raise ValueError(
+                f"analysis window {start}-{end} s lies outside the pose track "
+                f"({t[0]:.4f}-{t[-1]:.4f} s)"
+            )
+        t_start, t_end = start, end
+    t_out = analysis_grid(t_start, t_end, analysis_rate_hz)
+
+    info: dict = {"method": settings.method, "analysis_rate_hz": analysis_rate_hz,
+                  "input_rate_hz": float(1.0 / np.median(np.diff(t)))}
+    params: dict = {}
+    if settings.method == "butterworth":
+        cutoff = settings.butterworth_cutoff_hz
+        if settings.cutoff_selection == "winter":
+            cutoff, winter = choose_cutoff_winter(t, x, settings)
+            info.update(winter)
+        params = {"cutoff_hz": cutoff, "order": settings.butterworth_order}
+        info.update(butterworth_cutoff_hz=cutoff, butterworth_order=settings.butterworth_order,
+                    cutoff_selection=settings.cutoff_selection)
+    elif settings.method == "wma":
+        params = {"window_s": settings.wma_window_s, "weights": settings.wma_weights}
+        info.update(wma_window_s=settings.wma_window_s, wma_weights=settings.wma_weights)
+    smoothed = smooth_and_differentiate(t, x, t_out, settings.method, **params)
+
+    out = {"time_s": t_out}
+    for k, col in enumerate(columns):
+        out[col] = smoothed.position[:, k]
+        out[f"{col}_s"] = smoothed.velocity[:, k]
+        out[f"{col}_s2"] = smoothed.acceleration[:, k]
+    info["n_samples"] = len(t_out)
+    return pd.DataFrame(out), info
+
+
+def kinematics_columns() -> list[str]:
+    """Every column of kinematics.parquet, in order."""
+    cols = ["time_s"]
+    for col in coordinate_columns():
+        cols += [col, f"{col}_s", f"{col}_s2"]
+    return cols
+
+
+__all__ = [
+    "SmoothingSettings",
+    "analysis_grid",
+    "choose_cutoff_winter",
+    "compute_kinematics",
+    "kinematics_columns",
+    "cv",
+]

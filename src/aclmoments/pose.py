@@ -1,0 +1,448 @@
+"""Pose-track import: BVH (through a skeleton preset) or a CSV of model coordinates.
+
+The result is a :class:`PoseTrack`: the model's generalised coordinates over time (root
+translation in metres, every angle in radians with the conventions of
+:mod:`aclmoments.conventions`), plus, for skeleton files, the joint centres and end points of
+the skeleton's rest pose expressed in the model's segment frames, for the body model to use.
+
+How a BVH skeleton becomes the model
+    1. File axes become model axes (x anterior, y left, z up) through the case's up axis and
+       the preset's forward axis; lengths are scaled by the case's metres per file unit.
+    2. Every model segment gets an anatomical frame in the skeleton's rest pose (all channels
+       zero): the pelvis is taken as aligned with the model axes; trunk parts and head get the
+       smallest rotation that takes +z onto the direction from their proximal joint centre to
+       their distal one (thoracic, neck, head vertex); limb segments the smallest rotation that
+       takes -z onto the direction from proximal to distal centre (knee, ankle, elbow, wrist,
+       hand tip); the foot the shank's rest frame turned about the shank's long axis so that
+       +x lies along the ankle-to-toe direction (the ankle is neutral in the rest pose). So a
+       skeleton whose rest pose is a T-pose or has splayed legs still yields anatomical angles
+       near zero in upright standing.
+    3. Over time, a segment's frame is the world rotation of the BVH joint that drives it (by
+       default the one at its proximal joint centre) times its rest frame. Joint coordinates
+       are the Cardan angles of the relative rotations; the root translation is the mid-point
+       of the hip centres.
+    4. BVH joints the model does not have (collars, zero-length hip joints, extra spine and neck
+       joints, fingers, toes) fold into the segment that contains them. Because the model's
+       segments are rigid, a folded joint that rotates moves the child joint centres relative
+       to the segment: the largest such displacement over the trial is reported per point
+       (``quality['fold_displacement_m']``) and logged when above a threshold.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+
+from . import conventions as cv
+from .bvh import BvhMotion, forward_kinematics
+
+log = logging.getLogger(__name__)
+
+PRESET_DIR = Path(__file__).parent / "presets"
+
+#: Segment -> point that, with the segment's origin, gives its longitudinal direction at rest.
+SEGMENT_DISTAL_POINT = {
+    "middle_trunk": "thoracic",
+    "upper_trunk": "neck",
+    "head": "head_vertex",
+    **{
+        f"{side}_{seg}": f"{side}_{point}"
+        for side in cv.SIDES
+        for seg, point in (
+            ("thigh", "knee"),
+            ("shank", "ankle"),
+            ("foot", "toe_tip"),
+            ("upper_arm", "elbow"),
+            ("forearm", "wrist"),
+            ("hand", "hand_tip"),
+        )
+    },
+}
+
+#: Landmark -> segment it belongs to (required landmarks first).
+LANDMARK_SEGMENT = {
+    "head_vertex": "head",
+    **{f"{s}_toe_tip": f"{s}_foot" for s in cv.SIDES},
+    **{f"{s}_hand_tip": f"{s}_hand" for s in cv.SIDES},
+    **{f"{s}_toe_base": f"{s}_foot" for s in cv.SIDES},
+}
+REQUIRED_LANDMARKS = ("head_vertex", "left_toe_tip", "right_toe_tip", "left_hand_tip",
+                      "right_hand_tip")
+
+GIMBAL_WARN_RAD = np.deg2rad(80.0)
+
+
+class PoseImportError(ValueError):
+    """A pose file or preset that cannot be turned into model coordinates."""
+
+
+# --------------------------------------------------------------------------------------------
+# Skeleton presets
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class SkeletonPreset:
+    """Map from a BVH skeleton's joint names onto the model (see the preset YAML files)."""
+
+    name: str
+    description: str
+    forward_axis: str
+    joints: dict[str, str]
+    landmarks: dict[str, tuple[str, ...]]
+    segment_frames: dict[str, str] = field(default_factory=dict)
+    source: str = ""
+
+
+def available_presets(extra_dirs: tuple[str | Path, ...] = ()) -> dict[str, Path]:
+    """Preset name -> YAML file, from the package's presets and any extra directories.
+
+    A preset in an extra directory overrides a packaged one of the same name.
+    """
+    found = {}
+    for directory in (PRESET_DIR, *map(Path, extra_dirs)):
+        for path in sorted(Path(directory).glob("*.yaml")):
+            found[path.stem] = path
+    return found
+
+
+def load_preset(name: str, extra_dirs: tuple[str | Path, ...] = ()) -> SkeletonPreset:
+    """Load and check a skeleton preset by name. Raises PoseImportError naming the problem."""
+    presets = available_presets(extra_dirs)
+    if name not in presets:
+        raise PoseImportError(
+            f"unknown skeleton preset {name!r}; available: {', '.join(sorted(presets))}"
+        )
+    path = presets[name]
+    with open(path) as fh:
+        raw = yaml.safe_load(fh) or {}
+    unknown = set(raw) - {"name", "description", "forward_axis", "joints", "landmarks",
+                          "segment_frames"}
+    if unknown:
+        raise PoseImportError(f"{path}: unknown keys {sorted(unknown)}")
+    joints = dict(raw.get("joints") or {})
+    missing = [j for j in cv.JOINTS if j not in joints]
+    extra = [j for j in joints if j not in cv.JOINTS]
+    if missing or extra:
+        raise PoseImportError(
+            f"{path}: 'joints' must map exactly the model joints {list(cv.JOINTS)}; "
+            f"missing {missing}, unknown {extra}"
+        )
+    landmarks = {
+        k: tuple(v) if isinstance(v, list) else (v,) for k, v in (raw.get("landmarks") or {}).items()
+    }
+    missing = [lm for lm in REQUIRED_LANDMARKS if lm not in landmarks]
+    extra = [lm for lm in landmarks if lm not in LANDMARK_SEGMENT]
+    if missing or extra:
+        raise PoseImportError(
+            f"{path}: 'landmarks' lacks {missing} or has unknown {extra}; "
+            f"allowed: {list(LANDMARK_SEGMENT)}"
+        )
+    frames = dict(raw.get("segment_frames") or {})
+    bad = [s for s in frames if s not in cv.SEGMENTS]
+    if bad:
+        raise PoseImportError(f"{path}: 'segment_frames' names unknown segments {bad}")
+    forward = str(raw.get("forward_axis", "+z"))
+    _axis_vector(forward, f"{path}: forward_axis")
+    return SkeletonPreset(
+        name=str(raw.get("name", name)),
+        description=str(raw.get("description", "")),
+        forward_axis=forward,
+        joints=joints,
+        landmarks=landmarks,
+        segment_frames=frames,
+        source=str(path),
+    )
+
+
+def _axis_vector(spec: str, what: str) -> np.ndarray:
+    spec = spec.strip().lower()
+    sign = -1.0 if spec.startswith("-") else 1.0
+    letter = spec.lstrip("+-")
+    if letter not in ("x", "y", "z"):
+        raise PoseImportError(f"{what}: {spec!r} is not one of +x, -x, +y, -y, +z, -z")
+    return sign * np.eye(3)["xyz".index(letter)]
+
+
+def file_to_model_axes(up_axis: str, forward_axis: str) -> np.ndarray:
+    """Rotation A (3, 3) with ``p_model = A @ p_file``: rows are the file's forward, left, up."""
+    up = _axis_vector(up_axis, "up axis")
+    forward = _axis_vector(forward_axis, "forward axis")
+    if abs(np.dot(up, forward)) > 0.5:
+        raise PoseImportError(f"up axis {up_axis!r} and forward axis {forward_axis!r} coincide")
+    left = np.cross(up, forward)
+    return np.stack([forward, left, up])
+
+
+# --------------------------------------------------------------------------------------------
+# The pose track
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass
+class PoseTrack:
+    """Model coordinates over time and what the import learned about the skeleton.
+
+    ``data``: DataFrame with ``time_s`` then ``pelvis_{x,y,z}_m`` and ``{coord}_rad`` for
+    every angle coordinate, float64. ``skeleton``: JSON-able dict with the rest-pose joint
+    centres and landmarks in their segment frames (metres) and the segment lengths, or an empty
+    dict when the input has no skeleton (CSV). ``quality``: JSON-able diagnostics.
+    """
+
+    data: pd.DataFrame
+    skeleton: dict
+    quality: dict
+
+
+def coordinate_columns() -> list[str]:
+    """Column names of the coordinates in pose.parquet, in model order."""
+    return [f"{c}_{cv.coordinate_unit(c)}" for c in cv.COORDINATES]
+
+
+def _resolve(motion: BvhMotion, names: tuple[str, ...], what: str) -> int:
+    for name in names:
+        if name in motion.joint_names:
+            return motion.index(name)
+    raise PoseImportError(
+        f"{motion.source}: none of {list(names)} (for {what}) is in the file's hierarchy; "
+        "is the skeleton preset right?"
+    )
+
+
+def _point_indices(motion: BvhMotion, preset: SkeletonPreset) -> dict[str, int]:
+    idx = {j: _resolve(motion, (name,), f"joint {j}") for j, name in preset.joints.items()}
+    for lm, names in preset.landmarks.items():
+        idx[lm] = _resolve(motion, names, f"landmark {lm}")
+    return idx
+
+
+def _rest_frames(rest: dict[str, np.ndarray], source: str) -> dict[str, np.ndarray]:
+    """Anatomical frame (3, 3) of each segment in the rest pose (see the module docstring)."""
+    frames = {"pelvis": np.eye(3)}
+    for seg in cv.SEGMENTS[1:]:
+        origin = rest[cv.SEGMENT_PROXIMAL_JOINT[seg]]
+        direction = rest[SEGMENT_DISTAL_POINT[seg]] - origin
+        if np.linalg.norm(direction) < 1e-6:
+            raise PoseImportError(
+                f"{source}: segment {seg} has zero length in the rest pose "
+                f"({cv.SEGMENT_PROXIMAL_JOINT[seg]} and {SEGMENT_DISTAL_POINT[seg]} coincide)"
+            )
+        if seg.endswith("_foot"):
+            # Neutral ankle in the rest pose: the foot takes the shank's rest frame, turned
+            # about the shank's long axis so that its x points along the foot.
+            shank = frames[seg.replace("_foot", "_shank")]
+            local = shank.T @ direction
+            frames[seg] = shank @ cv.elementary_rotation("z", np.arctan2(local[1], local[0]))
+            continue
+        model_dir = np.array([0.0, 0.0, 1.0 if seg in ("middle_trunk", "upper_trunk", "head")
+                              else -1.0])
+        try:
+            frames[seg] = cv.minimal_rotation(model_dir, direction)
+        except ValueError:
+            raise PoseImportError(
+                f"{source}: segment {seg} points opposite to its upright direction in the rest "
+                "pose; check the up axis"
+            ) from None
+    return frames
+
+
+def import_bvh(
+    motion: BvhMotion,
+    preset: SkeletonPreset,
+    *,
+    metres_per_unit: float,
+    up_axis: str,
+    frame_rate_hz: float | None = None,
+    drop_first_frame: bool = False,
+    fold_warn_m: float = 0.02,
+) -> PoseTrack:
+    """Turn a parsed BVH into model coordinates (see the module docstring for the method).
+
+    Parameters
+    ----------
+    motion, preset
+        The parsed file and the preset naming its joints.
+    metres_per_unit
+        Length of one file unit in metres (CMU: 0.0254 / 0.45 = 0.056444).
+    up_axis
+        The file's vertical, e.g. '+y'.
+    frame_rate_hz
+        Overrides the file's frame time when given.
+    drop_first_frame
+        Drop frame 0 (an artificial T-pose in many converted files). Time keeps the file's
+        frame numbering: frame k is at ``k / rate`` seconds.
+    fold_warn_m
+        Log a warning when a folded joint moves a joint centre or end point by more than this.
+    """
+    source = motion.source
+    if not metres_per_unit > 0:
+        raise PoseImportError(f"{source}: metres per file unit must be positive")
+    a = file_to_model_axes(up_axis, preset.forward_axis)
+    idx = _point_indices(motion, preset)
+
+    rest_pos, _ = forward_kinematics(motion, rest=True)
+    pos, rot = forward_kinematics(motion)
+    scale = float(metres_per_unit)
+    rest = {k: scale * (a @ rest_pos[0, i]) for k, i in idx.items()}
+    points = {k: scale * np.einsum("ij,fj->fi", a, pos[:, i]) for k, i in idx.items()}
+    rest["pelvis_origin"] = 0.5 * (rest["left_hip"] + rest["right_hip"])
+    points["pelvis_origin"] = 0.5 * (points["left_hip"] + points["right_hip"])
+
+    dt = 1.0 / frame_rate_hz if frame_rate_hz else motion.frame_time_s
+    frame_index = np.arange(motion.frames.shape[0])
+    keep = frame_index >= (1 if drop_first_frame else 0)
+    if keep.sum() < 4:
+        raise PoseImportError(f"{source}: fewer than 4 frames remain after import")
+    _check_rest_pose(rest, source)
+    rest_frames = _rest_frames({**rest, None: rest["pelvis_origin"]}, source)
+
+    # Segment orientations over time: A @ B(t) @ A.T @ R0.
+    seg_rot = {}
+    for seg in cv.SEGMENTS:
+        driver = preset.segment_frames.get(seg)
+        if driver is None:
+            driver = (motion.joints[0].name if seg == "pelvis"
+                      else preset.joints[cv.SEGMENT_PROXIMAL_JOINT[seg]])
+        b = rot[:, _resolve(motion, (driver,), f"the frame of segment {seg}")]
+        seg_rot[seg] = a @ b @ a.T @ rest_frames[seg]
+
+    def origin(seg, source_points):
+        j = cv.SEGMENT_PROXIMAL_JOINT[seg]
+        return source_points["pelvis_origin" if j is None else j]
+
+    # Rest-pose points in their segment frames, and how far folded joints move them.
+    skeleton = {"joint_centres": {}, "landmarks": {}, "segment_lengths_m": {}}
+    fold = {}
+    placed = [(j, parent, "joint_centres") for j, (parent, _) in cv.JOINTS.items()]
+    placed += [(lm, seg, "landmarks") for lm, seg in LANDMARK_SEGMENT.items() if lm in idx]
+    for name, seg, kind in placed:
+        local = rest_frames[seg].T @ (rest[name] - origin(seg, rest))
+        skeleton[kind][name] = {"segment": seg, "position_m": local.tolist()}
+        predicted = origin(seg, points) + np.einsum("fij,j->fi", seg_rot[seg], local)
+        fold[name] = float(np.max(np.linalg.norm(predicted - points[name], axis=1)[keep]))
+    for seg in cv.SEGMENTS[1:]:
+        skeleton["segment_lengths_m"][seg] = float(
+            np.linalg.norm(rest[SEGMENT_DISTAL_POINT[seg]] - origin(seg, rest))
+        )
+    skeleton["segment_lengths_m"]["pelvis"] = float(
+        np.linalg.norm(rest["lumbar"] - rest["pelvis_origin"])
+    )
+    skeleton["rest_frames"] = {s: r.tolist() for s, r in rest_frames.items()}
+    for name, d in fold.items():
+        if d > fold_warn_m:
+            log.warning(
+                "%s: folded BVH joints move %s by up to %.3f m relative to its rigid segment",
+                source, name, d,
+            )
+
+    columns = {}
+    root = cv.root_angles(seg_rot["pelvis"])
+    for k, axis in enumerate(cv.ROOT_TRANSLATIONS):
+        columns[f"{axis}_m"] = points["pelvis_origin"][:, k]
+    for k, (name, _) in enumerate(cv.ROOT_ROTATIONS):
+        columns[f"{name}_rad"] = root[:, k]
+    gimbal = {}
+    for joint, (parent, child) in cv.JOINTS.items():
+        rel = np.swapaxes(seg_rot[parent], -1, -2) @ seg_rot[child]
+        ang = cv.joint_angles(joint, rel)
+        near = int(np.sum(np.abs(ang[keep, 1]) > GIMBAL_WARN_RAD))
+        if near:
+            gimbal[joint] = near
+        for k, (name, _) in enumerate(cv.JOINT_HINGES[joint]):
+            columns[f"{name}_rad"] = ang[:, k]
+    near_root = int(np.sum(np.abs(root[keep, 1]) > GIMBAL_WARN_RAD))
+    if near_root:
+        gimbal["root"] = near_root
+
+    data = pd.DataFrame({"time_s": frame_index[keep] * dt})
+    for col in coordinate_columns():
+        values = columns[col][keep]
+        data[col] = np.unwrap(values) if col.endswith("_rad") else values
+    for joint, n in gimbal.items():
+        log.warning("%s: %s is within 10 degrees of gimbal lock in %d frames", source, joint, n)
+    quality = {
+        "source_frame_time_s": motion.frame_time_s,
+        "frame_time_s": dt,
+        "dropped_first_frame": bool(drop_first_frame),
+        "n_frames": int(keep.sum()),
+        "fold_displacement_m": fold,
+        "fold_warn_m": fold_warn_m,
+        "gimbal_frames": gimbal,
+        "preset": preset.name,
+    }
+    return PoseTrack(data=data, skeleton=skeleton, quality=quality)
+
+
+def _check_rest_pose(rest: dict[str, np.ndarray], source: str) -> None:
+    """Refuse a rest pose whose axes are evidently wrong (left on the right, not upright)."""
+    lateral = rest["left_hip"] - rest["right_hip"]
+    if lateral[1] <= 0:
+        raise PoseImportError(
+            f"{source}: in the rest pose the left hip lies to the right of the right hip; the "
+            "up axis or the preset's forward axis is wrong, or the preset swaps the sides"
+        )
+    trunk = rest["neck"] - rest["pelvis_origin"]
+    if trunk[2] < 0.7 * np.linalg.norm(trunk):
+        raise PoseImportError(
+            f"{source}: the trunk is not upright in the rest pose (pelvis to neck direction "
+            f"{np.round(trunk / np.linalg.norm(trunk), 2).tolist()}); check the up axis"
+        )
+
+
+def read_angle_csv(path: str | Path, frame_rate_hz: float | None = None) -> PoseTrack:
+    """Read a CSV of model coordinates: ``time_s``, ``pelvis_{x,y,z}_m`` and every angle as
+    ``{coord}_rad`` or ``{coord}_deg``. With ``frame_rate_hz`` the time column is replaced by
+    ``k / rate``. Raises PoseImportError naming the file and the missing or bad columns."""
+    path = Path(path)
+    try:
+        raw = pd.read_csv(path, comment="#")
+    except (OSError, pd.errors.ParserError, UnicodeDecodeError) as exc:
+        raise PoseImportError(f"{path}: cannot read as CSV ({exc})") from exc
+    data = {}
+    missing = []
+    if "time_s" not in raw:
+        missing.append("time_s")
+    for coord in cv.COORDINATES:
+        if coord in cv.ROOT_TRANSLATIONS:
+            name = f"{coord}_m"
+            if name in raw:
+                data[name] = raw[name]
+            else:
+                missing.append(name)
+        elif f"{coord}_rad" in raw:
+            data[f"{coord}_rad"] = raw[f"{coord}_rad"]
+        elif f"{coord}_deg" in raw:
+            data[f"{coord}_rad"] = np.deg2rad(raw[f"{coord}_deg"])
+        else:
+            missing.append(f"{coord}_rad (or _deg)")
+    if missing:
+        raise PoseImportError(f"{path}: missing columns {missing}")
+    frame = pd.DataFrame(data).apply(pd.to_numeric, errors="coerce").astype(float)
+    time = pd.to_numeric(raw["time_s"], errors="coerce").to_numpy(float)
+    bad_rows = np.flatnonzero(~np.isfinite(frame.to_numpy()).all(axis=1) | ~np.isfinite(time))
+    if bad_rows.size:
+        raise PoseImportError(
+            f"{path}: rows {(bad_rows + 2).tolist()[:10]} (file lines) hold empty or "
+            "non-numeric values"
+        )
+    if frame_rate_hz:
+        time = np.arange(len(time)) / frame_rate_hz
+    step = np.diff(time)
+    if len(time) < 4 or np.any(step <= 0):
+        raise PoseImportError(f"{path}: time_s must increase strictly over at least 4 rows")
+    if np.ptp(step) > 1e-6 * np.median(step) + 1e-9:
+        raise PoseImportError(
+            f"{path}: time_s is not uniformly spaced (steps from {step.min():.6g} to "
+            f"{step.max():.6g} s); resample the file or give a frame rate"
+        )
+    out = pd.DataFrame({"time_s": time})
+    for col in coordinate_columns():
+        values = frame[col].to_numpy()
+        out[col] = np.unwrap(values) if col.endswith("_rad") else values
+    quality = {"frame_time_s": float(np.median(step)), "n_frames": len(time)}
+    return PoseTrack(data=out, skeleton={}, quality=quality)

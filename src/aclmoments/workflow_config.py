@@ -1,0 +1,198 @@
+"""Loading and checking the workflow configuration and the cases sheet.
+
+Both are validated against the JSON schemas in ``workflow/schemas`` with
+``snakemake.utils.validate`` (which also fills in the schema defaults). Errors are raised as
+:class:`ConfigError` with one message that names the file, the case, the column and what is
+allowed, so that a bad sheet stops the workflow before any job runs.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import jsonschema
+import pandas as pd
+import yaml
+
+from .pose import available_presets
+
+TRUE_WORDS = {"true", "yes", "1", "y"}
+FALSE_WORDS = {"false", "no", "0", "n"}
+
+
+class ConfigError(ValueError):
+    """A configuration or cases-sheet problem; the message says where and what is allowed."""
+
+
+def _load_schema(path: str | Path) -> dict:
+    with open(path) as fh:
+        return yaml.safe_load(fh)
+
+
+def _describe_allowed(schema: dict) -> str:
+    parts = []
+    if "enum" in schema:
+        parts.append("one of " + ", ".join(map(str, schema["enum"])))
+    if "pattern" in schema:
+        parts.append(f"matching {schema['pattern']}")
+    for key, word in (("minimum", ">="), ("exclusiveMinimum", ">"), ("maximum", "<="),
+                      ("exclusiveMaximum", "<")):
+        if key in schema:
+            parts.append(f"{word} {schema[key]}")
+    if not parts and "type" in schema:
+        parts.append(f"a {schema['type']}")
+    return " and ".join(parts)
+
+
+def _schema_error_message(error: jsonschema.ValidationError, root_schema: dict) -> str:
+    path = list(error.absolute_path)
+    if error.validator == "additionalProperties":
+        allowed = ", ".join(sorted(error.schema.get("properties", {})))
+        where = ".".join(map(str, path)) or "top level"
+        return f"{error.message} at {where}; allowed keys: {allowed}"
+    if error.validator == "required":
+        return error.message
+    sub = root_schema
+    for key in path:
+        sub = sub.get("properties", {}).get(key, {}) if isinstance(key, str) else sub
+    where = ".".join(map(str, path))
+    return f"{where}: {error.instance!r} is not allowed; allowed: {_describe_allowed(sub)}"
+
+
+def validate_config(config: dict, schema_path: str | Path) -> dict:
+    """Validate ``config`` in place (defaults filled in); raise ConfigError on the first error."""
+    from snakemake.utils import validate
+
+    schema = _load_schema(schema_path)
+    errors = sorted(
+        jsonschema.Draft202012Validator(schema).iter_errors(config), key=lambda e: e.path
+    )
+    if errors:
+        raise ConfigError(f"config: {_schema_error_message(errors[0], schema)}")
+    validate(config, str(schema_path), set_default=True)
+    return config
+
+
+def _convert(value: str, prop: dict, where: str):
+    kind = prop.get("type")
+    if kind == "number":
+        try:
+            number = float(value)
+        except ValueError:
+            raise ConfigError(f"{where}: {value!r} is not a number") from None
+        if not math.isfinite(number):
+            raise ConfigError(f"{where}: {value!r} is not a finite number")
+        return number
+    if kind == "integer":
+        try:
+            return int(value)
+        except ValueError:
+            raise ConfigError(f"{where}: {value!r} is not an integer") from None
+    if kind == "boolean":
+        word = value.strip().lower()
+        if word in TRUE_WORDS:
+            return True
+        if word in FALSE_WORDS:
+            return False
+        raise ConfigError(f"{where}: {value!r} is not a boolean (true/false)")
+    return value
+
+
+def load_cases(
+    sheet_path: str | Path,
+    schema_path: str | Path,
+    *,
+    base_dir: str | Path = ".",
+    preset_dirs: tuple[str | Path, ...] = (),
+) -> pd.DataFrame:
+    """Read, convert and validate the cases sheet; one row per case, indexed by ``case_id``.
+
+    Empty cells take the schema default (or stay missing, as NaN, for optional columns without
+    one). Checks beyond the schema: unique case ids, a readable pose file, a known skeleton
+    preset for BVH cases, and a window with its start before its end.
+    """
+    from snakemake.utils import validate
+
+    sheet_path = Path(sheet_path)
+    schema = _load_schema(schema_path)
+    props = schema["properties"]
+    try:
+        raw = pd.read_csv(sheet_path, sep="\t", dtype=str, keep_default_na=False,
+                          comment="#", skip_blank_lines=True)
+    except (OSError, pd.errors.ParserError) as exc:
+        raise ConfigError(f"{sheet_path}: cannot read the cases sheet ({exc})") from exc
+    raw.columns = [c.strip() for c in raw.columns]
+    unknown = [c for c in raw.columns if c not in props]
+    if unknown:
+        raise ConfigError(
+            f"{sheet_path}: unknown columns {unknown}; allowed: {', '.join(props)}"
+        )
+    if "case_id" not in raw.columns:
+        raise ConfigError(f"{sheet_path}: the column 'case_id' is required")
+    if raw.empty:
+        raise ConfigError(f"{sheet_path}: the cases sheet has no rows")
+
+    presets = available_presets(tuple(preset_dirs))
+    base_dir = Path(base_dir)
+    rows = []
+    seen = set()
+    for line, record in enumerate(raw.to_dict("records"), start=2):
+        case = record.get("case_id", "").strip() or f"<row at line {line}>"
+        row = {}
+        for column, value in record.items():
+            value = value.strip()
+            if value == "":
+                continue
+            row[column] = _convert(value, props[column],
+                                   f"{sheet_path}: case {case!r}, column {column!r}")
+        errors = sorted(jsonschema.Draft202012Validator(schema).iter_errors(row),
+                        key=lambda e: list(e.path))
+        if errors:
+            raise ConfigError(
+                f"{sheet_path}: case {case!r}, column "
+                f"{_column_of(errors[0])!r}: {_schema_error_message(errors[0], schema)}"
+            )
+        validate(row, str(schema_path), set_default=True)
+        if case in seen:
+            raise ConfigError(f"{sheet_path}: case {case!r}, column 'case_id': duplicate id")
+        seen.add(case)
+        _check_case(row, sheet_path, base_dir, presets)
+        rows.append(row)
+    cases = pd.DataFrame(rows).set_index("case_id", drop=False)
+    for column in props:
+        if column not in cases:
+            cases[column] = math.nan
+    return cases
+
+
+def _column_of(error: jsonschema.ValidationError) -> str:
+    if error.validator == "required":
+        return error.message.split("'")[1]
+    return ".".join(map(str, error.absolute_path)) or "?"
+
+
+def _check_case(row: dict, sheet_path: Path, base_dir: Path, presets: dict) -> None:
+    case = row["case_id"]
+    where = f"{sheet_path}: case {case!r}"
+    pose = base_dir / row["pose_file"]
+    if not pose.is_file():
+        raise ConfigError(f"{where}, column 'pose_file': no such file {str(pose)!r}")
+    try:
+        with open(pose, "rb") as fh:
+            fh.read(1)
+    except OSError as exc:
+        raise ConfigError(
+            f"{where}, column 'pose_file': cannot read {str(pose)!r} ({exc.strerror})"
+        ) from None
+    if row["format"] == "bvh" and row.get("skeleton_preset") not in presets:
+        raise ConfigError(
+            f"{where}, column 'skeleton_preset': {row.get('skeleton_preset')!r} is not a known "
+            f"preset; allowed: {', '.join(sorted(presets))}"
+        )
+    start, end = row.get("window_start_s"), row.get("window_end_s")
+    if start is not None and end is not None and not start < end:
+        raise ConfigError(
+            f"{where}, columns 'window_start_s'/'window_end_s': the start ({start}) must come "
+            f"before the end ({end})"
+        )

@@ -1,0 +1,49 @@
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(workflow.basedir) / "src"))
+
+from aclmoments.workflow_config import ConfigError, load_cases, validate_config  # noqa: E402
+from snakemake.exceptions import WorkflowError  # noqa: E402
+
+SCHEMAS = Path(workflow.basedir) / "workflow" / "schemas"
+
+try:
+    validate_config(config, SCHEMAS / "config.schema.yaml")
+    CASES = load_cases(
+        config["cases"],
+        SCHEMAS / "cases.schema.yaml",
+        preset_dirs=tuple(config["preset_dirs"]),
+    )
+except ConfigError as exc:
+    raise WorkflowError(f"Invalid configuration: {exc}") from None
+
+
+wildcard_constraints:
+    case="[A-Za-z0-9_-]+",
+
+
+def case_record(case):
+    """The row of the cases sheet for ``case`` as a plain dict (missing values as None)."""
+    row = CASES.loc[case].to_dict()
+    return {k: (None if isinstance(v, float) and v != v else v) for k, v in row.items()}
+
+
+def case_param(wildcards):
+    return case_record(wildcards.case)
+
+
+def pose_file(wildcards):
+    return CASES.loc[wildcards.case, "pose_file"]
+
+
+def all_outputs(wildcards):
+    outputs = []
+    for case in CASES.index:
+        outputs += [
+            f"results/{case}/pose.parquet",
+            f"results/{case}/kinematics.parquet",
+            f"results/figures/{case}/knee_ankle_angles.png",
+            f"results/figures/{case}/knee_ankle_angles.svg",
+        ]
+    return outputs

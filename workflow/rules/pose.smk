@@ -1,0 +1,18 @@
+rule import_pose:
+    """Read the case's pose file (BVH through a skeleton preset, or CSV) into model coordinates."""
+    input:
+        pose=pose_file,
+    output:
+        pose="results/{case}/pose.parquet",
+    params:
+        case=case_param,
+        preset_dirs=config["preset_dirs"],
+        fold_warn_m=config["import"]["fold_warn_m"],
+    log:
+        "logs/import_pose/{case}.log",
+    benchmark:
+        "benchmarks/import_pose/{case}.tsv"
+    conda:
+        "../envs/aclmoments.yaml"
+    script:
+        "../scripts/import_pose.py"

@@ -1,0 +1,75 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: One row of the cases sheet (config/cases.tsv). Every column is documented in config/README.md.
+type: object
+additionalProperties: false
+properties:
+  case_id:
+    type: string
+    description: Unique name of the case; letters, digits, '_' and '-'.
+    pattern: "^[A-Za-z0-9_-]+$"
+  pose_file:
+    type: string
+    description: Pose track, relative to the working directory (usually under data/raw/).
+  format:
+    type: string
+    description: Format of the pose file.
+    enum: [bvh, csv]
+  skeleton_preset:
+    type: string
+    description: Skeleton preset naming the BVH joints (a file in the presets directories); ignored for csv.
+    default: none
+  metres_per_unit:
+    type: number
+    description: Length of one file unit in metres (bvh).
+    exclusiveMinimum: 0
+    maximum: 100
+    default: 1.0
+  up_axis:
+    type: string
+    description: Vertical axis of the file (bvh).
+    enum: ["+x", "-x", "+y", "-y", "+z", "-z"]
+    default: "+y"
+  frame_rate_hz:
+    type: number
+    description: Overrides the frame rate of the file (Hz); empty keeps the file's.
+    exclusiveMinimum: 0
+    maximum: 100000
+  drop_first_frame:
+    type: boolean
+    description: Frame 0 is an artificial T-pose to drop.
+    default: false
+  body_mass_kg:
+    type: number
+    description: Body mass (kg).
+    minimum: 20
+    maximum: 250
+  height_m:
+    type: number
+    description: Body height (m).
+    minimum: 1.0
+    maximum: 2.5
+  sex:
+    type: string
+    description: Selects the male or female anthropometric table.
+    enum: [male, female]
+  injured_side:
+    type: string
+    description: Side of the injured (analysed) leg.
+    enum: [left, right]
+  ic_time_s:
+    type: number
+    description: Initial contact of the injured foot, in the pose file's time (s); empty to detect.
+    minimum: 0
+  window_start_s:
+    type: number
+    description: Start of the analysis window in the pose file's time (s); empty for the whole track.
+    minimum: 0
+  window_end_s:
+    type: number
+    description: End of the analysis window (s); empty for the whole track.
+    exclusiveMinimum: 0
+  source:
+    type: string
+    description: Where the data come from, and notes (free text).
+    default: ""
+required: [case_id, pose_file, format, body_mass_kg, height_m, sex, injured_side]

@@ -1,0 +1,90 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: Workflow configuration (config/config.yaml). Every key is documented in config/README.md.
+type: object
+additionalProperties: false
+properties:
+  cases:
+    type: string
+    description: Path of the cases sheet (TSV), relative to the working directory.
+    default: config/cases.tsv
+  preset_dirs:
+    type: array
+    description: Extra directories searched for skeleton presets (*.yaml) before the packaged ones.
+    items: {type: string}
+    default: []
+  import:
+    type: object
+    description: Pose-track import.
+    additionalProperties: false
+    default: {}
+    properties:
+      fold_warn_m:
+        type: number
+        description: Warn when folded BVH joints move a joint centre or end point of a rigid segment by more than this (m).
+        exclusiveMinimum: 0
+        default: 0.02
+  kinematics:
+    type: object
+    description: Smoothing and differentiation of the pose track.
+    additionalProperties: false
+    default: {}
+    properties:
+      analysis_rate_hz:
+        type: number
+        description: Sample rate of kinematics.parquet and every later stage (Hz).
+        exclusiveMinimum: 0
+        maximum: 20000
+        default: 1000
+      smoothing:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          method:
+            type: string
+            description: One filter for all signals of a case.
+            enum: [butterworth, wma, gcv_spline, none]
+            default: butterworth
+          butterworth:
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              order:
+                type: integer
+                description: Order of the single-pass filter (the zero-lag result has twice this order).
+                minimum: 1
+                maximum: 8
+                default: 2
+              cutoff_hz:
+                type: number
+                description: Cutoff (-3 dB of the combined forward-backward response), Hz.
+                exclusiveMinimum: 0
+                default: 10.0
+              cutoff_selection:
+                type: string
+                description: "'fixed' uses cutoff_hz; 'winter' chooses one cutoff per case by residual analysis."
+                enum: [fixed, winter]
+                default: fixed
+          winter:
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              min_cutoff_hz: {type: number, exclusiveMinimum: 0, default: 1.0, description: Lowest cutoff tried (Hz).}
+              max_cutoff_hz: {type: number, exclusiveMinimum: 0, default: 20.0, description: Highest cutoff tried (Hz), at most 0.45 of the pose rate.}
+              step_hz: {type: number, exclusiveMinimum: 0, default: 0.5, description: Step of the cutoff grid (Hz).}
+          wma:
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              window_s:
+                type: number
+                description: Width of the weighted moving average (s), rounded to an odd number of samples.
+                exclusiveMinimum: 0
+                default: 0.05
+              weights:
+                type: string
+                enum: [triangular, uniform]
+                default: triangular
