@@ -191,11 +191,13 @@ def _parse_motion(lines, motion_line, n_channels, source):
         line = lines[i].strip() if i < len(lines) else ""
         if not line.lower().startswith(key):
             raise BvhFormatError(f"{source}: line {i + 1}: expected '{key}' , found {line!r}")
-        value = line[len(key):].strip()
+        value = line[len(key) :].strip()
         try:
             header[key] = float(value)
         except ValueError:
-            raise BvhFormatError(f"{source}: line {i + 1}: {key} {value!r} is not a number") from None
+            raise BvhFormatError(
+                f"{source}: line {i + 1}: {key} {value!r} is not a number"
+            ) from None
         i += 1
     n_frames = header["frames:"]
     frame_time = header["frame time:"]
@@ -272,6 +274,7 @@ def forward_kinematics(motion: BvhMotion, rest: bool = False) -> tuple[np.ndarra
         else:
             p = joint.parent
             world_rot[:, j] = world_rot[:, p] @ rot[:, j]
-            world_pos[:, j] = world_pos[:, p] + np.einsum("fij,fj->fi", world_rot[:, p],
-                                                          trans[:, j])
+            world_pos[:, j] = world_pos[:, p] + np.einsum(
+                "fij,fj->fi", world_rot[:, p], trans[:, j]
+            )
     return world_pos, world_rot

@@ -77,8 +77,10 @@ JOINTS = {
     "thoracic": ("middle_trunk", "upper_trunk"),
     "neck": ("upper_trunk", "head"),
     **{
-        f"{side}_{joint}": (parent if parent in ("pelvis", "upper_trunk") else f"{side}_{parent}",
-                            f"{side}_{child}")
+        f"{side}_{joint}": (
+            parent if parent in ("pelvis", "upper_trunk") else f"{side}_{parent}",
+            f"{side}_{child}",
+        )
         for side in SIDES
         for joint, parent, child in (
             ("hip", "pelvis", "thigh"),
@@ -97,16 +99,21 @@ SEGMENT_PARENT = {"pelvis": "world", **{child: parent for parent, child in JOINT
 #: Joint whose centre is each segment's origin (None for the pelvis: the mid-hip point).
 SEGMENT_PROXIMAL_JOINT = {"pelvis": None, **{child: j for j, (_, child) in JOINTS.items()}}
 
-_MIDLINE_AXES = (("flexion", (0, 1, 0)), ("lateral_bending", (-1, 0, 0)),
-                 ("axial_rotation", (0, 0, 1)))
+_MIDLINE_AXES = (
+    ("flexion", (0, 1, 0)),
+    ("lateral_bending", (-1, 0, 0)),
+    ("axial_rotation", (0, 0, 1)),
+)
 
 _LIMB_AXES_LEFT = {
     "hip": (("flexion", (0, -1, 0)), ("adduction", (-1, 0, 0)), ("int_rotation", (0, 0, -1))),
     "knee": (("flexion", (0, 1, 0)), ("valgus", (1, 0, 0)), ("int_rotation", (0, 0, -1))),
-    "ankle": (("dorsiflexion", (0, -1, 0)), ("inversion", (-1, 0, 0)),
-              ("int_rotation", (0, 0, -1))),
-    "shoulder": (("flexion", (0, -1, 0)), ("adduction", (-1, 0, 0)),
-                 ("int_rotation", (0, 0, -1))),
+    "ankle": (
+        ("dorsiflexion", (0, -1, 0)),
+        ("inversion", (-1, 0, 0)),
+        ("int_rotation", (0, 0, -1)),
+    ),
+    "shoulder": (("flexion", (0, -1, 0)), ("adduction", (-1, 0, 0)), ("int_rotation", (0, 0, -1))),
     "elbow": (("flexion", (0, -1, 0)), ("adduction", (-1, 0, 0)), ("int_rotation", (0, 0, -1))),
     "wrist": (("flexion", (0, -1, 0)), ("adduction", (-1, 0, 0)), ("int_rotation", (0, 0, -1))),
 }
@@ -166,9 +173,7 @@ def axis_rotation(axis: np.ndarray, angle_rad: np.ndarray) -> np.ndarray:
     axis = np.asarray(axis, float)
     angle = np.asarray(angle_rad, float)
     c, s = np.cos(angle)[..., None, None], np.sin(angle)[..., None, None]
-    k = np.array(
-        [[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]]
-    )
+    k = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
     return np.eye(3) + s * k + (1.0 - c) * (k @ k)
 
 
@@ -218,7 +223,7 @@ def joint_angles(joint: str, rotation: np.ndarray) -> np.ndarray:
     Every hinge axis is a signed coordinate axis (y, x, z in that order), so the signed Cardan
     y-x-z angles of the relative rotation are the coordinates times the axis signs.
     """
-    signs = np.array([axis[k] for k, (_, axis) in zip((1, 0, 2), JOINT_HINGES[joint])])
+    signs = np.array([axis[k] for k, (_, axis) in zip((1, 0, 2), JOINT_HINGES[joint], strict=True)])
     return cardan_yxz(rotation) * signs
 
 

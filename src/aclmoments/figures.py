@@ -15,13 +15,15 @@ import pandas as pd  # noqa: E402
 
 from . import conventions as cv  # noqa: E402
 
-plt.rcParams.update({
-    "font.size": 9,
-    "axes.spines.top": False,
-    "axes.spines.right": False,
-    "svg.hashsalt": "aclmoments",  # deterministic SVG ids
-    "savefig.dpi": 150,
-})
+plt.rcParams.update(
+    {
+        "font.size": 9,
+        "axes.spines.top": False,
+        "axes.spines.right": False,
+        "svg.hashsalt": "aclmoments",  # deterministic SVG ids
+        "savefig.dpi": 150,
+    }
+)
 
 
 def save_figure(fig: plt.Figure, path: str | Path) -> None:
@@ -41,17 +43,35 @@ def save_figure(fig: plt.Figure, path: str | Path) -> None:
         plt.close(fig)
 
 
-def plot_knee_ankle_angles(pose: pd.DataFrame, kinematics: pd.DataFrame, *, side: str,
-                           case_id: str, ic_time_s: float | None) -> plt.Figure:
+def plot_knee_ankle_angles(
+    pose: pd.DataFrame,
+    kinematics: pd.DataFrame,
+    *,
+    side: str,
+    case_id: str,
+    ic_time_s: float | None,
+) -> plt.Figure:
     """Knee and ankle angles of one side in degrees: raw import and smoothed, IC marked."""
     fig, axes = plt.subplots(2, 3, figsize=(9, 5), sharex=True, constrained_layout=True)
     for row, joint in enumerate(("knee", "ankle")):
         for col, (coord, _) in enumerate(cv.JOINT_HINGES[f"{side}_{joint}"]):
             ax = axes[row, col]
-            ax.plot(pose["time_s"], np.rad2deg(pose[f"{coord}_rad"]), ".", ms=2.5,
-                    color="0.55", label="imported")
-            ax.plot(kinematics["time_s"], np.rad2deg(kinematics[f"{coord}_rad"]), "-",
-                    lw=1.3, color="C0", label="smoothed")
+            ax.plot(
+                pose["time_s"],
+                np.rad2deg(pose[f"{coord}_rad"]),
+                ".",
+                ms=2.5,
+                color="0.55",
+                label="imported",
+            )
+            ax.plot(
+                kinematics["time_s"],
+                np.rad2deg(kinematics[f"{coord}_rad"]),
+                "-",
+                lw=1.3,
+                color="C0",
+                label="smoothed",
+            )
             if ic_time_s is not None:
                 ax.axvline(ic_time_s, color="C3", lw=0.9, ls="--", label="initial contact")
             lo, hi = ax.get_ylim()

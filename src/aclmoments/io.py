@@ -22,14 +22,34 @@ import pyarrow.parquet as pq
 METADATA_KEY = b"aclmoments"
 
 #: Distributions whose versions every output records.
-RECORDED_PACKAGES = ("aclmoments", "numpy", "scipy", "pandas", "pyarrow", "matplotlib",
-                     "mujoco", "pin", "snakemake")
+RECORDED_PACKAGES = (
+    "aclmoments",
+    "numpy",
+    "scipy",
+    "pandas",
+    "pyarrow",
+    "matplotlib",
+    "mujoco",
+    "pin",
+    "snakemake",
+)
 
 _UNIT_SUFFIXES = (
-    ("_rad_s2", "rad/s^2"), ("_rad_s", "rad/s"), ("_rad", "rad"),
-    ("_m_s2", "m/s^2"), ("_m_s", "m/s"), ("_m", "m"),
-    ("_Nm_kg", "N m/kg"), ("_Nm", "N m"), ("_N", "N"), ("_BW", "body weights"),
-    ("_deg", "deg"), ("_s", "s"), ("_kg_m2", "kg m^2"), ("_kg", "kg"), ("_hz", "Hz"),
+    ("_rad_s2", "rad/s^2"),
+    ("_rad_s", "rad/s"),
+    ("_rad", "rad"),
+    ("_m_s2", "m/s^2"),
+    ("_m_s", "m/s"),
+    ("_m", "m"),
+    ("_Nm_kg", "N m/kg"),
+    ("_Nm", "N m"),
+    ("_N", "N"),
+    ("_BW", "body weights"),
+    ("_deg", "deg"),
+    ("_s", "s"),
+    ("_kg_m2", "kg m^2"),
+    ("_kg", "kg"),
+    ("_hz", "Hz"),
 )
 
 

@@ -14,7 +14,6 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from . import conventions as cv
 from .pose import coordinate_columns
 from .smoothing import smooth_and_differentiate, winter_residual_analysis
 
@@ -66,8 +65,9 @@ def analysis_grid(t_start_s: float, t_end_s: float, rate_hz: float) -> np.ndarra
     return np.arange(k0, k1 + 1) / rate_hz
 
 
-def choose_cutoff_winter(time_s: np.ndarray, signals: np.ndarray,
-                         settings: SmoothingSettings) -> tuple[float, dict]:
+def choose_cutoff_winter(
+    time_s: np.ndarray, signals: np.ndarray, settings: SmoothingSettings
+) -> tuple[float, dict]:
     """One Butterworth cutoff for the case: the median of the per-signal Winter optima.
 
     Signals that barely move (peak-to-peak below 1e-3 rad or m) are left out.
@@ -135,8 +135,11 @@ def compute_kinematics(
         t_start, t_end = start, end
     t_out = analysis_grid(t_start, t_end, analysis_rate_hz)
 
-    info: dict = {"method": settings.method, "analysis_rate_hz": analysis_rate_hz,
-                  "input_rate_hz": float(1.0 / np.median(np.diff(t)))}
+    info: dict = {
+        "method": settings.method,
+        "analysis_rate_hz": analysis_rate_hz,
+        "input_rate_hz": float(1.0 / np.median(np.diff(t))),
+    }
     params: dict = {}
     if settings.method == "butterworth":
         cutoff = settings.butterworth_cutoff_hz
@@ -144,8 +147,11 @@ def compute_kinematics(
             cutoff, winter = choose_cutoff_winter(t, x, settings)
             info.update(winter)
         params = {"cutoff_hz": cutoff, "order": settings.butterworth_order}
-        info.update(butterworth_cutoff_hz=cutoff, butterworth_order=settings.butterworth_order,
-                    cutoff_selection=settings.cutoff_selection)
+        info.update(
+            butterworth_cutoff_hz=cutoff,
+            butterworth_order=settings.butterworth_order,
+            cutoff_selection=settings.cutoff_selection,
+        )
     elif settings.method == "wma":
         params = {"window_s": settings.wma_window_s, "weights": settings.wma_weights}
         info.update(wma_window_s=settings.wma_window_s, wma_weights=settings.wma_weights)
@@ -167,12 +173,3 @@ def kinematics_columns() -> list[str]:
         cols += [col, f"{col}_s", f"{col}_s2"]
     return cols
 
-
-__all__ = [
-    "SmoothingSettings",
-    "analysis_grid",
-    "choose_cutoff_winter",
-    "compute_kinematics",
-    "kinematics_columns",
-    "cv",
-]

@@ -71,8 +71,13 @@ LANDMARK_SEGMENT = {
     **{f"{s}_hand_tip": f"{s}_hand" for s in cv.SIDES},
     **{f"{s}_toe_base": f"{s}_foot" for s in cv.SIDES},
 }
-REQUIRED_LANDMARKS = ("head_vertex", "left_toe_tip", "right_toe_tip", "left_hand_tip",
-                      "right_hand_tip")
+REQUIRED_LANDMARKS = (
+    "head_vertex",
+    "left_toe_tip",
+    "right_toe_tip",
+    "left_hand_tip",
+    "right_hand_tip",
+)
 
 GIMBAL_WARN_RAD = np.deg2rad(80.0)
 
@@ -121,8 +126,14 @@ def load_preset(name: str, extra_dirs: tuple[str | Path, ...] = ()) -> SkeletonP
     path = presets[name]
     with open(path) as fh:
         raw = yaml.safe_load(fh) or {}
-    unknown = set(raw) - {"name", "description", "forward_axis", "joints", "landmarks",
-                          "segment_frames"}
+    unknown = set(raw) - {
+        "name",
+        "description",
+        "forward_axis",
+        "joints",
+        "landmarks",
+        "segment_frames",
+    }
     if unknown:
         raise PoseImportError(f"{path}: unknown keys {sorted(unknown)}")
     joints = dict(raw.get("joints") or {})
@@ -134,7 +145,8 @@ def load_preset(name: str, extra_dirs: tuple[str | Path, ...] = ()) -> SkeletonP
             f"missing {missing}, unknown {extra}"
         )
     landmarks = {
-        k: tuple(v) if isinstance(v, list) else (v,) for k, v in (raw.get("landmarks") or {}).items()
+        k: tuple(v) if isinstance(v, list) else (v,)
+        for k, v in (raw.get("landmarks") or {}).items()
     }
     missing = [lm for lm in REQUIRED_LANDMARKS if lm not in landmarks]
     extra = [lm for lm in landmarks if lm not in LANDMARK_SEGMENT]
@@ -239,8 +251,9 @@ def _rest_frames(rest: dict[str, np.ndarray], source: str) -> dict[str, np.ndarr
             local = shank.T @ direction
             frames[seg] = shank @ cv.elementary_rotation("z", np.arctan2(local[1], local[0]))
             continue
-        model_dir = np.array([0.0, 0.0, 1.0 if seg in ("middle_trunk", "upper_trunk", "head")
-                              else -1.0])
+        model_dir = np.array(
+            [0.0, 0.0, 1.0 if seg in ("middle_trunk", "upper_trunk", "head") else -1.0]
+        )
         try:
             frames[seg] = cv.minimal_rotation(model_dir, direction)
         except ValueError:
@@ -306,8 +319,11 @@ def import_bvh(
     for seg in cv.SEGMENTS:
         driver = preset.segment_frames.get(seg)
         if driver is None:
-            driver = (motion.joints[0].name if seg == "pelvis"
-                      else preset.joints[cv.SEGMENT_PROXIMAL_JOINT[seg]])
+            driver = (
+                motion.joints[0].name
+                if seg == "pelvis"
+                else preset.joints[cv.SEGMENT_PROXIMAL_JOINT[seg]]
+            )
         b = rot[:, _resolve(motion, (driver,), f"the frame of segment {seg}")]
         seg_rot[seg] = a @ b @ a.T @ rest_frames[seg]
 
@@ -337,7 +353,9 @@ def import_bvh(
         if d > fold_warn_m:
             log.warning(
                 "%s: folded BVH joints move %s by up to %.3f m relative to its rigid segment",
-                source, name, d,
+                source,
+                name,
+                d,
             )
 
     columns = {}

@@ -217,7 +217,9 @@ def weighted_moving_average(
 
     Edges are handled by padding ``h`` samples of odd (point) reflection about each end sample,
     ``2 x[0] - x[h:0:-1]`` before the start and ``2 x[-1] - x[-2:-h-2:-1]`` after the end, so
-    that a linear trend passes exactly, including at the edges, and no lag is introduced.
+    that a linear trend passes exactly, including at the edges, and no lag is introduced. The
+    reflection keeps the value and slope at an end but mirrors the curvature, so within ``h``
+    samples of the ends the curvature of the result is pulled toward zero.
 
     Parameters
     ----------
@@ -363,7 +365,10 @@ def butterworth_zero_lag(
     The signal is extended at both ends by odd reflection over ``padlen`` samples, with
     ``padlen = min(N - 1, max(3 * (2 * order + 1), ceil(fs / cutoff_hz)))``: at least the
     minimum ``3 * (2 * order + 1)`` samples and, where the signal allows, one period of the
-    cutoff frequency, so that start-up transients decay before the data begin.
+    cutoff frequency, so that start-up transients decay before the data begin. The odd
+    reflection keeps the value and slope at an end but mirrors the curvature, so near the ends
+    (within a few periods of the cutoff frequency) the curvature of the result is pulled toward
+    zero; accelerations there are biased.
 
     Parameters
     ----------
@@ -676,7 +681,13 @@ def _fit_gcv_column(t: NDArray[np.float64], y: NDArray[np.float64]) -> tuple[BSp
     step_s = (t[-1] - t[0]) / (n - 1)
     for _ in range(_GCV_MAX_RESCALES):
         tau = (t - t[0]) / step_s
-        spl_tau = make_smoothing_spline(tau, y, lam=None)
+        try:
+            spl_tau = make_smoothing_spline(tau, y, lam=None)
+        except ValueError as exc:
+            raise ValueError(
+                f"the GCV smoothing-spline fit failed ({exc}); the GCV criterion has no usable "
+                "minimum for this signal, which is typical of data that are close to pure noise"
+            ) from exc
         if straight:
             lam_tau = math.inf
             break
@@ -709,6 +720,11 @@ def gcv_smoothing_spline(time_s: ArrayLike, x: ArrayLike) -> GCVSpline:
     neither the criterion nor the family of fits. SciPy does not return the chosen ``lam``;
     it is recovered from the fitted spline through the optimality condition (the jump of the
     third derivative at ``t_i`` equals the residual at ``t_i`` divided by ``lam``).
+
+    The fit is a natural cubic spline: its second derivative is zero at the first and last
+    sample, so accelerations near the ends are biased toward zero. GCV chooses ``lam`` for the
+    values, not for their derivatives; second derivatives of the fit scatter about the truth
+    from sample to sample.
 
     Parameters
     ----------
@@ -842,6 +858,12 @@ def smooth_and_differentiate(
        ``k=5``, not-a-knot end conditions) through the smoothed samples and evaluate its value,
        first and second derivative at ``time_out_s``.
 
+    Near the ends of the record the smoothers are biased in the second derivative: the odd
+    reflection used by ``"wma"`` and ``"butterworth"`` mirrors the curvature at each end, and
+    the natural cubic smoothing spline of ``"gcv_spline"`` has zero second derivative at the
+    first and last sample. Accelerations within a smoothing time scale of the ends (half a
+    window; a few periods of the cutoff) should not be relied on.
+
     Parameters
     ----------
     time_s : array_like, shape (N,)
@@ -893,9 +915,7 @@ def smooth_and_differentiate(
         n_win = window_samples_from_seconds(opts["window_s"], sample_rate_hz)
         smoothed = weighted_moving_average(arr, n_win, weights=opts["weights"])
     else:  # "butterworth"
-        smoothed = butterworth_zero_lag(
-            arr, sample_rate_hz, opts["cutoff_hz"], order=opts["order"]
-        )
+        smoothed = butterworth_zero_lag(arr, sample_rate_hz, opts["cutoff_hz"], order=opts["order"])
 
     if t.shape[0] < _INTERP_DEGREE + 1:
         raise ValueError(

@@ -43,8 +43,14 @@ def case_summary(case: dict) -> dict:
     }
 
 
-def import_case(case: dict, out_path: str | Path, *, preset_dirs: tuple = (),
-                fold_warn_m: float = 0.02, base_dir: str | Path = ".") -> None:
+def import_case(
+    case: dict,
+    out_path: str | Path,
+    *,
+    preset_dirs: tuple = (),
+    fold_warn_m: float = 0.02,
+    base_dir: str | Path = ".",
+) -> None:
     """Import the case's pose file into ``pose.parquet``."""
     pose_file = Path(base_dir) / case["pose_file"]
     rate = _optional(case, "frame_rate_hz")
@@ -63,8 +69,17 @@ def import_case(case: dict, out_path: str | Path, *, preset_dirs: tuple = (),
         )
     else:
         track = read_angle_csv(pose_file, frame_rate_hz=rate)
-    params = {k: case.get(k) for k in ("pose_file", "format", "skeleton_preset",
-                                        "metres_per_unit", "up_axis", "drop_first_frame")}
+    params = {
+        k: case.get(k)
+        for k in (
+            "pose_file",
+            "format",
+            "skeleton_preset",
+            "metres_per_unit",
+            "up_axis",
+            "drop_first_frame",
+        )
+    }
     params["frame_rate_hz"] = rate
     write_table(
         track.data,
@@ -73,14 +88,19 @@ def import_case(case: dict, out_path: str | Path, *, preset_dirs: tuple = (),
         stage="import",
         frame=WORLD_FRAME,
         params=params,
-        extra={"skeleton": track.skeleton, "quality": track.quality,
-               "case": case_summary(case)},
+        extra={"skeleton": track.skeleton, "quality": track.quality, "case": case_summary(case)},
     )
     log.info("case %s: %d frames written to %s", case["case_id"], len(track.data), out_path)
 
 
-def kinematics_case(pose_path: str | Path, out_path: str | Path, *, case: dict,
-                    analysis_rate_hz: float, smoothing: dict) -> None:
+def kinematics_case(
+    pose_path: str | Path,
+    out_path: str | Path,
+    *,
+    case: dict,
+    analysis_rate_hz: float,
+    smoothing: dict,
+) -> None:
     """Smooth and differentiate ``pose.parquet`` into ``kinematics.parquet``."""
     pose, pose_meta = read_table(pose_path)
     settings = SmoothingSettings.from_config(smoothing)
@@ -88,10 +108,13 @@ def kinematics_case(pose_path: str | Path, out_path: str | Path, *, case: dict,
     window = None
     if start is not None or end is not None:
         t = pose["time_s"]
-        window = (start if start is not None else float(t.iloc[0]),
-                  end if end is not None else float(t.iloc[-1]))
-    kin, info = compute_kinematics(pose, analysis_rate_hz=analysis_rate_hz, settings=settings,
-                                   window_s=window)
+        window = (
+            start if start is not None else float(t.iloc[0]),
+            end if end is not None else float(t.iloc[-1]),
+        )
+    kin, info = compute_kinematics(
+        pose, analysis_rate_hz=analysis_rate_hz, settings=settings, window_s=window
+    )
     log.info("case %s: %s", case["case_id"], info)
     write_table(
         kin,
@@ -99,8 +122,14 @@ def kinematics_case(pose_path: str | Path, out_path: str | Path, *, case: dict,
         case_id=case["case_id"],
         stage="kinematics",
         frame=pose_meta.get("frame", WORLD_FRAME),
-        params={"analysis_rate_hz": analysis_rate_hz, "smoothing": smoothing,
-                "window_s": list(window) if window else None},
-        extra={"smoothing_info": info, "skeleton": pose_meta.get("skeleton", {}),
-               "case": case_summary(case)},
+        params={
+            "analysis_rate_hz": analysis_rate_hz,
+            "smoothing": smoothing,
+            "window_s": list(window) if window else None,
+        },
+        extra={
+            "smoothing_info": info,
+            "skeleton": pose_meta.get("skeleton", {}),
+            "case": case_summary(case),
+        },
     )

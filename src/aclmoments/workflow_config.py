@@ -31,18 +31,20 @@ def _load_schema(path: str | Path) -> dict:
 
 
 def _describe_allowed(schema: dict) -> str:
-    parts = []
+    parts = [f"a {schema['type']}"] if "type" in schema and "enum" not in schema else []
     if "enum" in schema:
         parts.append("one of " + ", ".join(map(str, schema["enum"])))
     if "pattern" in schema:
         parts.append(f"matching {schema['pattern']}")
-    for key, word in (("minimum", ">="), ("exclusiveMinimum", ">"), ("maximum", "<="),
-                      ("exclusiveMaximum", "<")):
+    for key, word in (
+        ("minimum", ">="),
+        ("exclusiveMinimum", ">"),
+        ("maximum", "<="),
+        ("exclusiveMaximum", "<"),
+    ):
         if key in schema:
             parts.append(f"{word} {schema[key]}")
-    if not parts and "type" in schema:
-        parts.append(f"a {schema['type']}")
-    return " and ".join(parts)
+    return " ".join(parts[:1] + [", ".join(parts[1:])]).strip() if parts else "see the schema"
 
 
 def _schema_error_message(error: jsonschema.ValidationError, root_schema: dict) -> str:
@@ -118,16 +120,20 @@ def load_cases(
     schema = _load_schema(schema_path)
     props = schema["properties"]
     try:
-        raw = pd.read_csv(sheet_path, sep="\t", dtype=str, keep_default_na=False,
-                          comment="#", skip_blank_lines=True)
+        raw = pd.read_csv(
+            sheet_path,
+            sep="\t",
+            dtype=str,
+            keep_default_na=False,
+            comment="#",
+            skip_blank_lines=True,
+        )
     except (OSError, pd.errors.ParserError) as exc:
         raise ConfigError(f"{sheet_path}: cannot read the cases sheet ({exc})") from exc
     raw.columns = [c.strip() for c in raw.columns]
     unknown = [c for c in raw.columns if c not in props]
     if unknown:
-        raise ConfigError(
-            f"{sheet_path}: unknown columns {unknown}; allowed: {', '.join(props)}"
-        )
+        raise ConfigError(f"{sheet_path}: unknown columns {unknown}; allowed: {', '.join(props)}")
     if "case_id" not in raw.columns:
         raise ConfigError(f"{sheet_path}: the column 'case_id' is required")
     if raw.empty:
@@ -144,10 +150,12 @@ def load_cases(
             value = value.strip()
             if value == "":
                 continue
-            row[column] = _convert(value, props[column],
-                                   f"{sheet_path}: case {case!r}, column {column!r}")
-        errors = sorted(jsonschema.Draft202012Validator(schema).iter_errors(row),
-                        key=lambda e: list(e.path))
+            row[column] = _convert(
+                value, props[column], f"{sheet_path}: case {case!r}, column {column!r}"
+            )
+        errors = sorted(
+            jsonschema.Draft202012Validator(schema).iter_errors(row), key=lambda e: list(e.path)
+        )
         if errors:
             raise ConfigError(
                 f"{sheet_path}: case {case!r}, column "

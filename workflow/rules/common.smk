@@ -3,7 +3,11 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(workflow.basedir) / "src"))
 
-from aclmoments.workflow_config import ConfigError, load_cases, validate_config  # noqa: E402
+from aclmoments.workflow_config import (
+    ConfigError,
+    load_cases,
+    validate_config,
+)  # noqa: E402
 from snakemake.exceptions import WorkflowError  # noqa: E402
 
 SCHEMAS = Path(workflow.basedir) / "workflow" / "schemas"

@@ -4,16 +4,16 @@ rule kinematics:
         pose="results/{case}/pose.parquet",
     output:
         kinematics="results/{case}/kinematics.parquet",
-    params:
-        case=case_param,
-        analysis_rate_hz=config["kinematics"]["analysis_rate_hz"],
-        smoothing=config["kinematics"]["smoothing"],
     log:
         "logs/kinematics/{case}.log",
     benchmark:
         "benchmarks/kinematics/{case}.tsv"
     conda:
         "../envs/aclmoments.yaml"
+    params:
+        case=case_param,
+        analysis_rate_hz=config["kinematics"]["analysis_rate_hz"],
+        smoothing=config["kinematics"]["smoothing"],
     script:
         "../scripts/kinematics.py"
 
@@ -31,13 +31,13 @@ rule plot_kinematics:
             labels={"case": "{case}", "figure": "knee and ankle angles"},
         ),
         svg="results/figures/{case}/knee_ankle_angles.svg",
-    params:
-        case=case_param,
     log:
         "logs/plot_kinematics/{case}.log",
     benchmark:
         "benchmarks/plot_kinematics/{case}.tsv"
     conda:
         "../envs/aclmoments.yaml"
+    params:
+        case=case_param,
     script:
         "../scripts/plot_kinematics.py"

@@ -4,15 +4,15 @@ rule import_pose:
         pose=pose_file,
     output:
         pose="results/{case}/pose.parquet",
-    params:
-        case=case_param,
-        preset_dirs=config["preset_dirs"],
-        fold_warn_m=config["import"]["fold_warn_m"],
     log:
         "logs/import_pose/{case}.log",
     benchmark:
         "benchmarks/import_pose/{case}.tsv"
     conda:
         "../envs/aclmoments.yaml"
+    params:
+        case=case_param,
+        preset_dirs=config["preset_dirs"],
+        fold_warn_m=config["import"]["fold_warn_m"],
     script:
         "../scripts/import_pose.py"

@@ -15,7 +15,10 @@ pose, _ = read_table(sm.input.pose)
 kin, _ = read_table(sm.input.kinematics)
 for path in (sm.output.png, sm.output.svg):
     fig = figures.plot_knee_ankle_angles(
-        pose, kin, side=case["injured_side"], case_id=case["case_id"],
+        pose,
+        kin,
+        side=case["injured_side"],
+        case_id=case["case_id"],
         ic_time_s=case["ic_time_s"],
     )
     figures.save_figure(fig, path)
