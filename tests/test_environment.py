@@ -56,3 +56,11 @@ def test_every_rule_uses_the_environment_and_has_log_and_benchmark():
             name = rule.split(":")[0]
             for key in ("log:", "benchmark:", "conda:"):
                 assert key in rule, f"rule {name} in {smk.name} lacks {key}"
+
+
+def test_ci_runs_the_readme_test_command_verbatim():
+    readme = (REPO / "README.md").read_text()
+    ci = (REPO / ".ci" / "run").read_text()
+    command = "pip install -r requirements.txt && python -m pytest"
+    assert command in readme and command in ci
+    assert "pip install -r requirements.txt && snakemake --cores 2" in readme

@@ -172,4 +172,3 @@ def kinematics_columns() -> list[str]:
     for col in coordinate_columns():
         cols += [col, f"{col}_s", f"{col}_s2"]
     return cols
-

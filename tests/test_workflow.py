@@ -1,0 +1,119 @@
+"""The workflow itself, on a temporary copy of the repository: lint, format, a full run of the
+sample case, incremental cases and configuration errors that stop before any job."""
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from aclmoments.io import read_table
+from aclmoments.kinematics import kinematics_columns
+
+REPO = Path(__file__).resolve().parents[1]
+IGNORE = shutil.ignore_patterns(
+    ".git",
+    ".snakemake",
+    "results",
+    "logs",
+    "benchmarks",
+    "__pycache__",
+    ".pytest_cache",
+    ".ruff_cache",
+    ".venv",
+)
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+
+pytestmark = pytest.mark.workflow
+
+
+def copy_repo(dest: Path) -> Path:
+    shutil.copytree(REPO, dest, ignore=IGNORE)
+    return dest
+
+
+def run(args, cwd, check=True):
+    proc = subprocess.run(args, cwd=cwd, capture_output=True, text=True, timeout=900)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"{' '.join(map(str, args))} failed:\n{proc.stdout}\n{proc.stderr}")
+    return proc
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    """A copy of the repository on which the default workflow has run with --cores 2."""
+    repo = copy_repo(tmp_path_factory.mktemp("wf") / "repo")
+    run([*SNAKEMAKE, "--cores", "2"], repo)
+    return repo
+
+
+def test_lint_and_formatting():
+    run([*SNAKEMAKE, "--lint"], REPO)
+    run([sys.executable, "-m", "snakefmt", "--check", "."], REPO)
+    run([sys.executable, "-m", "ruff", "check", "."], REPO)
+    run([sys.executable, "-m", "ruff", "format", "--check", "."], REPO)
+
+
+def test_dry_run_plans_import_and_kinematics_for_every_case():
+    out = run([*SNAKEMAKE, "-n", "--forceall", "--cores", "2"], REPO).stdout
+    for rule in ("import_pose", "kinematics", "plot_kinematics"):
+        assert f"rule {rule}:" in out or f"localrule {rule}:" in out
+
+
+def test_sample_case_outputs(built):
+    kin, meta = read_table(built / "results" / "cmu_127_13" / "kinematics.parquet")
+    assert list(kin.columns) == kinematics_columns()
+    assert (kin.dtypes == "float64").all()
+    assert not kin.isna().any().any()
+    step = np.diff(kin["time_s"])
+    np.testing.assert_allclose(step, 1e-3, rtol=1e-9)
+    assert meta["case_id"] == "cmu_127_13" and meta["stage"] == "kinematics"
+    assert meta["versions"]["numpy"] == np.__version__
+    assert meta["units"]["right_knee_flexion_rad_s"] == "rad/s"
+    # Running: the knee of the swing leg flexes to between 60 and 130 degrees on both legs.
+    for side in ("left", "right"):
+        peak = np.rad2deg(kin[f"{side}_knee_flexion_rad"].max())
+        assert 60.0 < peak < 130.0, f"{side} peak knee flexion {peak:.1f} deg"
+    pose, pose_meta = read_table(built / "results" / "cmu_127_13" / "pose.parquet")
+    assert pose_meta["skeleton"]["segment_lengths_m"]["right_thigh"] == pytest.approx(
+        0.42, abs=0.03
+    )
+    assert pose_meta["quality"]["dropped_first_frame"] is True
+    for ext in ("png", "svg"):
+        assert (
+            built / "results" / "figures" / "cmu_127_13" / f"knee_ankle_angles.{ext}"
+        ).stat().st_size > 1000
+
+
+def test_new_row_builds_only_that_case(built):
+    bvh = built / "data" / "raw" / "cmu_127_13" / "cmu_127_13_run_sidestep_left.bvh"
+    (built / "data" / "raw" / "second").mkdir(exist_ok=True)
+    shutil.copy(bvh, built / "data" / "raw" / "second" / "second.bvh")
+    sheet = built / "config" / "cases.tsv"
+    original = sheet.read_text()
+    row = original.splitlines()[1].split("\t")
+    row[0], row[1] = "second_case", "data/raw/second/second.bvh"
+    sheet.write_text(original + "\t".join(row) + "\n")
+    try:
+        out = run([*SNAKEMAKE, "-n", "--cores", "2"], built).stdout
+        cases = {line.split("case=")[1].strip() for line in out.splitlines() if "case=" in line}
+        assert cases == {"second_case"}
+    finally:
+        sheet.write_text(original)
+
+
+def test_bad_config_stops_before_any_job(tmp_path):
+    repo = copy_repo(tmp_path / "repo")
+    sheet = repo / "config" / "cases.tsv"
+    lines = sheet.read_text().splitlines()
+    row = lines[1].split("\t")
+    row[lines[0].split("\t").index("body_mass_kg")] = "-70"
+    sheet.write_text("\n".join([lines[0], "\t".join(row)]) + "\n")
+    proc = run([*SNAKEMAKE, "--cores", "2"], repo, check=False)
+    assert proc.returncode != 0
+    message = proc.stdout + proc.stderr
+    assert "case 'cmu_127_13', column 'body_mass_kg'" in message
+    assert ">= 20" in message
+    assert not (repo / "results").exists()
