@@ -12,6 +12,7 @@ report: "workflow/report/workflow.rst"
 include: "workflow/rules/common.smk"
 include: "workflow/rules/pose.smk"
 include: "workflow/rules/kinematics.smk"
+include: "workflow/rules/body.smk"
 
 
 rule all:

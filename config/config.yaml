@@ -28,3 +28,8 @@ kinematics:
     wma:
       window_s: 0.05          # weighted moving average width (s)
       weights: triangular     # triangular | uniform
+
+body_model:
+  timestep_s: 0.001       # simulation time step written into the MJCF files (s)
+  contact_friction: 1.0   # foot-ground friction of the contact variant
+  contact_radius_m: 0.02  # contact spheres under heel, toe and forefoot (m)

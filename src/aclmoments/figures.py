@@ -88,3 +88,83 @@ def plot_knee_ankle_angles(
     ic = "" if ic_time_s is not None else "; initial contact not given"
     fig.suptitle(f"{case_id}: {side} knee and ankle angles{ic}")
     return fig
+
+
+#: Lines of the stick figure: pairs of site names of the model.
+STICK_LINES = (
+    ("pelvis_origin", "lumbar_centre"),
+    ("lumbar_centre", "thoracic_centre"),
+    ("thoracic_centre", "neck_centre"),
+    ("neck_centre", "head_end"),
+    *(
+        pair
+        for side in cv.SIDES
+        for pair in (
+            ("pelvis_origin", f"{side}_hip_centre"),
+            (f"{side}_hip_centre", f"{side}_knee_centre"),
+            (f"{side}_knee_centre", f"{side}_ankle_centre"),
+            (f"{side}_ankle_centre", f"{side}_heel"),
+            (f"{side}_heel", f"{side}_toe"),
+            (f"{side}_ankle_centre", f"{side}_toe"),
+            ("thoracic_centre", f"{side}_shoulder_centre"),
+            (f"{side}_shoulder_centre", f"{side}_elbow_centre"),
+            (f"{side}_elbow_centre", f"{side}_wrist_centre"),
+            (f"{side}_wrist_centre", f"{side}_hand_end"),
+        )
+    ),
+)
+
+
+def plot_stick_figures(
+    sites: list[dict[str, np.ndarray]],
+    times_s: list[float],
+    labels: list[str],
+    com: pd.DataFrame,
+    *,
+    case_id: str,
+    injured_side: str,
+) -> plt.Figure:
+    """The model as a 3-D stick figure at a few instants, with the whole-body COM path.
+
+    ``sites``: per instant, site name -> world position (3,) in metres. The injured leg is
+    drawn in red, the other in blue; equal axis scales.
+    """
+    fig = plt.figure(figsize=(12, 4.2), constrained_layout=True)
+    path = com[["com_x_m", "com_y_m", "com_z_m"]].to_numpy()
+    for i, (frame, t, label) in enumerate(zip(sites, times_s, labels, strict=True)):
+        ax = fig.add_subplot(1, len(sites) + 1, i + 1, projection="3d")
+        for a, b in STICK_LINES:
+            colour = (
+                "C3"
+                if injured_side in a or injured_side in b
+                else "C0"
+                if ("left" in a + b or "right" in a + b)
+                else "0.2"
+            )
+            p = np.stack([frame[a], frame[b]])
+            ax.plot(p[:, 0], p[:, 1], p[:, 2], "-", color=colour, lw=1.6)
+        k = int(np.argmin(np.abs(com["time_s"].to_numpy() - t)))
+        ax.scatter(*path[k], color="k", s=18, label="COM")
+        points = np.stack(list(frame.values()))
+        centre = 0.5 * (points.max(axis=0) + points.min(axis=0))
+        half = 0.55 * max(np.ptp(points, axis=0).max(), 1.0)
+        inside = np.all(np.abs(path[:, :2] - centre[:2]) <= half, axis=1)
+        ax.plot(*np.where(inside[:, None], path, np.nan).T, "-", color="0.6", lw=0.8)
+        ax.set_xlim(centre[0] - half, centre[0] + half)
+        ax.set_ylim(centre[1] - half, centre[1] + half)
+        ax.set_zlim(max(centre[2] - half, -0.05), max(centre[2] - half, -0.05) + 2 * half)
+        ax.set_box_aspect((1, 1, 1))
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+        ax.set_zlabel("z (m)")
+        ax.set_title(f"{label}\nt = {t:.3f} s", fontsize=9)
+        ax.view_init(elev=10, azim=-75)
+    ax = fig.add_subplot(1, len(sites) + 1, len(sites) + 1)
+    ax.plot(com["time_s"], com["com_z_m"], color="k", lw=1.2, label="COM height")
+    for t in times_s:
+        ax.axvline(t, color="0.6", lw=0.8, ls=":")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("COM height (m)")
+    ax.set_title("whole-body COM height")
+    fig.suptitle(f"{case_id}: 16-segment model ({injured_side} leg in red) and COM path")
+    return fig

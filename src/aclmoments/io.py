@@ -35,6 +35,7 @@ RECORDED_PACKAGES = (
 )
 
 _UNIT_SUFFIXES = (
+    ("_kg_m2_s", "kg m^2/s"),
     ("_rad_s2", "rad/s^2"),
     ("_rad_s", "rad/s"),
     ("_rad", "rad"),

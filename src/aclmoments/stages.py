@@ -9,10 +9,13 @@ from __future__ import annotations
 
 import logging
 import math
+import tempfile
 from pathlib import Path
 
+from . import bodymodel, engines
 from .bvh import read_bvh
-from .io import read_table, write_table
+from .com import com_kinematics, state_arrays
+from .io import read_table, write_table, write_text_atomic
 from .kinematics import SmoothingSettings, compute_kinematics
 from .pose import import_bvh, load_preset, read_angle_csv
 
@@ -133,3 +136,147 @@ def kinematics_case(
             "case": case_summary(case),
         },
     )
+
+
+def anthropometry_case(pose_path: str | Path, out_path: str | Path, *, case: dict) -> None:
+    """de Leva anthropometry on the case's geometry into ``anthropometry.parquet``.
+
+    Segment lengths and joint centres come from the pose file's skeleton when it has one, else
+    from body height. The geometry travels in the table's metadata for the model stage.
+    """
+    _, pose_meta = read_table(pose_path)
+    skeleton = pose_meta.get("skeleton") or {}
+    height = float(case["height_m"])
+    if skeleton:
+        geometry = bodymodel.geometry_from_skeleton(skeleton, height)
+    else:
+        geometry = bodymodel.geometry_from_height(height, case["sex"])
+    table = bodymodel.anthropometry_table(
+        float(case["body_mass_kg"]), height, case["sex"], geometry
+    )
+    total = float(table["mass_kg"].sum())
+    log.info(
+        "case %s: 16 segments, total mass %.12g kg (body mass %s kg), lengths from %s",
+        case["case_id"],
+        total,
+        case["body_mass_kg"],
+        "the skeleton" if skeleton else "body height",
+    )
+    write_table(
+        table,
+        out_path,
+        case_id=case["case_id"],
+        stage="anthropometry",
+        frame="segment frames in the upright rest pose: x anterior, y left, z up",
+        params={
+            "sex": case["sex"],
+            "body_mass_kg": float(case["body_mass_kg"]),
+            "height_m": height,
+        },
+        extra={"geometry": bodymodel.geometry_to_json(geometry), "case": case_summary(case)},
+    )
+
+
+def model_case(
+    anthropometry_path: str | Path,
+    out_model: str | Path,
+    out_contact_model: str | Path,
+    *,
+    case: dict,
+    timestep_s: float,
+    contact_friction: float,
+    contact_radius_m: float,
+    engine_tolerance: float = 1e-9,
+) -> dict:
+    """Write the analysis model and its foot-contact variant; check both engines agree.
+
+    Raises RuntimeError if MuJoCo and Pinocchio disagree on the mass matrix, bias forces, COM
+    or COM Jacobian by more than ``engine_tolerance`` (relative) at 20 random states.
+    """
+    table, meta = read_table(anthropometry_path)
+    geometry = bodymodel.geometry_from_json(meta["geometry"])
+    texts = {
+        out_model: bodymodel.build_mjcf(
+            table, geometry, model_name=case["case_id"], timestep_s=timestep_s
+        ),
+        out_contact_model: bodymodel.build_mjcf(
+            table,
+            geometry,
+            model_name=f"{case['case_id']}_contact",
+            contact=True,
+            timestep_s=timestep_s,
+            contact_friction=contact_friction,
+            contact_radius_m=contact_radius_m,
+        ),
+    }
+    with tempfile.TemporaryDirectory() as tmp:
+        check = Path(tmp) / "model.xml"
+        check.write_text(texts[out_model])
+        mj, pm = engines.load_mujoco(check), engines.load_pinocchio(check)
+        worst = engines.compare_engines(mj, pm, engines.coordinate_map(mj, pm))
+    log.info(
+        "case %s: MuJoCo nv=%d, Pinocchio nv=%d; largest relative differences at 20 "
+        "random states: %s",
+        case["case_id"],
+        mj.nv,
+        pm.nv,
+        worst,
+    )
+    if max(worst.values()) > engine_tolerance:
+        raise RuntimeError(
+            f"case {case['case_id']}: MuJoCo and Pinocchio disagree on the model: {worst}"
+        )
+    for path, text in texts.items():
+        write_text_atomic(text, path)
+    return worst
+
+
+def com_case(
+    model_path: str | Path, kinematics_path: str | Path, out_path: str | Path, *, case: dict
+) -> None:
+    """Whole-body and segment COM kinematics and angular momentum into ``com.parquet``."""
+    kin, kin_meta = read_table(kinematics_path)
+    mj, pm = engines.load_mujoco(model_path), engines.load_pinocchio(model_path)
+    cmap = engines.coordinate_map(mj, pm)
+    q, v, a = state_arrays(kin)
+    table = com_kinematics(
+        pm, cmap, engines.pinocchio_body_joints(mj, pm), kin["time_s"].to_numpy(), q, v, a
+    )
+    write_table(
+        table,
+        out_path,
+        case_id=case["case_id"],
+        stage="com",
+        frame=kin_meta.get("frame", WORLD_FRAME),
+        params={"model": str(model_path)},
+        extra={"total_mass_kg": float(sum(mj.body_mass)), "case": case_summary(case)},
+    )
+
+
+def figure_instants(time_s, ic_time_s: float | None) -> tuple[list[float], list[str]]:
+    """Instants for per-case pictures: IC - 50 ms, IC, IC + 100 ms (inside the track) when IC
+    is known, else the quartiles of the track."""
+    t0, t1 = float(time_s[0]), float(time_s[-1])
+    if ic_time_s is not None and t0 <= ic_time_s <= t1:
+        times = [max(t0, ic_time_s - 0.05), ic_time_s, min(t1, ic_time_s + 0.1)]
+        return times, ["IC - 50 ms", "initial contact", "IC + 100 ms"]
+    times = [t0 + f * (t1 - t0) for f in (0.25, 0.5, 0.75)]
+    return times, ["25 % of track", "50 % of track", "75 % of track"]
+
+
+def model_sites(model_path: str | Path, kinematics, times_s: list[float]) -> list[dict]:
+    """World positions of every site of the model at the given instants (nearest sample)."""
+    import mujoco
+
+    mj = engines.load_mujoco(model_path)
+    pm = engines.load_pinocchio(model_path)
+    cmap = engines.coordinate_map(mj, pm)
+    q, _, _ = state_arrays(kinematics)
+    t = kinematics["time_s"].to_numpy()
+    data = mujoco.MjData(mj)
+    out = []
+    for when in times_s:
+        data.qpos[:] = cmap.to_mujoco(q[int(abs(t - when).argmin())])
+        mujoco.mj_kinematics(mj, data)
+        out.append({mj.site(i).name: data.site_xpos[i].copy() for i in range(mj.nsite)})
+    return out

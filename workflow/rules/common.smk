@@ -49,5 +49,9 @@ def all_outputs(wildcards):
             f"results/{case}/kinematics.parquet",
             f"results/figures/{case}/knee_ankle_angles.png",
             f"results/figures/{case}/knee_ankle_angles.svg",
+            f"results/{case}/anthropometry.parquet",
+            f"results/{case}/model.xml",
+            f"results/{case}/com.parquet",
+            f"results/figures/{case}/stick_figure.png",
         ]
     return outputs

@@ -88,3 +88,26 @@ properties:
                 type: string
                 enum: [triangular, uniform]
                 default: triangular
+  body_model:
+    type: object
+    description: The 16-segment model files.
+    additionalProperties: false
+    default: {}
+    properties:
+      timestep_s:
+        type: number
+        description: Simulation time step written into the MJCF files (s).
+        exclusiveMinimum: 0
+        maximum: 0.01
+        default: 0.001
+      contact_friction:
+        type: number
+        description: Sliding friction coefficient of the foot-ground contact (contact variant).
+        minimum: 0
+        default: 1.0
+      contact_radius_m:
+        type: number
+        description: Radius of the four contact spheres under each foot (contact variant), m.
+        exclusiveMinimum: 0
+        maximum: 0.1
+        default: 0.02
