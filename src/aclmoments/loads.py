@@ -1,0 +1,96 @@
+"""External loads on the feet: the ground reaction force of each foot as a wrench.
+
+The load of one foot is a force ``F`` (world frame, N) acting at the centre of pressure ``p``
+(world frame, m, on the ground) plus a free moment ``T`` about the world vertical (N m). Its
+moment about any point ``o`` is ``(p - o) x F + T e_z``. These are the columns
+``{side}_grf_{x,y,z}_N``, ``{side}_cop_{x,y,z}_m``, ``{side}_free_moment_Nm`` and
+``{side}_contact`` of grf.parquet; the simulation, the inverse dynamics and the ground-truth
+generator all exchange loads in this form.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+SIDES = ("left", "right")
+
+
+def grf_columns(side: str) -> list[str]:
+    """The columns of grf.parquet that make one foot's load."""
+    return (
+        [f"{side}_grf_{a}_N" for a in "xyz"]
+        + [f"{side}_cop_{a}_m" for a in "xyz"]
+        + [f"{side}_free_moment_Nm", f"{side}_contact"]
+    )
+
+
+@dataclass(frozen=True, eq=False)
+class FootLoads:
+    """Loads of both feet over time (arrays are world frame, SI units).
+
+    ``force_N[side]`` (N, 3), ``cop_m[side]`` (N, 3), ``free_moment_Nm[side]`` (N,),
+    ``contact[side]`` (N,) bool; ``time_s`` (N,).
+    """
+
+    time_s: np.ndarray
+    force_N: dict[str, np.ndarray]
+    cop_m: dict[str, np.ndarray]
+    free_moment_Nm: dict[str, np.ndarray]
+    contact: dict[str, np.ndarray]
+
+    @classmethod
+    def from_table(cls, table: pd.DataFrame) -> FootLoads:
+        """Read the loads from a grf.parquet (or truth.parquet) table."""
+        missing = [c for s in SIDES for c in grf_columns(s) if c not in table]
+        if missing:
+            raise ValueError(f"load table lacks columns {missing}")
+        return cls(
+            time_s=table["time_s"].to_numpy(float),
+            force_N={s: table[[f"{s}_grf_{a}_N" for a in "xyz"]].to_numpy(float) for s in SIDES},
+            cop_m={s: table[[f"{s}_cop_{a}_m" for a in "xyz"]].to_numpy(float) for s in SIDES},
+            free_moment_Nm={s: table[f"{s}_free_moment_Nm"].to_numpy(float) for s in SIDES},
+            contact={s: table[f"{s}_contact"].to_numpy(bool) for s in SIDES},
+        )
+
+    @classmethod
+    def zero(cls, time_s: np.ndarray) -> FootLoads:
+        """No load on either foot (flight)."""
+        n = len(time_s)
+        return cls(
+            np.asarray(time_s, float),
+            {s: np.zeros((n, 3)) for s in SIDES},
+            {s: np.zeros((n, 3)) for s in SIDES},
+            {s: np.zeros(n) for s in SIDES},
+            {s: np.zeros(n, bool) for s in SIDES},
+        )
+
+    def at(self, t: float) -> dict[str, tuple[np.ndarray, np.ndarray, float]]:
+        """Linear interpolation in time: side -> (force (3,), cop (3,), free moment)."""
+        out = {}
+        for s in SIDES:
+            f = np.array([np.interp(t, self.time_s, self.force_N[s][:, k]) for k in range(3)])
+            p = np.array([np.interp(t, self.time_s, self.cop_m[s][:, k]) for k in range(3)])
+            out[s] = (f, p, float(np.interp(t, self.time_s, self.free_moment_Nm[s])))
+        return out
+
+    def moment_about(self, side: str, point: np.ndarray) -> np.ndarray:
+        """Moment (N, 3) of one foot's load about ``point`` ((3,) or (N, 3), world, m)."""
+        r = self.cop_m[side] - np.asarray(point, float)
+        moment = np.cross(r, self.force_N[side])
+        moment[:, 2] += self.free_moment_Nm[side]
+        return moment
+
+    def to_table(self) -> pd.DataFrame:
+        """The per-foot columns of grf.parquet (with ``time_s`` first)."""
+        out = {"time_s": self.time_s}
+        for s in SIDES:
+            for k, a in enumerate("xyz"):
+                out[f"{s}_grf_{a}_N"] = self.force_N[s][:, k]
+            for k, a in enumerate("xyz"):
+                out[f"{s}_cop_{a}_m"] = self.cop_m[s][:, k]
+            out[f"{s}_free_moment_Nm"] = self.free_moment_Nm[s]
+            out[f"{s}_contact"] = self.contact[s]
+        return pd.DataFrame(out)
