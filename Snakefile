@@ -13,6 +13,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/pose.smk"
 include: "workflow/rules/kinematics.smk"
 include: "workflow/rules/body.smk"
+include: "workflow/rules/grf.smk"
 
 
 rule all:

@@ -33,3 +33,14 @@ body_model:
   timestep_s: 0.001       # simulation time step written into the MJCF files (s)
   contact_friction: 1.0   # foot-ground friction of the contact variant
   contact_radius_m: 0.02  # contact spheres under heel, toe and forefoot (m)
+
+grf:
+  height_threshold_m: 0.06   # a sole point this close to the ground (m) ...
+  speed_threshold_m_s: 1.0   # ... and slower than this (m/s) means contact
+  min_contact_s: 0.03        # drop shorter contacts (s)
+  min_gap_s: 0.02            # fill shorter gaps (s)
+  ground_height_m: null      # null: the lowest sole point of the trial
+  cop_method: foot_point     # foot_point | angular_momentum (a case may choose its own)
+  cop_start_fraction: 0.0    # foot_point: COP at contact start, heel (0) to toe (1)
+  cop_end_fraction: 1.0      # foot_point: COP at contact end
+  min_vertical_force_bw: 0.1 # angular_momentum: fall back to foot_point below this force (BW)

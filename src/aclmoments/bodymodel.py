@@ -211,7 +211,7 @@ def anthropometry_table(
 
 
 def _fmt(values) -> str:
-    return " ".join(f"{float(v):.10g}" for v in np.atleast_1d(values))
+    return " ".join(f"{float(v):.17g}" for v in np.atleast_1d(values))
 
 
 def _visual_geoms(

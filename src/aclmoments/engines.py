@@ -172,3 +172,34 @@ def compare_engines(
             scale = max(np.abs(x).max(), np.abs(y).max(), 1e-300)
             worst[key] = max(worst[key], float(np.abs(x - y).max() / scale))
     return worst
+
+
+def site_and_body_trajectories(
+    mj: mujoco.MjModel,
+    cmap: CoordinateMap,
+    q: np.ndarray,
+    sites: tuple[str, ...] = (),
+    bodies: tuple[str, ...] = (),
+) -> tuple[dict[str, np.ndarray], dict[str, tuple]]:
+    """World positions (N, 3) of ``sites``, and (position (N, 3), rotation (N, 3, 3)) of the
+    frames of ``bodies``, over the named coordinates ``q`` (N, n)."""
+    d = mujoco.MjData(mj)
+    n = len(q)
+    site_ids = [mj.site(s).id for s in sites]
+    body_ids = [mj.body(b).id for b in bodies]
+    site_pos = np.empty((len(sites), n, 3))
+    body_pos = np.empty((len(bodies), n, 3))
+    body_rot = np.empty((len(bodies), n, 3, 3))
+    qpos = cmap.to_mujoco(q)
+    for k in range(n):
+        d.qpos[:] = qpos[k]
+        mujoco.mj_kinematics(mj, d)
+        for i, sid in enumerate(site_ids):
+            site_pos[i, k] = d.site_xpos[sid]
+        for i, bid in enumerate(body_ids):
+            body_pos[i, k] = d.xpos[bid]
+            body_rot[i, k] = d.xmat[bid].reshape(3, 3)
+    return (
+        {s: site_pos[i] for i, s in enumerate(sites)},
+        {b: (body_pos[i], body_rot[i]) for i, b in enumerate(bodies)},
+    )

@@ -168,3 +168,102 @@ def plot_stick_figures(
     ax.set_title("whole-body COM height")
     fig.suptitle(f"{case_id}: 16-segment model ({injured_side} leg in red) and COM path")
     return fig
+
+
+def _shade_contacts(ax, time, grf: pd.DataFrame, injured_side: str) -> None:
+    from .grf import intervals
+
+    other = "left" if injured_side == "right" else "right"
+    for side, colour, label in (
+        (injured_side, "C3", f"{injured_side} (injured) foot contact"),
+        (other, "C0", f"{other} foot contact"),
+    ):
+        for k, (a, b) in enumerate(intervals(grf[f"{side}_contact"].to_numpy(bool))):
+            ax.axvspan(
+                time[a],
+                time[b - 1],
+                color=colour,
+                alpha=0.12,
+                lw=0,
+                label=label if k == 0 else None,
+            )
+
+
+def plot_grf(
+    grf: pd.DataFrame, *, case_id: str, injured_side: str, body_mass_kg: float
+) -> plt.Figure:
+    """Vertical, AP and ML GRF of the injured foot against time after IC, in N and BW."""
+    from .grf import G_M_S2
+
+    bw = body_mass_kg * G_M_S2
+    has_ic = "time_from_ic_s" in grf
+    time = (grf["time_from_ic_s"] if has_ic else grf["time_s"]).to_numpy()
+    fig, axes = plt.subplots(3, 1, figsize=(7, 7), sharex=True, constrained_layout=True)
+    names = (
+        ("grf_vertical_N", "vertical"),
+        ("grf_ap_N", "anterior-posterior (anterior +)"),
+        ("grf_ml_N", "medial-lateral (medial +)"),
+    )
+    for ax, (col, title) in zip(axes, names, strict=True):
+        _shade_contacts(ax, time, grf, injured_side)
+        ax.plot(time, grf[col], color="k", lw=1.2, label=f"{injured_side} foot")
+        ax.axhline(0, color="0.5", lw=0.6)
+        if has_ic:
+            ax.axvline(0, color="C3", lw=0.9, ls="--")
+        ax.set_ylabel("force (N)")
+        ax.set_title(title)
+        sec = ax.secondary_yaxis("right", functions=(lambda n: n / bw, lambda b: b * bw))
+        sec.set_ylabel("body weights")
+    axes[0].legend(frameon=False, fontsize=8, loc="upper right")
+    axes[-1].set_xlabel("time after initial contact (s)" if has_ic else "time (s)")
+    fig.suptitle(
+        f"{case_id}: ground reaction force of the {injured_side} foot "
+        "(Newton's second law on the whole-body COM)"
+    )
+    return fig
+
+
+def plot_cop_on_foot(
+    grf: pd.DataFrame,
+    foot_pos: np.ndarray,
+    foot_rot: np.ndarray,
+    sole_local: dict[str, np.ndarray],
+    *,
+    case_id: str,
+    injured_side: str,
+) -> plt.Figure:
+    """Centre-of-pressure path of the injured foot in the foot's frame, on its sole outline.
+
+    ``foot_pos`` (N, 3) and ``foot_rot`` (N, 3, 3): the foot frame in the world; ``sole_local``:
+    point name -> position in the foot frame (heel, forefoot_medial, toe, forefoot_lateral).
+    """
+    side = injured_side
+    contact = grf[f"{side}_contact"].to_numpy(bool)
+    cop = grf[[f"{side}_cop_{a}_m" for a in "xyz"]].to_numpy()
+    # Where the vertical through the COP pierces the sole plane, in the foot frame.
+    local = np.einsum("nji,nj->ni", foot_rot, cop - foot_pos)
+    up_local = foot_rot[:, 2, :]  # world z in the foot frame: rows of R^T e_z
+    sole_z = float(np.mean([sole_local[p][2] for p in sole_local]))
+    lam = (sole_z - local[:, 2]) / np.where(np.abs(up_local[:, 2]) > 1e-6, up_local[:, 2], 1.0)
+    local = local + lam[:, None] * up_local
+    outline = np.stack(
+        [sole_local[p] for p in ("heel", "forefoot_medial", "toe", "forefoot_lateral", "heel")]
+    )
+    fig, ax = plt.subplots(figsize=(4.2, 5.5), constrained_layout=True)
+    ax.fill(outline[:, 1], outline[:, 0], color="0.9", ec="0.3", lw=1.0, label="sole outline")
+    ax.plot(0, 0, "+", color="0.3", ms=10, label="ankle joint centre")
+    t = (grf["time_from_ic_s"] if "time_from_ic_s" in grf else grf["time_s"]).to_numpy()
+    if contact.any():
+        sc = ax.scatter(
+            local[contact, 1], local[contact, 0], c=t[contact], s=6, cmap="viridis", label="COP"
+        )
+        fig.colorbar(
+            sc, ax=ax, label="time after IC (s)" if "time_from_ic_s" in grf else "time (s)"
+        )
+    ax.set_aspect("equal")
+    ax.set_xlabel("foot y, left + (m)")
+    ax.set_ylabel("foot x, anterior + (m)")
+    ax.invert_xaxis()  # seen from above with anterior up: the body's left on the left
+    ax.legend(frameon=False, fontsize=7, loc="lower center")
+    ax.set_title(f"{case_id}: COP of the {side} foot\n(foot frame, seen from above)", fontsize=9)
+    return fig

@@ -82,11 +82,12 @@ def write_table(
     frame: str,
     params: dict | None = None,
     extra: dict | None = None,
+    allow_nan: bool = False,
 ) -> None:
     """Write ``df`` to Parquet with the project metadata, atomically (temp file + rename).
 
-    Refuses NaN in float columns and unsorted ``time_s`` so that no stage writes a silently
-    broken table.
+    Refuses NaN in float columns (unless ``allow_nan``, for tables across cases where a value
+    does not apply) and unsorted ``time_s`` so that no stage writes a silently broken table.
     """
     path = Path(path)
     if "time_s" in df:
@@ -95,7 +96,7 @@ def write_table(
         if not df["time_s"].is_monotonic_increasing:
             raise ValueError(f"{path}: rows are not sorted by time_s")
     floats = df.select_dtypes("number")
-    if floats.isna().any().any():
+    if not allow_nan and floats.isna().any().any():
         bad = floats.columns[floats.isna().any()].tolist()
         raise ValueError(f"{path}: NaN in columns {bad[:8]}")
     meta = {

@@ -15,6 +15,7 @@ from pathlib import Path
 from . import bodymodel, engines
 from .bvh import read_bvh
 from .com import com_kinematics, state_arrays
+from .grf import SOLE_POINTS, GrfSettings, compute_grf
 from .io import read_table, write_table, write_text_atomic
 from .kinematics import SmoothingSettings, compute_kinematics
 from .pose import import_bvh, load_preset, read_angle_csv
@@ -266,17 +267,80 @@ def figure_instants(time_s, ic_time_s: float | None) -> tuple[list[float], list[
 
 def model_sites(model_path: str | Path, kinematics, times_s: list[float]) -> list[dict]:
     """World positions of every site of the model at the given instants (nearest sample)."""
-    import mujoco
-
     mj = engines.load_mujoco(model_path)
-    pm = engines.load_pinocchio(model_path)
-    cmap = engines.coordinate_map(mj, pm)
+    cmap = engines.coordinate_map(mj, engines.load_pinocchio(model_path))
     q, _, _ = state_arrays(kinematics)
     t = kinematics["time_s"].to_numpy()
-    data = mujoco.MjData(mj)
-    out = []
-    for when in times_s:
-        data.qpos[:] = cmap.to_mujoco(q[int(abs(t - when).argmin())])
-        mujoco.mj_kinematics(mj, data)
-        out.append({mj.site(i).name: data.site_xpos[i].copy() for i in range(mj.nsite)})
-    return out
+    picked = q[[int(abs(t - when).argmin()) for when in times_s]]
+    names = tuple(mj.site(i).name for i in range(mj.nsite))
+    sites, _ = engines.site_and_body_trajectories(mj, cmap, picked, sites=names)
+    return [{name: sites[name][k] for name in names} for k in range(len(times_s))]
+
+
+def grf_settings(config_grf: dict, case: dict) -> GrfSettings:
+    """GRF settings from the ``grf`` section of config.yaml and the case's own columns."""
+    method = case.get("cop_method") or config_grf.get("cop_method", "foot_point")
+    keys = (
+        "height_threshold_m",
+        "speed_threshold_m_s",
+        "min_contact_s",
+        "min_gap_s",
+        "ground_height_m",
+        "cop_start_fraction",
+        "cop_end_fraction",
+        "min_vertical_force_bw",
+    )
+    return GrfSettings(cop_method=method, **{k: config_grf[k] for k in keys if k in config_grf})
+
+
+def sole_trajectories(model_path: str | Path, kinematics) -> tuple[dict, dict, float]:
+    """Sole points (side -> point -> (N, 3)) and foot frames (side -> (pos, rot)) over time,
+    and the model's total mass (kg)."""
+    mj = engines.load_mujoco(model_path)
+    cmap = engines.coordinate_map(mj, engines.load_pinocchio(model_path))
+    q, _, _ = state_arrays(kinematics)
+    names = tuple(f"{s}_{p}" for s in ("left", "right") for p in SOLE_POINTS)
+    sites, bodies = engines.site_and_body_trajectories(
+        mj, cmap, q, sites=names, bodies=("left_foot", "right_foot")
+    )
+    sole = {s: {p: sites[f"{s}_{p}"] for p in SOLE_POINTS} for s in ("left", "right")}
+    feet = {s: bodies[f"{s}_foot"] for s in ("left", "right")}
+    return sole, feet, float(sum(mj.body_mass))
+
+
+def grf_case(
+    model_path: str | Path,
+    kinematics_path: str | Path,
+    com_path: str | Path,
+    out_path: str | Path,
+    *,
+    case: dict,
+    config_grf: dict,
+) -> dict:
+    """Ground reaction force, COP and contact phases into ``grf.parquet``; returns the
+    diagnostics (also kept in the file's metadata)."""
+    kin, kin_meta = read_table(kinematics_path)
+    com, _ = read_table(com_path)
+    settings = grf_settings(config_grf, case)
+    sole, _, mass = sole_trajectories(model_path, kin)
+    table, info = compute_grf(
+        kin["time_s"].to_numpy(),
+        com,
+        sole,
+        mass,
+        case["injured_side"],
+        settings,
+        ic_time_s=_optional(case, "ic_time_s"),
+        contact_end_s=_optional(case, "contact_end_s"),
+    )
+    log.info("case %s: GRF diagnostics %s", case["case_id"], info)
+    write_table(
+        table,
+        out_path,
+        case_id=case["case_id"],
+        stage="grf",
+        frame=kin_meta.get("frame", WORLD_FRAME),
+        params={"settings": settings.__dict__},
+        extra={"diagnostics": info, "case": case_summary(case), "body_mass_kg": mass},
+    )
+    return info

@@ -17,6 +17,7 @@ rule anthropometry:
     conda:
         "../envs/aclmoments.yaml"
     params:
+        code=CODE,
         case=case_param,
     script:
         "../scripts/anthropometry.py"
@@ -36,6 +37,7 @@ rule model:
     conda:
         "../envs/aclmoments.yaml"
     params:
+        code=CODE,
         case=case_param,
         timestep_s=config["body_model"]["timestep_s"],
         contact_friction=config["body_model"]["contact_friction"],
@@ -58,6 +60,7 @@ rule com:
     conda:
         "../envs/aclmoments.yaml"
     params:
+        code=CODE,
         case=case_param,
     script:
         "../scripts/com.py"
@@ -84,6 +87,7 @@ rule plot_body:
     conda:
         "../envs/aclmoments.yaml"
     params:
+        code=CODE,
         case=case_param,
     script:
         "../scripts/plot_body.py"

@@ -6,11 +6,14 @@ sys.path.insert(0, str(Path(workflow.basedir) / "src"))
 from aclmoments.workflow_config import (
     ConfigError,
     load_cases,
+    package_fingerprint,
     validate_config,
 )  # noqa: E402
 from snakemake.exceptions import WorkflowError  # noqa: E402
 
 SCHEMAS = Path(workflow.basedir) / "workflow" / "schemas"
+# Changes of the package's numerics rerun the rules that use them.
+CODE = package_fingerprint()
 
 try:
     validate_config(config, SCHEMAS / "config.schema.yaml")
@@ -53,5 +56,8 @@ def all_outputs(wildcards):
             f"results/{case}/model.xml",
             f"results/{case}/com.parquet",
             f"results/figures/{case}/stick_figure.png",
+            f"results/{case}/grf.parquet",
+            f"results/figures/{case}/grf.png",
         ]
+    outputs += ["results/tables/kinematics_summary.md", "results/tables/grf_quality.md"]
     return outputs

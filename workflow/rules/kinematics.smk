@@ -11,6 +11,7 @@ rule kinematics:
     conda:
         "../envs/aclmoments.yaml"
     params:
+        code=CODE,
         case=case_param,
         analysis_rate_hz=config["kinematics"]["analysis_rate_hz"],
         smoothing=config["kinematics"]["smoothing"],
@@ -38,6 +39,7 @@ rule plot_kinematics:
     conda:
         "../envs/aclmoments.yaml"
     params:
+        code=CODE,
         case=case_param,
     script:
         "../scripts/plot_kinematics.py"

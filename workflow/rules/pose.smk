@@ -11,6 +11,7 @@ rule import_pose:
     conda:
         "../envs/aclmoments.yaml"
     params:
+        code=CODE,
         case=case_param,
         preset_dirs=config["preset_dirs"],
         fold_warn_m=config["import"]["fold_warn_m"],

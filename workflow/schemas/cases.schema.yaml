@@ -60,6 +60,18 @@ properties:
     type: number
     description: Initial contact of the injured foot, in the pose file's time (s); empty to detect.
     minimum: 0
+  contact_end_s:
+    type: number
+    description: End of the injured foot's first contact, in the pose file's time (s); empty to detect.
+    minimum: 0
+  cop_method:
+    type: string
+    description: Centre-of-pressure method of this case; empty takes config grf.cop_method.
+    enum: [foot_point, angular_momentum]
+  paper_reference:
+    type: string
+    description: The reference paper's case (Table 1) this case corresponds to, for side-by-side values.
+    enum: [L1, L2, L3]
   window_start_s:
     type: number
     description: Start of the analysis window in the pose file's time (s); empty for the whole track.

@@ -111,3 +111,55 @@ properties:
         exclusiveMinimum: 0
         maximum: 0.1
         default: 0.02
+  grf:
+    type: object
+    description: Ground reaction force, contact phases and centre of pressure.
+    additionalProperties: false
+    default: {}
+    properties:
+      height_threshold_m:
+        type: number
+        description: A sole point within this height of the ground can be in contact (m).
+        exclusiveMinimum: 0
+        default: 0.06
+      speed_threshold_m_s:
+        type: number
+        description: A sole point slower than this can be in contact (m/s).
+        exclusiveMinimum: 0
+        default: 1.0
+      min_contact_s:
+        type: number
+        description: Shorter detected contacts are dropped (s).
+        minimum: 0
+        default: 0.03
+      min_gap_s:
+        type: number
+        description: Shorter gaps between detected contacts are filled (s).
+        minimum: 0
+        default: 0.02
+      ground_height_m:
+        type: ["number", "null"]
+        description: Height of the ground (m); null takes the lowest sole point of the trial.
+        default: null
+      cop_method:
+        type: string
+        description: Default centre-of-pressure method; a case can choose its own.
+        enum: [foot_point, angular_momentum]
+        default: foot_point
+      cop_start_fraction:
+        type: number
+        description: foot_point method, COP at contact start along heel (0) to toe (1).
+        minimum: 0
+        maximum: 1
+        default: 0.0
+      cop_end_fraction:
+        type: number
+        description: foot_point method, COP at contact end along heel (0) to toe (1).
+        minimum: 0
+        maximum: 1
+        default: 1.0
+      min_vertical_force_bw:
+        type: number
+        description: angular_momentum method, below this vertical force (body weights) fall back to foot_point.
+        minimum: 0
+        default: 0.1

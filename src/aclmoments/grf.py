@@ -1,0 +1,469 @@
+"""Ground reaction force and centre of pressure from whole-body kinematics (Newton's second law).
+
+Total force
+    ``F = M (a_G - g)`` with the whole-body COM acceleration ``a_G`` and ``g = (0, 0, -9.81)``
+    m/s^2. In flight the same expression is the kinematic error (a perfect flight phase gives
+    zero); it is reported by :func:`flight_check`, and the force applied in flight is zero.
+
+Contact phases
+    Per foot, from its four sole points (heel, toe, medial and lateral forefoot): the foot is in
+    contact where at least one of them is both within ``height_threshold_m`` of the ground and
+    slower than ``speed_threshold_m_s`` (a heel strike touches with the heel, a push-off ends
+    on the toe); contact intervals shorter than ``min_contact_s`` are dropped, gaps shorter than
+    ``min_gap_s`` filled. The ground height is ``ground_height_m`` or, when not given, the
+    lowest sole point of either foot over the trial. For the injured foot, a given initial
+    contact (IC) time starts its first contact and a given end time ends it (else the end is
+    detected, or the end of the track). IC is the start of the injured foot's first contact.
+
+Double support
+    When both feet are on the ground the total force is shared by a linear transfer: over each
+    double-support interval the share of the foot that was in contact before falls from 1 to 0
+    and the other foot's share rises from 0 to 1 (both shares 0.5 if both feet touched down
+    together). Samples are flagged ``double_support``.
+
+Centre of pressure and free moment (per case)
+    The COP lies at the height of the contact's ground: the lowest height the foot's sole
+    reaches during that contact interval.
+    ``foot_point``: the COP moves from a point of the heel-to-toe line at
+    ``cop_start_fraction`` to one at ``cop_end_fraction`` (0 = heel, 1 = toe), linearly in time
+    over each contact interval; no free moment.
+    ``angular_momentum``: in single support the COP on the ground plane and the free moment
+    solve ``dH_G/dt = (r_cop - r_G) x F + T e_z`` (three equations, three unknowns); when the
+    vertical force is below ``min_vertical_force_bw`` body weights the method falls back to
+    ``foot_point`` (flag ``cop_fallback``). The COP is then kept inside the foot's support
+    region (the quadrilateral of its sole points projected on the ground): outside it is moved
+    to the nearest point of the region (flag ``cop_bound_active``) and the free moment is
+    recomputed with the moved COP. Double support uses ``foot_point`` for each foot.
+
+Heading frame
+    Vertical is world z; anterior the horizontal COM velocity direction at IC (the mean
+    horizontal COM velocity when the case has no IC); medial points from the injured foot
+    toward the midline: ``e_z x anterior`` (the body's left) for a right injured leg, its
+    opposite for a left one.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from .loads import SIDES, FootLoads
+
+G_M_S2 = 9.81
+GRAVITY = np.array([0.0, 0.0, -G_M_S2])
+SOLE_POINTS = ("heel", "forefoot_medial", "toe", "forefoot_lateral")  # polygon order
+
+
+@dataclass(frozen=True)
+class GrfSettings:
+    """Contact detection and COP settings (see the module docstring and config/README.md)."""
+
+    height_threshold_m: float = 0.06
+    speed_threshold_m_s: float = 1.0
+    min_contact_s: float = 0.03
+    min_gap_s: float = 0.02
+    ground_height_m: float | None = None
+    cop_method: str = "foot_point"
+    cop_start_fraction: float = 0.0
+    cop_end_fraction: float = 1.0
+    min_vertical_force_bw: float = 0.1
+
+
+# --------------------------------------------------------------------------------------------
+# Contact phases
+# --------------------------------------------------------------------------------------------
+
+
+def intervals(mask: np.ndarray) -> list[tuple[int, int]]:
+    """Runs of True as (start, stop) index pairs, stop exclusive."""
+    padded = np.concatenate([[False], np.asarray(mask, bool), [False]])
+    edges = np.flatnonzero(np.diff(padded.astype(int)))
+    return list(zip(edges[::2].tolist(), edges[1::2].tolist(), strict=True))
+
+
+def clean_mask(mask: np.ndarray, dt_s: float, min_on_s: float, min_off_s: float) -> np.ndarray:
+    """Fill gaps shorter than ``min_off_s``, then drop runs shorter than ``min_on_s``."""
+    out = np.asarray(mask, bool).copy()
+    for start, stop in intervals(~out):
+        if start > 0 and stop < len(out) and (stop - start) * dt_s < min_off_s:
+            out[start:stop] = True
+    for start, stop in intervals(out):
+        if (stop - start) * dt_s < min_on_s:
+            out[start:stop] = False
+    return out
+
+
+def detect_contact(
+    heights_m: np.ndarray,
+    speeds_m_s: np.ndarray,
+    ground_m: float,
+    dt_s: float,
+    settings: GrfSettings,
+) -> np.ndarray:
+    """Contact of one foot: some sole point is both near the ground and slow.
+
+    ``heights_m`` and ``speeds_m_s`` (P, N): height and speed of each of the P sole points.
+    """
+    near = (np.asarray(heights_m) - ground_m) < settings.height_threshold_m
+    slow = np.asarray(speeds_m_s) < settings.speed_threshold_m_s
+    return clean_mask(np.any(near & slow, axis=0), dt_s, settings.min_contact_s, settings.min_gap_s)
+
+
+def contact_phases(
+    time_s: np.ndarray,
+    sole: dict[str, dict[str, np.ndarray]],
+    injured_side: str,
+    settings: GrfSettings,
+    ic_time_s: float | None = None,
+    contact_end_s: float | None = None,
+) -> tuple[dict[str, np.ndarray], dict]:
+    """Contact masks of both feet and what decided them.
+
+    ``sole[side][point]`` (N, 3): world positions of the sole points over time.
+    """
+    dt = float(np.median(np.diff(time_s)))
+    heights = {s: np.stack([sole[s][p][:, 2] for p in SOLE_POINTS]) for s in SIDES}
+    speeds = {
+        s: np.stack(
+            [np.linalg.norm(np.gradient(sole[s][p], dt, axis=0), axis=1) for p in SOLE_POINTS]
+        )
+        for s in SIDES
+    }
+    ground = (
+        settings.ground_height_m
+        if settings.ground_height_m is not None
+        else float(min(heights[s].min() for s in SIDES))
+    )
+    contact = {s: detect_contact(heights[s], speeds[s], ground, dt, settings) for s in SIDES}
+    info = {
+        "ground_height_m": ground,
+        "ground_height_source": "config"
+        if settings.ground_height_m is not None
+        else "lowest sole point",
+    }
+    if ic_time_s is not None:
+        contact[injured_side] = _contact_from_ic(
+            time_s, contact[injured_side], ic_time_s, contact_end_s, dt
+        )
+        info["ic_source"] = "cases sheet"
+        info["contact_end_source"] = "cases sheet" if contact_end_s is not None else "detected"
+    runs = intervals(contact[injured_side])
+    if ic_time_s is None:
+        info["ic_source"] = "detected" if runs else "none: the injured foot never touches"
+    info["ic_time_s"] = (
+        float(ic_time_s) if ic_time_s is not None else float(time_s[runs[0][0]]) if runs else None
+    )
+    info["ic_index"] = (
+        int(np.searchsorted(time_s, info["ic_time_s"] - 1e-9))
+        if info["ic_time_s"] is not None
+        else None
+    )
+    info["contact_intervals_s"] = {
+        s: [[float(time_s[a]), float(time_s[b - 1])] for a, b in intervals(contact[s])]
+        for s in SIDES
+    }
+    return contact, info
+
+
+def _contact_from_ic(
+    time_s: np.ndarray,
+    detected: np.ndarray,
+    ic_time_s: float,
+    contact_end_s: float | None,
+    dt: float,
+) -> np.ndarray:
+    """The injured foot's contact with a given IC: from IC to the given end, or to the end of
+    the detected contact that overlaps the first 100 ms after IC. Detected contact just before
+    IC that runs into it is replaced by the given IC."""
+    i0 = int(np.searchsorted(time_s, ic_time_s - 1e-9))
+    if contact_end_s is not None:
+        i1 = int(np.searchsorted(time_s, contact_end_s + 1e-9))
+    else:
+        window = int(np.searchsorted(time_s, ic_time_s + 0.1))
+        runs = [(a, b) for a, b in intervals(detected) if b > i0 and a < window]
+        if not runs:
+            raise ValueError(
+                f"initial contact is given at {ic_time_s} s but no foot contact is detected in "
+                "the 100 ms after it; give contact_end_s in the cases sheet or check the "
+                "contact thresholds"
+            )
+        i1 = runs[0][1]
+    out = detected.copy()
+    for a, b in intervals(detected):
+        if a < i0 <= b:  # a detected run leading into IC
+            out[a:i0] = False
+    out[i0:i1] = True
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# Forces
+# --------------------------------------------------------------------------------------------
+
+
+def total_grf(mass_kg: float, com_acc_m_s2: np.ndarray) -> np.ndarray:
+    """``M (a_G - g)`` (N, 3), newtons, world frame."""
+    return mass_kg * (np.asarray(com_acc_m_s2, float) - GRAVITY)
+
+
+def share_forces(total_N: np.ndarray, contact: dict[str, np.ndarray]) -> tuple[dict, np.ndarray]:
+    """Per-foot forces and the double-support flag (linear transfer, see module doc)."""
+    both = contact["left"] & contact["right"]
+    share = {s: contact[s].astype(float) for s in SIDES}
+    for start, stop in intervals(both):
+        n = stop - start
+        before = {s: start > 0 and contact[s][start - 1] for s in SIDES}
+        if before["left"] == before["right"]:
+            ramp_left = np.full(n, 0.5)
+        else:
+            falling = np.linspace(1.0, 0.0, n + 2)[1:-1]
+            ramp_left = falling if before["left"] else 1.0 - falling
+        share["left"][start:stop] = ramp_left
+        share["right"][start:stop] = 1.0 - ramp_left
+    forces = {s: total_N * share[s][:, None] for s in SIDES}
+    return forces, both
+
+
+def contact_ground_heights(contact: np.ndarray, lowest_m: np.ndarray) -> np.ndarray:
+    """Ground height (N,) under a foot: per contact interval, the lowest height its sole
+    reaches during that interval (0 outside contact). Pose data often place the floor at
+    slightly different heights from step to step; this keeps each COP at its own foot."""
+    out = np.zeros(len(contact))
+    for start, stop in intervals(contact):
+        out[start:stop] = float(np.min(lowest_m[start:stop]))
+    return out
+
+
+def cop_foot_point(
+    time_s: np.ndarray,
+    contact: np.ndarray,
+    heel: np.ndarray,
+    toe: np.ndarray,
+    ground_m: np.ndarray,
+    start_fraction: float,
+    end_fraction: float,
+) -> np.ndarray:
+    """COP (N, 3) moving along the heel-toe line over each contact interval, at the height
+    ``ground_m`` (N,) of that contact's ground."""
+    cop = np.zeros((len(time_s), 3))
+    for start, stop in intervals(contact):
+        span = max(time_s[stop - 1] - time_s[start], 1e-12)
+        s = (time_s[start:stop] - time_s[start]) / span
+        frac = start_fraction + (end_fraction - start_fraction) * s
+        cop[start:stop] = heel[start:stop] + frac[:, None] * (toe[start:stop] - heel[start:stop])
+    cop[:, 2] = np.where(contact, ground_m, 0.0)
+    return cop
+
+
+def cop_angular_momentum(
+    force_N: np.ndarray, hdot_Nm: np.ndarray, com_m: np.ndarray, ground_m: float | np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """COP on the plane z = ground and free moment from ``dH_G/dt = (p - G) x F + T e_z``.
+
+    All (N, 3) world, ``ground_m`` scalar or (N,); returns cop (N, 3) and free moment (N,).
+    Requires F_z != 0.
+    """
+    f = np.asarray(force_N, float)
+    dz = ground_m - com_m[:, 2]
+    dy = (hdot_Nm[:, 0] + dz * f[:, 1]) / f[:, 2]
+    dx = (dz * f[:, 0] - hdot_Nm[:, 1]) / f[:, 2]
+    cop = np.stack([com_m[:, 0] + dx, com_m[:, 1] + dy, dz + com_m[:, 2]], axis=1)
+    free = hdot_Nm[:, 2] - (dx * f[:, 1] - dy * f[:, 0])
+    return cop, free
+
+
+def _nearest_in_polygon(point: np.ndarray, polygon: np.ndarray) -> tuple[np.ndarray, bool]:
+    """The point itself if inside the convex polygon (K, 2), else the nearest boundary point."""
+    k = len(polygon)
+    edges = np.roll(polygon, -1, axis=0) - polygon
+    rel = point - polygon
+    cross = edges[:, 0] * rel[:, 1] - edges[:, 1] * rel[:, 0]
+    if np.all(cross >= 0) or np.all(cross <= 0):
+        return point, False
+    best, best_d = point, np.inf
+    for i in range(k):
+        e = edges[i]
+        t = np.clip(np.dot(rel[i], e) / max(np.dot(e, e), 1e-300), 0.0, 1.0)
+        candidate = polygon[i] + t * e
+        d = np.linalg.norm(point - candidate)
+        if d < best_d:
+            best, best_d = candidate, d
+    return best, True
+
+
+def clamp_to_support(
+    cop: np.ndarray, polygons: np.ndarray, mask: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Keep the COP (N, 3) inside the support polygons (N, K, 2) where ``mask``; flags (N,)."""
+    out = cop.copy()
+    active = np.zeros(len(cop), bool)
+    for i in np.flatnonzero(mask):
+        out[i, :2], active[i] = _nearest_in_polygon(cop[i, :2], polygons[i])
+    return out, active
+
+
+def heading_frame(
+    com_vel_m_s: np.ndarray, ic_index: int | None, injured_side: str
+) -> tuple[np.ndarray, np.ndarray, str]:
+    """Unit anterior and medial vectors (3,) of the heading frame, and how anterior was set."""
+    horizontal = com_vel_m_s[:, :2]
+    if ic_index is not None:
+        v, source = horizontal[ic_index], "COM velocity at IC"
+    else:
+        v, source = horizontal.mean(axis=0), "mean COM velocity (no IC)"
+    if np.linalg.norm(v) < 1e-6:
+        v, source = np.array([1.0, 0.0]), "world x (the COM does not move horizontally)"
+    anterior = np.array([*(v / np.linalg.norm(v)), 0.0])
+    left = np.cross([0.0, 0.0, 1.0], anterior)
+    medial = left if injured_side == "right" else -left
+    return anterior, medial, source
+
+
+def flight_check(
+    flight: np.ndarray,
+    com_acc_m_s2: np.ndarray,
+    mass_kg: float,
+    dt_s: float,
+    margin_s: float = 0.03,
+) -> dict:
+    """Kinematic error in flight: mean and RMS of ``a_G - g`` and the implied force.
+
+    Also the mean vertical COM acceleration in the flight core, ``margin_s`` away from every
+    contact, where the smoothing of the landing and take-off transients matters least.
+    """
+    if not flight.any():
+        return {"flight_samples": 0}
+    err = com_acc_m_s2[flight] - GRAVITY
+    bw = mass_kg * G_M_S2
+    mean = err.mean(axis=0)
+    rms = float(np.sqrt(np.mean(np.sum(err**2, axis=1))))
+    margin = int(round(margin_s / dt_s))
+    core = flight.copy()
+    for start, stop in intervals(flight):
+        core[start : min(start + margin, stop)] = False
+        core[max(stop - margin, start) : stop] = False
+    core_mean = float(com_acc_m_s2[core, 2].mean()) if core.any() else float("nan")
+    return {
+        "flight_samples": int(flight.sum()),
+        "flight_core_samples": int(core.sum()),
+        "flight_core_mean_com_acc_z_m_s2": core_mean,
+        "flight_mean_error_x_m_s2": float(mean[0]),
+        "flight_mean_error_y_m_s2": float(mean[1]),
+        "flight_mean_error_z_m_s2": float(mean[2]),
+        "flight_mean_com_acc_z_m_s2": float(com_acc_m_s2[flight, 2].mean()),
+        "flight_rms_error_m_s2": rms,
+        "flight_rms_force_N": mass_kg * rms,
+        "flight_rms_force_BW": mass_kg * rms / bw,
+    }
+
+
+# --------------------------------------------------------------------------------------------
+# The stage
+# --------------------------------------------------------------------------------------------
+
+
+def compute_grf(
+    time_s: np.ndarray,
+    com: pd.DataFrame,
+    sole: dict[str, dict[str, np.ndarray]],
+    mass_kg: float,
+    injured_side: str,
+    settings: GrfSettings,
+    ic_time_s: float | None = None,
+    contact_end_s: float | None = None,
+) -> tuple[pd.DataFrame, dict]:
+    """The grf.parquet table and a dict of diagnostics.
+
+    ``com``: com.parquet on the same ``time_s``; ``sole[side][point]`` (N, 3) world positions
+    of the sole points heel, toe, forefoot_medial, forefoot_lateral.
+    """
+    if settings.cop_method not in ("foot_point", "angular_momentum"):
+        raise ValueError(f"unknown COP method {settings.cop_method!r}")
+    contact, info = contact_phases(time_s, sole, injured_side, settings, ic_time_s, contact_end_s)
+    acc = com[[f"com_{a}_m_s2" for a in "xyz"]].to_numpy(float)
+    pos = com[[f"com_{a}_m" for a in "xyz"]].to_numpy(float)
+    vel = com[[f"com_{a}_m_s" for a in "xyz"]].to_numpy(float)
+    hdot = com[[f"angular_momentum_rate_{a}_Nm" for a in "xyz"]].to_numpy(float)
+    total = total_grf(mass_kg, acc)
+    forces, double = share_forces(total, contact)
+    flight = ~(contact["left"] | contact["right"])
+    lowest = {s: np.min(np.stack([sole[s][p][:, 2] for p in SOLE_POINTS]), axis=0) for s in SIDES}
+    floor = {s: contact_ground_heights(contact[s], lowest[s]) for s in SIDES}
+    cop = {
+        s: cop_foot_point(
+            time_s,
+            contact[s],
+            sole[s]["heel"],
+            sole[s]["toe"],
+            floor[s],
+            settings.cop_start_fraction,
+            settings.cop_end_fraction,
+        )
+        for s in SIDES
+    }
+    free = {s: np.zeros(len(time_s)) for s in SIDES}
+    bound = np.zeros(len(time_s), bool)
+    fallback = np.zeros(len(time_s), bool)
+    if settings.cop_method == "angular_momentum":
+        bw = mass_kg * G_M_S2
+        for s in SIDES:
+            single = contact[s] & ~double
+            ok = single & (forces[s][:, 2] > settings.min_vertical_force_bw * bw)
+            fallback |= single & ~ok
+            if not ok.any():
+                continue
+            p, t_free = cop_angular_momentum(forces[s][ok], hdot[ok], pos[ok], floor[s][ok])
+            polygons = np.stack([sole[s][name][ok][:, :2] for name in SOLE_POINTS], axis=1)
+            p_clamped, active = clamp_to_support(p, polygons, np.ones(len(p), bool))
+            # Free moment with the (possibly moved) COP: the vertical moment balance.
+            r = p_clamped - pos[ok]
+            t_free = hdot[ok, 2] - (r[:, 0] * forces[s][ok, 1] - r[:, 1] * forces[s][ok, 0])
+            cop[s][ok] = p_clamped
+            free[s][ok] = t_free
+            bound[np.flatnonzero(ok)[active]] = True
+    for s in SIDES:  # no load without contact
+        forces[s][~contact[s]] = 0.0
+    loads = FootLoads(np.asarray(time_s, float), forces, cop, free, contact)
+    table = loads.to_table()
+    total_applied = forces["left"] + forces["right"]
+    for k, a in enumerate("xyz"):
+        table[f"grf_{a}_N"] = total_applied[:, k]
+    inj = injured_side
+    for k, a in enumerate("xyz"):
+        table[f"cop_{a}_m"] = cop[inj][:, k]
+    table["free_moment_Nm"] = free[inj]
+    anterior, medial, heading_source = heading_frame(vel, info["ic_index"], injured_side)
+    table["grf_vertical_N"] = forces[inj][:, 2]
+    table["grf_ap_N"] = forces[inj] @ anterior
+    table["grf_ml_N"] = forces[inj] @ medial
+    bw = mass_kg * G_M_S2
+    for name in ("grf_vertical", "grf_ap", "grf_ml", "grf_x", "grf_y", "grf_z"):
+        table[f"{name}_BW"] = table[f"{name}_N"] / bw
+    table["newton_grf_z_N"] = total[:, 2]
+    table["time_from_ic_s"] = (
+        (time_s - info["ic_time_s"])
+        if info["ic_time_s"] is not None
+        else np.full(len(time_s), np.nan)
+    )
+    table["double_support"] = double
+    table["flight"] = flight
+    table["cop_bound_active"] = bound
+    table["cop_fallback"] = fallback
+    if info["ic_time_s"] is None:
+        table = table.drop(columns="time_from_ic_s")
+    info.update(flight_check(flight, acc, mass_kg, float(np.median(np.diff(time_s)))))
+    info.update(
+        {
+            "heading_anterior": anterior.tolist(),
+            "heading_medial": medial.tolist(),
+            "heading_source": heading_source,
+            "double_support_samples": int(double.sum()),
+            "cop_bound_active_samples": int(bound.sum()),
+            "cop_fallback_samples": int(fallback.sum()),
+            "negative_vertical_in_contact_samples": int(np.sum((total[:, 2] < 0) & ~flight)),
+            "cop_method": settings.cop_method,
+        }
+    )
+    return table, info
