@@ -14,6 +14,7 @@ include: "workflow/rules/pose.smk"
 include: "workflow/rules/kinematics.smk"
 include: "workflow/rules/body.smk"
 include: "workflow/rules/grf.smk"
+include: "workflow/rules/newton_euler.smk"
 
 
 rule all:

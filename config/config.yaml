@@ -44,3 +44,6 @@ grf:
   cop_start_fraction: 0.0    # foot_point: COP at contact start, heel (0) to toe (1)
   cop_end_fraction: 1.0      # foot_point: COP at contact end
   min_vertical_force_bw: 0.1 # angular_momentum: fall back to foot_point below this force (BW)
+
+newton_euler:
+  engine_tolerance: 1.0e-6   # Pinocchio vs MuJoCo joint moments: relative, and N m

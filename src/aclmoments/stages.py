@@ -12,12 +12,18 @@ import math
 import tempfile
 from pathlib import Path
 
+import numpy as np
+import pandas as pd
+
 from . import bodymodel, engines
+from . import conventions as cv
+from . import inverse_dynamics as idyn
 from .bvh import read_bvh
 from .com import com_kinematics, state_arrays
 from .grf import SOLE_POINTS, GrfSettings, compute_grf
 from .io import read_table, write_table, write_text_atomic
 from .kinematics import SmoothingSettings, compute_kinematics
+from .loads import FootLoads
 from .pose import import_bvh, load_preset, read_angle_csv
 
 log = logging.getLogger(__name__)
@@ -344,3 +350,92 @@ def grf_case(
         extra={"diagnostics": info, "case": case_summary(case), "body_mass_kg": mass},
     )
     return info
+
+
+def residual_summary(table: pd.DataFrame, grf: pd.DataFrame, com_height_m: float) -> dict:
+    """Peak and RMS of the root residual wrench over contact, with thresholds flagged.
+
+    Thresholds after Hicks et al. (2015, J Biomech Eng 137:020905): residual force below 5 %
+    of the peak external force, residual moment below 1 % of COM height times that force.
+    """
+    contact = (grf["left_contact"] | grf["right_contact"]).to_numpy(bool)
+    peak_grf = float(np.max(np.linalg.norm(grf[[f"grf_{a}_N" for a in "xyz"]].to_numpy(), axis=1)))
+    out = {
+        "peak_grf_N": peak_grf,
+        "contact_samples": int(contact.sum()),
+        "force_threshold_N": 0.05 * peak_grf,
+        "moment_threshold_Nm": 0.01 * com_height_m * peak_grf,
+    }
+    for kind, unit, limit in (
+        ("f", "N", out["force_threshold_N"]),
+        ("m", "Nm", out["moment_threshold_Nm"]),
+    ):
+        values = table[[f"residual_{kind}{a}_{unit}" for a in "xyz"]].to_numpy()[contact]
+        norm = np.linalg.norm(values, axis=1) if len(values) else np.zeros(1)
+        out[f"residual_{kind}_peak_{unit}"] = float(norm.max())
+        out[f"residual_{kind}_rms_{unit}"] = float(np.sqrt(np.mean(norm**2)))
+        out[f"residual_{kind}_peak_exceeds_threshold"] = bool(norm.max() > limit)
+    return out
+
+
+def newton_euler_case(
+    model_path: str | Path,
+    kinematics_path: str | Path,
+    grf_path: str | Path,
+    com_path: str | Path,
+    out_path: str | Path,
+    *,
+    case: dict,
+    tolerance: float = 1e-6,
+) -> dict:
+    """Joint moments by inverse dynamics (Pinocchio RNEA, checked against MuJoCo's
+    mj_inverse) and the root residual wrench into ``newton_euler.parquet``.
+
+    Raises RuntimeError if the two engines differ by more than ``tolerance`` relative (and
+    absolute, in N m).
+    """
+    kin, kin_meta = read_table(kinematics_path)
+    grf, _ = read_table(grf_path)
+    com, _ = read_table(com_path)
+    loads = FootLoads.from_table(grf)
+    mj, pm = engines.load_mujoco(model_path), engines.load_pinocchio(model_path)
+    cmap = engines.coordinate_map(mj, pm)
+    body_joint = engines.pinocchio_body_joints(mj, pm)
+    q, v, a = state_arrays(kin)
+    tau = idyn.pinocchio_inverse_dynamics(pm, cmap, body_joint, q, v, a, loads)
+    tau_mj = idyn.mujoco_inverse_dynamics(mj, cmap, q, v, a, loads)
+    diff = np.abs(tau - tau_mj)
+    scale = float(max(np.abs(tau).max(), np.abs(tau_mj).max()))
+    agreement = {
+        "max_abs_Nm": float(diff.max()),
+        "max_tau_Nm": scale,
+        "max_rel": float(diff.max() / scale),
+        "worst_coordinate": cmap.names[int(np.argmax(diff.max(axis=0)))],
+    }
+    log.info("case %s: Pinocchio vs MuJoCo inverse dynamics: %s", case["case_id"], agreement)
+    if agreement["max_abs_Nm"] > tolerance and agreement["max_rel"] > tolerance:
+        raise RuntimeError(f"case {case['case_id']}: the engines disagree: {agreement}")
+    out = {"time_s": kin["time_s"].to_numpy()}
+    for k, name in enumerate(cv.COORDINATES):
+        if name not in cv.ROOT_TRANSLATIONS and not name.startswith("pelvis_"):
+            out[f"{name}_Nm"] = tau[:, k]
+    force, moment = idyn.root_residual_wrench(q, tau)
+    for k, ax in enumerate("xyz"):
+        out[f"residual_f{ax}_N"] = force[:, k]
+    for k, ax in enumerate("xyz"):
+        out[f"residual_m{ax}_Nm"] = moment[:, k]
+    table = pd.DataFrame(out)
+    residuals = residual_summary(table, grf, float(com["com_z_m"].mean()))
+    log.info("case %s: root residuals over contact: %s", case["case_id"], residuals)
+    write_table(
+        table,
+        out_path,
+        case_id=case["case_id"],
+        stage="newton_euler",
+        frame=kin_meta.get("frame", WORLD_FRAME)
+        + "; joint moments: generalised forces of the hinges, proximal on distal; "
+        "residual: world frame, moment about the pelvis origin",
+        params={"tolerance": tolerance},
+        extra={"engine_agreement": agreement, "residuals": residuals, "case": case_summary(case)},
+    )
+    return {"engine_agreement": agreement, "residuals": residuals}

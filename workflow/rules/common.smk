@@ -58,6 +58,11 @@ def all_outputs(wildcards):
             f"results/figures/{case}/stick_figure.png",
             f"results/{case}/grf.parquet",
             f"results/figures/{case}/grf.png",
+            f"results/{case}/newton_euler.parquet",
         ]
-    outputs += ["results/tables/kinematics_summary.md", "results/tables/grf_quality.md"]
+    outputs += [
+        "results/tables/kinematics_summary.md",
+        "results/tables/grf_quality.md",
+        "results/tables/residuals.md",
+    ]
     return outputs

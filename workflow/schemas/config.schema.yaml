@@ -163,3 +163,14 @@ properties:
         description: angular_momentum method, below this vertical force (body weights) fall back to foot_point.
         minimum: 0
         default: 0.1
+  newton_euler:
+    type: object
+    description: Inverse-dynamics cross-check.
+    additionalProperties: false
+    default: {}
+    properties:
+      engine_tolerance:
+        type: number
+        description: Largest allowed difference between Pinocchio and MuJoCo joint moments (relative, and N m).
+        exclusiveMinimum: 0
+        default: 1.0e-6

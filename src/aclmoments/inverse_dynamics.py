@@ -1,0 +1,390 @@
+"""Inverse dynamics of the whole-body model with the foot loads, in both engines.
+
+Every function takes the motion as ``q, v, a`` (N, n) in the named order of a
+:class:`~aclmoments.engines.CoordinateMap` (:data:`aclmoments.conventions.COORDINATES` for the
+body model) and the loads as :class:`~aclmoments.loads.FootLoads` on the same N samples (or
+None: no load). A foot's load is applied to the body ``foot_bodies[side]`` at the samples where
+``loads.contact[side]`` is True; elsewhere it is ignored (NaN is allowed there).
+
+Generalised forces ``tau`` (N, n), named order, are those the joints must exert for the motion
+under gravity and the foot loads: N m for the hinges, N for the slides. For a joint hinge this
+is the moment of the proximal segment on the distal one about the hinge's axis, positive when
+it acts to increase the coordinate (:mod:`aclmoments.conventions`). For the root (the first six
+coordinates) it is the residual: what would have to act on the pelvis from outside for the
+motion, the model and the loads to be consistent (:func:`root_residual_wrench`).
+
+The three hinges of one joint share its centre and form a non-orthogonal (Cardan) chain, so
+the generalised force of hinge i is the joint moment (a vector, about the joint centre)
+dotted with the world direction of hinge i's own axis, not a component in an orthogonal frame.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from types import MappingProxyType
+
+import mujoco
+import numpy as np
+import pinocchio as pin
+
+from . import conventions as cv
+from .engines import CoordinateMap
+from .loads import FootLoads
+
+#: Side -> body carrying that foot's load.
+FOOT_BODIES: Mapping[str, str] = MappingProxyType({"left": "left_foot", "right": "right_foot"})
+
+_EZ = np.array([0.0, 0.0, 1.0])
+
+
+# --------------------------------------------------------------------------------------------
+# Inputs
+# --------------------------------------------------------------------------------------------
+
+
+def _states(q, v, a, n_coordinates: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    q, v, a = (np.atleast_2d(np.asarray(x, float)) for x in (q, v, a))
+    if not q.shape == v.shape == a.shape or q.shape[1] != n_coordinates:
+        raise ValueError(
+            f"q, v, a must all be (N, {n_coordinates}); got {q.shape}, {v.shape}, {a.shape}"
+        )
+    return q, v, a
+
+
+def _foot_wrenches(
+    loads: FootLoads | None, foot_bodies: Mapping[str, str], n: int
+) -> list[tuple[str, np.ndarray, np.ndarray, np.ndarray]]:
+    """(body, force (N, 3), point (N, 3), free moment (N,)) per loaded foot, zero off contact."""
+    if loads is None:
+        return []
+    out = []
+    for side, body in foot_bodies.items():
+        contact = np.asarray(loads.contact[side], bool)
+        if len(contact) != n:
+            raise ValueError(f"loads have {len(contact)} samples, the motion {n}")
+        force = np.where(contact[:, None], np.asarray(loads.force_N[side], float), 0.0)
+        point = np.where(contact[:, None], np.asarray(loads.cop_m[side], float), 0.0)
+        free = np.where(contact, np.asarray(loads.free_moment_Nm[side], float), 0.0)
+        if not (np.isfinite(force).all() and np.isfinite(point).all() and np.isfinite(free).all()):
+            raise ValueError(f"non-finite {side} foot load at samples in contact")
+        if contact.any():
+            out.append((body, force, point, free))
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# Pinocchio
+# --------------------------------------------------------------------------------------------
+
+
+def pinocchio_inverse_dynamics(
+    pm: pin.Model,
+    cmap: CoordinateMap,
+    body_joint: Mapping[str, int],
+    q: np.ndarray,
+    v: np.ndarray,
+    a: np.ndarray,
+    loads: FootLoads | None,
+    foot_bodies: Mapping[str, str] = FOOT_BODIES,
+) -> np.ndarray:
+    """Generalised forces (N, n), named order, by Pinocchio's RNEA with the foot loads.
+
+    ``body_joint`` maps body name -> Pinocchio joint index
+    (:func:`aclmoments.engines.pinocchio_body_joints`). A foot's load (force F at the centre of
+    pressure p, free moment T about world z) enters ``rnea`` as an external spatial force on
+    the foot's joint, in the joint's local frame at the joint origin o: the world-axes wrench
+    ``(F, (p - o) x F + T e_z)`` rotated by ``R^T`` (the same as ``oMi.actInv`` of the wrench
+    at the world origin, without the round trip through the possibly distant world origin).
+    External forces act on the bodies, so ``tau = M a + b - sum J^T f_ext``.
+    """
+    q, v, a = _states(q, v, a, len(cmap.names))
+    n = len(q)
+    qp, vp, ap = cmap.to_pinocchio(q), cmap.to_pinocchio(v), cmap.to_pinocchio(a)
+    feet = [(body_joint[body], f, p, t) for body, f, p, t in _foot_wrenches(loads, foot_bodies, n)]
+    data = pm.createData()
+    fext = pin.StdVec_Force()
+    for _ in range(pm.njoints):
+        fext.append(pin.Force.Zero())
+    out = np.empty((n, len(cmap.names)))
+    for k in range(n):
+        if not feet:
+            out[k] = cmap.from_pinocchio(pin.rnea(pm, data, qp[k], vp[k], ap[k]))
+            continue
+        pin.forwardKinematics(pm, data, qp[k])
+        local = {}
+        for joint, force, point, free in feet:
+            placement = data.oMi[joint]
+            rot_t = placement.rotation.T
+            moment = np.cross(point[k] - placement.translation, force[k]) + free[k] * _EZ
+            local[joint] = local.get(joint, np.zeros(6)) + np.concatenate(
+                [rot_t @ force[k], rot_t @ moment]
+            )
+        for j in range(pm.njoints):
+            fext[j] = pin.Force(local[j]) if j in local else pin.Force.Zero()
+        out[k] = cmap.from_pinocchio(pin.rnea(pm, data, qp[k], vp[k], ap[k], fext))
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# MuJoCo
+# --------------------------------------------------------------------------------------------
+
+
+def mujoco_inverse_dynamics(
+    mj: mujoco.MjModel,
+    cmap: CoordinateMap,
+    q: np.ndarray,
+    v: np.ndarray,
+    a: np.ndarray,
+    loads: FootLoads | None,
+    foot_bodies: Mapping[str, str] = FOOT_BODIES,
+) -> np.ndarray:
+    """Generalised forces (N, n), named order, by MuJoCo's ``mj_inverse`` with the foot loads.
+
+    The loads are put in ``data.xfrc_applied`` of the foot bodies, which acts at the body's
+    centre of mass ``xipos``: force F, torque ``(p - xipos) x F + T e_z``. ``mj_inverse`` does
+    not subtract them: ``qfrc_inverse`` is the net generalised force the motion needs,
+    ``M qacc + qfrc_bias - qfrc_passive - J^T efc_force``, documented (mjdata.h) to equal
+    ``qfrc_applied + J^T xfrc_applied + qfrc_actuator``. So the external generalised force
+    ``J^T xfrc_applied`` is formed here with ``mj_applyFT`` at ``xipos`` (what MuJoCo's forward
+    dynamics does with xfrc_applied) and subtracted: ``tau = qfrc_inverse - J^T xfrc_applied``.
+    The analysis model has no contacts, constraints, springs or dampers, so this is the joint
+    torque.
+    """
+    q, v, a = _states(q, v, a, len(cmap.names))
+    n = len(q)
+    feet = [
+        (int(mj.body(body).id), f, p, t) for body, f, p, t in _foot_wrenches(loads, foot_bodies, n)
+    ]
+    bodies = sorted({body for body, *_ in feet})
+    data = mujoco.MjData(mj)
+    external = np.zeros(mj.nv)
+    out = np.empty((n, len(cmap.names)))
+    for k in range(n):
+        data.qpos[:] = cmap.to_mujoco(q[k])
+        data.qvel[:] = cmap.to_mujoco(v[k])
+        data.qacc[:] = cmap.to_mujoco(a[k])
+        data.xfrc_applied[:] = 0.0
+        mujoco.mj_inverse(mj, data)
+        external[:] = 0.0
+        for body, force, point, free in feet:
+            torque = np.cross(point[k] - data.xipos[body], force[k]) + free[k] * _EZ
+            data.xfrc_applied[body] += np.concatenate([force[k], torque])
+        for body in bodies:
+            wrench = data.xfrc_applied[body].copy()
+            com = data.xipos[body].copy()
+            mujoco.mj_applyFT(mj, data, wrench[:3], wrench[3:], com, body, external)
+        out[k] = cmap.from_mujoco(data.qfrc_inverse - external)
+    return out
+
+
+def compare_id_engines(
+    mj: mujoco.MjModel,
+    pm: pin.Model,
+    cmap: CoordinateMap,
+    body_joint: Mapping[str, int],
+    q: np.ndarray,
+    v: np.ndarray,
+    a: np.ndarray,
+    loads: FootLoads | None,
+    foot_bodies: Mapping[str, str] = FOOT_BODIES,
+) -> dict[str, float | str]:
+    """Largest difference between the two engines' generalised forces on the same inputs.
+
+    ``max_abs``: largest absolute difference (N m, or N for the slides) and the coordinate
+    ``worst_coordinate`` where it occurs; ``max_tau``: the largest |tau| of either engine;
+    ``max_rel = max_abs / max_tau``.
+    """
+    tau_mj = mujoco_inverse_dynamics(mj, cmap, q, v, a, loads, foot_bodies)
+    tau_pin = pinocchio_inverse_dynamics(pm, cmap, body_joint, q, v, a, loads, foot_bodies)
+    diff = np.abs(tau_mj - tau_pin)
+    worst = np.unravel_index(int(np.argmax(diff)), diff.shape)
+    scale = max(float(np.abs(tau_mj).max()), float(np.abs(tau_pin).max()), 1e-300)
+    return {
+        "max_abs": float(diff[worst]),
+        "max_tau": scale,
+        "max_rel": float(diff[worst]) / scale,
+        "worst_coordinate": cmap.names[worst[1]],
+    }
+
+
+# --------------------------------------------------------------------------------------------
+# Root residual
+# --------------------------------------------------------------------------------------------
+
+
+def root_hinge_axes(root_angles_rad: np.ndarray) -> np.ndarray:
+    """World directions (..., 3, 3) of the root hinges (rows: rotation, tilt, list).
+
+    With ``R = Rz(rotation) Ry(tilt) Rx(list)`` the axes are ``e_z``, ``Rz e_y`` and
+    ``Rz Ry e_x``.
+    """
+    angles = np.asarray(root_angles_rad, float)
+    rz = cv.elementary_rotation("z", angles[..., 0])
+    ry = cv.elementary_rotation("y", angles[..., 1])
+    u1 = np.broadcast_to(_EZ, angles.shape[:-1] + (3,))
+    u2 = rz[..., :, 1]
+    u3 = (rz @ ry)[..., :, 0]
+    return np.stack([u1, u2, u3], axis=-2)
+
+
+def root_residual_wrench(
+    q: np.ndarray, tau: np.ndarray, names: tuple[str, ...] = cv.COORDINATES
+) -> tuple[np.ndarray, np.ndarray]:
+    """Residual force (N, 3) N and moment (N, 3) N m about the pelvis origin, world frame.
+
+    The wrench that would have to act on the pelvis from outside for the motion to be
+    consistent with the model and the loads, from the root generalised forces of ``tau``:
+    the three slides lie along the world axes, so their generalised forces are the force;
+    the three root hinges pass through the pelvis origin, so the generalised force of hinge i
+    is the moment dotted with its world axis (:func:`root_hinge_axes`), a 3 x 3 system
+    (singular at pelvis tilt +-90 degrees).
+    """
+    q, tau = np.atleast_2d(np.asarray(q, float)), np.atleast_2d(np.asarray(tau, float))
+    slides = [names.index(c) for c in cv.ROOT_TRANSLATIONS]
+    hinges = [names.index(c) for c, _ in cv.ROOT_ROTATIONS]
+    force = tau[:, slides]
+    axes = root_hinge_axes(q[:, hinges])
+    moment = np.linalg.solve(axes, tau[:, hinges][..., None])[..., 0]
+    return force, moment
+
+
+# --------------------------------------------------------------------------------------------
+# Bottom-up Newton-Euler of one leg
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class LegMoments:
+    """Knee and ankle loads of one leg from the foot and shank alone (world frame, SI).
+
+    ``coordinates``: the knee's three then the ankle's three coordinate names;
+    ``generalised`` (N, 6) in that order (N m). ``knee_moment_Nm`` and ``ankle_moment_Nm``
+    (N, 3): moment of the proximal segment on the distal one about the joint centre;
+    ``knee_force_N`` and ``ankle_force_N`` (N, 3): the joint reaction force on the distal one.
+    """
+
+    side: str
+    coordinates: tuple[str, ...]
+    generalised: np.ndarray
+    knee_moment_Nm: np.ndarray
+    ankle_moment_Nm: np.ndarray
+    knee_force_N: np.ndarray
+    ankle_force_N: np.ndarray
+
+
+def cardan_axes_world(joint: str, distal_rotation: np.ndarray, angles: np.ndarray) -> np.ndarray:
+    """World directions (3, 3) of the three hinges of ``joint`` (rows in Cardan order).
+
+    From the distal segment's orientation ``R_dist = R_prox R1 R2 R3`` and the joint's
+    coordinates: axis 3 is ``R_dist a3``, axis 2 is ``R_dist R3^T a2``, axis 1 is
+    ``R_dist R3^T R2^T a1`` (each hinge's axis is fixed in the frame that precedes it).
+    """
+    (_, a1), (_, a2), (_, a3) = cv.JOINT_HINGES[joint]
+    r3 = cv.axis_rotation(a3, angles[2])
+    r2 = cv.axis_rotation(a2, angles[1])
+    frame3 = distal_rotation
+    frame2 = frame3 @ r3.T
+    frame1 = frame2 @ r2.T
+    return np.stack([frame1 @ a1, frame2 @ a2, frame3 @ a3])
+
+
+def _segment_kinematics(pm: pin.Model, data: pin.Data, joint: int):
+    """Origin, rotation, COM, COM acceleration, angular velocity and acceleration (world) and
+    mass, inertia about the COM (world) of the body of ``joint``, after forwardKinematics."""
+    placement = data.oMi[joint]
+    rot = placement.rotation
+    inertia = pm.inertias[joint]
+    lever = inertia.lever
+    vel, acc = data.v[joint], data.a[joint]
+    w = vel.angular
+    com_vel = vel.linear + np.cross(w, lever)
+    com_acc = acc.linear + np.cross(acc.angular, lever) + np.cross(w, com_vel)
+    return {
+        "origin": placement.translation.copy(),
+        "rotation": rot.copy(),
+        "com": placement.translation + rot @ lever,
+        "com_acc": rot @ com_acc,
+        "omega": rot @ w,
+        "alpha": rot @ acc.angular,
+        "mass": float(inertia.mass),
+        "inertia": rot @ inertia.inertia @ rot.T,
+    }
+
+
+def bottom_up_leg_moments(
+    pm: pin.Model,
+    cmap: CoordinateMap,
+    body_joint: Mapping[str, int],
+    q: np.ndarray,
+    v: np.ndarray,
+    a: np.ndarray,
+    loads: FootLoads | None,
+    side: str,
+    foot_bodies: Mapping[str, str] = FOOT_BODIES,
+) -> LegMoments:
+    """Ankle then knee loads of one leg by Newton-Euler from the ground up.
+
+    Only the foot (with its ground load) and the shank enter the balance; their kinematics
+    (COM accelerations, angular velocities and accelerations) come from the full model via
+    Pinocchio's forward kinematics. For a segment of mass m, COM c, COM acceleration a_c and
+    rate of angular momentum ``dH = I alpha + omega x I omega`` about c, the proximal joint at
+    r carries ``F = m (a_c - g) - F_distal`` and
+    ``M = dH + (c - r) x m (a_c - g) - M_distal about r``, where the distal wrench is the
+    ground load for the foot and minus the ankle load for the shank. Generalised forces are
+    the joint moments dotted with the world hinge axes (:func:`cardan_axes_world`).
+    ``loads`` of ``side`` must act on ``foot_bodies[side]``, the leg's foot.
+    """
+    q, v, a = _states(q, v, a, len(cmap.names))
+    n = len(q)
+    foot, shank = f"{side}_foot", f"{side}_shank"
+    knee, ankle = f"{side}_knee", f"{side}_ankle"
+    if foot_bodies.get(side, foot) != foot:
+        raise ValueError(f"the {side} load acts on {foot_bodies[side]!r}, not on {foot!r}")
+    wrench = _foot_wrenches(loads, {side: foot}, n)
+    grf = wrench[0][1:] if wrench else (np.zeros((n, 3)), np.zeros((n, 3)), np.zeros(n))
+    coords = {j: [c for c, _ in cv.JOINT_HINGES[j]] for j in (knee, ankle)}
+    idx = {j: [cmap.names.index(c) for c in coords[j]] for j in (knee, ankle)}
+    qp, vp, ap = cmap.to_pinocchio(q), cmap.to_pinocchio(v), cmap.to_pinocchio(a)
+    gravity = np.asarray(pm.gravity.linear, float)
+    data = pm.createData()
+    gen = np.empty((n, 6))
+    m_knee, m_ankle, f_knee, f_ankle = (np.empty((n, 3)) for _ in range(4))
+    for k in range(n):
+        pin.forwardKinematics(pm, data, qp[k], vp[k], ap[k])
+        f_seg = _segment_kinematics(pm, data, body_joint[foot])
+        s_seg = _segment_kinematics(pm, data, body_joint[shank])
+        force, point, free = grf[0][k], grf[1][k], grf[2][k]
+        # Foot: ankle load (shank on foot) plus the ground load and gravity.
+        r_a = f_seg["origin"]
+        net = f_seg["mass"] * (f_seg["com_acc"] - gravity)
+        dh = f_seg["inertia"] @ f_seg["alpha"] + np.cross(
+            f_seg["omega"], f_seg["inertia"] @ f_seg["omega"]
+        )
+        f_ankle[k] = net - force
+        m_ankle[k] = (
+            dh + np.cross(f_seg["com"] - r_a, net) - np.cross(point - r_a, force) - free * _EZ
+        )
+        # Shank: knee load (thigh on shank) plus minus the ankle load and gravity.
+        r_k = s_seg["origin"]
+        net = s_seg["mass"] * (s_seg["com_acc"] - gravity)
+        dh = s_seg["inertia"] @ s_seg["alpha"] + np.cross(
+            s_seg["omega"], s_seg["inertia"] @ s_seg["omega"]
+        )
+        f_knee[k] = net + f_ankle[k]
+        m_knee[k] = dh + np.cross(s_seg["com"] - r_k, net) + m_ankle[k]
+        m_knee[k] += np.cross(r_a - r_k, f_ankle[k])
+        knee_axes = cardan_axes_world(knee, s_seg["rotation"], q[k, idx[knee]])
+        ankle_axes = cardan_axes_world(ankle, f_seg["rotation"], q[k, idx[ankle]])
+        gen[k, :3] = knee_axes @ m_knee[k]
+        gen[k, 3:] = ankle_axes @ m_ankle[k]
+    return LegMoments(
+        side=side,
+        coordinates=tuple(coords[knee] + coords[ankle]),
+        generalised=gen,
+        knee_moment_Nm=m_knee,
+        ankle_moment_Nm=m_ankle,
+        knee_force_N=f_knee,
+        ankle_force_N=f_ankle,
+    )
