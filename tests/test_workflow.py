@@ -117,3 +117,35 @@ def test_bad_config_stops_before_any_job(tmp_path):
     assert "case 'cmu_127_13', column 'body_mass_kg'" in message
     assert ">= 20" in message
     assert not (repo / "results").exists()
+
+
+def test_sample_case_body_model_grf_and_inverse_dynamics(built):
+    from aclmoments import engines
+    from aclmoments.com import com_columns
+
+    case = built / "results" / "cmu_127_13"
+    anthro, _ = read_table(case / "anthropometry.parquet")
+    assert len(anthro) == 16
+    assert anthro["mass_kg"].sum() == pytest.approx(70.0, rel=1e-12)
+    mj = engines.load_mujoco(case / "model.xml")
+    pm = engines.load_pinocchio(case / "model.xml")
+    assert mj.nv == pm.nv == 51
+    worst = engines.compare_engines(mj, pm, engines.coordinate_map(mj, pm))
+    assert max(worst.values()) < 1e-9
+    com, _ = read_table(case / "com.parquet")
+    assert list(com.columns) == com_columns()
+    grf, meta = read_table(case / "grf.parquet")
+    assert not grf.select_dtypes("number").isna().any().any()
+    # Running: the injured (right) foot's peak vertical force is 1.5-4 body weights.
+    assert 1.5 < grf["grf_vertical_BW"].max() < 4.0
+    # In single support the foot force is M (a_com - g).
+    single = grf["right_contact"] & ~grf["left_contact"]
+    np.testing.assert_allclose(
+        grf.loc[single, "right_grf_z_N"], 70.0 * (com.loc[single, "com_z_m_s2"] + 9.81), rtol=1e-9
+    )
+    ne, ne_meta = read_table(case / "newton_euler.parquet")
+    assert {"right_knee_valgus_Nm", "left_ankle_inversion_Nm", "residual_mz_Nm"} <= set(ne)
+    assert ne_meta["engine_agreement"]["max_rel"] < 1e-6
+    for table in ("kinematics_summary", "grf_quality", "residuals"):
+        for ext in ("parquet", "csv", "md"):
+            assert (built / "results" / "tables" / f"{table}.{ext}").stat().st_size > 100
