@@ -30,6 +30,7 @@ kinematics:
       weights: triangular     # triangular | uniform
 
 body_model:
+  inertia_source: de_leva # de_leva | solids (Hanavan-style solids of the same mass)
   timestep_s: 0.001       # simulation time step written into the MJCF files (s)
   contact_friction: 1.0   # foot-ground friction of the contact variant
   contact_radius_m: 0.02  # contact spheres under heel, toe and forefoot (m)

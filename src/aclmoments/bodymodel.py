@@ -214,70 +214,120 @@ def _fmt(values) -> str:
     return " ".join(f"{float(v):.17g}" for v in np.atleast_1d(values))
 
 
-def _visual_geoms(
-    body: ET.Element, seg: str, mass: float, axis: np.ndarray, geometry: BodyGeometry
-) -> None:
+def solid_shape(seg: str, mass: float, axis: np.ndarray, geometry: BodyGeometry) -> dict:
+    """The Hanavan-style solid of a segment: MJCF geom attributes and its inertia.
+
+    Limbs are cylinders (drawn as capsules) of the segment's length whose radius gives the
+    segment's mass at ``DENSITY_KG_M3``; the head and trunk parts ellipsoids of the same volume
+    (width 1.5 times depth for the trunk, 0.85 for the head); hands spheres of the same volume;
+    feet boxes spanning heel to toe, the forefoot breadth and the ankle height. ``inertia``
+    (3,): principal moments of a uniform solid of the segment's mass about its own centre,
+    along the segment axes (kg m^2); for the tilted pelvis axis and the toe-out of the foot the
+    small rotation of the solid is neglected.
+    """
     length = float(np.linalg.norm(axis))
     radius = float(np.sqrt(mass / (DENSITY_KG_M3 * np.pi * max(length, 1e-3))))
-    common = {"contype": "0", "conaffinity": "0", "group": "1", "mass": "0"}
     if seg.endswith("_foot"):
         side = seg.removesuffix("_foot")
         heel, toe = geometry.foot_points[f"{side}_heel"], geometry.foot_points[f"{side}_toe"]
         medial = geometry.foot_points[f"{side}_forefoot_medial"]
         lateral = geometry.foot_points[f"{side}_forefoot_lateral"]
-        half_breadth = 0.5 * abs(medial[1] - lateral[1])
-        centre = 0.5 * (heel + toe) + np.array([0.0, 0.0, -0.5 * heel[2]])
-        size = [0.5 * np.linalg.norm(toe - heel), half_breadth, -0.5 * heel[2]]
+        half = np.array(
+            [0.5 * np.linalg.norm(toe - heel), 0.5 * abs(medial[1] - lateral[1]), -0.5 * heel[2]]
+        )
         yaw = np.arctan2(*(toe - heel)[[1, 0]])
-        ET.SubElement(
-            body,
-            "geom",
-            name=f"{seg}_solid",
-            type="box",
-            pos=_fmt(centre),
-            size=_fmt(size),
-            euler=_fmt([0, 0, yaw]),
-            rgba="0.3 0.3 0.35 1",
-            **common,
+        inertia = (
+            mass
+            / 3.0
+            * np.array(
+                [
+                    half[1] ** 2 + half[2] ** 2,
+                    half[0] ** 2 + half[2] ** 2,
+                    half[0] ** 2 + half[1] ** 2,
+                ]
+            )
         )
-    elif seg.endswith("_hand"):
+        return {
+            "attrs": {
+                "type": "box",
+                "pos": _fmt(0.5 * (heel + toe) + np.array([0.0, 0.0, half[2]])),
+                "size": _fmt(half),
+                "euler": _fmt([0, 0, yaw]),
+                "rgba": "0.3 0.3 0.35 1",
+            },
+            "inertia": inertia,
+        }
+    if seg.endswith("_hand"):
         r = (3 * mass / (4 * np.pi * DENSITY_KG_M3)) ** (1 / 3)
-        ET.SubElement(
-            body,
-            "geom",
-            name=f"{seg}_solid",
-            type="sphere",
-            size=_fmt(r),
-            pos=_fmt(0.5 * axis),
-            rgba="0.85 0.7 0.6 1",
-            **common,
-        )
-    elif seg in TRUNK:
-        # Ellipsoid with the segment's volume: width 1.5 x depth for the trunk, 0.85 for head.
+        return {
+            "attrs": {
+                "type": "sphere",
+                "size": _fmt(r),
+                "pos": _fmt(0.5 * axis),
+                "rgba": "0.85 0.7 0.6 1",
+            },
+            "inertia": np.full(3, 0.4 * mass * r**2),
+        }
+    if seg in TRUNK:
         ratio = 0.85 if seg == "head" else 1.5
-        depth = radius / np.sqrt(ratio)
-        ET.SubElement(
-            body,
-            "geom",
-            name=f"{seg}_solid",
-            type="ellipsoid",
-            size=_fmt([depth * 1.0, depth * ratio, 0.5 * length]),
-            pos=_fmt(0.5 * axis),
-            zaxis=_fmt(axis),
-            rgba="0.55 0.6 0.75 1" if seg != "head" else "0.85 0.7 0.6 1",
-            **common,
-        )
-    else:
-        ET.SubElement(
-            body,
-            "geom",
-            name=f"{seg}_solid",
-            type="capsule",
-            fromto=_fmt(np.concatenate([np.zeros(3), axis])),
-            size=_fmt(min(radius, 0.3 * length)),
-            rgba="0.55 0.6 0.75 1",
-            **common,
-        )
+        # (2/3) pi a b L = pi r^2 L: the ellipsoid has the cylinder's volume.
+        depth = radius * np.sqrt(1.5 / ratio)
+        a, b, c = depth, depth * ratio, 0.5 * length
+        return {
+            "attrs": {
+                "type": "ellipsoid",
+                "size": _fmt([a, b, c]),
+                "pos": _fmt(0.5 * axis),
+                "zaxis": _fmt(axis),
+                "rgba": "0.55 0.6 0.75 1" if seg != "head" else "0.85 0.7 0.6 1",
+            },
+            "inertia": mass / 5.0 * np.array([b**2 + c**2, a**2 + c**2, a**2 + b**2]),
+        }
+    transverse = mass * (3 * radius**2 + length**2) / 12.0
+    return {
+        "attrs": {
+            "type": "capsule",
+            "fromto": _fmt(np.concatenate([np.zeros(3), axis])),
+            "size": _fmt(min(radius, 0.3 * length)),
+            "rgba": "0.55 0.6 0.75 1",
+        },
+        "inertia": np.array([transverse, transverse, 0.5 * mass * radius**2]),
+    }
+
+
+def solid_inertia_table(anthropometry: pd.DataFrame, geometry: BodyGeometry) -> pd.DataFrame:
+    """de Leva's principal moments beside those of the Hanavan-style solids, per segment."""
+    rows = []
+    for _, row in anthropometry.iterrows():
+        seg = row["segment"]
+        solid = solid_shape(seg, float(row["mass_kg"]), geometry.segment_axes[seg], geometry)
+        out = {"segment": seg, "mass_kg": float(row["mass_kg"]), "solid": solid["attrs"]["type"]}
+        for k, ax in enumerate(("xx", "yy", "zz")):
+            de_leva = float(row[f"i{ax}_kg_m2"])
+            out[f"i{ax}_de_leva_kg_m2"] = de_leva
+            out[f"i{ax}_solid_kg_m2"] = float(solid["inertia"][k])
+            out[f"i{ax}_solid_to_de_leva"] = float(solid["inertia"][k]) / de_leva
+        rows.append(out)
+    return pd.DataFrame(rows)
+
+
+def with_solid_inertia(anthropometry: pd.DataFrame, geometry: BodyGeometry) -> pd.DataFrame:
+    """The table with the principal moments of inertia taken from the solids (masses and
+    centres of mass stay de Leva's); the ``source`` column says so."""
+    table = anthropometry.copy()
+    solids = solid_inertia_table(anthropometry, geometry)
+    for ax in ("xx", "yy", "zz"):
+        table[f"i{ax}_kg_m2"] = solids[f"i{ax}_solid_kg_m2"].to_numpy()
+    table["source"] = table["source"] + "; inertia from Hanavan-style solids"
+    return table
+
+
+def _visual_geoms(
+    body: ET.Element, seg: str, mass: float, axis: np.ndarray, geometry: BodyGeometry
+) -> None:
+    common = {"contype": "0", "conaffinity": "0", "group": "1", "mass": "0"}
+    attrs = solid_shape(seg, mass, axis, geometry)["attrs"]
+    ET.SubElement(body, "geom", name=f"{seg}_solid", **attrs, **common)
 
 
 def build_mjcf(

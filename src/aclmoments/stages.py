@@ -145,7 +145,9 @@ def kinematics_case(
     )
 
 
-def anthropometry_case(pose_path: str | Path, out_path: str | Path, *, case: dict) -> None:
+def anthropometry_case(
+    pose_path: str | Path, out_path: str | Path, *, case: dict, inertia_source: str = "de_leva"
+) -> None:
     """de Leva anthropometry on the case's geometry into ``anthropometry.parquet``.
 
     Segment lengths and joint centres come from the pose file's skeleton when it has one, else
@@ -161,6 +163,10 @@ def anthropometry_case(pose_path: str | Path, out_path: str | Path, *, case: dic
     table = bodymodel.anthropometry_table(
         float(case["body_mass_kg"]), height, case["sex"], geometry
     )
+    if inertia_source == "solids":
+        table = bodymodel.with_solid_inertia(table, geometry)
+    elif inertia_source != "de_leva":
+        raise ValueError(f"unknown inertia source {inertia_source!r} (de_leva or solids)")
     total = float(table["mass_kg"].sum())
     log.info(
         "case %s: 16 segments, total mass %.12g kg (body mass %s kg), lengths from %s",
@@ -176,6 +182,7 @@ def anthropometry_case(pose_path: str | Path, out_path: str | Path, *, case: dic
         stage="anthropometry",
         frame="segment frames in the upright rest pose: x anterior, y left, z up",
         params={
+            "inertia_source": inertia_source,
             "sex": case["sex"],
             "body_mass_kg": float(case["body_mass_kg"]),
             "height_m": height,
@@ -439,3 +446,16 @@ def newton_euler_case(
         extra={"engine_agreement": agreement, "residuals": residuals, "case": case_summary(case)},
     )
     return {"engine_agreement": agreement, "residuals": residuals}
+
+
+def inertia_comparison_rows(anthropometry_path: str | Path) -> list[dict]:
+    """Rows (one per segment) comparing de Leva's moments of inertia with the solids'."""
+    _, meta = read_table(anthropometry_path)
+    geometry = bodymodel.geometry_from_json(meta["geometry"])
+    case = meta["case"]
+    de_leva = bodymodel.anthropometry_table(
+        case["body_mass_kg"], case["height_m"], case["sex"], geometry
+    )
+    table = bodymodel.solid_inertia_table(de_leva, geometry)
+    table.insert(0, "case_id", meta["case_id"])
+    return table.to_dict("records")

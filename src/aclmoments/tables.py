@@ -100,7 +100,7 @@ def grf_quality_row(case: dict, diagnostics: dict) -> dict:
 
 def write_table_set(rows: list[dict], stem: str | Path, *, stage: str, caption: str) -> None:
     """Write ``stem``.parquet, .csv and .md from rows (one per case, sorted by case id)."""
-    df = pd.DataFrame(rows).sort_values("case_id").reset_index(drop=True)
+    df = pd.DataFrame(rows).sort_values("case_id", kind="stable").reset_index(drop=True)
     stem = Path(stem)
     write_table(
         df,

@@ -19,8 +19,34 @@ rule anthropometry:
     params:
         code=CODE,
         case=case_param,
+        inertia_source=config["body_model"]["inertia_source"],
     script:
         "../scripts/anthropometry.py"
+
+
+rule inertia_table:
+    """de Leva's moments of inertia beside those of the Hanavan-style solids, every case."""
+    input:
+        expand("results/{case}/anthropometry.parquet", case=CASES.index),
+    output:
+        table="results/tables/inertia_comparison.parquet",
+        csv=report(
+            "results/tables/inertia_comparison.csv",
+            caption="../report/inertia_comparison.rst",
+            category="Body model",
+            labels={"table": "inertia: de Leva vs solids"},
+        ),
+        md="results/tables/inertia_comparison.md",
+    log:
+        "logs/inertia_table/all.log",
+    benchmark:
+        "benchmarks/inertia_table/all.tsv"
+    conda:
+        "../envs/aclmoments.yaml"
+    params:
+        code=CODE,
+    script:
+        "../scripts/inertia_table.py"
 
 
 rule model:

@@ -64,5 +64,6 @@ def all_outputs(wildcards):
         "results/tables/kinematics_summary.md",
         "results/tables/grf_quality.md",
         "results/tables/residuals.md",
+        "results/tables/inertia_comparison.md",
     ]
     return outputs

@@ -94,6 +94,11 @@ properties:
     additionalProperties: false
     default: {}
     properties:
+      inertia_source:
+        type: string
+        description: Moments of inertia from de Leva's radii of gyration or from the Hanavan-style solids.
+        enum: [de_leva, solids]
+        default: de_leva
       timestep_s:
         type: number
         description: Simulation time step written into the MJCF files (s).

@@ -10,6 +10,8 @@ from aclmoments.io import read_table, write_text_atomic  # noqa: E402
 
 sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])
-stages.anthropometry_case(sm.input.pose, sm.output.table, case=sm.params.case)
+stages.anthropometry_case(
+    sm.input.pose, sm.output.table, case=sm.params.case, inertia_source=sm.params.inertia_source
+)
 table, _ = read_table(sm.output.table)
 write_text_atomic(table.to_csv(index=False, float_format="%.10g"), sm.output.csv)
