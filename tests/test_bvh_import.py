@@ -161,3 +161,27 @@ def test_folded_collar_rotation_is_reported():
         2 * 0.14 * np.sin(np.deg2rad(10)), rel=1e-6
     )
     assert track.quality["fold_displacement_m"]["right_shoulder"] < 1e-12
+
+
+def test_written_bvh_reads_back_to_the_same_coordinates_and_geometry():
+    """bvh_export writes a skeleton from the model geometry; the aclmoments preset reads it
+    back. Six decimals in cm and degrees: the round trip holds to 1e-7 rad and 1e-7 m."""
+    from aclmoments import bodymodel
+    from aclmoments.bvh_export import bvh_text
+    from aclmoments.pose import coordinate_columns
+
+    geometry = bodymodel.geometry_from_height(1.80, "female")
+    rng = np.random.default_rng(3)
+    q = rng.uniform(-0.7, 0.7, (6, len(cv.COORDINATES)))
+    q[:, :3] = [0.3, -0.2, 0.97]
+    track = import_bvh(
+        parse_bvh(bvh_text(0.02, q, geometry)),
+        load_preset("aclmoments"),
+        metres_per_unit=0.01,
+        up_axis="+y",
+    )
+    assert_allclose(track.data[coordinate_columns()].to_numpy(), q, atol=1e-7)
+    assert_allclose(track.data["time_s"], np.arange(6) * 0.02)
+    back = bodymodel.geometry_from_skeleton(track.skeleton, 1.80)
+    for joint in cv.JOINTS:
+        assert_allclose(back.joint_centres[joint], geometry.joint_centres[joint], atol=1e-7)
