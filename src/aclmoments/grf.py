@@ -194,6 +194,8 @@ def _contact_from_ic(
     for a, b in intervals(detected):
         if a < i0 <= b:  # a detected run leading into IC
             out[a:i0] = False
+        if a < i1 < b and b > i0:  # a detected run going on past the given end
+            out[i1:b] = False
     out[i0:i1] = True
     return out
 
