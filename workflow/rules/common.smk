@@ -59,6 +59,7 @@ def all_outputs(wildcards):
             f"results/{case}/grf.parquet",
             f"results/figures/{case}/grf.png",
             f"results/{case}/newton_euler.parquet",
+            f"results/{case}/opensim/coordinates.mot",
         ]
     outputs += [
         "results/tables/kinematics_summary.md",

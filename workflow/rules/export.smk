@@ -1,0 +1,21 @@
+rule export_opensim:
+    """Coordinates, GRF and joint moments of a case as OpenSim .mot/.sto files."""
+    input:
+        kinematics="results/{case}/kinematics.parquet",
+        grf="results/{case}/grf.parquet",
+        newton_euler="results/{case}/newton_euler.parquet",
+    output:
+        coordinates="results/{case}/opensim/coordinates.mot",
+        grf="results/{case}/opensim/grf.mot",
+        moments="results/{case}/opensim/moments_inverse_dynamics.sto",
+    log:
+        "logs/export_opensim/{case}.log",
+    benchmark:
+        "benchmarks/export_opensim/{case}.tsv"
+    conda:
+        "../envs/aclmoments.yaml"
+    params:
+        code=CODE,
+        case=case_param,
+    script:
+        "../scripts/export_opensim.py"
