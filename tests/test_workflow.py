@@ -149,3 +149,9 @@ def test_sample_case_body_model_grf_and_inverse_dynamics(built):
     for table in ("kinematics_summary", "grf_quality", "residuals"):
         for ext in ("parquet", "csv", "md"):
             assert (built / "results" / "tables" / f"{table}.{ext}").stat().st_size > 100
+
+
+def test_report_builds(built):
+    run([*SNAKEMAKE, "--report", "results/report.html"], built)
+    html = (built / "results" / "report.html").read_text(errors="replace")
+    assert "knee_ankle_angles.png" in html and "kinematics_summary.csv" in html
