@@ -358,11 +358,24 @@ def build_mjcf(
     ET.SubElement(
         root, "option", timestep=_fmt(timestep_s), gravity="0 0 -9.81", integrator="implicitfast"
     )
+    visual = ET.SubElement(root, "visual")
+    ET.SubElement(
+        visual, "headlight", ambient="0.6 0.6 0.6", diffuse="0.6 0.6 0.6", specular="0.1 0.1 0.1"
+    )
     default = ET.SubElement(root, "default")
     ET.SubElement(default, "joint", limited="false", damping="0", armature="0")
     ET.SubElement(default, "geom", contype="0", conaffinity="0")
     ET.SubElement(default, "site", size="0.01", group="3")
     world = ET.SubElement(root, "worldbody")
+    ET.SubElement(
+        world,
+        "light",
+        name="sun",
+        directional="true",
+        pos="0 0 5",
+        dir="0.3 0.3 -1",
+        diffuse="0.5 0.5 0.5",
+    )
     if contact:
         ET.SubElement(
             world,

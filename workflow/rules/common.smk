@@ -60,6 +60,7 @@ def all_outputs(wildcards):
             f"results/figures/{case}/grf.png",
             f"results/{case}/newton_euler.parquet",
             f"results/{case}/opensim/coordinates.mot",
+            f"results/figures/{case}/model_frames.png",
         ]
     outputs += [
         "results/tables/kinematics_summary.md",

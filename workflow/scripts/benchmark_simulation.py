@@ -70,9 +70,12 @@ def main(argv: list[str] | None = None) -> int:
     kinematics = pd.read_parquet(args.kinematics)
     time_s = kinematics["time_s"].to_numpy(float)
     q, v, a = state_arrays(kinematics)
-    loads = None
+    loads, ic_s = None, None
     if args.grf is not None:
-        loads = FootLoads.from_table(pd.read_parquet(args.grf))
+        grf = pd.read_parquet(args.grf)
+        loads = FootLoads.from_table(grf)
+        if "time_from_ic_s" in grf:  # initial contact, for the start condition
+            ic_s = float((grf["time_s"] - grf["time_from_ic_s"]).median())
     gains = TrackingGains()
 
     def run():
@@ -88,6 +91,7 @@ def main(argv: list[str] | None = None) -> int:
             timestep_s=args.timestep_s,
             start_s=args.start_s,
             end_s=args.end_s,
+            ic_s=ic_s,
         )
 
     result = run()  # warm-up (and the result to report)
@@ -115,6 +119,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"model            {args.model}")
     print(f"kinematics       {args.kinematics}")
     print(f"grf              {args.grf if args.grf is not None else 'none (flight, no load)'}")
+    if ic_s is not None:
+        print(f"initial contact  {ic_s:.3f} s")
     print(
         f"run              {result.time_s[0]:.3f} to {result.time_s[-1]:.3f} s, {n_steps} steps "
         f"of {result.timestep_s * 1e3:.3f} ms, best of {args.repeats}"
