@@ -15,6 +15,7 @@ include: "workflow/rules/kinematics.smk"
 include: "workflow/rules/body.smk"
 include: "workflow/rules/grf.smk"
 include: "workflow/rules/newton_euler.smk"
+include: "workflow/rules/simulation.smk"
 include: "workflow/rules/export.smk"
 
 

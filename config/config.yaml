@@ -48,3 +48,13 @@ grf:
 
 newton_euler:
   engine_tolerance: 1.0e-6   # Pinocchio vs MuJoCo joint moments: relative, and N m
+
+simulation:
+  kp_per_s: 2000.0               # T = Kv (Kp (desired - angle) - angular velocity)
+  kv_Nm_s_per_rad: 10000.0
+  damping_Nm_s_per_rad: 1.0      # linear torsional damping
+  overrides: {}                  # per coordinate, e.g. {right_knee_flexion: {kp_per_s: 3000}}
+  timestep_s: 0.001              # integration step (s)
+  moment_smoothing_window_s: 0.02  # weighted-average filter of the moments (s)
+  sweep_kp_per_s: [250.0, 500.0, 1000.0, 2000.0, 4000.0]       # gain study (snakemake gain_study)
+  sweep_kv_Nm_s_per_rad: [1000.0, 3000.0, 10000.0, 30000.0]

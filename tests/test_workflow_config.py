@@ -82,7 +82,11 @@ def test_good_sheet_loads_with_defaults(tmp_path):
         ({"injured_side": "both"}, "injured_side", "one of left, right"),
         ({"sex": "x"}, "sex", "one of male, female"),
         ({"format": "c3d"}, "format", "one of bvh, csv"),
-        ({"skeleton_preset": "vicon"}, "skeleton_preset", "allowed: aclmoments, cmu, cmu_hipknee, poser"),
+        (
+            {"skeleton_preset": "vicon"},
+            "skeleton_preset",
+            "allowed: aclmoments, cmu, cmu_hipknee, poser",
+        ),
         ({"pose_file": "missing.bvh"}, "pose_file", "no such file"),
         ({"pose_file": "."}, "pose_file", "no such file"),
         ({"case_id": "bad id!"}, "case_id", "matching"),

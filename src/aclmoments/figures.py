@@ -267,3 +267,84 @@ def plot_cop_on_foot(
     ax.legend(frameon=False, fontsize=7, loc="lower center")
     ax.set_title(f"{case_id}: COP of the {side} foot\n(foot frame, seen from above)", fontsize=9)
     return fig
+
+
+def _axis_title(coord: str) -> str:
+    for joint in ("knee", "ankle", "hip"):
+        if f"_{joint}_" in coord:
+            return f"{joint} {coord.split(f'_{joint}_')[1].replace('_', ' ')}"
+    return coord.replace("_", " ")
+
+
+def plot_moment_comparison(
+    curves: dict[str, tuple[np.ndarray, pd.DataFrame]],
+    coords: tuple[str, ...],
+    *,
+    title: str,
+    styles: dict[str, dict] | None = None,
+    shade_s: tuple[float, float] | None = None,
+    per_kg: float | None = None,
+    ncols: int = 3,
+) -> plt.Figure:
+    """Moment curves against time after IC, one panel per coordinate.
+
+    ``curves``: label -> (time after IC (s), table with ``{coord}_Nm``). With ``per_kg`` the
+    moments are divided by that body mass (N m/kg). IC is marked by a dashed line.
+    """
+    nrows = int(np.ceil(len(coords) / ncols))
+    fig, axes = plt.subplots(
+        nrows,
+        ncols,
+        figsize=(3.6 * ncols, 2.8 * nrows),
+        sharex=True,
+        constrained_layout=True,
+        squeeze=False,
+    )
+    unit = "N m/kg" if per_kg else "N m"
+    for ax, coord in zip(axes.flat, coords, strict=False):
+        if shade_s is not None:
+            ax.axvspan(*shade_s, color="0.9", lw=0)
+        for label, (t, table) in curves.items():
+            style = {"lw": 1.2, **((styles or {}).get(label, {}))}
+            y = table[f"{coord}_Nm"].to_numpy() / (per_kg or 1.0)
+            ax.plot(t, y, label=label, **style)
+        ax.axvline(0.0, color="C3", lw=0.8, ls="--")
+        ax.axhline(0.0, color="0.6", lw=0.5)
+        ax.set_title(f"{_axis_title(coord)} (+)")
+        ax.set_ylabel(f"moment ({unit})")
+    for ax in axes[-1]:
+        ax.set_xlabel("time after initial contact (s)")
+    for ax in list(axes.flat)[len(coords) :]:
+        ax.set_visible(False)
+    axes.flat[0].legend(frameon=False, fontsize=7)
+    fig.suptitle(title)
+    return fig
+
+
+#: One colour per case, the same in every figure of the report.
+def case_colours(case_ids: list[str]) -> dict[str, str]:
+    return {case: f"C{i % 10}" for i, case in enumerate(sorted(case_ids))}
+
+
+def plot_gain_heatmap(study: pd.DataFrame) -> plt.Figure:
+    """Largest tracking RMS over all cases (deg) for each Kp, Kv pair, and the truth error."""
+    worst = study.groupby(["kp_per_s", "kv_Nm_s_per_rad"])["max_rms_deg"].max().unstack()
+    panels = [("max tracking RMS over cases and axes (deg)", worst)]
+    if "truth_moment_rms_Nm" in study and study["truth_moment_rms_Nm"].notna().any():
+        truth = study.groupby(["kp_per_s", "kv_Nm_s_per_rad"])["truth_moment_rms_Nm"].mean()
+        panels.append(("knee/ankle moment RMS error vs truth (N m)", truth.unstack()))
+    fig, axes = plt.subplots(
+        1, len(panels), figsize=(5.5 * len(panels), 4.2), constrained_layout=True, squeeze=False
+    )
+    for ax, (title, grid) in zip(axes[0], panels, strict=True):
+        image = ax.imshow(grid.to_numpy(), origin="lower", cmap="viridis", aspect="auto")
+        ax.set_xticks(range(grid.shape[1]), [f"{v:g}" for v in grid.columns])
+        ax.set_yticks(range(grid.shape[0]), [f"{v:g}" for v in grid.index])
+        ax.set_xlabel("Kv (N m s/rad)")
+        ax.set_ylabel("Kp (1/s)")
+        for (i, j), value in np.ndenumerate(grid.to_numpy()):
+            ax.text(j, i, f"{value:.3g}", ha="center", va="center", color="w", fontsize=8)
+        fig.colorbar(image, ax=ax)
+        ax.set_title(title, fontsize=9)
+    fig.suptitle("Gain study of the knee and ankle motors")
+    return fig

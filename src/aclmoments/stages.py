@@ -25,6 +25,14 @@ from .io import read_table, write_table, write_text_atomic
 from .kinematics import SmoothingSettings, compute_kinematics
 from .loads import FootLoads
 from .pose import import_bvh, load_preset, read_angle_csv
+from .simulation import (
+    TRANSIENT_S,
+    TrackingGains,
+    simulate_tracking,
+    steady_mask,
+    tracking_rms_deg,
+)
+from .smoothing import weighted_moving_average
 
 log = logging.getLogger(__name__)
 
@@ -459,3 +467,265 @@ def inertia_comparison_rows(anthropometry_path: str | Path) -> list[dict]:
     table = bodymodel.solid_inertia_table(de_leva, geometry)
     table.insert(0, "case_id", meta["case_id"])
     return table.to_dict("records")
+
+
+def tracking_gains(config_sim: dict) -> TrackingGains:
+    """Gains from the ``simulation`` section of config.yaml."""
+    return TrackingGains(
+        kp_per_s=float(config_sim["kp_per_s"]),
+        kv_Nm_s_per_rad=float(config_sim["kv_Nm_s_per_rad"]),
+        damping_Nm_s_per_rad=float(config_sim["damping_Nm_s_per_rad"]),
+        overrides=dict(config_sim.get("overrides") or {}),
+    )
+
+
+def run_simulation(
+    model_path,
+    kin: pd.DataFrame,
+    grf: pd.DataFrame,
+    ic_time_s: float | None,
+    config_sim: dict,
+    gains: TrackingGains | None = None,
+):
+    """Simulate one case; returns the result and the mask of rows after the start transient."""
+    mj, pm = engines.load_mujoco(model_path), engines.load_pinocchio(model_path)
+    cmap = engines.coordinate_map(mj, pm)
+    q, v, a = state_arrays(kin)
+    result = simulate_tracking(
+        mj,
+        cmap,
+        kin["time_s"].to_numpy(),
+        q,
+        v,
+        a,
+        FootLoads.from_table(grf),
+        gains or tracking_gains(config_sim),
+        timestep_s=float(config_sim["timestep_s"]),
+        ic_s=ic_time_s,
+    )
+    return result, steady_mask(result)
+
+
+def tracking_rms_rows(case_id: str, result, keep: np.ndarray, contact: np.ndarray) -> list[dict]:
+    """Tracking RMS (deg) per knee and ankle coordinate over contact and the whole run."""
+    whole = tracking_rms_deg(result, keep)
+    during = tracking_rms_deg(result, keep & contact) if (keep & contact).any() else None
+    rows = []
+    for coord in result.coordinates:
+        side, joint, *axis = coord.split("_")
+        rows.append(
+            {
+                "case_id": case_id,
+                "coordinate": coord,
+                "side": side,
+                "joint": joint,
+                "axis": "_".join(axis),
+                "rms_run_deg": float(whole[coord]),
+                "rms_contact_deg": float(during[coord]) if during is not None else float("nan"),
+            }
+        )
+    return rows
+
+
+def simulation_case(
+    model_path: str | Path,
+    kinematics_path: str | Path,
+    grf_path: str | Path,
+    out_path: str | Path,
+    *,
+    case: dict,
+    config_sim: dict,
+) -> dict:
+    """The tracking simulation of one case into ``simulation.parquet``.
+
+    The rows of the start-up transient (the first ``TRANSIENT_S``, while the motors settle
+    onto the input) are left out; the metadata holds the tracking RMS per coordinate.
+    """
+    kin, kin_meta = read_table(kinematics_path)
+    grf, grf_meta = read_table(grf_path)
+    ic = grf_meta["diagnostics"].get("ic_time_s")
+    result, keep = run_simulation(model_path, kin, grf, ic, config_sim)
+    window = max(
+        3,
+        int(
+            round(
+                float(config_sim["moment_smoothing_window_s"])
+                / result.timestep_s
+                / result.steps_per_sample
+            )
+        )
+        | 1,
+    )
+    table = result.to_table().loc[keep].reset_index(drop=True)
+    net = table[[f"{c}_Nm" for c in result.coordinates]].to_numpy()
+    smoothed = weighted_moving_average(net, window, weights="triangular")
+    for k, coord in enumerate(result.coordinates):
+        table.insert(
+            table.columns.get_loc(f"{coord}_Nm") + 1, f"{coord}_smoothed_Nm", smoothed[:, k]
+        )
+    contact = grf[f"{case['injured_side']}_contact"].to_numpy(bool)[: len(keep)]
+    rows = tracking_rms_rows(case["case_id"], result, keep, contact)
+    worst = max(rows, key=lambda r: r["rms_run_deg"])
+    log.info(
+        "case %s: simulated %d steps of %.4g s; worst tracking RMS %.4f deg (%s)",
+        case["case_id"],
+        result.n_steps,
+        result.timestep_s,
+        worst["rms_run_deg"],
+        worst["coordinate"],
+    )
+    write_table(
+        table,
+        out_path,
+        case_id=case["case_id"],
+        stage="simulation",
+        frame=kin_meta.get("frame", WORLD_FRAME)
+        + "; moments: motor + damping torque on the hinge, proximal on distal",
+        params={
+            **{k: v for k, v in config_sim.items() if k != "sweep"},
+            "smoothing_window_samples": window,
+        },
+        extra={
+            "tracking_rms": rows,
+            "ic_time_s": ic,
+            "case": case_summary(case),
+            "transient_s": TRANSIENT_S,
+            "n_steps": result.n_steps,
+        },
+    )
+    return {"tracking_rms": rows}
+
+
+def sim_vs_id_case(
+    simulation_path, newton_euler_path, grf_path, *, table_path, fig2_paths, six_paths, case: dict
+) -> pd.DataFrame:
+    """Simulation against inverse dynamics for one case: table and the paper's Fig. 2."""
+    from . import comparison, figures
+
+    sim, _ = read_table(simulation_path)
+    ne, _ = read_table(newton_euler_path)
+    _, grf_meta = read_table(grf_path)
+    ic = grf_meta["diagnostics"].get("ic_time_s")
+    if ic is None:
+        raise ValueError(f"case {case['case_id']}: no initial contact, so no comparison after IC")
+    side = case["injured_side"]
+    t_sim = sim["time_s"].to_numpy() - ic
+    t_ne = ne["time_s"].to_numpy() - ic
+    mass = float(case["body_mass_kg"])
+    rows = comparison.compare_curves(
+        case["case_id"],
+        t_sim,
+        sim,
+        t_ne,
+        ne,
+        comparison.KNEE_ANKLE,
+        labels=("sim", "id"),
+        body_mass_kg=mass,
+    )
+    table = pd.DataFrame(rows)
+    write_table(
+        table,
+        table_path,
+        case_id=case["case_id"],
+        stage="sim_vs_id",
+        frame="",
+        allow_nan=True,
+        extra={
+            "caption": "Simulation (sim) against inverse dynamics "
+            "(id): peak in 0-100 ms after IC and its time, RMS "
+            "difference and correlation in 0-150 ms."
+        },
+    )
+    curves = {"simulation (motor + damping)": (t_sim, sim), "inverse dynamics": (t_ne, ne)}
+    styles = {
+        "simulation (motor + damping)": {"color": "C0"},
+        "inverse dynamics": {"color": "k", "ls": "--"},
+    }
+    knee = [f"{side}_knee_valgus", f"{side}_knee_int_rotation"]
+    for paths, coords, ncols in (
+        (fig2_paths, knee, 2),
+        (six_paths, comparison.leg_coordinates(side), 3),
+    ):
+        for path in paths:
+            fig = figures.plot_moment_comparison(
+                curves,
+                tuple(coords),
+                ncols=ncols,
+                styles=styles,
+                title=f"{case['case_id']}: {side} knee and ankle moments, simulation against "
+                "inverse dynamics (IC dashed)",
+            )
+            for ax in fig.axes:
+                ax.set_xlim(-0.08, min(0.4, float(t_sim[-1])))
+            figures.save_figure(fig, path)
+    return table
+
+
+def truth_moment_rms(
+    times_s: np.ndarray,
+    moments: pd.DataFrame,
+    truth: pd.DataFrame,
+    ic_time_s: float,
+    side: str,
+    window_s=(0.0, 0.15),
+) -> float:
+    """RMS error (N m) of the six knee and ankle moments of ``side`` against the truth over
+    ``window_s`` after IC (all six pooled)."""
+    from . import comparison
+
+    errors = []
+    for coord in comparison.leg_coordinates(side):
+        rms, _ = comparison.rms_and_correlation(
+            times_s - ic_time_s,
+            moments[f"{coord}_Nm"].to_numpy(),
+            truth["time_s"].to_numpy() - ic_time_s,
+            truth[f"{coord}_Nm"].to_numpy(),
+            *window_s,
+        )
+        errors.append(rms)
+    return float(np.sqrt(np.nanmean(np.square(errors))))
+
+
+def gain_study(cases: list[dict], models, kinematics, grfs, config_sim: dict) -> pd.DataFrame:
+    """Tracking RMS (and moment error against truth where a case has one) over a grid of Kp
+    and Kv; one row per case and gain pair."""
+    rows = []
+    for case, model, kin_path, grf_path in zip(cases, models, kinematics, grfs, strict=True):
+        kin, _ = read_table(kin_path)
+        grf, grf_meta = read_table(grf_path)
+        ic = grf_meta["diagnostics"].get("ic_time_s")
+        truth = None
+        if case.get("truth_file"):
+            truth, _ = read_table(case["truth_file"])
+        for kp in config_sim["sweep_kp_per_s"]:
+            for kv in config_sim["sweep_kv_Nm_s_per_rad"]:
+                gains = TrackingGains(
+                    kp_per_s=kp,
+                    kv_Nm_s_per_rad=kv,
+                    damping_Nm_s_per_rad=config_sim["damping_Nm_s_per_rad"],
+                )
+                row = {"case_id": case["case_id"], "kp_per_s": kp, "kv_Nm_s_per_rad": kv}
+                try:
+                    result, keep = run_simulation(model, kin, grf, ic, config_sim, gains)
+                except Exception as exc:  # an unstable pair is a result of the study
+                    log.warning("case %s: Kp %s Kv %s failed: %s", case["case_id"], kp, kv, exc)
+                    row.update(max_rms_deg=float("nan"), stable=False)
+                    rows.append(row)
+                    continue
+                rms = tracking_rms_deg(result, keep)
+                row.update(
+                    max_rms_deg=float(rms.max()),
+                    worst_coordinate=str(rms.idxmax()),
+                    stable=bool(np.isfinite(result.net_Nm).all()),
+                )
+                if truth is not None and ic is not None:
+                    table = result.to_table()
+                    row["truth_moment_rms_Nm"] = truth_moment_rms(
+                        table["time_s"].to_numpy()[keep],
+                        table.loc[keep],
+                        truth,
+                        ic,
+                        case["injured_side"],
+                    )
+                rows.append(row)
+    return pd.DataFrame(rows)

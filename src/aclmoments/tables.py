@@ -114,3 +114,27 @@ def write_table_set(rows: list[dict], stem: str | Path, *, stage: str, caption: 
     write_text_atomic(df.to_csv(index=False, float_format="%.6g"), stem.with_suffix(".csv"))
     md = df.to_markdown(index=False, floatfmt=".4g", missingval="")
     write_text_atomic(f"{caption}\n\n{md}\n", stem.with_suffix(".md"))
+
+
+#: The paper's tracking RMS (deg): lab trial per joint, and the range over the injury cases.
+PAPER_TRACKING_RMS_DEG = {
+    "lab_knee": (0.0719, 0.414),
+    "lab_ankle": (0.1007, 0.3707),
+    "injuries": (0.022, 1.32),
+}
+
+
+def with_paper_tracking_rms(row: dict) -> dict:
+    """A tracking-RMS row with the paper's ranges for its joint beside it."""
+    lab = PAPER_TRACKING_RMS_DEG[f"lab_{row['joint']}"]
+    inj = PAPER_TRACKING_RMS_DEG["injuries"]
+    order = ("case_id", "coordinate", "side", "joint", "axis", "rms_contact_deg", "rms_run_deg")
+    row = {k: row[k] for k in order}
+    return {
+        **row,
+        "paper_lab_min_deg": lab[0],
+        "paper_lab_max_deg": lab[1],
+        "paper_injuries_min_deg": inj[0],
+        "paper_injuries_max_deg": inj[1],
+        "within_0_5_deg": bool(row["rms_run_deg"] <= 0.5),
+    }

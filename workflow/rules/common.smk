@@ -12,6 +12,7 @@ from aclmoments.workflow_config import (
 from snakemake.exceptions import WorkflowError  # noqa: E402
 
 SCHEMAS = Path(workflow.basedir) / "workflow" / "schemas"
+SIMULATION = config["simulation"]
 # Changes of the package's numerics rerun the rules that use them.
 CODE = package_fingerprint()
 
@@ -61,11 +62,15 @@ def all_outputs(wildcards):
             f"results/{case}/newton_euler.parquet",
             f"results/{case}/opensim/coordinates.mot",
             f"results/figures/{case}/model_frames.png",
+            f"results/{case}/simulation.parquet",
+            f"results/figures/{case}/fig2_knee_sim_vs_id.png",
         ]
     outputs += [
         "results/tables/kinematics_summary.md",
         "results/tables/grf_quality.md",
         "results/tables/residuals.md",
         "results/tables/inertia_comparison.md",
+        "results/tables/tracking_rms.md",
+        "results/tables/sim_vs_id.md",
     ]
     return outputs

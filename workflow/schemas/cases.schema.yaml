@@ -72,6 +72,9 @@ properties:
     type: string
     description: The reference paper's case (Table 1) this case corresponds to, for side-by-side values.
     enum: [L1, L2, L3]
+  truth_file:
+    type: string
+    description: Ground truth of a synthetic case (truth.parquet), relative to the working directory.
   window_start_s:
     type: number
     description: Start of the analysis window in the pose file's time (s); empty for the whole track.

@@ -179,3 +179,49 @@ properties:
         description: Largest allowed difference between Pinocchio and MuJoCo joint moments (relative, and N m).
         exclusiveMinimum: 0
         default: 1.0e-6
+  simulation:
+    type: object
+    description: MuJoCo tracking simulation with net-muscle-torque motors at knees and ankles.
+    additionalProperties: false
+    default: {}
+    properties:
+      kp_per_s:
+        type: number
+        description: Kp of T = Kv (Kp (desired - angle) - angular velocity), 1/s.
+        exclusiveMinimum: 0
+        default: 2000.0
+      kv_Nm_s_per_rad:
+        type: number
+        description: Kv of the control law, N m s/rad.
+        exclusiveMinimum: 0
+        default: 10000.0
+      damping_Nm_s_per_rad:
+        type: number
+        description: Linear torsional damping of the motor joints, N m s/rad.
+        minimum: 0
+        default: 1.0
+      overrides:
+        type: object
+        description: "Per-coordinate gains, e.g. {right_knee_flexion: {kp_per_s: 3000}}."
+        default: {}
+      timestep_s:
+        type: number
+        description: Integration step (s); the kinematics' sample interval divided by a whole number.
+        exclusiveMinimum: 0
+        maximum: 0.005
+        default: 0.001
+      moment_smoothing_window_s:
+        type: number
+        description: Width of the weighted-average (triangular) filter of the moments (s).
+        exclusiveMinimum: 0
+        default: 0.02
+      sweep_kp_per_s:
+        type: array
+        description: Kp values of the gain study (1/s).
+        items: {type: number, exclusiveMinimum: 0}
+        default: [250.0, 500.0, 1000.0, 2000.0, 4000.0]
+      sweep_kv_Nm_s_per_rad:
+        type: array
+        description: Kv values of the gain study (N m s/rad).
+        items: {type: number, exclusiveMinimum: 0}
+        default: [1000.0, 3000.0, 10000.0, 30000.0]
