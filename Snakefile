@@ -17,6 +17,7 @@ include: "workflow/rules/grf.smk"
 include: "workflow/rules/newton_euler.smk"
 include: "workflow/rules/simulation.smk"
 include: "workflow/rules/export.smk"
+include: "workflow/rules/report.smk"
 
 
 rule all:

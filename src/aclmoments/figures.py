@@ -348,3 +348,102 @@ def plot_gain_heatmap(study: pd.DataFrame) -> plt.Figure:
         ax.set_title(title, fontsize=9)
     fig.suptitle("Gain study of the knee and ankle motors")
     return fig
+
+
+def injured_leg_table(table: pd.DataFrame, side: str, suffix: str = "_Nm") -> pd.DataFrame:
+    """``injured_{joint}_{axis}_Nm`` columns from the ``{side}_{joint}_{axis}{suffix}`` ones."""
+    out = {}
+    for joint in ("knee", "ankle"):
+        for coord, _ in cv.JOINT_HINGES[f"{side}_{joint}"]:
+            out[f"injured_{coord.removeprefix(side + '_')}_Nm"] = table[f"{coord}{suffix}"]
+    return pd.DataFrame(out)
+
+
+INJURED_COORDS = tuple(
+    f"injured_{joint}_{axis}"
+    for joint, axes in (
+        ("knee", ("flexion", "valgus", "int_rotation")),
+        ("ankle", ("dorsiflexion", "inversion", "int_rotation")),
+    )
+    for axis in axes
+)
+
+
+def plot_fig3(
+    curves: dict[str, tuple[np.ndarray, pd.DataFrame, float]], *, per_kg: bool
+) -> plt.Figure:
+    """The paper's Fig. 3: knee and ankle moments of every case against time after IC.
+
+    ``curves``: case -> (time after IC (s), injured_leg_table, body mass kg). The 80-150 ms
+    window, where the paper judges the results reasonable, is shaded.
+    """
+    colours = case_colours(list(curves))
+    fig, axes = plt.subplots(2, 3, figsize=(11, 6), sharex=True, constrained_layout=True)
+    unit = "N m/kg" if per_kg else "N m"
+    for ax, coord in zip(axes.flat, INJURED_COORDS, strict=True):
+        ax.axvspan(0.08, 0.15, color="0.9", lw=0)
+        for case, (t, table, mass) in curves.items():
+            y = table[f"{coord}_Nm"].to_numpy() / (mass if per_kg else 1.0)
+            ax.plot(t, y, color=colours[case], lw=1.3, label=case)
+        ax.axvline(0.0, color="0.3", lw=0.8, ls="--")
+        ax.axhline(0.0, color="0.6", lw=0.5)
+        ax.set_title(f"{_axis_title(coord)} (+)")
+        ax.set_ylabel(f"moment ({unit})")
+        ax.set_xlim(-0.05, 0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("time after initial contact (s)")
+    axes[0, 0].legend(frameon=False, fontsize=7)
+    fig.suptitle(
+        "Knee (top) and ankle (bottom) moments of the injured leg, tracking "
+        "simulation, smoothed; shaded 80-150 ms after initial contact"
+    )
+    return fig
+
+
+def plot_overview(
+    kin: pd.DataFrame,
+    grf: pd.DataFrame,
+    sim: pd.DataFrame,
+    ne: pd.DataFrame,
+    *,
+    ic_time_s: float,
+    side: str,
+    case_id: str,
+) -> plt.Figure:
+    """Kinematics, GRF and moments of the injured leg stacked on one time axis (after IC)."""
+    fig, axes = plt.subplots(4, 1, figsize=(8, 10), sharex=True, constrained_layout=True)
+    t_kin = kin["time_s"].to_numpy() - ic_time_s
+    for k, (coord, _) in enumerate(cv.JOINT_HINGES[f"{side}_knee"]):
+        axes[0].plot(
+            t_kin, np.rad2deg(kin[f"{coord}_rad"]), color=f"C{k}", label=_axis_title(coord)
+        )
+    axes[0].set_ylabel("knee angle (deg)")
+    t_grf = grf["time_s"].to_numpy() - ic_time_s
+    for k, (col, label) in enumerate(
+        (("grf_vertical_N", "vertical"), ("grf_ap_N", "AP"), ("grf_ml_N", "ML (medial +)"))
+    ):
+        axes[1].plot(t_grf, grf[col], color=f"C{k}", label=label)
+    axes[1].set_ylabel("GRF (N)")
+    t_sim = sim["time_s"].to_numpy() - ic_time_s
+    t_ne = ne["time_s"].to_numpy() - ic_time_s
+    for ax, joint in ((axes[2], "knee"), (axes[3], "ankle")):
+        for k, (coord, _) in enumerate(cv.JOINT_HINGES[f"{side}_{joint}"]):
+            ax.plot(t_sim, sim[f"{coord}_Nm"], color=f"C{k}", label=_axis_title(coord))
+            ax.plot(t_ne, ne[f"{coord}_Nm"], color=f"C{k}", ls="--", lw=0.9)
+        ax.set_ylabel(f"{joint} moment (N m)")
+    axes[2].text(
+        0.99,
+        0.02,
+        "solid: simulation, dashed: inverse dynamics",
+        ha="right",
+        va="bottom",
+        transform=axes[2].transAxes,
+        fontsize=7,
+    )
+    for ax in axes:
+        ax.axvline(0.0, color="0.3", lw=0.8, ls="--")
+        ax.axhline(0.0, color="0.6", lw=0.5)
+        ax.legend(frameon=False, fontsize=7, loc="upper right")
+    axes[-1].set_xlabel("time after initial contact (s)")
+    fig.suptitle(f"{case_id}: {side} leg, kinematics, GRF and moments")
+    return fig

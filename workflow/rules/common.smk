@@ -64,6 +64,7 @@ def all_outputs(wildcards):
             f"results/figures/{case}/model_frames.png",
             f"results/{case}/simulation.parquet",
             f"results/figures/{case}/fig2_knee_sim_vs_id.png",
+            f"results/figures/{case}/overview.png",
         ]
     outputs += [
         "results/tables/kinematics_summary.md",
@@ -72,5 +73,6 @@ def all_outputs(wildcards):
         "results/tables/inertia_comparison.md",
         "results/tables/tracking_rms.md",
         "results/tables/sim_vs_id.md",
+        "results/figures/fig3_moments.png",
     ]
     return outputs
