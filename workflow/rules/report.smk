@@ -57,3 +57,32 @@ rule fig3:
         cases=[case_record(c) for c in CASES.index],
     script:
         "../scripts/fig3.py"
+
+
+rule docs:
+    """Copy the main figure and tables into docs/ for the README (snakemake --cores 2 docs)."""
+    input:
+        fig3="results/figures/fig3_moments.png",
+        tables=expand(
+            "results/tables/{table}.md",
+            table=[
+                "kinematics_summary",
+                "tracking_rms",
+                "sim_vs_id",
+                "residuals",
+                "grf_quality",
+            ],
+        ),
+    output:
+        fig3="docs/figures/fig3_moments.png",
+        results="docs/results.md",
+    log:
+        "logs/docs/all.log",
+    benchmark:
+        "benchmarks/docs/all.tsv"
+    conda:
+        "../envs/aclmoments.yaml"
+    params:
+        code=CODE,
+    script:
+        "../scripts/docs.py"

@@ -1,0 +1,27 @@
+"""Snakemake script of rule docs: the README's results page from the workflow's outputs."""
+
+import shutil
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(snakemake.scriptdir).parents[1] / "src"))  # noqa: F821
+
+from aclmoments import runlog  # noqa: E402
+from aclmoments.io import write_text_atomic  # noqa: E402
+
+sm = snakemake  # noqa: F821
+runlog.configure(sm.log[0])
+Path(sm.output.fig3).parent.mkdir(parents=True, exist_ok=True)
+shutil.copyfile(sm.input.fig3, sm.output.fig3)
+parts = [
+    "# Results of the shipped cases",
+    "",
+    "Written by `snakemake --cores 2 docs` from the workflow's own outputs (`results/tables/`"
+    " and `results/figures/`); rerun it after a change to refresh this page.",
+    "",
+    "![Fig. 3](figures/fig3_moments.png)",
+    "",
+]
+for path in sm.input.tables:
+    parts += [f"## {Path(path).stem.replace('_', ' ')}", "", Path(path).read_text(), ""]
+write_text_atomic("\n".join(parts), sm.output.results)
