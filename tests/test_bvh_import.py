@@ -185,3 +185,22 @@ def test_written_bvh_reads_back_to_the_same_coordinates_and_geometry():
     back = bodymodel.geometry_from_skeleton(track.skeleton, 1.80)
     for joint in cv.JOINTS:
         assert_allclose(back.joint_centres[joint], geometry.joint_centres[joint], atol=1e-7)
+
+
+def test_angle_csv_reads_degrees_or_radians_and_names_missing_columns(tmp_path):
+    from aclmoments.pose import coordinate_columns, read_angle_csv
+
+    track = imported([{"lShin": {"Xrotation": float(k)}} for k in range(6)])
+    table = track.data.copy()
+    table["left_knee_flexion_deg"] = np.rad2deg(table.pop("left_knee_flexion_rad"))
+    path = tmp_path / "angles.csv"
+    table.to_csv(path, index=False)
+    back = read_angle_csv(path)
+    assert_allclose(back.data[coordinate_columns()], track.data[coordinate_columns()], atol=1e-12)
+    assert back.skeleton == {}
+    table.drop(columns=["right_ankle_inversion_rad"]).to_csv(path, index=False)
+    with pytest.raises(PoseImportError, match="right_ankle_inversion_rad"):
+        read_angle_csv(path)
+    table.iloc[[0, 1, 3, 4]].to_csv(path, index=False)
+    with pytest.raises(PoseImportError, match="not uniformly spaced"):
+        read_angle_csv(path)
