@@ -42,6 +42,7 @@ import pandas as pd
 
 from . import conventions as cv
 from .anthropometry import HEEL_OFFSET_FRACTION, segment_parameters
+from .pose import SEGMENT_DISTAL_POINT
 
 ANKLE_HEIGHT_PER_HEIGHT = 0.039
 FOOT_BREADTH_PER_HEIGHT = 0.055
@@ -54,18 +55,7 @@ TRUNK = ("pelvis", "middle_trunk", "upper_trunk", "head")
 #: Segment -> joint at its distal end (the segment's long axis points to it).
 _DISTAL_JOINT = {
     "pelvis": "lumbar",
-    "middle_trunk": "thoracic",
-    "upper_trunk": "neck",
-    **{
-        f"{s}_{seg}": f"{s}_{j}"
-        for s in cv.SIDES
-        for seg, j in (
-            ("thigh", "knee"),
-            ("shank", "ankle"),
-            ("upper_arm", "elbow"),
-            ("forearm", "wrist"),
-        )
-    },
+    **{seg: p for seg, p in SEGMENT_DISTAL_POINT.items() if p in cv.JOINTS},
 }
 
 
