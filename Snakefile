@@ -18,6 +18,7 @@ include: "workflow/rules/newton_euler.smk"
 include: "workflow/rules/simulation.smk"
 include: "workflow/rules/export.smk"
 include: "workflow/rules/report.smk"
+include: "workflow/rules/accuracy.smk"
 
 
 rule all:

@@ -729,3 +729,32 @@ def gain_study(cases: list[dict], models, kinematics, grfs, config_sim: dict) ->
                     )
                 rows.append(row)
     return pd.DataFrame(rows)
+
+
+def accuracy_case(
+    grf_path, simulation_path, newton_euler_path, truth_path, *, case: dict
+) -> tuple[dict, list[dict]]:
+    """Errors of the GRF, COP and knee and ankle moments against the case's ground truth: one
+    summary row and one row per source and coordinate."""
+    from . import accuracy
+
+    grf, _ = read_table(grf_path)
+    sim, _ = read_table(simulation_path)
+    ne, _ = read_table(newton_euler_path)
+    truth, _ = read_table(truth_path)
+    side = case["injured_side"]
+    mass = float(case["body_mass_kg"])
+    ic = accuracy.truth_ic_time_s(truth, side)
+    rows = accuracy.moment_accuracy(sim, truth, side, ic, "sim", mass) + accuracy.moment_accuracy(
+        ne, truth, side, ic, "id", mass
+    )
+    for row in rows:
+        row["case_id"] = case["case_id"]
+    summary = {
+        "case_id": case["case_id"],
+        "body_mass_kg": mass,
+        "truth_ic_time_s": ic,
+        **accuracy.grf_accuracy(grf, truth, side),
+        **accuracy.summarise_moments(rows),
+    }
+    return summary, rows

@@ -75,4 +75,6 @@ def all_outputs(wildcards):
         "results/tables/sim_vs_id.md",
         "results/figures/fig3_moments.png",
     ]
+    if CASES["truth_file"].notna().any():
+        outputs.append("results/tables/accuracy.md")
     return outputs

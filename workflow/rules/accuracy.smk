@@ -1,0 +1,33 @@
+TRUTH_CASES = [c for c in CASES.index if isinstance(CASES.loc[c, "truth_file"], str)]
+
+
+rule accuracy_table:
+    """Errors against ground truth of every case that has one (GRF, COP, moments)."""
+    input:
+        grf=expand("results/{case}/grf.parquet", case=TRUTH_CASES),
+        simulation=expand("results/{case}/simulation.parquet", case=TRUTH_CASES),
+        newton_euler=expand("results/{case}/newton_euler.parquet", case=TRUTH_CASES),
+        truth=[CASES.loc[c, "truth_file"] for c in TRUTH_CASES],
+    output:
+        table="results/tables/accuracy.parquet",
+        csv=report(
+            "results/tables/accuracy.csv",
+            caption="../report/accuracy.rst",
+            category="Validation",
+            labels={"table": "accuracy against truth"},
+        ),
+        md="results/tables/accuracy.md",
+        moments="results/tables/accuracy_moments.parquet",
+        moments_csv="results/tables/accuracy_moments.csv",
+        moments_md="results/tables/accuracy_moments.md",
+    log:
+        "logs/accuracy_table/all.log",
+    benchmark:
+        "benchmarks/accuracy_table/all.tsv"
+    conda:
+        "../envs/aclmoments.yaml"
+    params:
+        code=CODE,
+        cases=[case_record(c) for c in TRUTH_CASES],
+    script:
+        "../scripts/accuracy_table.py"
