@@ -114,3 +114,28 @@ def _joint_axis(coord: str) -> tuple[str, str]:
         if coord.startswith(joint + "_"):
             return joint, coord.removeprefix(joint + "_")
     raise ValueError(f"{coord!r} is not a joint coordinate")
+
+
+def best_lag_s(
+    t_a: np.ndarray,
+    a: np.ndarray,
+    t_b: np.ndarray,
+    b: np.ndarray,
+    start_s: float,
+    end_s: float,
+    max_lag_s: float = 0.05,
+    step_s: float = 0.001,
+) -> float:
+    """The time shift of curve a against curve b (s, positive: a is late) that minimises
+    their RMS difference over the window (b's window; a is read at t + lag)."""
+    mask = window_mask(t_b, start_s, end_s)
+    lags = np.arange(-max_lag_s, max_lag_s + step_s / 2, step_s)
+    errors = [np.sqrt(np.mean((np.interp(t_b[mask] + lag, t_a, a) - b[mask]) ** 2)) for lag in lags]
+    return float(lags[int(np.argmin(errors))])
+
+
+def high_frequency_rms(x: np.ndarray, window_samples: int = 21) -> float:
+    """RMS of what a triangular weighted average of ``window_samples`` removes: the noise."""
+    from .smoothing import weighted_moving_average
+
+    return float(np.sqrt(np.mean((x - weighted_moving_average(x, window_samples)) ** 2)))

@@ -758,3 +758,56 @@ def accuracy_case(
         **accuracy.summarise_moments(rows),
     }
     return summary, rows
+
+
+def input_quality(cases: list[dict], simulations, truth_path, *, figure_paths) -> list[dict]:
+    """Moments of the same movement at several input qualities against its truth: figure of
+    the curves and, per case and coordinate, the time shift and the noise of the simulated
+    moment (and the truth's own high-frequency content for reference)."""
+    from . import accuracy, comparison, figures
+
+    truth, _ = read_table(truth_path)
+    side = cases[0]["injured_side"]
+    ic = accuracy.truth_ic_time_s(truth, side)
+    t_truth = truth["time_s"].to_numpy() - ic
+    curves = {"truth": (t_truth, truth)}
+    rows = []
+    for case, path in zip(cases, simulations, strict=True):
+        sim, _ = read_table(path)
+        t = sim["time_s"].to_numpy() - ic
+        curves[case["case_id"]] = (t, sim)
+        for coord in comparison.leg_coordinates(side):
+            x, y = sim[f"{coord}_Nm"].to_numpy(), truth[f"{coord}_Nm"].to_numpy()
+            window = comparison.window_mask(t, 0.0, 0.15)
+            rms, r = comparison.rms_and_correlation(t, x, t_truth, y, 0.0, 0.15)
+            rows.append(
+                {
+                    "case_id": case["case_id"],
+                    "coordinate": coord,
+                    "shift_ms": 1000 * comparison.best_lag_s(t, x, t_truth, y, 0.0, 0.15),
+                    "noise_Nm": comparison.high_frequency_rms(x[window]),
+                    "truth_noise_Nm": comparison.high_frequency_rms(
+                        y[comparison.window_mask(t_truth, 0.0, 0.15)]
+                    ),
+                    "rms_error_Nm": rms,
+                    "correlation": r,
+                }
+            )
+    colours = figures.case_colours([c["case_id"] for c in cases])
+    styles = {
+        "truth": {"color": "k", "lw": 2.0},
+        **{c: {"color": colours[c], "lw": 1.0} for c in colours},
+    }
+    for path in figure_paths:
+        fig = figures.plot_moment_comparison(
+            curves,
+            comparison.leg_coordinates(side),
+            styles=styles,
+            shade_s=(0.08, 0.15),
+            title=f"Input quality: {side} knee and ankle moments (simulation) against the "
+            "truth (black)",
+        )
+        for ax in fig.axes:
+            ax.set_xlim(-0.05, 0.3)
+        figures.save_figure(fig, path)
+    return rows
