@@ -31,3 +31,45 @@ rule accuracy_table:
         cases=[case_record(c) for c in TRUTH_CASES],
     script:
         "../scripts/accuracy_table.py"
+
+
+def truth_groups():
+    """Truth file -> cases made from it, for truths with more than one input quality."""
+    groups = {}
+    for case in TRUTH_CASES:
+        groups.setdefault(CASES.loc[case, "truth_file"], []).append(case)
+    return {Path(t).parent.name: c for t, c in groups.items() if len(c) > 1}
+
+
+TRUTH_GROUPS = truth_groups()
+
+
+rule input_quality:
+    """The same movement at several input qualities: moments against the truth."""
+    input:
+        simulation=lambda w: expand(
+            "results/{case}/simulation.parquet", case=TRUTH_GROUPS[w.group]
+        ),
+        truth=lambda w: CASES.loc[TRUTH_GROUPS[w.group][0], "truth_file"],
+    output:
+        png=report(
+            "results/figures/input_quality_{group}.png",
+            caption="../report/input_quality.rst",
+            category="Validation",
+            labels={"figure": "input quality", "movement": "{group}"},
+        ),
+        svg="results/figures/input_quality_{group}.svg",
+        table="results/tables/input_quality_{group}.parquet",
+        csv="results/tables/input_quality_{group}.csv",
+        md="results/tables/input_quality_{group}.md",
+    log:
+        "logs/input_quality/{group}.log",
+    benchmark:
+        "benchmarks/input_quality/{group}.tsv"
+    conda:
+        "../envs/aclmoments.yaml"
+    params:
+        code=CODE,
+        cases=lambda w: [case_record(c) for c in TRUTH_GROUPS[w.group]],
+    script:
+        "../scripts/input_quality.py"

@@ -77,4 +77,5 @@ def all_outputs(wildcards):
     ]
     if CASES["truth_file"].notna().any():
         outputs.append("results/tables/accuracy.md")
+        outputs += [f"results/figures/input_quality_{g}.png" for g in TRUTH_GROUPS]
     return outputs
