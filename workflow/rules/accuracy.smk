@@ -1,6 +1,3 @@
-TRUTH_CASES = [c for c in CASES.index if isinstance(CASES.loc[c, "truth_file"], str)]
-
-
 rule accuracy_table:
     """Errors against ground truth of every case that has one (GRF, COP, moments)."""
     input:
@@ -31,17 +28,6 @@ rule accuracy_table:
         cases=[case_record(c) for c in TRUTH_CASES],
     script:
         "../scripts/accuracy_table.py"
-
-
-def truth_groups():
-    """Truth file -> cases made from it, for truths with more than one input quality."""
-    groups = {}
-    for case in TRUTH_CASES:
-        groups.setdefault(CASES.loc[case, "truth_file"], []).append(case)
-    return {Path(t).parent.name: c for t, c in groups.items() if len(c) > 1}
-
-
-TRUTH_GROUPS = truth_groups()
 
 
 rule input_quality:

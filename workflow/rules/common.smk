@@ -27,6 +27,20 @@ except ConfigError as exc:
     raise WorkflowError(f"Invalid configuration: {exc}") from None
 
 
+TRUTH_CASES = [c for c in CASES.index if isinstance(CASES.loc[c, "truth_file"], str)]
+
+
+def truth_groups():
+    """Truth file -> cases made from it, for truths with more than one input quality."""
+    groups = {}
+    for case in TRUTH_CASES:
+        groups.setdefault(CASES.loc[case, "truth_file"], []).append(case)
+    return {Path(t).parent.name: c for t, c in groups.items() if len(c) > 1}
+
+
+TRUTH_GROUPS = truth_groups()
+
+
 wildcard_constraints:
     case="[A-Za-z0-9_-]+",
 
