@@ -19,6 +19,7 @@ include: "workflow/rules/simulation.smk"
 include: "workflow/rules/export.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/accuracy.smk"
+include: "workflow/rules/groundtruth.smk"
 
 
 rule all:

@@ -58,3 +58,16 @@ simulation:
   moment_smoothing_window_s: 0.02  # weighted-average filter of the moments (s)
   sweep_kp_per_s: [250.0, 500.0, 1000.0, 2000.0, 4000.0]       # gain study (snakemake gain_study)
   sweep_kv_Nm_s_per_rad: [1000.0, 3000.0, 10000.0, 30000.0]
+
+groundtruth:                     # snakemake --cores 2 groundtruth (not part of the default run)
+  seed: 0
+  mass_mismatch_percent: 0.0     # truth body's segment masses off de Leva's by up to this (%)
+  qualities:
+    lab: {rate_hz: 200.0, angle_noise_deg: 0.5, translation_noise_m: 0.002, offset_deg: 0.0, jitter_s: 0.0}
+    video: {rate_hz: 50.0, angle_noise_deg: 3.0, translation_noise_m: 0.01, offset_deg: 2.0, jitter_s: 0.004}
+  cases:
+    - {case_id: lab_cut_lab, design: lab_cut, quality: lab}
+    - {case_id: lab_cut_video, design: lab_cut, quality: video}
+    - {case_id: L1, design: L1, quality: video, paper_reference: L1}
+    - {case_id: L2, design: L2, quality: video, paper_reference: L2}
+    - {case_id: L3, design: L3, quality: video, paper_reference: L3}

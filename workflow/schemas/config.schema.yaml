@@ -225,3 +225,42 @@ properties:
         description: Kv values of the gain study (N m s/rad).
         items: {type: number, exclusiveMinimum: 0}
         default: [1000.0, 3000.0, 10000.0, 30000.0]
+  groundtruth:
+    type: object
+    description: The ground-truth generator (snakemake --cores 2 groundtruth).
+    additionalProperties: false
+    default: {}
+    properties:
+      seed:
+        type: integer
+        description: Seed of the noise (and of the mass mismatch).
+        default: 0
+      mass_mismatch_percent:
+        type: number
+        description: Segment masses of the truth body off de Leva's by up to this percentage (renormalised to the body mass).
+        minimum: 0
+        maximum: 50
+        default: 0.0
+      qualities:
+        type: object
+        description: "Input qualities: name -> {rate_hz, angle_noise_deg, translation_noise_m, offset_deg, jitter_s}."
+        default:
+          lab: {rate_hz: 200.0, angle_noise_deg: 0.5, translation_noise_m: 0.002, offset_deg: 0.0, jitter_s: 0.0}
+          video: {rate_hz: 50.0, angle_noise_deg: 3.0, translation_noise_m: 0.01, offset_deg: 2.0, jitter_s: 0.004}
+      cases:
+        type: array
+        description: "Cases to write: {case_id, design (in src/aclmoments/data/groundtruth_cases.yaml), quality, paper_reference}."
+        items:
+          type: object
+          required: [case_id, design, quality]
+          properties:
+            case_id: {type: string, pattern: "^[A-Za-z0-9_-]+$"}
+            design: {type: string}
+            quality: {type: string}
+            paper_reference: {type: string, enum: [L1, L2, L3]}
+        default:
+          - {case_id: lab_cut_lab, design: lab_cut, quality: lab}
+          - {case_id: lab_cut_video, design: lab_cut, quality: video}
+          - {case_id: L1, design: L1, quality: video, paper_reference: L1}
+          - {case_id: L2, design: L2, quality: video, paper_reference: L2}
+          - {case_id: L3, design: L3, quality: video, paper_reference: L3}
