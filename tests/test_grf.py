@@ -476,7 +476,7 @@ def test_one_step_gives_one_contact_interval():
     assert info["ic_source"] == "detected"
     assert info["ic_time_s"] == pytest.approx(runs[0][0])
     assert info["ground_height_m"] == pytest.approx(0.0, abs=1e-12)
-    assert info["ground_height_source"] == "lowest sole point"
+    assert info["ground_height_source"] == "5th percentile of the lowest sole point"
     k0 = int(np.argmax(table["right_contact"].to_numpy()))
     assert table["time_from_ic_s"].iloc[k0] == pytest.approx(0.0, abs=1e-12)
     # Out of contact, no force; in contact the whole force.

@@ -10,13 +10,27 @@ import numpy as np
 import pandas as pd
 
 from .comparison import leg_coordinates, peak, rms_and_correlation
-from .grf import intervals
+from .grf import clean_mask, intervals
 
 MOMENT_WINDOW_S = (0.0, 0.15)
 
 
+#: Force-plate contact of the truth: gaps up to 5 ms (the soft contact chatters) are filled and
+#: touches shorter than 10 ms dropped.
+TRUTH_MIN_GAP_S = 0.005
+TRUTH_MIN_CONTACT_S = 0.01
+
+
+def truth_contact(truth: pd.DataFrame, side: str) -> np.ndarray:
+    """The truth's contact mask of one foot, cleaned of chatter (see the constants)."""
+    dt = float(np.median(np.diff(truth["time_s"].to_numpy())))
+    return clean_mask(
+        truth[f"{side}_contact"].to_numpy(bool), dt, TRUTH_MIN_CONTACT_S, TRUTH_MIN_GAP_S
+    )
+
+
 def truth_ic_time_s(truth: pd.DataFrame, side: str) -> float:
-    runs = intervals(truth[f"{side}_contact"].to_numpy(bool))
+    runs = intervals(truth_contact(truth, side))
     if not runs:
         raise ValueError(f"the truth has no contact of the {side} foot")
     return float(truth["time_s"].iloc[runs[0][0]])
@@ -25,7 +39,7 @@ def truth_ic_time_s(truth: pd.DataFrame, side: str) -> float:
 def grf_accuracy(grf: pd.DataFrame, truth: pd.DataFrame, side: str) -> dict:
     """Peak vertical GRF error (N, %), its timing error (ms), GRF RMS error (N, vector) and
     COP RMS error (mm, horizontal) over the injured foot's first truth contact."""
-    runs = intervals(truth[f"{side}_contact"].to_numpy(bool))
+    runs = intervals(truth_contact(truth, side))
     a, b = runs[0]
     t_truth = truth["time_s"].to_numpy()[a:b]
     t_est = grf["time_s"].to_numpy()

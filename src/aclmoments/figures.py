@@ -35,6 +35,7 @@ def save_figure(fig: plt.Figure, path: str | Path) -> None:
     try:
         metadata = {"Date": None} if path.suffix == ".svg" else {"Software": None}
         fig.savefig(tmp, bbox_inches="tight", metadata=metadata)
+        os.chmod(tmp, 0o644)
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

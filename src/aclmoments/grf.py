@@ -11,9 +11,10 @@ Contact phases
     slower than ``speed_threshold_m_s`` (a heel strike touches with the heel, a push-off ends
     on the toe); contact intervals shorter than ``min_contact_s`` are dropped, gaps shorter than
     ``min_gap_s`` filled. The ground height is ``ground_height_m`` or, when not given, the
-    lowest sole point of either foot over the trial. For the injured foot, a given initial
-    contact (IC) time starts its first contact and a given end time ends it (else the end is
-    detected, or the end of the track). IC is the start of the injured foot's first contact.
+    ``GROUND_PERCENTILE`` th percentile over the trial of the lowest sole point of both feet.
+    For the injured foot, a given initial contact (IC) time starts its first contact and a
+    given end time ends it (else the end is detected). IC is the start of the injured foot's
+    first contact.
 
 Double support
     When both feet are on the ground the total force is shared by a linear transfer: over each
@@ -54,6 +55,9 @@ from .loads import SIDES, FootLoads
 G_M_S2 = 9.81
 GRAVITY = np.array([0.0, 0.0, -G_M_S2])
 SOLE_POINTS = ("heel", "forefoot_medial", "toe", "forefoot_lateral")  # polygon order
+#: Ground height when not configured: this percentile of the lowest sole point of both feet
+#: over the trial (robust to the few samples that filter edges or noise push lower).
+GROUND_PERCENTILE = 5.0
 
 
 @dataclass(frozen=True)
@@ -131,24 +135,31 @@ def contact_phases(
         )
         for s in SIDES
     }
+    lowest = np.min(np.concatenate([heights[s] for s in SIDES]), axis=0)
     ground = (
         settings.ground_height_m
         if settings.ground_height_m is not None
-        else float(min(heights[s].min() for s in SIDES))
+        else float(np.percentile(lowest, GROUND_PERCENTILE))
     )
     contact = {s: detect_contact(heights[s], speeds[s], ground, dt, settings) for s in SIDES}
     info = {
         "ground_height_m": ground,
         "ground_height_source": "config"
         if settings.ground_height_m is not None
-        else "lowest sole point",
+        else f"{GROUND_PERCENTILE:g}th percentile of the lowest sole point",
     }
     if ic_time_s is not None:
-        contact[injured_side] = _contact_from_ic(
-            time_s, contact[injured_side], ic_time_s, contact_end_s, dt
+        near = clean_mask(
+            np.any(heights[injured_side] - ground < settings.height_threshold_m, axis=0),
+            dt,
+            settings.min_contact_s,
+            settings.min_gap_s,
+        )
+        contact[injured_side], end_source = _contact_from_ic(
+            time_s, contact[injured_side], ic_time_s, contact_end_s, dt, near
         )
         info["ic_source"] = "cases sheet"
-        info["contact_end_source"] = "cases sheet" if contact_end_s is not None else "detected"
+        info["contact_end_source"] = end_source
     runs = intervals(contact[injured_side])
     if ic_time_s is None:
         info["ic_source"] = "detected" if runs else "none: the injured foot never touches"
@@ -173,16 +184,25 @@ def _contact_from_ic(
     ic_time_s: float,
     contact_end_s: float | None,
     dt: float,
-) -> np.ndarray:
+    near: np.ndarray | None = None,
+) -> tuple[np.ndarray, str]:
     """The injured foot's contact with a given IC: from IC to the given end, or to the end of
-    the detected contact that overlaps the first 100 ms after IC. Detected contact just before
-    IC that runs into it is replaced by the given IC."""
+    the detected contact that overlaps the first 100 ms after IC; where noisy kinematics make
+    the sole too fast for the speed criterion, to the end of the first run of ``near`` (a sole
+    point near the ground, height alone) that overlaps that window. Detected contact just
+    before IC that runs into it is replaced by the given IC. Returns the mask and how the end
+    was found."""
     i0 = int(np.searchsorted(time_s, ic_time_s - 1e-9))
+    source = "cases sheet"
     if contact_end_s is not None:
         i1 = int(np.searchsorted(time_s, contact_end_s + 1e-9))
     else:
         window = int(np.searchsorted(time_s, ic_time_s + 0.1))
         runs = [(a, b) for a, b in intervals(detected) if b > i0 and a < window]
+        source = "detected"
+        if not runs and near is not None:
+            runs = [(a, b) for a, b in intervals(near) if b > i0 and a < window]
+            source = "detected from sole height alone (the sole is never slow)"
         if not runs:
             raise ValueError(
                 f"initial contact is given at {ic_time_s} s but no foot contact is detected in "
@@ -197,7 +217,7 @@ def _contact_from_ic(
         if a < i1 < b and b > i0:  # a detected run going on past the given end
             out[i1:b] = False
     out[i0:i1] = True
-    return out
+    return out, source
 
 
 # --------------------------------------------------------------------------------------------

@@ -18,4 +18,10 @@ def configure(log_path: str | None, level: int = logging.INFO) -> logging.Logger
         force=True,
     )
     logging.captureWarnings(True)
-    return logging.getLogger("aclmoments")
+    logger = logging.getLogger("aclmoments")
+
+    def log_uncaught(kind, value, trace):
+        logger.critical("stopped by an error", exc_info=(kind, value, trace))
+
+    sys.excepthook = log_uncaught
+    return logger

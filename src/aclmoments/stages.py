@@ -49,6 +49,12 @@ def _optional(case: dict, key: str) -> float | None:
     return float(value)
 
 
+def display_name(case: dict) -> str:
+    """The case id for figures, marked when the case is synthetic (its source says so)."""
+    synthetic = str(case.get("source") or "").lower().startswith("synthetic")
+    return f"{case['case_id']} (synthetic)" if synthetic else case["case_id"]
+
+
 def case_summary(case: dict) -> dict:
     """The subject and event fields of a case, for the metadata of its outputs."""
     return {
@@ -652,7 +658,7 @@ def sim_vs_id_case(
                 tuple(coords),
                 ncols=ncols,
                 styles=styles,
-                title=f"{case['case_id']}: {side} knee and ankle moments, simulation against "
+                title=f"{display_name(case)}: {side} knee and ankle moments, simulation against "
                 "inverse dynamics (IC dashed)",
             )
             for ax in fig.axes:

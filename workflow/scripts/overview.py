@@ -5,7 +5,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(snakemake.scriptdir).parents[1] / "src"))  # noqa: F821
 
-from aclmoments import figures, runlog  # noqa: E402
+from aclmoments import figures, runlog, stages  # noqa: E402
 from aclmoments.io import read_table  # noqa: E402
 
 sm = snakemake  # noqa: F821
@@ -23,6 +23,6 @@ for path in (sm.output.png, sm.output.svg):
         ne,
         ic_time_s=meta["diagnostics"]["ic_time_s"],
         side=case["injured_side"],
-        case_id=case["case_id"],
+        case_id=stages.display_name(case),
     )
     figures.save_figure(fig, path)

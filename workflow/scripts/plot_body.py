@@ -17,6 +17,11 @@ times, labels = stages.figure_instants(kin["time_s"].to_numpy(), case["ic_time_s
 sites = stages.model_sites(sm.input.model, kin, times)
 for path in (sm.output.png, sm.output.svg):
     fig = figures.plot_stick_figures(
-        sites, times, labels, com, case_id=case["case_id"], injured_side=case["injured_side"]
+        sites,
+        times,
+        labels,
+        com,
+        case_id=stages.display_name(case),
+        injured_side=case["injured_side"],
     )
     figures.save_figure(fig, path)

@@ -19,11 +19,11 @@ pos, rot = feet[side]
 sole_local = {p: rot[0].T @ (xyz[0] - pos[0]) for p, xyz in sole[side].items()}
 for path in (sm.output.grf_png, sm.output.grf_svg):
     fig = figures.plot_grf(
-        grf, case_id=case["case_id"], injured_side=side, body_mass_kg=meta["body_mass_kg"]
+        grf, case_id=stages.display_name(case), injured_side=side, body_mass_kg=meta["body_mass_kg"]
     )
     figures.save_figure(fig, path)
 for path in (sm.output.cop_png, sm.output.cop_svg):
     fig = figures.plot_cop_on_foot(
-        grf, pos, rot, sole_local, case_id=case["case_id"], injured_side=side
+        grf, pos, rot, sole_local, case_id=stages.display_name(case), injured_side=side
     )
     figures.save_figure(fig, path)

@@ -7,7 +7,7 @@ from pathlib import Path
 os.environ.setdefault("MUJOCO_GL", "egl")  # before MuJoCo is imported
 sys.path.insert(0, str(Path(snakemake.scriptdir).parents[1] / "src"))  # noqa: F821
 
-from aclmoments import figures, render, runlog  # noqa: E402
+from aclmoments import figures, render, runlog, stages  # noqa: E402
 from aclmoments.io import read_table  # noqa: E402
 
 sm = snakemake  # noqa: F821
@@ -20,7 +20,7 @@ fig, how = render.model_frames_figure(
     kin,
     grf,
     meta["diagnostics"],
-    case_id=case["case_id"],
+    case_id=stages.display_name(case),
     injured_side=case["injured_side"],
 )
 log.info("case %s: model frames drawn with %s", case["case_id"], how)
