@@ -10,6 +10,7 @@ from __future__ import annotations
 import logging
 import math
 import tempfile
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -128,6 +129,12 @@ def kinematics_case(
     """Smooth and differentiate ``pose.parquet`` into ``kinematics.parquet``."""
     pose, pose_meta = read_table(pose_path)
     settings = SmoothingSettings.from_config(smoothing)
+    cutoff = _optional(case, "smoothing_cutoff_hz")
+    if cutoff is not None:
+        settings = replace(settings, butterworth_cutoff_hz=cutoff, cutoff_selection="fixed")
+        log.info(
+            "case %s: Butterworth cutoff %.3g Hz from the cases sheet", case["case_id"], cutoff
+        )
     start, end = _optional(case, "window_start_s"), _optional(case, "window_end_s")
     window = None
     if start is not None or end is not None:
@@ -149,6 +156,7 @@ def kinematics_case(
         params={
             "analysis_rate_hz": analysis_rate_hz,
             "smoothing": smoothing,
+            "case_cutoff_hz": cutoff,
             "window_s": list(window) if window else None,
         },
         extra={

@@ -23,6 +23,21 @@ def paper_table1() -> pd.DataFrame:
     return pd.read_csv(PAPER_TABLE, comment="#").set_index("paper_case")
 
 
+#: Values of a synthetic case's truth shown beside the estimate in Table 1.
+TRUTH_SUMMARY_KEYS = (
+    "knee_flexion_min_deg",
+    "knee_flexion_max_deg",
+    "knee_valgus_min_deg",
+    "knee_valgus_max_deg",
+    "knee_int_rotation_min_deg",
+    "knee_int_rotation_max_deg",
+    "max_vertical_grf_N",
+    "max_vertical_grf_BW",
+    "ap_grf_at_max_N",
+    "ml_grf_at_max_N",
+)
+
+
 def first_contact(grf: pd.DataFrame, side: str) -> tuple[int, int] | None:
     """Index range (start, stop) of the injured foot's first contact, or None."""
     runs = intervals(grf[f"{side}_contact"].to_numpy(bool))
@@ -64,6 +79,12 @@ def kinematics_summary_row(
     row["flight_core_mean_com_acc_z_m_s2"] = diagnostics.get(
         "flight_core_mean_com_acc_z_m_s2", np.nan
     )
+    if case.get("truth_file"):
+        from .io import read_table
+
+        _, truth_meta = read_table(case["truth_file"])
+        for key in TRUTH_SUMMARY_KEYS:
+            row[f"truth_{key}"] = float(truth_meta["summary"][key])
     reference = case.get("paper_reference")
     if reference:
         paper = paper_table1().loc[reference]

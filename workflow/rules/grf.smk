@@ -59,6 +59,7 @@ rule grf_tables:
     input:
         kinematics=expand("results/{case}/kinematics.parquet", case=CASES.index),
         grf=expand("results/{case}/grf.parquet", case=CASES.index),
+        truth=[CASES.loc[c, "truth_file"] for c in TRUTH_CASES],
     output:
         summary="results/tables/kinematics_summary.parquet",
         summary_csv=report(

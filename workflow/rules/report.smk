@@ -63,10 +63,13 @@ rule docs:
     """Copy the main figure and tables into docs/ for the README (snakemake --cores 2 docs)."""
     input:
         fig3="results/figures/fig3_moments.png",
+        quality="results/figures/input_quality_lab_cut.png",
         tables=expand(
             "results/tables/{table}.md",
             table=[
                 "kinematics_summary",
+                "accuracy",
+                "input_quality_lab_cut",
                 "tracking_rms",
                 "sim_vs_id",
                 "residuals",
@@ -75,6 +78,7 @@ rule docs:
         ),
     output:
         fig3="docs/figures/fig3_moments.png",
+        quality="docs/figures/input_quality_lab_cut.png",
         results="docs/results.md",
     log:
         "logs/docs/all.log",

@@ -75,6 +75,10 @@ properties:
   truth_file:
     type: string
     description: Ground truth of a synthetic case (truth.parquet), relative to the working directory.
+  smoothing_cutoff_hz:
+    type: number
+    description: Butterworth cutoff of this case (Hz), overriding config kinematics.smoothing.butterworth.cutoff_hz (e.g. lower for video-rate input).
+    exclusiveMinimum: 0
   window_start_s:
     type: number
     description: Start of the analysis window in the pose file's time (s); empty for the whole track.

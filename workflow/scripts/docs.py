@@ -13,6 +13,7 @@ sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])
 Path(sm.output.fig3).parent.mkdir(parents=True, exist_ok=True)
 shutil.copyfile(sm.input.fig3, sm.output.fig3)
+shutil.copyfile(sm.input.quality, sm.output.quality)
 parts = [
     "# Results of the shipped cases",
     "",
@@ -20,6 +21,10 @@ parts = [
     " and `results/figures/`); rerun it after a change to refresh this page.",
     "",
     "![Fig. 3](figures/fig3_moments.png)",
+    "",
+    "Input quality: the plant-and-cut from lab-quality and video-quality input against its truth.",
+    "",
+    "![input quality](figures/input_quality_lab_cut.png)",
     "",
 ]
 for path in sm.input.tables:

@@ -23,7 +23,9 @@ tables.write_table_set(
     Path(sm.output.summary).with_suffix(""),
     stage="kinematics_summary",
     caption="Kinematics summary (the paper's Table 1): knee angles over the injured foot's "
-    "first contact (deg), maximum vertical GRF (N, BW) and AP/ML GRF at its time (N).",
+    "first contact (deg), maximum vertical GRF (N, BW) and AP/ML GRF at its time (N), as the "
+    "workflow estimates them; truth_* columns: the known values of synthetic cases; paper_* "
+    "columns: the paper's Table 1 for the cases matched to L1-L3.",
 )
 tables.write_table_set(
     quality,
