@@ -23,7 +23,6 @@ METADATA_KEY = b"aclmoments"
 
 #: Distributions whose versions every output records.
 RECORDED_PACKAGES = (
-    "aclmoments",
     "numpy",
     "scipy",
     "pandas",
@@ -64,7 +63,14 @@ def unit_of(column: str) -> str:
 
 def software_versions() -> dict[str, str]:
     """Versions of Python and the recorded packages (missing ones as 'not installed')."""
-    versions = {"python": platform.python_version()}
+    from . import __version__
+    from .workflow_config import package_fingerprint
+
+    versions = {
+        "python": platform.python_version(),
+        "aclmoments": __version__,
+        "aclmoments_source_sha256_16": package_fingerprint(),
+    }
     for name in RECORDED_PACKAGES:
         try:
             versions[name] = metadata.version(name)
