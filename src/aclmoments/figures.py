@@ -86,7 +86,7 @@ def plot_knee_ankle_angles(
             if row == 1:
                 ax.set_xlabel("time (s)")
     axes[0, 0].legend(frameon=False, fontsize=8)
-    ic = "" if ic_time_s is not None else "; initial contact not given"
+    ic = "" if ic_time_s is not None else "; no initial contact found"
     fig.suptitle(f"{case_id}: {side} knee and ankle angles{ic}")
     return fig
 

@@ -24,6 +24,7 @@ rule plot_kinematics:
     input:
         pose="results/{case}/pose.parquet",
         kinematics="results/{case}/kinematics.parquet",
+        grf="results/{case}/grf.parquet",
     output:
         png=report(
             "results/figures/{case}/knee_ankle_angles.png",
