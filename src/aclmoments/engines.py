@@ -108,6 +108,12 @@ def coordinate_map(
     )
 
 
+def load_model(path: str | Path) -> tuple[mujoco.MjModel, pin.Model, CoordinateMap]:
+    """The model file in both engines and the map of coordinates between them."""
+    mj, pm = load_mujoco(path), load_pinocchio(path)
+    return mj, pm, coordinate_map(mj, pm)
+
+
 def pinocchio_body_joints(mj: mujoco.MjModel, pm: pin.Model) -> dict[str, int]:
     """MuJoCo body name -> index of the Pinocchio joint that moves it."""
     out = {}

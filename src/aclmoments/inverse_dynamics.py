@@ -198,14 +198,21 @@ def compare_id_engines(
     """
     tau_mj = mujoco_inverse_dynamics(mj, cmap, q, v, a, loads, foot_bodies)
     tau_pin = pinocchio_inverse_dynamics(pm, cmap, body_joint, q, v, a, loads, foot_bodies)
-    diff = np.abs(tau_mj - tau_pin)
+    return engine_difference(tau_mj, tau_pin, cmap.names)
+
+
+def engine_difference(
+    tau_a: np.ndarray, tau_b: np.ndarray, names: tuple[str, ...]
+) -> dict[str, float | str]:
+    """Largest difference of two (N, n) generalised-force arrays (see compare_id_engines)."""
+    diff = np.abs(tau_a - tau_b)
     worst = np.unravel_index(int(np.argmax(diff)), diff.shape)
-    scale = max(float(np.abs(tau_mj).max()), float(np.abs(tau_pin).max()), 1e-300)
+    scale = max(float(np.abs(tau_a).max()), float(np.abs(tau_b).max()), 1e-300)
     return {
         "max_abs": float(diff[worst]),
         "max_tau": scale,
         "max_rel": float(diff[worst]) / scale,
-        "worst_coordinate": cmap.names[worst[1]],
+        "worst_coordinate": names[worst[1]],
     }
 
 

@@ -43,8 +43,7 @@ def render_frames(
 
     from . import engines
 
-    mj = engines.load_mujoco(model_path)
-    cmap = engines.coordinate_map(mj, engines.load_pinocchio(model_path))
+    mj, _, cmap = engines.load_model(model_path)
     mj.vis.global_.offwidth = max(mj.vis.global_.offwidth, width)
     mj.vis.global_.offheight = max(mj.vis.global_.offheight, height)
     data = mujoco.MjData(mj)

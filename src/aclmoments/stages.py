@@ -272,8 +272,7 @@ def com_case(
 ) -> None:
     """Whole-body and segment COM kinematics and angular momentum into ``com.parquet``."""
     kin, kin_meta = read_table(kinematics_path)
-    mj, pm = engines.load_mujoco(model_path), engines.load_pinocchio(model_path)
-    cmap = engines.coordinate_map(mj, pm)
+    mj, pm, cmap = engines.load_model(model_path)
     q, v, a = state_arrays(kin)
     table = com_kinematics(
         pm, cmap, engines.pinocchio_body_joints(mj, pm), kin["time_s"].to_numpy(), q, v, a
@@ -302,8 +301,7 @@ def figure_instants(time_s, ic_time_s: float | None) -> tuple[list[float], list[
 
 def model_sites(model_path: str | Path, kinematics, times_s: list[float]) -> list[dict]:
     """World positions of every site of the model at the given instants (nearest sample)."""
-    mj = engines.load_mujoco(model_path)
-    cmap = engines.coordinate_map(mj, engines.load_pinocchio(model_path))
+    mj, _, cmap = engines.load_model(model_path)
     q, _, _ = state_arrays(kinematics)
     t = kinematics["time_s"].to_numpy()
     picked = q[[int(abs(t - when).argmin()) for when in times_s]]
@@ -331,8 +329,7 @@ def grf_settings(config_grf: dict, case: dict) -> GrfSettings:
 def sole_trajectories(model_path: str | Path, kinematics) -> tuple[dict, dict, float]:
     """Sole points (side -> point -> (N, 3)) and foot frames (side -> (pos, rot)) over time,
     and the model's total mass (kg)."""
-    mj = engines.load_mujoco(model_path)
-    cmap = engines.coordinate_map(mj, engines.load_pinocchio(model_path))
+    mj, _, cmap = engines.load_model(model_path)
     q, _, _ = state_arrays(kinematics)
     names = tuple(f"{s}_{p}" for s in ("left", "right") for p in SOLE_POINTS)
     sites, bodies = engines.site_and_body_trajectories(
@@ -427,19 +424,17 @@ def newton_euler_case(
     grf, _ = read_table(grf_path)
     com, _ = read_table(com_path)
     loads = FootLoads.from_table(grf)
-    mj, pm = engines.load_mujoco(model_path), engines.load_pinocchio(model_path)
-    cmap = engines.coordinate_map(mj, pm)
+    mj, pm, cmap = engines.load_model(model_path)
     body_joint = engines.pinocchio_body_joints(mj, pm)
     q, v, a = state_arrays(kin)
     tau = idyn.pinocchio_inverse_dynamics(pm, cmap, body_joint, q, v, a, loads)
     tau_mj = idyn.mujoco_inverse_dynamics(mj, cmap, q, v, a, loads)
-    diff = np.abs(tau - tau_mj)
-    scale = float(max(np.abs(tau).max(), np.abs(tau_mj).max()))
+    d = idyn.engine_difference(tau, tau_mj, cmap.names)
     agreement = {
-        "max_abs_Nm": float(diff.max()),
-        "max_tau_Nm": scale,
-        "max_rel": float(diff.max() / scale),
-        "worst_coordinate": cmap.names[int(np.argmax(diff.max(axis=0)))],
+        "max_abs_Nm": d["max_abs"],
+        "max_tau_Nm": d["max_tau"],
+        "max_rel": d["max_rel"],
+        "worst_coordinate": d["worst_coordinate"],
     }
     log.info("case %s: Pinocchio vs MuJoCo inverse dynamics: %s", case["case_id"], agreement)
     if agreement["max_abs_Nm"] > tolerance and agreement["max_rel"] > tolerance:
@@ -502,8 +497,7 @@ def run_simulation(
     gains: TrackingGains | None = None,
 ):
     """Simulate one case; returns the result and the mask of rows after the start transient."""
-    mj, pm = engines.load_mujoco(model_path), engines.load_pinocchio(model_path)
-    cmap = engines.coordinate_map(mj, pm)
+    mj, pm, cmap = engines.load_model(model_path)
     q, v, a = state_arrays(kin)
     result = simulate_tracking(
         mj,
