@@ -60,14 +60,15 @@ simulation:
   sweep_kv_Nm_s_per_rad: [1000.0, 3000.0, 10000.0, 30000.0]
 
 groundtruth:                     # snakemake --cores 2 groundtruth (not part of the default run)
-  seed: 0
-  mass_mismatch_percent: 0.0     # truth body's segment masses off de Leva's by up to this (%)
-  qualities:
-    lab: {rate_hz: 200.0, angle_noise_deg: 0.5, translation_noise_m: 0.002, offset_deg: 0.0, jitter_s: 0.0}
-    video: {rate_hz: 50.0, angle_noise_deg: 3.0, translation_noise_m: 0.01, offset_deg: 2.0, jitter_s: 0.004}
-  cases:
-    - {case_id: lab_cut_lab, design: lab_cut, quality: lab}
-    - {case_id: lab_cut_video, design: lab_cut, quality: video}
-    - {case_id: L1, design: L1, quality: video, paper_reference: L1}
-    - {case_id: L2, design: L2, quality: video, paper_reference: L2}
-    - {case_id: L3, design: L3, quality: video, paper_reference: L3}
+  mass_mismatch_percent: 15.0    # truth body's segment masses off de Leva's by up to this (%)
+  length_mismatch_m: 0.015       # truth body's segment lengths off de Leva's proportions by up to this (m)
+  qualities:                     # pose error of a capture (see aclmoments.groundtruth.degrade)
+    lab: {rate_hz: 200.0, drift_deg: 1.0, drift_m: 0.003, drift_time_s: 0.2, frame_noise_deg: 0.3, frame_noise_m: 0.001, jitter_s: 0.0, skeleton_error_m: 0.01}
+    video: {rate_hz: 50.0, drift_deg: 3.0, drift_m: 0.02, drift_time_s: 0.25, frame_noise_deg: 2.0, frame_noise_m: 0.01, jitter_s: 0.004, skeleton_error_m: 0.02}
+  cases:                         # the shipped cases (copied to data/raw/<design>/)
+    - {case_id: lab_cut_lab, design: lab_cut, quality: lab, draw: 0}
+    - {case_id: lab_cut_video, design: lab_cut, quality: video, draw: 0}
+    - {case_id: L1, design: L1, quality: video, draw: 0, paper_reference: L1}
+    - {case_id: L2, design: L2, quality: video, draw: 0, paper_reference: L2}
+    - {case_id: L3, design: L3, quality: video, draw: 0, paper_reference: L3}
+    - {case_id: drop_landing_lab, design: drop_landing, quality: lab, draw: 0}

@@ -1,22 +1,22 @@
 GROUNDTRUTH = config["groundtruth"]
+TRUTH_DESIGNS = sorted({c["design"] for c in GROUNDTRUTH["cases"]})
 
 
 rule groundtruth:
-    """Forward-simulated ground-truth cases with known GRF, COP and moments, as BVH files at
-    lab and video quality. Not part of the default target: snakemake --cores 2 groundtruth.
-    Writes into results/groundtruth/; the shipped copies are in data/raw/."""
+    """Ground-truth cases with known GRF, COP and moments (only gravity and the contact act
+    on the body), as BVH files at lab and video quality. Not part of the default target:
+    snakemake --cores 2 groundtruth. Writes into results/groundtruth/; the shipped copies are
+    in data/raw/."""
+    input:
+        designs="src/aclmoments/data/groundtruth_designs.yaml",
     output:
         rows="results/groundtruth/cases_rows.tsv",
         files=[
             f"results/groundtruth/{c['design']}/{c['case_id']}.bvh"
             for c in GROUNDTRUTH["cases"]
         ],
-        truths=sorted(
-            {
-                f"results/groundtruth/{c['design']}/truth.parquet"
-                for c in GROUNDTRUTH["cases"]
-            }
-        ),
+        truths=[f"results/groundtruth/{d}/truth.parquet" for d in TRUTH_DESIGNS],
+        models=[f"results/groundtruth/{d}/truth_model.xml" for d in TRUTH_DESIGNS],
     log:
         "logs/groundtruth/all.log",
     benchmark:

@@ -231,36 +231,49 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      seed:
-        type: integer
-        description: Seed of the noise (and of the mass mismatch).
-        default: 0
       mass_mismatch_percent:
         type: number
-        description: Segment masses of the truth body off de Leva's by up to this percentage (renormalised to the body mass).
+        description: Segment masses of every truth body off de Leva's by up to this percentage (renormalised to the body mass).
         minimum: 0
         maximum: 50
-        default: 0.0
+        default: 15.0
+      length_mismatch_m:
+        type: number
+        description: Segment lengths (and hip centres) of every truth body off de Leva's proportions by up to this (m).
+        minimum: 0
+        maximum: 0.1
+        default: 0.015
       qualities:
         type: object
-        description: "Input qualities: name -> {rate_hz, angle_noise_deg, translation_noise_m, offset_deg, jitter_s}."
+        description: "Input qualities: name -> {rate_hz, drift_deg, drift_m, drift_time_s, frame_noise_deg, frame_noise_m, jitter_s, skeleton_error_m} (aclmoments.groundtruth.degrade.Quality)."
+        additionalProperties:
+          type: object
+          required: [rate_hz]
+          additionalProperties: false
+          properties:
+            rate_hz: {type: number, exclusiveMinimum: 0}
+            drift_deg: {type: number, minimum: 0}
+            drift_m: {type: number, minimum: 0}
+            drift_time_s: {type: number, exclusiveMinimum: 0}
+            frame_noise_deg: {type: number, minimum: 0}
+            frame_noise_m: {type: number, minimum: 0}
+            jitter_s: {type: number, minimum: 0}
+            skeleton_error_m: {type: number, minimum: 0}
         default:
-          lab: {rate_hz: 200.0, angle_noise_deg: 0.5, translation_noise_m: 0.002, offset_deg: 0.0, jitter_s: 0.0}
-          video: {rate_hz: 50.0, angle_noise_deg: 3.0, translation_noise_m: 0.01, offset_deg: 2.0, jitter_s: 0.004}
+          lab: {rate_hz: 200.0, drift_deg: 1.0, drift_m: 0.003, drift_time_s: 0.2, frame_noise_deg: 0.3, frame_noise_m: 0.001, jitter_s: 0.0, skeleton_error_m: 0.01}
+          video: {rate_hz: 50.0, drift_deg: 3.0, drift_m: 0.02, drift_time_s: 0.25, frame_noise_deg: 2.0, frame_noise_m: 0.01, jitter_s: 0.004, skeleton_error_m: 0.02}
       cases:
         type: array
-        description: "Cases to write: {case_id, design (in src/aclmoments/data/groundtruth_cases.yaml), quality, paper_reference}."
+        description: "Cases to write: {case_id, design (in src/aclmoments/data/groundtruth_designs.yaml), quality, draw (seed of the pose error), paper_reference}."
         items:
           type: object
           required: [case_id, design, quality]
+          additionalProperties: false
           properties:
             case_id: {type: string, pattern: "^[A-Za-z0-9_-]+$"}
             design: {type: string}
             quality: {type: string}
+            draw: {type: integer, minimum: 0, default: 0}
             paper_reference: {type: string, enum: [L1, L2, L3]}
         default:
-          - {case_id: lab_cut_lab, design: lab_cut, quality: lab}
-          - {case_id: lab_cut_video, design: lab_cut, quality: video}
-          - {case_id: L1, design: L1, quality: video, paper_reference: L1}
-          - {case_id: L2, design: L2, quality: video, paper_reference: L2}
-          - {case_id: L3, design: L3, quality: video, paper_reference: L3}
+          - {case_id: lab_cut_lab, design: lab_cut, quality: lab, draw: 0}

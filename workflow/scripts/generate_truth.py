@@ -1,45 +1,14 @@
-"""Snakemake script of rule groundtruth: simulate the designs, write BVH and truth files."""
+"""Snakemake script of rule groundtruth: solve the designs, write truth files and pose files."""
 
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(snakemake.scriptdir).parents[1] / "src"))  # noqa: F821
 
-import pandas as pd  # noqa: E402
-
-from aclmoments import groundtruth, runlog  # noqa: E402
+from aclmoments import runlog  # noqa: E402
+from aclmoments.groundtruth import generate  # noqa: E402
 
 sm = snakemake  # noqa: F821
 log = runlog.configure(sm.log[0])
-config = sm.params.groundtruth
-designs = groundtruth.load_designs()
-qualities = {
-    name: groundtruth.NoiseModel(name=name, **spec) for name, spec in config["qualities"].items()
-}
-truths = {}
-rows = []
-out = Path(sm.output.rows).parent
-for spec in config["cases"]:
-    design = designs[spec["design"]]
-    if design.name not in truths:
-        truths[design.name] = groundtruth.simulate_truth(
-            design, seed=config["seed"], mass_mismatch_percent=config["mass_mismatch_percent"]
-        )
-        log.info("design %s: %s", design.name, truths[design.name].summary)
-    quality = qualities[spec["quality"]]
-    row = groundtruth.write_case(
-        out / design.name,
-        design,
-        quality,
-        seed=config["seed"],
-        case_id=spec["case_id"],
-        mass_mismatch_percent=config["mass_mismatch_percent"],
-        truth=truths[design.name],
-    )
-    # What a user of video knows: initial contact to the nearest frame.
-    row["ic_time_s"] = round(row["ic_time_s"] * quality.rate_hz) / quality.rate_hz
-    row["pose_file"] = f"data/raw/{design.name}/{spec['case_id']}.bvh"
-    row["truth_file"] = f"data/raw/{design.name}/truth.parquet"
-    row["paper_reference"] = spec.get("paper_reference", "")
-    rows.append(row)
-pd.DataFrame(rows).to_csv(sm.output.rows, sep="\t", index=False)
+rows = generate.generate_cases(sm.params.groundtruth, Path(sm.output.rows).parent)
+generate.write_rows(rows, sm.output.rows)

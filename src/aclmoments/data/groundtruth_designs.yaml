@@ -1,0 +1,202 @@
+# Designs of the ground-truth movements (aclmoments.groundtruth.design). Every design takes the
+# values of `defaults` unless it sets its own (profiles merge key by key). Units: kg, m, m/s, s;
+# angles in degrees; profiles are a number (constant) or [[time from initial contact (s),
+# value], ...] knots joined by quintic smooth steps. The motion is solved so that only gravity
+# and the contact of the injured foot act on the body (aclmoments.groundtruth.motion): the six
+# coordinates of the root and the injured hip (3), knee flexion, ankle dorsiflexion and
+# inversion follow from the designed GRF, COM, foot path and COP; the other angles are designed.
+# vertical_grf_bw: list of profiles in body weights (summed), each starting and ending at 0
+# inside the stance; grf_ratio_x / grf_ratio_y: horizontal force per vertical force (x anterior,
+# y left, for a right-side design; mirrored for the left); cop_fraction: nominal COP from heel
+# (0) to toe (1); cop_lateral_fraction: nominal COP's lateral offset per half foot breadth.
+# targets: the published values the design aims at (checked by the tests of the truth).
+defaults:
+  sex: male
+  injured_side: right
+  mass_mismatch_percent: 15.0
+  length_mismatch_m: 0.015
+  pre_ic_s: 0.11
+  post_to_s: 0.08
+  settle_s: 0.02
+  foot_velocity_ic_m_s: [0.3, 0.0, -0.8]
+  foot_start_offset_m: [0.0, 0.0, 0.06]
+  foot_swing_reversal: 0.5
+  foot_lift_m: 0.06
+  balance_hz: 2.5
+  balance_damping: 1.0
+  cop_fraction: [[0.0, 0.3], [0.12, 0.5], [0.25, 0.8]]
+  cop_lateral_fraction: 0.15
+  profiles:
+    pelvis_tilt: 10.0
+    lumbar_flexion: 10.0
+    thoracic_flexion: 5.0
+    other_hip_flexion: 40.0
+    other_knee_flexion: 90.0
+    other_ankle_dorsiflexion: -10.0
+    injured_shoulder_flexion: 10.0
+    injured_shoulder_adduction: -25.0
+    injured_elbow_flexion: 45.0
+    other_shoulder_flexion: 10.0
+    other_shoulder_adduction: -25.0
+    other_elbow_flexion: 45.0
+designs:
+  L1:
+    description: >-
+      Table 1 situation L1: single-leg landing of a heavy player after a jump, right leg,
+      moderate approach speed, the knee going from varus to valgus during the contact.
+    body_mass_kg: 91.0
+    height_m: 1.85
+    body_seed: 1
+    stance_s: 0.25
+    com_velocity_ic_m_s: [2.0, 0.0, -1.5]
+    foot_velocity_ic_m_s: [0.4, 0.0, -1.0]
+    com_vertical_velocity_to_m_s: 0.1
+    foot_ahead_m: 0.2
+    foot_lateral_m: 0.13
+    com_height_ic_m: 0.95
+    vertical_grf_bw:
+      - [[0.0, 0.0], [0.04, 2.2], [0.09, 0.0]]
+      - [[0.0, 0.0], [0.1, 1.6], [0.25, 0.0]]
+    grf_ratio_x: 0.0
+    grf_ratio_y: 0.0
+    profiles:
+      injured_knee_valgus: [[0.0, -7.0], [0.15, 8.0]]
+      injured_knee_int_rotation: [[0.0, -3.0], [0.12, 1.0]]
+    targets:
+      max_vertical_grf_N: 3396.0
+      knee_flexion_min_deg: 42.0
+      knee_flexion_max_deg: 73.0
+    source: "synthetic: designed after Table 1 situation L1 of the reference paper"
+  L2:
+    description: >-
+      Table 1 situation L2: hard deceleration of a running player onto the right leg, the
+      foot planted far ahead and lateral of the body.
+    body_mass_kg: 67.0
+    height_m: 1.75
+    body_seed: 2
+    stance_s: 0.26
+    com_velocity_ic_m_s: [3.2, 0.0, -0.5]
+    grf_ratio_x: -0.15
+    foot_velocity_ic_m_s: [0.5, 0.0, -0.5]
+    com_vertical_velocity_to_m_s: 0.0
+    foot_ahead_m: 0.35
+    foot_lateral_m: 0.15
+    com_height_ic_m: 0.86
+    foot_yaw_deg: 10.0
+    vertical_grf_bw:
+      - [[0.0, 0.0], [0.04, 1.2], [0.09, 0.0]]
+      - [[0.0, 0.0], [0.12, 1.6], [0.26, 0.0]]
+    cop_lateral_fraction: 0.6
+    profiles:
+      pelvis_rotation: -10.0
+      pelvis_tilt: 20.0
+      pelvis_list: -5.0
+      lumbar_flexion: 15.0
+      lumbar_lateral_bending: -20.0
+      thoracic_lateral_bending: -10.0
+      other_hip_flexion: 10.0
+      other_knee_flexion: 100.0
+      injured_knee_valgus: [[0.0, 0.0], [0.15, 1.0]]
+      injured_knee_int_rotation: [[0.0, 1.0], [0.15, 4.0]]
+    targets:
+      max_vertical_grf_N: 1653.0
+      knee_flexion_min_deg: 36.0
+      knee_flexion_max_deg: 73.0
+    source: "synthetic: designed after Table 1 situation L2 of the reference paper"
+  L3:
+    description: >-
+      Table 1 situation L3: braking step of a fast running player onto the right leg, the
+      foot planted ahead and medial of the body (lateral force).
+    body_mass_kg: 76.0
+    height_m: 1.8
+    body_seed: 3
+    stance_s: 0.2
+    com_velocity_ic_m_s: [4.0, 0.0, -0.6]
+    foot_velocity_ic_m_s: [0.6, 0.0, -0.6]
+    com_vertical_velocity_to_m_s: 0.1
+    foot_ahead_m: 0.3
+    foot_lateral_m: 0.0
+    grf_ratio_x: -0.1
+    com_height_ic_m: 0.88
+    foot_yaw_deg: 5.0
+    vertical_grf_bw:
+      - [[0.0, 0.0], [0.035, 2.0], [0.08, 0.0]]
+      - [[0.0, 0.0], [0.09, 1.8], [0.2, 0.0]]
+    cop_lateral_fraction: 0.5
+    profiles:
+      pelvis_rotation: -5.0
+      pelvis_tilt: 20.0
+      lumbar_flexion: 15.0
+      lumbar_lateral_bending: -15.0
+      other_hip_flexion: 30.0
+      other_knee_flexion: 100.0
+      injured_knee_valgus: -4.0
+    targets:
+      max_vertical_grf_N: 2530.0
+      knee_flexion_min_deg: 33.0
+      knee_flexion_max_deg: 66.0
+    source: "synthetic: designed after Table 1 situation L3 of the reference paper"
+  lab_cut:
+    description: >-
+      Plant-and-cut: run-in at 4 m/s, plant of the right foot ahead and lateral of the body,
+      side-step cut to the left with push-off.
+    body_mass_kg: 75.0
+    height_m: 1.8
+    body_seed: 4
+    stance_s: 0.25
+    com_velocity_ic_m_s: [4.0, 0.0, -0.4]
+    foot_velocity_ic_m_s: [0.5, 0.0, -0.5]
+    com_vertical_velocity_to_m_s: 0.3
+    foot_ahead_m: 0.25
+    foot_lateral_m: 0.2
+    foot_swing_reversal: 0.8
+    com_height_ic_m: 0.9
+    foot_yaw_deg: 20.0
+    vertical_grf_bw:
+      - [[0.0, 0.0], [0.03, 1.5], [0.07, 0.0]]
+      - [[0.0, 0.0], [0.1, 2.0], [0.25, 0.0]]
+    cop_lateral_fraction: 0.6
+    grf_ratio_y: [[0.0, 0.0], [0.1, 0.15], [0.25, 0.1]]
+    profiles:
+      pelvis_rotation: [[-0.1, 0.0], [0.25, 25.0]]
+      pelvis_tilt: 15.0
+      lumbar_flexion: 15.0
+      lumbar_lateral_bending: -15.0
+      other_hip_flexion: 30.0
+      other_knee_flexion: 90.0
+      injured_knee_valgus: [[0.0, 0.0], [0.1, 6.0]]
+    targets:
+      knee_flexion_min_deg: 20.0
+      knee_flexion_max_deg: 60.0
+    source: "synthetic: designed plant-and-cut movement (lab-trial analogue of the reference paper's validation)"
+  drop_landing:
+    description: >-
+      Single-leg drop landing from a 30 cm box onto the right leg with a small forward
+      velocity, ending in a hop.
+    body_mass_kg: 70.0
+    height_m: 1.78
+    body_seed: 5
+    stance_s: 0.3
+    com_velocity_ic_m_s: [0.3, 0.0, -2.4]
+    foot_velocity_ic_m_s: [0.1, 0.0, -1.6]
+    com_vertical_velocity_to_m_s: 0.3
+    foot_ahead_m: 0.02
+    foot_lateral_m: 0.06
+    com_height_ic_m: 0.95
+    foot_yaw_deg: 10.0
+    vertical_grf_bw:
+      - [[0.0, 0.0], [0.045, 2.5], [0.1, 0.0]]
+      - [[0.0, 0.0], [0.12, 1.8], [0.3, 0.0]]
+    cop_lateral_fraction: 0.5
+    profiles:
+      pelvis_rotation: -5.0
+      pelvis_tilt: 25.0
+      lumbar_flexion: 20.0
+      lumbar_lateral_bending: -15.0
+      other_hip_flexion: 30.0
+      other_knee_flexion: 70.0
+      injured_knee_valgus: [[0.0, 0.0], [0.12, 6.0]]
+    targets:
+      knee_flexion_min_deg: 15.0
+      knee_flexion_max_deg: 75.0
+    source: "synthetic: designed single-leg drop landing"

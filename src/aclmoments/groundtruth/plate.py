@@ -1,0 +1,141 @@
+"""The loads of a ground-truth motion, derived from it exactly.
+
+With only gravity and the injured foot's contact acting on the body, the contact wrench is the
+whole body's rate of momentum less its weight (Newton-Euler of the whole body):
+
+* force ``F = M (a_com - g)`` (Pinocchio's COM acceleration of the exact ``q, v, a``);
+* moment about the COM ``dH_G/dt`` (Pinocchio's centroidal momentum rate).
+
+A force plate reports this wrench as the COP on the ground plane ``z = z0`` and the free moment
+``T`` about the vertical through it: with the moment ``M_c`` about the COM ``c``,
+``M_p = M_c - (p - c) x F`` must be vertical at ``p``, which gives
+``p_x = c_x - ((c_z - z0) F_x + M_y) / F_z``, ``p_y = c_y + (M_x - (c_z - z0) F_y) / F_z`` and
+``T = M_z - ((p - c) x F)_z``. The COP is defined where the vertical force exceeds
+:data:`COP_MIN_FZ_BW` body weights; elsewhere the plate reports no COP (NaN) and the free
+moment is that of the whole wrench about the vertical through the mid-sole point.
+
+The joint moments are the generalised forces of the hinges: ``tau = RNEA(q, v, a) - J^T w``
+with the contact wrench ``w`` on the injured foot, which leaves the root's six generalised
+forces at zero to round-off (checked, and reported as the truth's residual).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .. import conventions as cv
+from ..loads import FootLoads
+from .body import TruthBody
+from .motion import Motion
+
+G = np.array([0.0, 0.0, -9.81])
+#: The COP is reported where the vertical force exceeds this many body weights.
+COP_MIN_FZ_BW = 0.05
+#: A foot is in contact where its vertical force exceeds this (N).
+CONTACT_MIN_FZ_N = 1.0
+
+
+@dataclass(frozen=True)
+class TruthLoads:
+    """Loads on the output grid, world frame: contact ``force_N`` (N, 3), ``moment_com_Nm``
+    (N, 3) about the COM, ``cop_m`` (N, 3; NaN where unloaded), ``free_moment_Nm`` (N,),
+    ``com_m``/``com_m_s``/``com_m_s2`` (N, 3), ``tau_Nm`` (N, n) generalised forces in
+    :data:`cv.COORDINATES` order (root entries are the residual), ``contact`` (N,) bool."""
+
+    force_N: np.ndarray
+    moment_com_Nm: np.ndarray
+    cop_m: np.ndarray
+    free_moment_Nm: np.ndarray
+    com_m: np.ndarray
+    com_m_s: np.ndarray
+    com_m_s2: np.ndarray
+    tau_Nm: np.ndarray
+    contact: np.ndarray
+
+
+def cop_from_wrench(force, moment_com, com, ground_z: float):
+    """COP (N, 3) on ``z = ground_z`` and free moment (N,) of the wrench ``force`` (N, 3) with
+    moment ``moment_com`` (N, 3) about ``com`` (N, 3); NaN COP where ``F_z`` is not positive."""
+    force, moment_com, com = (np.atleast_2d(np.asarray(x, float)) for x in (force, moment_com, com))
+    fz = force[:, 2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        h = com[:, 2] - ground_z
+        px = com[:, 0] - (h * force[:, 0] + moment_com[:, 1]) / fz
+        py = com[:, 1] + (moment_com[:, 0] - h * force[:, 1]) / fz
+    cop = np.stack([px, py, np.full_like(px, ground_z)], axis=1)
+    cop[~(fz > 0)] = np.nan
+    free = moment_com[:, 2] - np.cross(cop - com, force)[:, 2]
+    return cop, free
+
+
+def truth_loads(motion: Motion, body: TruthBody, side: str) -> TruthLoads:
+    """The contact wrench, COP, free moment and joint moments of ``motion`` (module doc).
+
+    Outside the stance (``motion.ic_s`` to ``motion.takeoff_s``) no contact exists: the wrench
+    is set to zero there (Newton-Euler of the solved flight gives the integration's round-off,
+    of the order of 1e-3 N, which thus appears as the truth's root residual), and the joint
+    moments are those of the reported wrench."""
+    m = body.model
+    d = m.createData()
+    idx = np.asarray(body.cmap.pinocchio)
+    n = len(motion.time_s)
+    mass = body.mass_kg
+    force = np.zeros((n, 3))
+    moment = np.zeros((n, 3))
+    com = np.zeros((n, 3))
+    vcom = np.zeros((n, 3))
+    acom = np.zeros((n, 3))
+    tau = np.zeros((n, len(cv.COORDINATES)))
+    sole_mid = np.zeros((n, 3))
+    foot = body.foot_frame[side]
+    for k in range(n):
+        q, v, a = (np.empty(m.nq) for _ in range(3))
+        q[idx], v[idx], a[idx] = motion.q[k], motion.v[k], motion.a[k]
+        pin.centerOfMass(m, d, q, v, a)
+        com[k], vcom[k], acom[k] = d.com[0], d.vcom[0], d.acom[0]
+        pin.computeCentroidalMomentumTimeVariation(m, d, q, v, a)
+        in_stance = motion.ic_s - 1e-9 <= motion.time_s[k] <= motion.takeoff_s + 1e-9
+        force[k] = mass * (acom[k] - G) if in_stance else 0.0
+        moment[k] = d.dhg.angular if in_stance else 0.0
+        full = pin.rnea(m, d, q, v, a)
+        pin.computeJointJacobians(m, d, q)
+        pin.updateFramePlacements(m, d)
+        origin = d.oMf[foot].translation
+        sole_mid[k] = d.oMf[body.sole_frame[side]].translation
+        jac = pin.getFrameJacobian(m, d, foot, pin.LOCAL_WORLD_ALIGNED)
+        # The contact wrench at the foot frame's origin.
+        m_origin = moment[k] + np.cross(com[k] - origin, force[k])
+        external = jac[:3].T @ force[k] + jac[3:].T @ m_origin
+        tau[k] = (full - external)[idx]
+    ground_z = 0.0
+    fz = force[:, 2]
+    contact = fz > CONTACT_MIN_FZ_N
+    cop, free = cop_from_wrench(force, moment, com, ground_z)
+    unloaded = ~(fz > COP_MIN_FZ_BW * mass * -G[2])
+    cop[unloaded] = np.nan
+    # Without a COP, the free moment is the wrench's vertical moment about the mid-sole point.
+    free_mid = moment[:, 2] - np.cross(sole_mid - com, force)[:, 2]
+    free = np.where(unloaded, free_mid, free)
+    return TruthLoads(force, moment, cop, free, com, vcom, acom, tau, contact)
+
+
+def truth_foot_loads(table) -> FootLoads:
+    """The loads of a ``truth.parquet`` table as :class:`FootLoads` for inverse dynamics,
+    exact wherever the foot carries a positive vertical force: the COP and free moment are
+    recomputed from the plate's complete wrench (force and moment about the world origin), so
+    that they exist also below the reporting threshold of the ``_cop_`` columns."""
+    time = table["time_s"].to_numpy(float)
+    force, cop, free, contact = {}, {}, {}, {}
+    for side in cv.SIDES:
+        f = table[[f"{side}_grf_{a}_N" for a in "xyz"]].to_numpy(float)
+        m_o = table[[f"{side}_plate_moment_{a}_Nm" for a in "xyz"]].to_numpy(float)
+        loaded = f[:, 2] > 0.0
+        p, t = cop_from_wrench(f, m_o, np.zeros_like(f), 0.0)
+        force[side] = np.where(loaded[:, None], f, 0.0)
+        cop[side] = np.where(loaded[:, None], p, 0.0)
+        free[side] = np.where(loaded, t, 0.0)
+        contact[side] = loaded
+    return FootLoads(time, force, cop, free, contact)
