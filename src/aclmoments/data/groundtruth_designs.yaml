@@ -48,61 +48,74 @@ designs:
     height_m: 1.85
     body_seed: 1
     stance_s: 0.25
-    com_velocity_ic_m_s: [2.0, 0.0, -1.5]
+    com_velocity_ic_m_s: [1.2, 0, -1.6]
     foot_velocity_ic_m_s: [0.4, 0.0, -1.0]
-    com_vertical_velocity_to_m_s: 0.1
-    foot_ahead_m: 0.2
-    foot_lateral_m: 0.13
-    com_height_ic_m: 0.95
+    com_vertical_velocity_to_m_s: -0.467
+    foot_ahead_m: 0.145
+    foot_lateral_m: 0.0687
+    com_height_ic_m: 0.927
     vertical_grf_bw:
-      - [[0.0, 0.0], [0.04, 2.2], [0.09, 0.0]]
-      - [[0.0, 0.0], [0.1, 1.6], [0.25, 0.0]]
-    grf_ratio_x: 0.0
+      - [[0, 0], [0.0181, 3.491], [0.07, 0]]
+      - [[0, 0], [0.1, 1.6], [0.25, 0]]
+    grf_ratio_x: 0.0114
     grf_ratio_y: 0.0
     profiles:
-      injured_knee_valgus: [[0.0, -7.0], [0.15, 8.0]]
+      injured_knee_valgus: [[0.0, -2.0], [0.1, 10.0]]
       injured_knee_int_rotation: [[0.0, -3.0], [0.12, 1.0]]
+      pelvis_rotation: -10
+      lumbar_lateral_bending: -25
+      thoracic_lateral_bending: -10
+      pelvis_list: -8
+      thoracic_flexion: 5
+      pelvis_tilt: 31.01
+      lumbar_flexion: 17.07
     targets:
       max_vertical_grf_N: 3396.0
       knee_flexion_min_deg: 42.0
       knee_flexion_max_deg: 73.0
     source: "synthetic: designed after Table 1 situation L1 of the reference paper"
+    cop_lateral_fraction: 0.6
+    post_to_s: 0.06
+    foot_yaw_deg: 11.07
+    cop_fraction: [[0.0, 0.503], [0.1, 0.603], [0.25, 0.8]]
   L2:
     description: >-
-      Table 1 situation L2: hard deceleration of a running player onto the right leg, the
-      foot planted far ahead and lateral of the body.
+      Table 1 situation L2: hard deceleration of a running player onto the right leg, the foot
+      planted far ahead and lateral of the body.
     body_mass_kg: 67.0
     height_m: 1.75
     body_seed: 2
-    stance_s: 0.26
-    com_velocity_ic_m_s: [3.2, 0.0, -0.5]
-    grf_ratio_x: -0.15
+    stance_s: 0.221
+    com_velocity_ic_m_s: [2.5, 0.0, -0.5]
+    grf_ratio_x: 0.0669
     foot_velocity_ic_m_s: [0.5, 0.0, -0.5]
-    com_vertical_velocity_to_m_s: 0.0
-    foot_ahead_m: 0.35
-    foot_lateral_m: 0.15
-    com_height_ic_m: 0.86
-    foot_yaw_deg: 10.0
+    com_vertical_velocity_to_m_s: 0.173
+    foot_ahead_m: 0.413
+    foot_lateral_m: 0.177
+    com_height_ic_m: 0.82
+    foot_yaw_deg: 3.892
     vertical_grf_bw:
-      - [[0.0, 0.0], [0.04, 1.2], [0.09, 0.0]]
-      - [[0.0, 0.0], [0.12, 1.6], [0.26, 0.0]]
+      - [[0.0, 0.0], [0.0374, 1.845], [0.09, 0.0]]
+      - [[0.0, 0.0], [0.12, 1.6], [0.221, 0.0]]
     cop_lateral_fraction: 0.6
     profiles:
-      pelvis_rotation: -10.0
-      pelvis_tilt: 20.0
-      pelvis_list: -5.0
-      lumbar_flexion: 15.0
-      lumbar_lateral_bending: -20.0
-      thoracic_lateral_bending: -10.0
+      pelvis_rotation: -10
+      pelvis_tilt: 21.8
+      pelvis_list: -8
+      lumbar_flexion: 23.72
+      lumbar_lateral_bending: -25
+      thoracic_lateral_bending: -10
       other_hip_flexion: 10.0
       other_knee_flexion: 100.0
       injured_knee_valgus: [[0.0, 0.0], [0.15, 1.0]]
       injured_knee_int_rotation: [[0.0, 1.0], [0.15, 4.0]]
+      thoracic_flexion: 5
     targets:
       max_vertical_grf_N: 1653.0
       knee_flexion_min_deg: 36.0
       knee_flexion_max_deg: 73.0
     source: "synthetic: designed after Table 1 situation L2 of the reference paper"
+    cop_fraction: [[0.0, 0.522], [0.1, 0.622], [0.221, 0.8]]
   L3:
     description: >-
       Table 1 situation L3: braking step of a fast running player onto the right leg, the
