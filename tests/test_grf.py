@@ -13,9 +13,8 @@ from aclmoments import conventions as cv
 from aclmoments import engines as en
 from aclmoments.bodymodel import anthropometry_table, build_mjcf, geometry_from_height
 from aclmoments.com import com_kinematics, state_arrays
-from aclmoments.grf import GrfSettings, compute_grf
+from aclmoments.grf import GrfSettings, compute_grf, sole_trajectories
 from aclmoments.pose import coordinate_columns
-from aclmoments.stages import sole_trajectories
 
 G = 9.81
 MASS = 70.0
@@ -638,7 +637,7 @@ def test_real_model_in_flight_has_zero_grf(tmp_path):
     kin = pd.DataFrame(columns)
 
     com = com_kinematics(pm, cmap, en.pinocchio_body_joints(mj, pm), t, *state_arrays(kin))
-    sole, _, mass = sole_trajectories(path, kin)
+    sole, _, mass = sole_trajectories(mj, cmap, state_arrays(kin)[0])
     assert mass == pytest.approx(70.0, rel=1e-9)
     table, info = compute_grf(t, com, sole, mass, "right", GrfSettings())
 

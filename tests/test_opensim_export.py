@@ -7,7 +7,7 @@ from numpy.testing import assert_allclose
 
 from aclmoments import conventions as cv
 from aclmoments.loads import FootLoads
-from aclmoments.opensim_export import export_case, read_storage, to_opensim_axes
+from aclmoments.opensim_export import case_storage_files, read_storage, to_opensim_axes
 from aclmoments.pose import coordinate_columns
 
 
@@ -39,7 +39,11 @@ def test_storage_files_have_openSim_headers_and_read_back(tmp_path):
             "residual_fx_N": np.zeros(20),
         }
     )
-    export_case(tmp_path, case_id="c", kinematics=kin, grf=g, moments={"inverse_dynamics": moments})
+    files = case_storage_files(
+        case_id="c", kinematics=kin, grf=g, moments={"inverse_dynamics": moments}
+    )
+    for name, text in files.items():
+        (tmp_path / name).write_text(text)
     for name, degrees in (
         ("coordinates.mot", "yes"),
         ("grf.mot", "no"),

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from aclmoments import render
+from aclmoments import engines, render
 from aclmoments.bodymodel import anthropometry_table, build_mjcf, geometry_from_height
 from aclmoments.loads import FootLoads
 from aclmoments.pose import coordinate_columns
@@ -30,7 +30,8 @@ def case(tmp_path):
     grf["grf_vertical_N"] = grf["right_grf_z_N"]
     import pandas as pd
 
-    return str(path), pd.DataFrame(kin), grf, {"ic_time_s": 0.05, "ground_height_m": 0.0}
+    mj, _, cmap = engines.load_model(path)
+    return mj, cmap, pd.DataFrame(kin), grf, {"ic_time_s": 0.05, "ground_height_m": 0.0}
 
 
 def test_fallback_to_stick_figures_when_rendering_fails(case, monkeypatch, caplog):
@@ -45,7 +46,7 @@ def test_fallback_to_stick_figures_when_rendering_fails(case, monkeypatch, caplo
 
 
 def test_instants_are_ic_peak_and_ic_plus_100_ms(case):
-    _, _, grf, _ = case
+    _, _, _, grf, _ = case
     times, labels = render.instants_at_ic_peak_and_after(grf, "right", 0.05)
     assert times[0] == pytest.approx(0.05) and times[2] == pytest.approx(0.15)
     assert 0.05 <= times[1] <= 0.149

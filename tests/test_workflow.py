@@ -1,6 +1,7 @@
 """The workflow itself, on a temporary copy of the repository: lint, format, a full run of the
 sample case, incremental cases and configuration errors that stop before any job."""
 
+import os
 import shutil
 import subprocess
 import sys
@@ -35,7 +36,9 @@ def copy_repo(dest: Path) -> Path:
 
 
 def run(args, cwd, check=True):
-    proc = subprocess.run(args, cwd=cwd, capture_output=True, text=True, timeout=900)
+    """Run a command in ``cwd``; a copy of the repository runs its own copy of the package."""
+    env = {**os.environ, "PYTHONPATH": str(Path(cwd) / "src")}
+    proc = subprocess.run(args, cwd=cwd, env=env, capture_output=True, text=True, timeout=900)
     if check and proc.returncode != 0:
         raise AssertionError(f"{' '.join(map(str, args))} failed:\n{proc.stdout}\n{proc.stderr}")
     return proc
@@ -58,7 +61,7 @@ def test_lint_and_formatting():
 
 def test_dry_run_plans_import_and_kinematics_for_every_case():
     out = run([*SNAKEMAKE, "-n", "--forceall", "--cores", "2"], REPO).stdout
-    for rule in ("import_pose", "kinematics", "plot_kinematics"):
+    for rule in ("import_pose", "kinematics", "case_figures"):
         assert f"rule {rule}:" in out or f"localrule {rule}:" in out
 
 

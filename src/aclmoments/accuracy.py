@@ -115,3 +115,31 @@ def summarise_moments(rows: list[dict]) -> dict:
         out[f"{key}_max_peak_error_Nm"] = float(worst["peak_error_Nm"])
         out[f"{key}_max_peak_error_Nm_kg"] = float(worst["peak_error_Nm_kg"])
     return out
+
+
+def case_accuracy(
+    case_id: str,
+    side: str,
+    body_mass_kg: float,
+    grf: pd.DataFrame,
+    sim: pd.DataFrame,
+    ne: pd.DataFrame,
+    truth: pd.DataFrame,
+) -> tuple[dict, list[dict]]:
+    """Errors of the GRF, COP and knee and ankle moments of one case against its ground
+    truth: one summary row and one row per source (``sim``, ``id``) and coordinate."""
+    mass = float(body_mass_kg)
+    ic = truth_ic_time_s(truth, side)
+    rows = moment_accuracy(sim, truth, side, ic, "sim", mass) + moment_accuracy(
+        ne, truth, side, ic, "id", mass
+    )
+    for row in rows:
+        row["case_id"] = case_id
+    summary = {
+        "case_id": case_id,
+        "body_mass_kg": mass,
+        "truth_ic_time_s": ic,
+        **grf_accuracy(grf, truth, side),
+        **summarise_moments(rows),
+    }
+    return summary, rows

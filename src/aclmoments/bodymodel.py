@@ -458,3 +458,60 @@ def geometry_from_json(data: dict) -> BodyGeometry:
         dict(data["length_source"]),
         dict(data["heel_offset_m"]),
     )
+
+
+def case_anthropometry(
+    skeleton: dict | None,
+    body_mass_kg: float,
+    height_m: float,
+    sex: str,
+    inertia_source: str = "de_leva",
+) -> tuple[pd.DataFrame, BodyGeometry]:
+    """de Leva anthropometry of one case on its geometry: the table and the geometry.
+
+    Segment lengths and joint centres come from the pose file's ``skeleton`` (the import's
+    metadata) when it has one, else from body height. ``inertia_source``: ``de_leva``, or
+    ``solids`` for the moments of inertia of Hanavan-style solids of the same mass.
+    """
+    if skeleton:
+        geometry = geometry_from_skeleton(skeleton, float(height_m))
+    else:
+        geometry = geometry_from_height(float(height_m), sex)
+    table = anthropometry_table(float(body_mass_kg), float(height_m), sex, geometry)
+    if inertia_source == "solids":
+        table = with_solid_inertia(table, geometry)
+    elif inertia_source != "de_leva":
+        raise ValueError(f"unknown inertia source {inertia_source!r} (de_leva or solids)")
+    return table, geometry
+
+
+def case_models(
+    table: pd.DataFrame,
+    geometry: BodyGeometry,
+    *,
+    model_name: str,
+    timestep_s: float,
+    contact_friction: float,
+    contact_radius_m: float,
+) -> tuple[str, str]:
+    """MJCF texts of the analysis model and of its foot-contact variant."""
+    return (
+        build_mjcf(table, geometry, model_name=model_name, timestep_s=timestep_s),
+        build_mjcf(
+            table,
+            geometry,
+            model_name=f"{model_name}_contact",
+            contact=True,
+            timestep_s=timestep_s,
+            contact_friction=contact_friction,
+            contact_radius_m=contact_radius_m,
+        ),
+    )
+
+
+def inertia_comparison(
+    geometry: BodyGeometry, body_mass_kg: float, height_m: float, sex: str
+) -> pd.DataFrame:
+    """One row per segment: de Leva's moments of inertia beside those of the solids."""
+    de_leva = anthropometry_table(float(body_mass_kg), float(height_m), sex, geometry)
+    return solid_inertia_table(de_leva, geometry)

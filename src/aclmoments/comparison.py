@@ -139,3 +139,76 @@ def high_frequency_rms(x: np.ndarray, window_samples: int = 21) -> float:
     from .smoothing import weighted_moving_average
 
     return float(np.sqrt(np.mean((x - weighted_moving_average(x, window_samples)) ** 2)))
+
+
+def sim_vs_id_rows(
+    case_id: str,
+    sim: pd.DataFrame,
+    ne: pd.DataFrame,
+    ic_time_s: float | None,
+    body_mass_kg: float,
+) -> list[dict]:
+    """Simulation (simulation.parquet) against inverse dynamics (newton_euler.parquet) for
+    every knee and ankle coordinate: :func:`compare_curves` with labels ``sim`` and ``id``."""
+    if ic_time_s is None:
+        raise ValueError(f"case {case_id}: no initial contact, so no comparison after IC")
+    return compare_curves(
+        case_id,
+        sim["time_s"].to_numpy() - ic_time_s,
+        sim,
+        ne["time_s"].to_numpy() - ic_time_s,
+        ne,
+        KNEE_ANKLE,
+        labels=("sim", "id"),
+        body_mass_kg=float(body_mass_kg),
+    )
+
+
+def truth_moment_rms(
+    times_s: np.ndarray,
+    moments: pd.DataFrame,
+    truth: pd.DataFrame,
+    ic_time_s: float,
+    side: str,
+    window_s=(0.0, 0.15),
+) -> float:
+    """RMS error (N m) of the six knee and ankle moments of ``side`` against the truth over
+    ``window_s`` after IC (all six pooled)."""
+    errors = []
+    for coord in leg_coordinates(side):
+        rms, _ = rms_and_correlation(
+            times_s - ic_time_s,
+            moments[f"{coord}_Nm"].to_numpy(),
+            truth["time_s"].to_numpy() - ic_time_s,
+            truth[f"{coord}_Nm"].to_numpy(),
+            *window_s,
+        )
+        errors.append(rms)
+    return float(np.sqrt(np.nanmean(np.square(errors))))
+
+
+def input_quality_rows(
+    case_id: str, sim: pd.DataFrame, truth: pd.DataFrame, ic_time_s: float, side: str
+) -> list[dict]:
+    """Per knee and ankle coordinate of ``side``: the time shift of the simulated moment
+    against the truth, its high-frequency noise (and the truth's own), RMS error and
+    correlation over 0-150 ms after IC."""
+    t = sim["time_s"].to_numpy() - ic_time_s
+    t_truth = truth["time_s"].to_numpy() - ic_time_s
+    rows = []
+    for coord in leg_coordinates(side):
+        x, y = sim[f"{coord}_Nm"].to_numpy(), truth[f"{coord}_Nm"].to_numpy()
+        window = window_mask(t, 0.0, 0.15)
+        rms, r = rms_and_correlation(t, x, t_truth, y, 0.0, 0.15)
+        rows.append(
+            {
+                "case_id": case_id,
+                "coordinate": coord,
+                "shift_ms": 1000 * best_lag_s(t, x, t_truth, y, 0.0, 0.15),
+                "noise_Nm": high_frequency_rms(x[window]),
+                "truth_noise_Nm": high_frequency_rms(y[window_mask(t_truth, 0.0, 0.15)]),
+                "rms_error_Nm": rms,
+                "correlation": r,
+            }
+        )
+    return rows

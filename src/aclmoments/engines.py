@@ -114,6 +114,17 @@ def load_model(path: str | Path) -> tuple[mujoco.MjModel, pin.Model, CoordinateM
     return mj, pm, coordinate_map(mj, pm)
 
 
+def load_model_text(text: str) -> tuple[mujoco.MjModel, pin.Model, CoordinateMap]:
+    """:func:`load_model` of an MJCF text (Pinocchio parses MJCF from files only, so the text
+    passes through a private temporary file)."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "model.xml"
+        path.write_text(text)
+        return load_model(path)
+
+
 def pinocchio_body_joints(mj: mujoco.MjModel, pm: pin.Model) -> dict[str, int]:
     """MuJoCo body name -> index of the Pinocchio joint that moves it."""
     out = {}
@@ -209,3 +220,15 @@ def site_and_body_trajectories(
         {s: site_pos[i] for i, s in enumerate(sites)},
         {b: (body_pos[i], body_rot[i]) for i, b in enumerate(bodies)},
     )
+
+
+def sites_at(
+    mj: mujoco.MjModel, cmap: CoordinateMap, time_s: np.ndarray, q: np.ndarray, times_s
+) -> list[dict[str, np.ndarray]]:
+    """World positions of every site of the model at the given instants (nearest sample of
+    the named coordinates ``q`` (N, n) at ``time_s`` (N,)): one dict site -> (3,) per instant."""
+    t = np.asarray(time_s, float)
+    picked = np.asarray(q)[[int(abs(t - when).argmin()) for when in times_s]]
+    names = tuple(mj.site(i).name for i in range(mj.nsite))
+    sites, _ = site_and_body_trajectories(mj, cmap, picked, sites=names)
+    return [{name: sites[name][k] for name in names} for k in range(len(times_s))]

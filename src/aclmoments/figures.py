@@ -2,10 +2,6 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
-from pathlib import Path
-
 import matplotlib
 
 matplotlib.use("Agg")
@@ -26,22 +22,21 @@ plt.rcParams.update(
 )
 
 
-def save_figure(fig: plt.Figure, path: str | Path) -> None:
-    """Save atomically (temp file + rename), format from the suffix; closes the figure."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
-    os.close(fd)
-    try:
-        metadata = {"Date": None} if path.suffix == ".svg" else {"Software": None}
-        fig.savefig(tmp, bbox_inches="tight", metadata=metadata)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    finally:
-        plt.close(fig)
+def display_name(case_id: str, source: str | None = None) -> str:
+    """The case id for figures, marked when the case is synthetic (its source says so)."""
+    synthetic = str(source or "").lower().startswith("synthetic")
+    return f"{case_id} (synthetic)" if synthetic else case_id
+
+
+def figure_instants(time_s, ic_time_s: float | None) -> tuple[list[float], list[str]]:
+    """Instants for per-case pictures: IC - 50 ms, IC, IC + 100 ms (inside the track) when IC
+    is known, else the quartiles of the track."""
+    t0, t1 = float(time_s[0]), float(time_s[-1])
+    if ic_time_s is not None and t0 <= ic_time_s <= t1:
+        times = [max(t0, ic_time_s - 0.05), ic_time_s, min(t1, ic_time_s + 0.1)]
+        return times, ["IC - 50 ms", "initial contact", "IC + 100 ms"]
+    times = [t0 + f * (t1 - t0) for f in (0.25, 0.5, 0.75)]
+    return times, ["25 % of track", "50 % of track", "75 % of track"]
 
 
 def plot_knee_ankle_angles(
@@ -447,4 +442,69 @@ def plot_overview(
         ax.legend(frameon=False, fontsize=7, loc="upper right")
     axes[-1].set_xlabel("time after initial contact (s)")
     fig.suptitle(f"{case_id}: {side} leg, kinematics, GRF and moments")
+    return fig
+
+
+#: Line styles of the simulation and the inverse dynamics in the comparison figures.
+SIM_VS_ID_STYLES = {
+    "simulation (motor + damping)": {"color": "C0"},
+    "inverse dynamics": {"color": "k", "ls": "--"},
+}
+
+
+def plot_sim_vs_id(
+    sim: pd.DataFrame,
+    ne: pd.DataFrame,
+    ic_time_s: float,
+    *,
+    side: str,
+    case_name: str,
+) -> tuple[plt.Figure, plt.Figure]:
+    """The paper's Fig. 2 (knee valgus and internal-rotation moments, simulation against
+    inverse dynamics) and the same for all six knee and ankle axes of ``side``."""
+    t_sim = sim["time_s"].to_numpy() - ic_time_s
+    curves = {
+        "simulation (motor + damping)": (t_sim, sim),
+        "inverse dynamics": (ne["time_s"].to_numpy() - ic_time_s, ne),
+    }
+    leg = tuple(
+        name for joint in ("knee", "ankle") for name, _ in cv.JOINT_HINGES[f"{side}_{joint}"]
+    )
+    out = []
+    for coords, ncols in (((f"{side}_knee_valgus", f"{side}_knee_int_rotation"), 2), (leg, 3)):
+        fig = plot_moment_comparison(
+            curves,
+            coords,
+            ncols=ncols,
+            styles=SIM_VS_ID_STYLES,
+            title=f"{case_name}: {side} knee and ankle moments, simulation against "
+            "inverse dynamics (IC dashed)",
+        )
+        for ax in fig.axes:
+            ax.set_xlim(-0.08, min(0.4, float(t_sim[-1])))
+        out.append(fig)
+    return out[0], out[1]
+
+
+def plot_input_quality(curves: dict[str, tuple[np.ndarray, pd.DataFrame]], side: str) -> plt.Figure:
+    """Moments of one movement at several input qualities (``curves``: case id -> (time after
+    IC, simulation table)) against its truth (key ``truth``, drawn black)."""
+    colours = case_colours([c for c in curves if c != "truth"])
+    styles = {
+        "truth": {"color": "k", "lw": 2.0},
+        **{c: {"color": colours[c], "lw": 1.0} for c in colours},
+    }
+    leg = tuple(
+        name for joint in ("knee", "ankle") for name, _ in cv.JOINT_HINGES[f"{side}_{joint}"]
+    )
+    fig = plot_moment_comparison(
+        curves,
+        leg,
+        styles=styles,
+        shade_s=(0.08, 0.15),
+        title=f"Input quality: {side} knee and ankle moments (simulation) against the "
+        "truth (black)",
+    )
+    for ax in fig.axes:
+        ax.set_xlim(-0.05, 0.3)
     return fig

@@ -45,7 +45,7 @@ Heading frame
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 import pandas as pd
@@ -73,6 +73,28 @@ class GrfSettings:
     cop_start_fraction: float = 0.0
     cop_end_fraction: float = 1.0
     min_vertical_force_bw: float = 0.1
+
+    @classmethod
+    def from_config(cls, config_grf: dict, cop_method: str | None = None) -> GrfSettings:
+        """From the ``grf`` section of config.yaml; a case's own ``cop_method`` wins."""
+        keys = {f.name for f in fields(cls)} - {"cop_method"}
+        method = cop_method or config_grf.get("cop_method", cls.cop_method)
+        return cls(cop_method=method, **{k: v for k, v in config_grf.items() if k in keys})
+
+
+def sole_trajectories(mj, cmap, q: np.ndarray) -> tuple[dict, dict, float]:
+    """Sole points (side -> point -> (N, 3)) and foot frames (side -> (position (N, 3),
+    rotation (N, 3, 3))) of the model ``mj`` (MuJoCo) over the named coordinates ``q``
+    (N, n), world frame, and the model's total mass (kg)."""
+    from .engines import site_and_body_trajectories
+
+    names = tuple(f"{s}_{p}" for s in SIDES for p in SOLE_POINTS)
+    sites, bodies = site_and_body_trajectories(
+        mj, cmap, q, sites=names, bodies=tuple(f"{s}_foot" for s in SIDES)
+    )
+    sole = {s: {p: sites[f"{s}_{p}"] for p in SOLE_POINTS} for s in SIDES}
+    feet = {s: bodies[f"{s}_foot"] for s in SIDES}
+    return sole, feet, float(sum(mj.body_mass))
 
 
 # --------------------------------------------------------------------------------------------

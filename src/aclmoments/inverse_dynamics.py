@@ -26,10 +26,12 @@ from types import MappingProxyType
 
 import mujoco
 import numpy as np
+import pandas as pd
 import pinocchio as pin
 
 from . import conventions as cv
 from .engines import CoordinateMap
+from .engines import pinocchio_body_joints as body_joints
 from .loads import FootLoads
 
 #: Side -> body carrying that foot's load.
@@ -395,3 +397,76 @@ def bottom_up_leg_moments(
         knee_force_N=f_knee,
         ankle_force_N=f_ankle,
     )
+
+
+# --------------------------------------------------------------------------------------------
+# The newton_euler stage of one case
+# --------------------------------------------------------------------------------------------
+
+
+def residual_summary(table: pd.DataFrame, grf: pd.DataFrame, com_height_m: float) -> dict:
+    """Peak and RMS of the root residual wrench over contact, with thresholds flagged.
+
+    Thresholds after Hicks et al. (2015, J Biomech Eng 137:020905): residual force below 5 %
+    of the peak external force, residual moment below 1 % of COM height times that force.
+    """
+    contact = (grf["left_contact"] | grf["right_contact"]).to_numpy(bool)
+    peak_grf = float(np.max(np.linalg.norm(grf[[f"grf_{a}_N" for a in "xyz"]].to_numpy(), axis=1)))
+    out = {
+        "peak_grf_N": peak_grf,
+        "contact_samples": int(contact.sum()),
+        "force_threshold_N": 0.05 * peak_grf,
+        "moment_threshold_Nm": 0.01 * com_height_m * peak_grf,
+    }
+    for kind, unit, limit in (
+        ("f", "N", out["force_threshold_N"]),
+        ("m", "Nm", out["moment_threshold_Nm"]),
+    ):
+        values = table[[f"residual_{kind}{a}_{unit}" for a in "xyz"]].to_numpy()[contact]
+        norm = np.linalg.norm(values, axis=1) if len(values) else np.zeros(1)
+        out[f"residual_{kind}_peak_{unit}"] = float(norm.max())
+        out[f"residual_{kind}_rms_{unit}"] = float(np.sqrt(np.mean(norm**2)))
+        out[f"residual_{kind}_peak_exceeds_threshold"] = bool(norm.max() > limit)
+    return out
+
+
+def joint_moments_table(
+    mj: mujoco.MjModel,
+    pm: pin.Model,
+    cmap: CoordinateMap,
+    time_s: np.ndarray,
+    q: np.ndarray,
+    v: np.ndarray,
+    a: np.ndarray,
+    loads: FootLoads | None,
+    tolerance: float = 1e-6,
+) -> tuple[pd.DataFrame, dict]:
+    """The newton_euler.parquet table and the agreement of the two engines.
+
+    Joint moments ``{coordinate}_Nm`` of every joint hinge by Pinocchio's RNEA, checked
+    against MuJoCo's ``mj_inverse`` on the same inputs; the root residual wrench
+    ``residual_{fx,fy,fz}_N``, ``residual_{mx,my,mz}_Nm`` (world frame, moment about the
+    pelvis origin). Raises RuntimeError if the engines differ by more than ``tolerance`` both
+    relative and absolute (N m).
+    """
+    tau = pinocchio_inverse_dynamics(pm, cmap, body_joints(mj, pm), q, v, a, loads)
+    tau_mj = mujoco_inverse_dynamics(mj, cmap, q, v, a, loads)
+    d = engine_difference(tau, tau_mj, cmap.names)
+    agreement = {
+        "max_abs_Nm": d["max_abs"],
+        "max_tau_Nm": d["max_tau"],
+        "max_rel": d["max_rel"],
+        "worst_coordinate": d["worst_coordinate"],
+    }
+    if agreement["max_abs_Nm"] > tolerance and agreement["max_rel"] > tolerance:
+        raise RuntimeError(f"the engines disagree: {agreement}")
+    out = {"time_s": np.asarray(time_s, float)}
+    for k, name in enumerate(cmap.names):
+        if name not in cv.ROOT_TRANSLATIONS and not name.startswith("pelvis_"):
+            out[f"{name}_Nm"] = tau[:, k]
+    force, moment = root_residual_wrench(q, tau, cmap.names)
+    for k, ax in enumerate("xyz"):
+        out[f"residual_f{ax}_N"] = force[:, k]
+    for k, ax in enumerate("xyz"):
+        out[f"residual_m{ax}_Nm"] = moment[:, k]
+    return pd.DataFrame(out), agreement

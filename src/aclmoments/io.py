@@ -1,4 +1,6 @@
-"""Stage files: Parquet tables with the project's metadata, written atomically.
+"""Files of the workflow: Parquet tables with the project's metadata, tables across cases,
+text and figures, all written atomically (temp file + rename). The workflow scripts read and
+write through this module; the rest of the package takes and returns arrays and tables.
 
 Every stage table is wide, ``time_s`` first (when it is a time series), float64 columns, rows
 sorted, no index. The Parquet schema metadata holds, under the key ``aclmoments``, a JSON object
@@ -20,6 +22,12 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 METADATA_KEY = b"aclmoments"
+
+#: The frame of every time series of a case, from the import on.
+WORLD_FRAME = (
+    "world: x = the skeleton's rest-pose forward direction, y = its left, z = up; origin of "
+    "the pose file; SI units; angles per aclmoments.conventions"
+)
 
 #: Distributions whose versions every output records.
 RECORDED_PACKAGES = (
@@ -61,16 +69,18 @@ def unit_of(column: str) -> str:
     return ""
 
 
-def software_versions() -> dict[str, str]:
-    """Versions of Python and the recorded packages (missing ones as 'not installed')."""
-    from . import __version__
-    from .workflow_config import package_fingerprint
+def software_versions(code: str | None = None) -> dict[str, str]:
+    """Versions of Python and the recorded packages (missing ones as 'not installed').
 
-    versions = {
-        "python": platform.python_version(),
-        "aclmoments": __version__,
-        "aclmoments_source_sha256_16": package_fingerprint(),
-    }
+    ``code``: the fingerprint of the package modules that made the file
+    (:func:`aclmoments.fingerprint.code_fingerprint`, the rule's ``code`` parameter), recorded
+    as ``aclmoments_code_sha256_16``.
+    """
+    from . import __version__
+
+    versions = {"python": platform.python_version(), "aclmoments": __version__}
+    if code is not None:
+        versions["aclmoments_code_sha256_16"] = str(code)
     for name in RECORDED_PACKAGES:
         try:
             versions[name] = metadata.version(name)
@@ -89,11 +99,13 @@ def write_table(
     params: dict | None = None,
     extra: dict | None = None,
     allow_nan: bool = False,
+    code: str | None = None,
 ) -> None:
     """Write ``df`` to Parquet with the project metadata, atomically (temp file + rename).
 
     Refuses NaN in float columns (unless ``allow_nan``, for tables across cases where a value
     does not apply) and unsorted ``time_s`` so that no stage writes a silently broken table.
+    ``code`` is recorded with the software versions (:func:`software_versions`).
     """
     path = Path(path)
     if "time_s" in df:
@@ -111,7 +123,7 @@ def write_table(
         "frame": frame,
         "units": {c: unit_of(c) for c in df.columns},
         "params": params or {},
-        "versions": software_versions(),
+        "versions": software_versions(code),
         **(extra or {}),
     }
     table = pa.Table.from_pandas(df.reset_index(drop=True), preserve_index=False)
@@ -147,3 +159,58 @@ def write_text_atomic(text: str, path: str | Path) -> None:
         fh.write(text)
     os.chmod(tmp, 0o644)
     os.replace(tmp, path)
+
+
+def read_meta(path: str | Path) -> dict:
+    """The project metadata of a stage table, without reading its data."""
+    raw = (pq.read_schema(path).metadata or {}).get(METADATA_KEY)
+    return json.loads(raw) if raw else {}
+
+
+def write_table_set(
+    rows: list[dict] | pd.DataFrame,
+    stem: str | Path,
+    *,
+    stage: str,
+    caption: str,
+    code: str | None = None,
+) -> None:
+    """Write ``stem``.parquet, .csv and .md from rows (one per case, sorted by case id)."""
+    df = pd.DataFrame(rows).sort_values("case_id", kind="stable").reset_index(drop=True)
+    stem = Path(stem)
+    write_table(
+        df,
+        stem.with_suffix(".parquet"),
+        case_id=None,
+        stage=stage,
+        frame="",
+        params={"cases": df["case_id"].tolist()},
+        extra={"caption": caption},
+        allow_nan=True,
+        code=code,
+    )
+    write_text_atomic(df.to_csv(index=False, float_format="%.6g"), stem.with_suffix(".csv"))
+    md = df.to_markdown(index=False, floatfmt=".4g", missingval="")
+    write_text_atomic(f"{caption}\n\n{md}\n", stem.with_suffix(".md"))
+
+
+def save_figure(fig, path: str | Path, *, close: bool = True) -> None:
+    """Save a matplotlib figure atomically, format from the suffix; closes the figure unless
+    ``close`` is False (to save it again in another format)."""
+    import matplotlib.pyplot as plt
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
+    os.close(fd)
+    try:
+        metadata = {"Date": None} if path.suffix == ".svg" else {"Software": None}
+        fig.savefig(tmp, bbox_inches="tight", metadata=metadata)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    finally:
+        if close:
+            plt.close(fig)

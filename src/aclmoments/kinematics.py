@@ -9,7 +9,7 @@ analysis rate, aligned to multiples of the analysis step so that cases share tim
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pandas as pd
@@ -164,6 +164,58 @@ def compute_kinematics(
         out[f"{col}_s2"] = smoothed.acceleration[:, k]
     info["n_samples"] = len(t_out)
     return pd.DataFrame(out), info
+
+
+def used_smoothing_config(smoothing: dict, case_cutoff_hz: float | None = None) -> dict:
+    """The part of the ``kinematics.smoothing`` section that a case's filter reads.
+
+    Only the selected method's keys (and Winter's grid when it picks the cutoff) change the
+    result; a case's own Butterworth cutoff replaces the cutoff and its selection.
+    """
+    method = smoothing.get("method", SmoothingSettings.method)
+    used: dict = {"method": method}
+    if method == "butterworth":
+        bw = dict(smoothing.get("butterworth", {}))
+        if case_cutoff_hz is not None:
+            bw = {k: v for k, v in bw.items() if k == "order"}
+        used["butterworth"] = bw
+        if bw.get("cutoff_selection") == "winter":
+            used["winter"] = dict(smoothing.get("winter", {}))
+    elif method == "wma":
+        used["wma"] = dict(smoothing.get("wma", {}))
+    return used
+
+
+def case_kinematics(
+    pose: pd.DataFrame,
+    *,
+    analysis_rate_hz: float,
+    smoothing: dict,
+    cutoff_hz: float | None = None,
+    window_start_s: float | None = None,
+    window_end_s: float | None = None,
+) -> tuple[pd.DataFrame, dict, tuple[float, float] | None]:
+    """:func:`compute_kinematics` of one case from the config's ``kinematics.smoothing``
+    section and the case's own columns: a Butterworth ``cutoff_hz`` (fixed) replacing the
+    configured one, and an analysis window whose missing end is the track's.
+
+    Returns the kinematics, the info dict and the window used (None: the whole track).
+    """
+    settings = SmoothingSettings.from_config(smoothing)
+    if cutoff_hz is not None:
+        settings = replace(settings, butterworth_cutoff_hz=cutoff_hz, cutoff_selection="fixed")
+        log.info("Butterworth cutoff %.3g Hz from the cases sheet", cutoff_hz)
+    window = None
+    if window_start_s is not None or window_end_s is not None:
+        t = pose["time_s"]
+        window = (
+            window_start_s if window_start_s is not None else float(t.iloc[0]),
+            window_end_s if window_end_s is not None else float(t.iloc[-1]),
+        )
+    kin, info = compute_kinematics(
+        pose, analysis_rate_hz=analysis_rate_hz, settings=settings, window_s=window
+    )
+    return kin, info, window
 
 
 def kinematics_columns() -> list[str]:

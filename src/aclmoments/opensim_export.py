@@ -26,7 +26,6 @@ import numpy as np
 import pandas as pd
 
 from . import conventions as cv
-from .io import write_text_atomic
 from .pose import coordinate_columns
 
 PREFIX = {"right": "r_", "left": "l_"}
@@ -109,21 +108,19 @@ def moments_table(moments: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(out)
 
 
-def export_case(
-    out_dir: str | Path,
+def case_storage_files(
     *,
     case_id: str,
     kinematics: pd.DataFrame,
     grf: pd.DataFrame,
     moments: dict[str, pd.DataFrame],
-) -> list[Path]:
-    """Write ``coordinates.mot``, ``grf.mot`` and ``moments_<source>.sto`` for one case."""
-    out_dir = Path(out_dir)
+) -> dict[str, str]:
+    """File name -> text of ``coordinates.mot``, ``grf.mot`` and ``moments_<source>.sto`` of
+    one case."""
     frame = (
         "frame: OpenSim ground, y up; x_OpenSim = x, y_OpenSim = z, z_OpenSim = -y of the "
         "project's z-up world"
     )
-    written = []
     files = {
         "coordinates.mot": storage_text(
             f"{case_id} coordinates",
@@ -145,7 +142,4 @@ def export_case(
                 "direction of the coordinate",
             ),
         )
-    for name, text in files.items():
-        write_text_atomic(text, out_dir / name)
-        written.append(out_dir / name)
-    return written
+    return files

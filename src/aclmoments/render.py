@@ -23,7 +23,8 @@ ARROW_M_PER_N = 0.001
 
 
 def render_frames(
-    model_path: str,
+    mj,
+    cmap,
     q_named: np.ndarray,
     forces: list[tuple[np.ndarray, np.ndarray]],
     *,
@@ -32,7 +33,9 @@ def render_frames(
     width: int = 480,
     height: int = 480,
 ) -> list[np.ndarray]:
-    """RGB images (height, width, 3) of the model at each state of ``q_named`` (K, n).
+    """RGB images (height, width, 3) of the model ``mj`` (MuJoCo; ``cmap`` its
+    :class:`~aclmoments.engines.CoordinateMap`) at each state of ``q_named`` (K, n). The
+    model's offscreen buffer is enlarged to the image size if needed.
 
     ``forces``: per image (application point (3,), force (3,) N) of the GRF arrow, world frame.
     ``view_azimuth_deg``: the direction the camera looks in, in the horizontal plane (MuJoCo's
@@ -41,9 +44,6 @@ def render_frames(
     """
     import mujoco
 
-    from . import engines
-
-    mj, _, cmap = engines.load_model(model_path)
     mj.vis.global_.offwidth = max(mj.vis.global_.offwidth, width)
     mj.vis.global_.offheight = max(mj.vis.global_.offheight, height)
     data = mujoco.MjData(mj)
@@ -135,7 +135,8 @@ def side_view_azimuth_deg(anterior: np.ndarray, side: str) -> float:
 
 
 def model_frames_figure(
-    model_path: str,
+    mj,
+    cmap,
     kinematics: pd.DataFrame,
     grf: pd.DataFrame,
     diagnostics: dict,
@@ -143,9 +144,10 @@ def model_frames_figure(
     case_id: str,
     injured_side: str,
 ):
-    """Figure of the model at IC, at the peak vertical GRF and at IC + 100 ms, with the GRF
-    arrow of the injured foot: MuJoCo offscreen images, or matplotlib stick figures where
-    rendering is unavailable (logged). Returns (figure, "mujoco" or "matplotlib")."""
+    """Figure of the model ``mj`` (MuJoCo; ``cmap`` its coordinate map) at IC, at the peak
+    vertical GRF and at IC + 100 ms, with the GRF arrow of the injured foot: MuJoCo offscreen
+    images, or matplotlib stick figures where rendering is unavailable (logged). Returns
+    (figure, "mujoco" or "matplotlib")."""
     import matplotlib.pyplot as plt
 
     from .com import state_arrays
@@ -161,7 +163,8 @@ def model_frames_figure(
     anterior = np.asarray(diagnostics.get("heading_anterior", [1.0, 0.0, 0.0]))
     try:
         images = render_frames(
-            model_path,
+            mj,
+            cmap,
             q[idx],
             arrows,
             ground_z_m=float(diagnostics.get("ground_height_m", 0.0)),
@@ -176,7 +179,7 @@ def model_frames_figure(
             exc,
         )
         return _stick_frames(
-            model_path, kinematics, times, labels, arrows, case_id, side
+            mj, cmap, kinematics, times, labels, arrows, case_id, side
         ), "matplotlib"
     fig, axes = plt.subplots(
         1, len(images), figsize=(4 * len(images), 4.3), constrained_layout=True
@@ -192,13 +195,15 @@ def model_frames_figure(
     return fig, "mujoco"
 
 
-def _stick_frames(model_path, kinematics, times, labels, arrows, case_id, side):
+def _stick_frames(mj, cmap, kinematics, times, labels, arrows, case_id, side):
     import matplotlib.pyplot as plt
 
+    from .com import state_arrays
+    from .engines import sites_at
     from .figures import STICK_LINES
-    from .stages import model_sites
 
-    sites = model_sites(model_path, kinematics, times)
+    q, _, _ = state_arrays(kinematics)
+    sites = sites_at(mj, cmap, kinematics["time_s"].to_numpy(), q, times)
     fig = plt.figure(figsize=(4 * len(times), 4.3), constrained_layout=True)
     for i, (frame, label, when, (point, force)) in enumerate(
         zip(sites, labels, times, arrows, strict=True)

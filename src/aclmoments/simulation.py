@@ -650,3 +650,91 @@ def simulate_tracking(
         steps_per_sample=sub,
         n_steps=n_steps,
     )
+
+
+# --------------------------------------------------------------------------------------------
+# The simulate stage of one case
+# --------------------------------------------------------------------------------------------
+
+
+def gains_from_config(config_sim: Mapping) -> TrackingGains:
+    """Gains from the ``simulation`` section of config.yaml."""
+    return TrackingGains(
+        kp_per_s=float(config_sim["kp_per_s"]),
+        kv_Nm_s_per_rad=float(config_sim["kv_Nm_s_per_rad"]),
+        damping_Nm_s_per_rad=float(config_sim["damping_Nm_s_per_rad"]),
+        overrides=dict(config_sim.get("overrides") or {}),
+    )
+
+
+def simulate_case(
+    mj: mujoco.MjModel,
+    cmap: CoordinateMap,
+    kinematics: pd.DataFrame,
+    grf: pd.DataFrame,
+    ic_time_s: float | None,
+    gains: TrackingGains,
+    timestep_s: float,
+) -> tuple[SimulationResult, np.ndarray]:
+    """Simulate one case (kinematics.parquet and grf.parquet tables); returns the result and
+    the mask of rows after the start transient (:func:`steady_mask`)."""
+    from .com import state_arrays
+
+    q, v, a = state_arrays(kinematics)
+    result = simulate_tracking(
+        mj,
+        cmap,
+        kinematics["time_s"].to_numpy(),
+        q,
+        v,
+        a,
+        FootLoads.from_table(grf),
+        gains,
+        timestep_s=float(timestep_s),
+        ic_s=ic_time_s,
+    )
+    return result, steady_mask(result)
+
+
+def tracking_rms_rows(
+    case_id: str, result: SimulationResult, keep: np.ndarray, contact: np.ndarray
+) -> list[dict]:
+    """Tracking RMS (deg) per knee and ankle coordinate over contact and the whole run."""
+    whole = tracking_rms_deg(result, keep)
+    during = tracking_rms_deg(result, keep & contact) if (keep & contact).any() else None
+    rows = []
+    for coord in result.coordinates:
+        side, joint, *axis = coord.split("_")
+        rows.append(
+            {
+                "case_id": case_id,
+                "coordinate": coord,
+                "side": side,
+                "joint": joint,
+                "axis": "_".join(axis),
+                "rms_run_deg": float(whole[coord]),
+                "rms_contact_deg": float(during[coord]) if during is not None else float("nan"),
+            }
+        )
+    return rows
+
+
+def moments_table(
+    result: SimulationResult, keep: np.ndarray, smoothing_window_s: float
+) -> tuple[pd.DataFrame, int]:
+    """The simulation.parquet table: the rows after the start transient, with every net
+    moment also through the paper's triangular weighted average of ``smoothing_window_s``
+    (an odd number of samples, at least 3) as ``{coordinate}_smoothed_Nm``. Returns the table
+    and the window in samples."""
+    window = max(
+        3,
+        int(round(float(smoothing_window_s) / result.timestep_s / result.steps_per_sample)) | 1,
+    )
+    table = result.to_table().loc[keep].reset_index(drop=True)
+    net = table[[f"{c}_Nm" for c in result.coordinates]].to_numpy()
+    smoothed = weighted_moving_average(net, window, weights="triangular")
+    for k, coord in enumerate(result.coordinates):
+        table.insert(
+            table.columns.get_loc(f"{coord}_Nm") + 1, f"{coord}_smoothed_Nm", smoothed[:, k]
+        )
+    return table, window

@@ -28,12 +28,13 @@ from __future__ import annotations
 import math
 import operator
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy import signal
-from scipy.interpolate import BSpline, make_interp_spline, make_smoothing_spline
+
+if TYPE_CHECKING:  # SciPy is imported where it is used: the moving average needs none of it
+    from scipy.interpolate import BSpline
 
 __all__ = [
     "SMOOTHING_METHODS",
@@ -404,6 +405,8 @@ def butterworth_zero_lag(
             f"least {_butterworth_min_samples(order)} samples"
         )
     padlen = min(n - 1, max(min_pad, math.ceil(float(sample_rate_hz) / float(cutoff_hz))))
+    from scipy import signal
+
     sos = signal.butter(order, design_hz, btype="low", output="sos", fs=float(sample_rate_hz))
     return signal.sosfiltfilt(sos, arr, axis=0, padtype="odd", padlen=padlen)
 
@@ -670,6 +673,8 @@ def _fit_gcv_column(t: NDArray[np.float64], y: NDArray[np.float64]) -> tuple[BSp
     so the fit is done on such a scale, starting with ``c`` = the mean sample step, and ``c``
     is adjusted until the optimum lies well inside the searched interval.
     """
+    from scipy.interpolate import BSpline, make_smoothing_spline
+
     n = t.shape[0]
     # Data exactly on a straight line: every lam gives the same fit, lam is not identifiable.
     line = np.polyval(np.polyfit(t, y, 1), t)
@@ -922,6 +927,8 @@ def smooth_and_differentiate(
             f"a quintic interpolating spline needs at least {_INTERP_DEGREE + 1} samples; "
             f"got {t.shape[0]}"
         )
+    from scipy.interpolate import make_interp_spline
+
     interp = make_interp_spline(t, smoothed, k=_INTERP_DEGREE, axis=0)
     return SmoothedSignal(
         position=interp(t_out, nu=0),

@@ -1,6 +1,7 @@
-"""Tables across cases: the paper's Table 1 (kinematics summary) and the GRF quality table.
+"""Rows of the tables across cases: the paper's Table 1 (kinematics summary), the GRF
+quality, the root residuals and the tracking RMS with the paper's values.
 
-Each table is written as Parquet, CSV and Markdown with the same columns.
+The workflow writes each table as Parquet, CSV and Markdown (:func:`aclmoments.io.write_table_set`).
 """
 
 from __future__ import annotations
@@ -12,7 +13,6 @@ import numpy as np
 import pandas as pd
 
 from .grf import G_M_S2, intervals
-from .io import write_table, write_text_atomic
 
 PAPER_TABLE = Path(__file__).with_name("data") / "paper_table1.csv"
 
@@ -45,9 +45,17 @@ def first_contact(grf: pd.DataFrame, side: str) -> tuple[int, int] | None:
 
 
 def kinematics_summary_row(
-    case: dict, kin: pd.DataFrame, grf: pd.DataFrame, diagnostics: dict
+    case: dict,
+    kin: pd.DataFrame,
+    grf: pd.DataFrame,
+    diagnostics: dict,
+    truth_summary: dict | None = None,
 ) -> dict:
-    """One row of Table 1 for a case (angles in degrees over the injured foot's contact)."""
+    """One row of Table 1 for a case (angles in degrees over the injured foot's contact).
+
+    ``truth_summary``: the ``summary`` of a synthetic case's truth file (its metadata), shown
+    beside the estimate as ``truth_*`` columns.
+    """
     side = case["injured_side"]
     mass = float(case["body_mass_kg"])
     row = {
@@ -79,12 +87,9 @@ def kinematics_summary_row(
     row["flight_core_mean_com_acc_z_m_s2"] = diagnostics.get(
         "flight_core_mean_com_acc_z_m_s2", np.nan
     )
-    if case.get("truth_file"):
-        from .io import read_table
-
-        _, truth_meta = read_table(case["truth_file"])
+    if truth_summary is not None:
         for key in TRUTH_SUMMARY_KEYS:
-            row[f"truth_{key}"] = float(truth_meta["summary"][key])
+            row[f"truth_{key}"] = float(truth_summary[key])
     reference = case.get("paper_reference")
     if reference:
         paper = paper_table1().loc[reference]
@@ -119,24 +124,6 @@ def grf_quality_row(case: dict, diagnostics: dict) -> dict:
     return {"case_id": case["case_id"], **{k: diagnostics.get(k, np.nan) for k in keys}}
 
 
-def write_table_set(rows: list[dict], stem: str | Path, *, stage: str, caption: str) -> None:
-    """Write ``stem``.parquet, .csv and .md from rows (one per case, sorted by case id)."""
-    df = pd.DataFrame(rows).sort_values("case_id", kind="stable").reset_index(drop=True)
-    stem = Path(stem)
-    write_table(
-        df,
-        stem.with_suffix(".parquet"),
-        case_id=None,
-        stage=stage,
-        frame="",
-        params={"cases": df["case_id"].tolist()},
-        allow_nan=True,
-    )
-    write_text_atomic(df.to_csv(index=False, float_format="%.6g"), stem.with_suffix(".csv"))
-    md = df.to_markdown(index=False, floatfmt=".4g", missingval="")
-    write_text_atomic(f"{caption}\n\n{md}\n", stem.with_suffix(".md"))
-
-
 #: The paper's tracking RMS (deg): lab trial per joint, and the range over the injury cases.
 PAPER_TRACKING_RMS_DEG = {
     "lab_knee": (0.0719, 0.414),
@@ -159,3 +146,39 @@ def with_paper_tracking_rms(row: dict) -> dict:
         "paper_injuries_max_deg": inj[1],
         "within_0_5_deg": bool(row["rms_run_deg"] <= 0.5),
     }
+
+
+#: Captions of the tables across cases (first line of their Markdown files).
+CAPTIONS = {
+    "kinematics_summary": "Kinematics summary (the paper's Table 1): knee angles over the "
+    "injured foot's first contact (deg), maximum vertical GRF (N, BW) and AP/ML GRF at its "
+    "time (N), as the workflow estimates them; truth_* columns: the known values of synthetic "
+    "cases; paper_* columns: the paper's Table 1 for the cases matched to L1-L3.",
+    "grf_quality": "GRF quality: kinematic error M (a_com - g) in flight, and flags.",
+    "residuals": "Root residual wrench of the inverse dynamics over ground contact (peak and "
+    "RMS of its norm; thresholds 5 % of the peak GRF and 1 % of COM height times the peak "
+    "GRF), and the largest difference between the Pinocchio and MuJoCo joint moments.",
+    "inertia_comparison": "Principal moments of inertia about the segment COM (kg m^2): de "
+    "Leva (1996) and uniform Hanavan-style solids of the same mass, and their ratio.",
+    "tracking_rms": "Tracking RMS (desired minus actual angle, deg) of the knee and ankle "
+    "motors, over the injured foot's contact and over the whole run (start-up transient "
+    "excluded), with the paper's ranges (lab trial: ankle 0.1007-0.3707, knee 0.0719-0.414; "
+    "injuries 0.022-1.32 deg).",
+    "sim_vs_id": "Simulation (sim) against inverse dynamics (id): peak in 0-100 ms after IC "
+    "and its time, RMS difference and correlation in 0-150 ms.",
+    "accuracy": "Accuracy against ground truth (synthetic cases): peak vertical GRF of the "
+    "injured foot (error in N and %, timing error in ms), GRF RMS error (N, force vector) and "
+    "COP RMS error (mm) over its first contact; knee and ankle moment errors over 0-150 ms "
+    "after IC (RMS pooled over the three axes, and the largest peak error), for the "
+    "simulation (sim) and the Newton-Euler inverse dynamics (id), in N m and N m/kg.",
+    "accuracy_moments": "Knee and ankle moment errors against ground truth per source and "
+    "axis, 0-150 ms after IC: RMS error, peak (largest magnitude) against the truth's, and "
+    "timing of the peak.",
+    "input_quality": "Input quality: per case and knee/ankle coordinate, the time shift of the "
+    "simulated moment against the truth (ms, positive: late), its high-frequency noise (N m, "
+    "what a 21 ms triangular average removes; the truth's own beside), RMS error and "
+    "correlation over 0-150 ms after IC.",
+    "gain_study": "Gain study: largest tracking RMS (deg) per case and Kp, Kv pair, and the "
+    "knee and ankle moment RMS error against the truth (N m, 0-150 ms after IC) where a case "
+    "has one.",
+}

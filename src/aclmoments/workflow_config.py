@@ -204,20 +204,3 @@ def _check_case(row: dict, sheet_path: Path, base_dir: Path, presets: dict) -> N
             f"{where}, columns 'window_start_s'/'window_end_s': the start ({start}) must come "
             f"before the end ({end})"
         )
-
-
-def package_fingerprint() -> str:
-    """SHA-256 (first 16 hex digits) of the package's source and data files.
-
-    Every rule takes it as a parameter, so that a change of the numerics reruns the rules
-    (Snakemake tracks parameter changes, not imported modules).
-    """
-    import hashlib
-
-    root = Path(__file__).parent
-    digest = hashlib.sha256()
-    for path in sorted(root.rglob("*")):
-        if path.suffix in (".py", ".yaml", ".csv") and "__pycache__" not in path.parts:
-            digest.update(path.relative_to(root).as_posix().encode())
-            digest.update(path.read_bytes())
-    return digest.hexdigest()[:16]

@@ -1,9 +1,9 @@
 rule accuracy_table:
     """Errors against ground truth of every case that has one (GRF, COP, moments)."""
     input:
-        grf=expand("results/{case}/grf.parquet", case=TRUTH_CASES),
-        simulation=expand("results/{case}/simulation.parquet", case=TRUTH_CASES),
-        newton_euler=expand("results/{case}/newton_euler.parquet", case=TRUTH_CASES),
+        grf=per_case("results/{case}/grf.parquet", TRUTH_CASES),
+        simulation=per_case("results/{case}/simulation.parquet", TRUTH_CASES),
+        newton_euler=per_case("results/{case}/newton_euler.parquet", TRUTH_CASES),
         truth=[CASES.loc[c, "truth_file"] for c in TRUTH_CASES],
     output:
         table="results/tables/accuracy.parquet",
@@ -24,8 +24,8 @@ rule accuracy_table:
     conda:
         "../envs/aclmoments.yaml"
     params:
-        code=CODE,
-        cases=[case_record(c) for c in TRUTH_CASES],
+        code=code("accuracy_table.py"),
+        cases=all_case_fields(TRUTH_CASES, "injured_side", "body_mass_kg"),
     script:
         "../scripts/accuracy_table.py"
 
@@ -33,8 +33,8 @@ rule accuracy_table:
 rule input_quality:
     """The same movement at several input qualities: moments against the truth."""
     input:
-        simulation=lambda w: expand(
-            "results/{case}/simulation.parquet", case=TRUTH_GROUPS[w.group]
+        simulation=lambda w: per_case(
+            "results/{case}/simulation.parquet", TRUTH_GROUPS[w.group]
         ),
         truth=lambda w: CASES.loc[TRUTH_GROUPS[w.group][0], "truth_file"],
     output:
@@ -55,7 +55,7 @@ rule input_quality:
     conda:
         "../envs/aclmoments.yaml"
     params:
-        code=CODE,
-        cases=lambda w: [case_record(c) for c in TRUTH_GROUPS[w.group]],
+        code=code("input_quality.py"),
+        cases=lambda w: all_case_fields(TRUTH_GROUPS[w.group], "injured_side"),
     script:
         "../scripts/input_quality.py"

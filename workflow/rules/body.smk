@@ -1,5 +1,6 @@
-rule anthropometry:
-    """de Leva segment parameters on the case's skeleton (or body height)."""
+rule body_model:
+    """de Leva segment parameters on the case's skeleton (or body height) and the MJCF of the
+    16-segment model (and its foot-contact variant); both engines checked."""
     input:
         pose="results/{case}/pose.parquet",
     output:
@@ -10,66 +11,21 @@ rule anthropometry:
             category="Body model",
             labels={"case": "{case}", "table": "anthropometry"},
         ),
-    log:
-        "logs/anthropometry/{case}.log",
-    benchmark:
-        "benchmarks/anthropometry/{case}.tsv"
-    conda:
-        "../envs/aclmoments.yaml"
-    params:
-        code=CODE,
-        case=case_param,
-        inertia_source=config["body_model"]["inertia_source"],
-    script:
-        "../scripts/anthropometry.py"
-
-
-rule inertia_table:
-    """de Leva's moments of inertia beside those of the Hanavan-style solids, every case."""
-    input:
-        expand("results/{case}/anthropometry.parquet", case=CASES.index),
-    output:
-        table="results/tables/inertia_comparison.parquet",
-        csv=report(
-            "results/tables/inertia_comparison.csv",
-            caption="../report/inertia_comparison.rst",
-            category="Body model",
-            labels={"table": "inertia: de Leva vs solids"},
-        ),
-        md="results/tables/inertia_comparison.md",
-    log:
-        "logs/inertia_table/all.log",
-    benchmark:
-        "benchmarks/inertia_table/all.tsv"
-    conda:
-        "../envs/aclmoments.yaml"
-    params:
-        code=CODE,
-    script:
-        "../scripts/inertia_table.py"
-
-
-rule model:
-    """MJCF of the 16-segment model (and its foot-contact variant); both engines checked."""
-    input:
-        table="results/{case}/anthropometry.parquet",
-    output:
         model="results/{case}/model.xml",
         contact_model="results/{case}/model_contact.xml",
     log:
-        "logs/model/{case}.log",
+        "logs/body_model/{case}.log",
     benchmark:
-        "benchmarks/model/{case}.tsv"
+        "benchmarks/body_model/{case}.tsv"
     conda:
         "../envs/aclmoments.yaml"
     params:
-        code=CODE,
-        case=case_param,
-        timestep_s=config["body_model"]["timestep_s"],
-        contact_friction=config["body_model"]["contact_friction"],
-        contact_radius_m=config["body_model"]["contact_radius_m"],
+        code=code("body_model.py"),
+        case=case_params("body_mass_kg", "height_m", "sex"),
+        body_model=config["body_model"],
+        engine_tolerance=1e-9,
     script:
-        "../scripts/model.py"
+        "../scripts/body_model.py"
 
 
 rule com:
@@ -86,34 +42,7 @@ rule com:
     conda:
         "../envs/aclmoments.yaml"
     params:
-        code=CODE,
-        case=case_param,
+        code=code("com.py"),
+        case=case_params(),
     script:
         "../scripts/com.py"
-
-
-rule plot_body:
-    """The model as a stick figure at three instants, with the COM path."""
-    input:
-        model="results/{case}/model.xml",
-        kinematics="results/{case}/kinematics.parquet",
-        com="results/{case}/com.parquet",
-    output:
-        png=report(
-            "results/figures/{case}/stick_figure.png",
-            caption="../report/stick_figure.rst",
-            category="Body model",
-            labels={"case": "{case}", "figure": "stick figure and COM"},
-        ),
-        svg="results/figures/{case}/stick_figure.svg",
-    log:
-        "logs/plot_body/{case}.log",
-    benchmark:
-        "benchmarks/plot_body/{case}.tsv"
-    conda:
-        "../envs/aclmoments.yaml"
-    params:
-        code=CODE,
-        case=case_param,
-    script:
-        "../scripts/plot_body.py"

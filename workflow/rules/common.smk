@@ -1,20 +1,13 @@
-import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(workflow.basedir) / "src"))
-
-from aclmoments.workflow_config import (
-    ConfigError,
-    load_cases,
-    package_fingerprint,
-    validate_config,
-)  # noqa: E402
-from snakemake.exceptions import WorkflowError  # noqa: E402
+from aclmoments.fingerprint import script_fingerprint
+from aclmoments.kinematics import used_smoothing_config
+from aclmoments.pose import available_presets
+from aclmoments.workflow_config import ConfigError, load_cases, validate_config
+from snakemake.exceptions import WorkflowError
 
 SCHEMAS = Path(workflow.basedir) / "workflow" / "schemas"
-SIMULATION = config["simulation"]
-# Changes of the package's numerics rerun the rules that use them.
-CODE = package_fingerprint()
+SCRIPTS = Path(workflow.basedir) / "workflow" / "scripts"
 
 try:
     validate_config(config, SCHEMAS / "config.schema.yaml")
@@ -26,7 +19,9 @@ try:
 except ConfigError as exc:
     raise WorkflowError(f"Invalid configuration: {exc}") from None
 
-
+SIMULATION = config["simulation"]
+#: The simulation keys of one case's run (the gain study's grid is not among them).
+SIMULATION_RUN = {k: v for k, v in SIMULATION.items() if not k.startswith("sweep_")}
 TRUTH_CASES = [c for c in CASES.index if isinstance(CASES.loc[c, "truth_file"], str)]
 
 
@@ -45,18 +40,88 @@ wildcard_constraints:
     case="[A-Za-z0-9_-]+",
 
 
-def case_record(case):
-    """The row of the cases sheet for ``case`` as a plain dict (missing values as None)."""
-    row = CASES.loc[case].to_dict()
-    return {k: (None if isinstance(v, float) and v != v else v) for k, v in row.items()}
+def code(script):
+    """Fingerprint of the package modules that ``workflow/scripts/<script>`` imports,
+    transitively: a rule takes it as a parameter, so that a change of that code, and of no
+    other, reruns the rule (Snakemake tracks parameters, not imported modules)."""
+    return script_fingerprint(SCRIPTS / script)
 
 
-def case_param(wildcards):
-    return case_record(wildcards.case)
+def _plain(value):
+    """A cases-sheet cell as a plain Python value (missing as None)."""
+    if isinstance(value, float) and value != value:
+        return None
+    return value.item() if hasattr(value, "item") else value
+
+
+def case_fields(case, fields):
+    """The case id and the listed columns of one case: all a rule may see of its row."""
+    return {f: _plain(CASES.loc[case, f]) for f in ("case_id", *fields)}
+
+
+def case_params(*fields):
+    """Params function: :func:`case_fields` of the job's case."""
+    return lambda wildcards: case_fields(wildcards.case, fields)
+
+
+def all_case_fields(cases, *fields):
+    return [case_fields(c, fields) for c in cases]
 
 
 def pose_file(wildcards):
     return CASES.loc[wildcards.case, "pose_file"]
+
+
+def preset_file(wildcards):
+    """The skeleton preset a BVH case is read with (none for CSV cases)."""
+    if CASES.loc[wildcards.case, "format"] != "bvh":
+        return []
+    presets = available_presets(tuple(config["preset_dirs"]))
+    return str(presets[CASES.loc[wildcards.case, "skeleton_preset"]])
+
+
+def smoothing_params(wildcards):
+    """The smoothing keys the case's filter reads (the selected method's)."""
+    cutoff = _plain(CASES.loc[wildcards.case, "smoothing_cutoff_hz"])
+    return used_smoothing_config(config["kinematics"]["smoothing"], cutoff)
+
+
+def grf_params(wildcards):
+    """The ``grf`` keys the case's contact detection and COP method read."""
+    own = _plain(CASES.loc[wildcards.case, "cop_method"])
+    method = own or config["grf"]["cop_method"]
+    drop = {"cop_method"} if own else set()
+    if method != "angular_momentum":
+        drop.add("min_vertical_force_bw")
+    return {k: v for k, v in config["grf"].items() if k not in drop}
+
+
+def per_case(pattern, cases=None):
+    return expand(pattern, case=CASES.index if cases is None else cases)
+
+
+def case_figure(name, caption, category, label):
+    """A per-case PNG figure that goes into the report."""
+    return report(
+        f"results/figures/{{case}}/{name}.png",
+        caption=f"../report/{caption}.rst",
+        category=category,
+        labels={"case": "{case}", "figure": label},
+    )
+
+
+def table_set(name, caption, category, label):
+    """Parquet, CSV (in the report) and Markdown of one table across cases."""
+    return {
+        name: f"results/tables/{name}.parquet",
+        f"{name}_csv": report(
+            f"results/tables/{name}.csv",
+            caption=f"../report/{caption}.rst",
+            category=category,
+            labels={"table": label},
+        ),
+        f"{name}_md": f"results/tables/{name}.md",
+    }
 
 
 def all_outputs(wildcards):
@@ -65,19 +130,14 @@ def all_outputs(wildcards):
         outputs += [
             f"results/{case}/pose.parquet",
             f"results/{case}/kinematics.parquet",
-            f"results/figures/{case}/knee_ankle_angles.png",
-            f"results/figures/{case}/knee_ankle_angles.svg",
             f"results/{case}/anthropometry.parquet",
             f"results/{case}/model.xml",
             f"results/{case}/com.parquet",
-            f"results/figures/{case}/stick_figure.png",
             f"results/{case}/grf.parquet",
-            f"results/figures/{case}/grf.png",
             f"results/{case}/newton_euler.parquet",
-            f"results/{case}/opensim/coordinates.mot",
-            f"results/figures/{case}/model_frames.png",
             f"results/{case}/simulation.parquet",
-            f"results/figures/{case}/fig2_knee_sim_vs_id.png",
+            f"results/{case}/sim_vs_id.parquet",
+            f"results/{case}/opensim/coordinates.mot",
             f"results/figures/{case}/overview.png",
         ]
     outputs += [
@@ -89,7 +149,7 @@ def all_outputs(wildcards):
         "results/tables/sim_vs_id.md",
         "results/figures/fig3_moments.png",
     ]
-    if CASES["truth_file"].notna().any():
+    if TRUTH_CASES:
         outputs.append("results/tables/accuracy.md")
         outputs += [f"results/figures/input_quality_{g}.png" for g in TRUTH_GROUPS]
     return outputs

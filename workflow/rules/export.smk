@@ -17,33 +17,7 @@ rule export_opensim:
     conda:
         "../envs/aclmoments.yaml"
     params:
-        code=CODE,
-        case=case_param,
+        code=code("export_opensim.py"),
+        case=case_params(),
     script:
         "../scripts/export_opensim.py"
-
-
-rule render_frames:
-    """The model at IC, peak vertical GRF and IC + 100 ms with the GRF vector."""
-    input:
-        model="results/{case}/model.xml",
-        kinematics="results/{case}/kinematics.parquet",
-        grf="results/{case}/grf.parquet",
-    output:
-        png=report(
-            "results/figures/{case}/model_frames.png",
-            caption="../report/model_frames.rst",
-            category="Kinematics",
-            labels={"case": "{case}", "figure": "model frames"},
-        ),
-    log:
-        "logs/render_frames/{case}.log",
-    benchmark:
-        "benchmarks/render_frames/{case}.tsv"
-    conda:
-        "../envs/aclmoments.yaml"
-    params:
-        code=CODE,
-        case=case_param,
-    script:
-        "../scripts/render_frames.py"

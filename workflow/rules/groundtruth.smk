@@ -24,7 +24,7 @@ rule groundtruth:
     conda:
         "../envs/aclmoments.yaml"
     params:
-        code=CODE,
+        code=code("generate_truth.py"),
         groundtruth=GROUNDTRUTH,
     script:
         "../scripts/generate_truth.py"

@@ -14,33 +14,8 @@ rule newton_euler:
     conda:
         "../envs/aclmoments.yaml"
     params:
-        code=CODE,
-        case=case_param,
+        code=code("newton_euler.py"),
+        case=case_params(),
         tolerance=config["newton_euler"]["engine_tolerance"],
     script:
         "../scripts/newton_euler.py"
-
-
-rule residual_table:
-    """Root residuals over contact and the engine agreement, one row per case."""
-    input:
-        expand("results/{case}/newton_euler.parquet", case=CASES.index),
-    output:
-        table="results/tables/residuals.parquet",
-        csv=report(
-            "results/tables/residuals.csv",
-            caption="../report/residuals.rst",
-            category="Cross-check",
-            labels={"table": "residuals"},
-        ),
-        md="results/tables/residuals.md",
-    log:
-        "logs/residual_table/all.log",
-    benchmark:
-        "benchmarks/residual_table/all.tsv"
-    conda:
-        "../envs/aclmoments.yaml"
-    params:
-        code=CODE,
-    script:
-        "../scripts/residual_table.py"

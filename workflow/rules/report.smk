@@ -1,36 +1,121 @@
-rule overview:
-    """Kinematics, GRF and moments of one case on one time axis."""
+rule case_figures:
+    """Every figure of one case: knee and ankle angles, stick figures and COM, GRF and COP,
+    the model rendered at three instants, the paper's Fig. 2, all six knee and ankle axes and
+    the overview."""
     input:
+        pose="results/{case}/pose.parquet",
         kinematics="results/{case}/kinematics.parquet",
+        model="results/{case}/model.xml",
+        com="results/{case}/com.parquet",
         grf="results/{case}/grf.parquet",
         simulation="results/{case}/simulation.parquet",
         newton_euler="results/{case}/newton_euler.parquet",
     output:
-        png=report(
-            "results/figures/{case}/overview.png",
-            caption="../report/overview.rst",
-            category="Simulation",
-            labels={"case": "{case}", "figure": "overview"},
+        angles_png=case_figure(
+            "knee_ankle_angles",
+            "knee_ankle_angles",
+            "Kinematics",
+            "knee and ankle angles",
         ),
-        svg="results/figures/{case}/overview.svg",
+        angles_svg="results/figures/{case}/knee_ankle_angles.svg",
+        stick_png=case_figure(
+            "stick_figure", "stick_figure", "Body model", "stick figure and COM"
+        ),
+        stick_svg="results/figures/{case}/stick_figure.svg",
+        grf_png=case_figure("grf", "grf", "Ground reaction force", "GRF"),
+        grf_svg="results/figures/{case}/grf.svg",
+        cop_png=case_figure("cop", "cop", "Ground reaction force", "COP on the foot"),
+        cop_svg="results/figures/{case}/cop.svg",
+        frames_png=case_figure(
+            "model_frames", "model_frames", "Kinematics", "model frames"
+        ),
+        fig2_png=case_figure(
+            "fig2_knee_sim_vs_id",
+            "fig2",
+            "Cross-check",
+            "Fig. 2: knee valgus and rotation",
+        ),
+        fig2_svg="results/figures/{case}/fig2_knee_sim_vs_id.svg",
+        six_png=case_figure(
+            "sim_vs_id_knee_ankle",
+            "sim_vs_id_six",
+            "Cross-check",
+            "knee and ankle, all axes",
+        ),
+        six_svg="results/figures/{case}/sim_vs_id_knee_ankle.svg",
+        overview_png=case_figure("overview", "overview", "Simulation", "overview"),
+        overview_svg="results/figures/{case}/overview.svg",
     log:
-        "logs/overview/{case}.log",
+        "logs/case_figures/{case}.log",
     benchmark:
-        "benchmarks/overview/{case}.tsv"
+        "benchmarks/case_figures/{case}.tsv"
     conda:
         "../envs/aclmoments.yaml"
     params:
-        code=CODE,
-        case=case_param,
+        code=code("case_figures.py"),
+        case=case_params("injured_side", "ic_time_s", "source"),
     script:
-        "../scripts/overview.py"
+        "../scripts/case_figures.py"
+
+
+rule tables:
+    """The tables across cases: the paper's Table 1, GRF quality, residuals, inertia of de
+    Leva against the solids, tracking RMS, and simulation against inverse dynamics."""
+    input:
+        kinematics=per_case("results/{case}/kinematics.parquet"),
+        grf=per_case("results/{case}/grf.parquet"),
+        newton_euler=per_case("results/{case}/newton_euler.parquet"),
+        anthropometry=per_case("results/{case}/anthropometry.parquet"),
+        simulation=per_case("results/{case}/simulation.parquet"),
+        sim_vs_id=per_case("results/{case}/sim_vs_id.parquet"),
+        truth=sorted({CASES.loc[c, "truth_file"] for c in TRUTH_CASES}),
+    output:
+        **table_set(
+            "kinematics_summary",
+            "kinematics_summary",
+            "Ground reaction force",
+            "Table 1: kinematics summary",
+        ),
+        **table_set(
+            "grf_quality", "grf_quality", "Ground reaction force", "GRF quality"
+        ),
+        **table_set("residuals", "residuals", "Cross-check", "residuals"),
+        **table_set(
+            "inertia_comparison",
+            "inertia_comparison",
+            "Body model",
+            "inertia: de Leva vs solids",
+        ),
+        **table_set("tracking_rms", "tracking_rms", "Simulation", "tracking RMS"),
+        **table_set(
+            "sim_vs_id", "sim_vs_id", "Cross-check", "simulation vs inverse dynamics"
+        ),
+    log:
+        "logs/tables/all.log",
+    benchmark:
+        "benchmarks/tables/all.tsv"
+    conda:
+        "../envs/aclmoments.yaml"
+    params:
+        code=code("tables.py"),
+        cases=all_case_fields(
+            CASES.index,
+            "injured_side",
+            "body_mass_kg",
+            "height_m",
+            "sex",
+            "paper_reference",
+            "truth_file",
+        ),
+    script:
+        "../scripts/tables.py"
 
 
 rule fig3:
     """The paper's Fig. 3: knee and ankle moments of all cases, N m and N m/kg."""
     input:
-        simulation=expand("results/{case}/simulation.parquet", case=CASES.index),
-        grf=expand("results/{case}/grf.parquet", case=CASES.index),
+        simulation=per_case("results/{case}/simulation.parquet"),
+        grf=per_case("results/{case}/grf.parquet"),
     output:
         nm=report(
             "results/figures/fig3_moments.png",
@@ -53,8 +138,8 @@ rule fig3:
     conda:
         "../envs/aclmoments.yaml"
     params:
-        code=CODE,
-        cases=[case_record(c) for c in CASES.index],
+        code=code("fig3.py"),
+        cases=all_case_fields(CASES.index, "injured_side", "body_mass_kg", "source"),
     script:
         "../scripts/fig3.py"
 
@@ -87,6 +172,6 @@ rule docs:
     conda:
         "../envs/aclmoments.yaml"
     params:
-        code=CODE,
+        code=code("docs.py"),
     script:
         "../scripts/docs.py"

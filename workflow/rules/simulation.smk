@@ -13,60 +13,21 @@ rule simulate:
     conda:
         "../envs/aclmoments.yaml"
     params:
-        code=CODE,
-        case=case_param,
-        simulation=SIMULATION,
+        code=code("simulate.py"),
+        case=case_params("injured_side"),
+        simulation=SIMULATION_RUN,
     script:
         "../scripts/simulate.py"
 
 
-rule tracking_table:
-    """Tracking RMS (desired minus actual) per case, joint and axis, with the paper's values."""
-    input:
-        expand("results/{case}/simulation.parquet", case=CASES.index),
-    output:
-        table="results/tables/tracking_rms.parquet",
-        csv=report(
-            "results/tables/tracking_rms.csv",
-            caption="../report/tracking_rms.rst",
-            category="Simulation",
-            labels={"table": "tracking RMS"},
-        ),
-        md="results/tables/tracking_rms.md",
-    log:
-        "logs/tracking_table/all.log",
-    benchmark:
-        "benchmarks/tracking_table/all.tsv"
-    conda:
-        "../envs/aclmoments.yaml"
-    params:
-        code=CODE,
-    script:
-        "../scripts/tracking_table.py"
-
-
 rule sim_vs_id:
-    """Simulation against inverse dynamics: the paper's Fig. 2 and the comparison table."""
+    """Simulation against inverse dynamics of one case: peaks, RMS difference, correlation."""
     input:
         simulation="results/{case}/simulation.parquet",
         newton_euler="results/{case}/newton_euler.parquet",
         grf="results/{case}/grf.parquet",
     output:
         table="results/{case}/sim_vs_id.parquet",
-        fig2=report(
-            "results/figures/{case}/fig2_knee_sim_vs_id.png",
-            caption="../report/fig2.rst",
-            category="Cross-check",
-            labels={"case": "{case}", "figure": "Fig. 2: knee valgus and rotation"},
-        ),
-        fig2_svg="results/figures/{case}/fig2_knee_sim_vs_id.svg",
-        six=report(
-            "results/figures/{case}/sim_vs_id_knee_ankle.png",
-            caption="../report/sim_vs_id_six.rst",
-            category="Cross-check",
-            labels={"case": "{case}", "figure": "knee and ankle, all axes"},
-        ),
-        six_svg="results/figures/{case}/sim_vs_id_knee_ankle.svg",
     log:
         "logs/sim_vs_id/{case}.log",
     benchmark:
@@ -74,35 +35,10 @@ rule sim_vs_id:
     conda:
         "../envs/aclmoments.yaml"
     params:
-        code=CODE,
-        case=case_param,
+        code=code("sim_vs_id.py"),
+        case=case_params("body_mass_kg"),
     script:
         "../scripts/sim_vs_id.py"
-
-
-rule sim_vs_id_table:
-    """Peaks in 0-100 ms, RMS difference and correlation in 0-150 ms after IC, every case."""
-    input:
-        expand("results/{case}/sim_vs_id.parquet", case=CASES.index),
-    output:
-        table="results/tables/sim_vs_id.parquet",
-        csv=report(
-            "results/tables/sim_vs_id.csv",
-            caption="../report/sim_vs_id.rst",
-            category="Cross-check",
-            labels={"table": "simulation vs inverse dynamics"},
-        ),
-        md="results/tables/sim_vs_id.md",
-    log:
-        "logs/sim_vs_id_table/all.log",
-    benchmark:
-        "benchmarks/sim_vs_id_table/all.tsv"
-    conda:
-        "../envs/aclmoments.yaml"
-    params:
-        code=CODE,
-    script:
-        "../scripts/concat_tables.py"
 
 
 rule gain_study:
@@ -111,9 +47,10 @@ rule gain_study:
     Not part of the default target: snakemake --cores 2 gain_study
     """
     input:
-        model=expand("results/{case}/model.xml", case=CASES.index),
-        kinematics=expand("results/{case}/kinematics.parquet", case=CASES.index),
-        grf=expand("results/{case}/grf.parquet", case=CASES.index),
+        model=per_case("results/{case}/model.xml"),
+        kinematics=per_case("results/{case}/kinematics.parquet"),
+        grf=per_case("results/{case}/grf.parquet"),
+        truth=[CASES.loc[c, "truth_file"] for c in TRUTH_CASES],
     output:
         table="results/tables/gain_study.parquet",
         csv="results/tables/gain_study.csv",
@@ -131,8 +68,17 @@ rule gain_study:
     conda:
         "../envs/aclmoments.yaml"
     params:
-        code=CODE,
-        cases=[case_record(c) for c in CASES.index],
-        simulation=SIMULATION,
+        code=code("gain_study.py"),
+        cases=all_case_fields(CASES.index, "injured_side"),
+        truth_cases=TRUTH_CASES,
+        simulation={
+            k: SIMULATION[k]
+            for k in (
+                "sweep_kp_per_s",
+                "sweep_kv_Nm_s_per_rad",
+                "damping_Nm_s_per_rad",
+                "timestep_s",
+            )
+        },
     script:
         "../scripts/gain_study.py"

@@ -13,11 +13,8 @@ repeated and the fastest repeat counts. Prints the steps per second of both and 
 """
 
 import argparse
-import sys
 import time
 from pathlib import Path
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "src"))
 
 import mujoco
 import numpy as np

@@ -1,13 +1,10 @@
 """Snakemake script of rule docs: the README's results page from the workflow's outputs."""
 
 import shutil
-import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(snakemake.scriptdir).parents[1] / "src"))  # noqa: F821
-
-from aclmoments import runlog  # noqa: E402
-from aclmoments.io import write_text_atomic  # noqa: E402
+from aclmoments import runlog
+from aclmoments.io import write_text_atomic
 
 sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])

@@ -1,13 +1,10 @@
 """Snakemake script of rule groundtruth: simulate the designs, write BVH and truth files."""
 
-import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(snakemake.scriptdir).parents[1] / "src"))  # noqa: F821
+import pandas as pd
 
-import pandas as pd  # noqa: E402
-
-from aclmoments import groundtruth, runlog  # noqa: E402
+from aclmoments import groundtruth, runlog
 
 sm = snakemake  # noqa: F821
 log = runlog.configure(sm.log[0])

@@ -1,26 +1,29 @@
 """Snakemake script of rule input_quality: lab against video quality against the truth."""
 
-import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(snakemake.scriptdir).parents[1] / "src"))  # noqa: F821
-
-from aclmoments import runlog, stages, tables  # noqa: E402
+from aclmoments import figures, io, runlog, tables
+from aclmoments.accuracy import truth_ic_time_s
+from aclmoments.comparison import input_quality_rows
 
 sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])
-rows = stages.input_quality(
-    sm.params.cases,
-    sm.input.simulation,
-    sm.input.truth,
-    figure_paths=(sm.output.png, sm.output.svg),
-)
-tables.write_table_set(
+truth, _ = io.read_table(sm.input.truth)
+side = sm.params.cases[0]["injured_side"]
+ic = truth_ic_time_s(truth, side)
+curves = {"truth": (truth["time_s"].to_numpy() - ic, truth)}
+rows = []
+for case, path in zip(sm.params.cases, sm.input.simulation, strict=True):
+    sim, _ = io.read_table(path)
+    curves[case["case_id"]] = (sim["time_s"].to_numpy() - ic, sim)
+    rows += input_quality_rows(case["case_id"], sim, truth, ic, side)
+fig = figures.plot_input_quality(curves, side)
+io.save_figure(fig, sm.output.png, close=False)
+io.save_figure(fig, sm.output.svg)
+io.write_table_set(
     rows,
     Path(sm.output.table).with_suffix(""),
     stage="input_quality",
-    caption="Input quality: per case and knee/ankle coordinate, the time shift of the simulated "
-    "moment against the truth (ms, positive: late), its high-frequency noise (N m, what a 21 ms "
-    "triangular average removes; the truth's own beside), RMS error and correlation over 0-150 "
-    "ms after IC.",
+    caption=tables.CAPTIONS["input_quality"],
+    code=sm.params.code,
 )

@@ -1,20 +1,28 @@
-"""Snakemake script of rule sim_vs_id: Fig. 2 and the per-case comparison table."""
+"""Snakemake script of rule sim_vs_id: simulation against inverse dynamics of one case."""
 
-import sys
-from pathlib import Path
+import pandas as pd
 
-sys.path.insert(0, str(Path(snakemake.scriptdir).parents[1] / "src"))  # noqa: F821
-
-from aclmoments import runlog, stages  # noqa: E402
+from aclmoments import io, runlog
+from aclmoments.comparison import sim_vs_id_rows
 
 sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])
-stages.sim_vs_id_case(
-    sm.input.simulation,
-    sm.input.newton_euler,
-    sm.input.grf,
-    table_path=sm.output.table,
-    fig2_paths=(sm.output.fig2, sm.output.fig2_svg),
-    six_paths=(sm.output.six, sm.output.six_svg),
-    case=sm.params.case,
+case = sm.params.case
+sim, _ = io.read_table(sm.input.simulation)
+ne, _ = io.read_table(sm.input.newton_euler)
+ic = io.read_meta(sm.input.grf)["diagnostics"].get("ic_time_s")
+rows = sim_vs_id_rows(case["case_id"], sim, ne, ic, case["body_mass_kg"])
+io.write_table(
+    pd.DataFrame(rows),
+    sm.output.table,
+    case_id=case["case_id"],
+    stage="sim_vs_id",
+    frame="",
+    params=case,
+    allow_nan=True,
+    extra={
+        "caption": "Simulation (sim) against inverse dynamics (id): peak in 0-100 ms after IC "
+        "and its time, RMS difference and correlation in 0-150 ms."
+    },
+    code=sm.params.code,
 )
