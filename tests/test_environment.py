@@ -1,4 +1,6 @@
-"""The pins: requirements.txt is the single source; the conda environment must agree."""
+"""The pins and the install: requirements.txt holds the runtime pins, the rules' conda
+environment the same and nothing else, requirements-dev.txt adds the test and lint tools, and
+CI runs the README's commands."""
 
 import re
 from pathlib import Path
@@ -7,13 +9,29 @@ import yaml
 
 REPO = Path(__file__).resolve().parents[1]
 PIN = re.compile(r"^([A-Za-z0-9_.\-]+)==([^\s;#]+)$")
+RUNTIME = (
+    "snakemake",
+    "numpy",
+    "scipy",
+    "pandas",
+    "pyarrow",
+    "matplotlib",
+    "mujoco",
+    "pin",
+    "pyyaml",
+    "jsonschema",
+    "snakemake-executor-plugin-slurm",
+)
+TOOLS = ("pytest", "ruff", "snakefmt")
+INSTALL = "pip install -e . -r requirements.txt"
+TEST_COMMAND = "pip install -e . -r requirements-dev.txt && python -m pytest"
 
 
-def pins(lines):
+def pins(lines, includes=()):
     out = {}
     for line in lines:
         line = line.strip()
-        if not line or line.startswith("#"):
+        if not line or line.startswith("#") or line.startswith("-r ") and line in includes:
             continue
         match = PIN.match(line)
         assert match, f"not an exact pin: {line!r}"
@@ -21,31 +39,31 @@ def pins(lines):
     return out
 
 
+def runtime_pins():
+    return pins((REPO / "requirements.txt").read_text().splitlines())
+
+
 def test_requirements_pin_every_direct_dependency_exactly():
-    req = pins((REPO / "requirements.txt").read_text().splitlines())
-    for name in (
-        "snakemake",
-        "numpy",
-        "scipy",
-        "pandas",
-        "pyarrow",
-        "matplotlib",
-        "mujoco",
-        "pin",
-        "pyyaml",
-        "jsonschema",
-        "pytest",
-        "ruff",
-        "snakefmt",
-    ):
-        assert name in req, f"{name} is not pinned in requirements.txt"
+    runtime = runtime_pins()
+    for name in RUNTIME:
+        assert name in runtime, f"{name} is not pinned in requirements.txt"
+    for name in TOOLS:
+        assert name not in runtime, f"{name} is a test or lint tool, not a runtime need"
 
 
-def test_conda_environment_has_the_same_pins():
-    req = pins((REPO / "requirements.txt").read_text().splitlines())
+def test_dev_requirements_add_the_tools_to_the_runtime_pins():
+    lines = (REPO / "requirements-dev.txt").read_text().splitlines()
+    assert "-r requirements.txt" in lines
+    dev = pins(lines, includes=("-r requirements.txt",))
+    for name in TOOLS:
+        assert name in dev, f"{name} is not pinned in requirements-dev.txt"
+    assert not set(dev) & set(runtime_pins()), "a pin is in both files"
+
+
+def test_conda_environment_has_the_runtime_pins_only():
     env = yaml.safe_load((REPO / "workflow" / "envs" / "aclmoments.yaml").read_text())
     pip_section = next(d["pip"] for d in env["dependencies"] if isinstance(d, dict))
-    assert pins(pip_section) == req
+    assert pins(pip_section) == runtime_pins()
     assert "python=3.11" in env["dependencies"]
 
 
@@ -61,6 +79,10 @@ def test_every_rule_uses_the_environment_and_has_log_and_benchmark():
 def test_ci_runs_the_readme_test_command_verbatim():
     readme = (REPO / "README.md").read_text()
     ci = (REPO / ".ci" / "run").read_text()
-    command = "pip install -r requirements.txt && python -m pytest"
-    assert command in readme and command in ci
-    assert "pip install -r requirements.txt && snakemake --cores 2" in readme
+    assert TEST_COMMAND in readme and TEST_COMMAND in ci
+    assert f"{INSTALL} && snakemake --cores 2" in readme
+
+
+def test_no_script_touches_sys_path():
+    for path in [*(REPO / "workflow").rglob("*.py"), *(REPO / "workflow").rglob("*.smk")]:
+        assert "sys.path" not in path.read_text(), f"{path.name} edits sys.path"

@@ -5,6 +5,7 @@ import os
 import shutil
 import subprocess
 import sys
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -26,6 +27,11 @@ IGNORE = shutil.ignore_patterns(
     ".venv",
 )
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+CASE_IDS = [
+    line.split("\t")[0]
+    for line in (REPO / "config" / "cases.tsv").read_text().splitlines()[1:]
+    if line.strip() and not line.startswith("#")
+]
 
 pytestmark = pytest.mark.workflow
 
@@ -105,6 +111,80 @@ def test_new_row_builds_only_that_case(built):
         assert cases == {"second_case"}
     finally:
         sheet.write_text(original)
+
+
+def planned_jobs(repo) -> dict[str, int]:
+    """Rule -> number of jobs that ``snakemake -n`` plans in ``repo`` (none: {})."""
+    out = run([*SNAKEMAKE, "-n", "--cores", "2"], repo).stdout
+    if "Job stats:" not in out:
+        assert "Nothing to be done" in out, out
+        return {}
+    jobs = {}
+    for line in out.split("Job stats:", 1)[1].splitlines()[3:]:
+        parts = line.split()
+        if len(parts) != 2 or parts[0] == "total":
+            break
+        jobs[parts[0]] = int(parts[1])
+    return jobs
+
+
+@contextmanager
+def edited(path: Path, old: str, new: str):
+    """``path`` with ``old`` replaced by ``new`` (which must occur), restored afterwards."""
+    original = path.read_text()
+    assert old in original, f"{old!r} not in {path}"
+    path.write_text(original.replace(old, new, 1))
+    try:
+        yield
+    finally:
+        path.write_text(original)
+
+
+FIGURE_RULES = {"case_figures", "fig3", "input_quality", "all"}
+
+
+def test_built_workflow_is_up_to_date(built):
+    assert planned_jobs(built) == {}
+
+
+def test_comment_in_figure_module_plans_only_figure_jobs(built):
+    module = built / "src" / "aclmoments" / "figures.py"
+    with edited(module, '"""Figures', '# A comment.\n"""Figures'):
+        jobs = planned_jobs(built)
+    assert set(jobs) <= FIGURE_RULES, jobs
+    assert jobs["case_figures"] == len(CASE_IDS) and jobs["fig3"] == 1
+
+
+def test_source_note_plans_no_numeric_job(built):
+    sheet = built / "config" / "cases.tsv"
+    with edited(sheet, "(real lab capture, 120 Hz)", "(real lab capture at 120 Hz)"):
+        jobs = planned_jobs(built)
+    assert jobs == {"case_figures": 1, "fig3": 1, "all": 1}, jobs
+
+
+def test_simulation_gain_plans_only_that_stage_and_what_depends_on_it(built):
+    config = built / "config" / "config.yaml"
+    with edited(config, "kp_per_s: 2000.0", "kp_per_s: 2500.0"):
+        jobs = planned_jobs(built)
+    assert jobs["simulate"] == len(CASE_IDS), jobs
+    assert not set(jobs) & {"import_pose", "kinematics", "body_model", "com", "grf"}, jobs
+    assert "newton_euler" not in jobs, jobs
+    downstream = {"sim_vs_id", "export_opensim", "case_figures", "tables", "fig3"}
+    assert set(jobs) <= {"simulate", "accuracy_table", "input_quality", "all"} | downstream
+
+
+@pytest.mark.parametrize(
+    "old, new",
+    [
+        # The gain study's grid is not part of a case's simulation.
+        ("sweep_kp_per_s: [250.0,", "sweep_kp_per_s: [300.0,"),
+        # The moving-average window while the Butterworth filter is selected.
+        ("window_s: 0.05", "window_s: 0.08"),
+    ],
+)
+def test_unused_setting_plans_nothing(built, old, new):
+    with edited(built / "config" / "config.yaml", old, new):
+        assert planned_jobs(built) == {}
 
 
 def test_bad_config_stops_before_any_job(tmp_path):

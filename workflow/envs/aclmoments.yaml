@@ -1,4 +1,5 @@
-# Conda environment of every rule (snakemake --sdm conda). Same pins as requirements.txt.
+# Conda environment of every rule (snakemake --sdm conda): the runtime pins of
+# requirements.txt, no test or lint tools.
 name: aclmoments
 channels:
   - conda-forge
@@ -17,16 +18,13 @@ dependencies:
       - pin==4.1.0
       - PyYAML==6.0.4
       - jsonschema==4.26.0
-      - pytest==9.2.0
-      - ruff==0.17.7
-      - snakefmt==2.1.0
+      - tabulate==0.10.0
+      - snakemake-executor-plugin-slurm==2.8.0
       - annotated-types==0.8.0
       - argparse-dataclass==2.0.0
       - attrs==26.1.0
-      - black==26.12.0
       - certifi==2026.10.19.post1
       - charset-normalizer==3.5.3
-      - click==8.5.1
       - cmeel==0.62.0
       - cmeel-assimp==6.0.5
       - cmeel-boost==1.90.0
@@ -54,7 +52,6 @@ dependencies:
       - humanfriendly==10.1
       - idna==3.22
       - immutables==0.21
-      - iniconfig==2.3.1
       - Jinja2==3.1.6
       - jsonschema-specifications==2025.9.1
       - jupyter_core==5.9.1
@@ -65,13 +62,10 @@ dependencies:
       - mujoco-core==4.0.1
       - mujoco-studio==4.0.1
       - mujoco-studio-wasm==4.0.1
-      - mypy_extensions==1.2.0
       - nbformat==5.11.1
       - packaging==25.0
-      - pathspec==1.1.1
       - pillow==13.0.0
       - platformdirs==4.14.10
-      - pluggy==1.7.0
       - psutil==7.2.2
       - PuLP==3.3.2
       - pydantic==2.14.4
@@ -80,13 +74,12 @@ dependencies:
       - PyOpenGL==3.1.10
       - pyparsing==3.3.3
       - python-dateutil==4.0.0
-      - pytokens==0.4.1
       - referencing==0.37.0
       - requests==2.34.2
       - rpds-py==2026.9.1
-      - shfmt-py==4.2.0
       - smart_open==7.7.1
       - smmap==5.0.3
+      - snakemake-executor-plugin-slurm-jobstep==0.6.1
       - snakemake-interface-common==1.23.0
       - snakemake-interface-executor-plugins==9.4.0
       - snakemake-interface-logger-plugins==2.1.0
@@ -95,7 +88,6 @@ dependencies:
       - snakemake-interface-storage-plugins==4.4.1
       - SQLAlchemy==2.0.59
       - sqlmodel==0.0.37
-      - tabulate==0.10.0
       - tenacity==9.2.1
       - throttler==1.2.3
       - traitlets==5.16.1

@@ -1,0 +1,57 @@
+"""Code fingerprints: the modules a rule's script runs, found by parsing, transitively."""
+
+from pathlib import Path
+
+import pytest
+
+from aclmoments import fingerprint as fp
+
+SCRIPTS = Path(__file__).resolve().parents[1] / "workflow" / "scripts"
+
+
+def test_imports_found_anywhere_and_resolved_relative_to_the_module():
+    source = (
+        "import numpy\n"
+        "from . import conventions as cv\n"
+        "from .engines import CoordinateMap\n"
+        "def f():\n"
+        "    from .figures import STICK_LINES\n"
+        "    import aclmoments.io\n"
+    )
+    found = fp.imported_modules(source, "aclmoments.render")
+    assert found == {
+        "aclmoments",
+        "aclmoments.conventions",
+        "aclmoments.engines",
+        "aclmoments.figures",
+        "aclmoments.io",
+    }
+
+
+def test_closure_follows_imports_and_stays_in_the_package():
+    closure = fp.module_closure("aclmoments.simulation")
+    assert {"aclmoments.simulation", "aclmoments.engines", "aclmoments.smoothing"} <= set(closure)
+    assert "aclmoments.figures" not in closure
+    assert "aclmoments.conventions" in fp.module_closure("aclmoments.figures")
+
+
+def test_scripts_see_only_what_they_import():
+    figures = fp.module_closure(*fp.script_modules(SCRIPTS / "case_figures.py"))
+    simulate = fp.module_closure(*fp.script_modules(SCRIPTS / "simulate.py"))
+    assert "aclmoments.figures" in figures and "aclmoments.figures" not in simulate
+    assert fp.script_fingerprint(SCRIPTS / "simulate.py") != fp.script_fingerprint(
+        SCRIPTS / "case_figures.py"
+    )
+
+
+def test_data_files_named_by_a_module_are_part_of_its_fingerprint():
+    anthropometry = fp.PACKAGE_DIR / "anthropometry.py"
+    files = fp._data_files(anthropometry.read_text(), anthropometry)
+    assert [p.name for p in files] == ["de_leva_1996.csv"]
+    pose = fp.PACKAGE_DIR / "pose.py"
+    assert {p.parent.name for p in fp._data_files(pose.read_text(), pose)} == {"presets"}
+
+
+def test_unknown_module_is_an_error():
+    with pytest.raises(ModuleNotFoundError):
+        fp.module_closure("aclmoments.no_such_module")
