@@ -67,7 +67,7 @@ def test_lint_and_formatting():
 
 def test_dry_run_plans_import_and_kinematics_for_every_case():
     out = run([*SNAKEMAKE, "-n", "--forceall", "--cores", "2"], REPO).stdout
-    for rule in ("import_pose", "kinematics", "case_figures"):
+    for rule in ("kinematics", "dynamics", "simulate", "case_figures"):
         assert f"rule {rule}:" in out or f"localrule {rule}:" in out
 
 
@@ -167,9 +167,8 @@ def test_simulation_gain_plans_only_that_stage_and_what_depends_on_it(built):
     with edited(config, "kp_per_s: 2000.0", "kp_per_s: 2500.0"):
         jobs = planned_jobs(built)
     assert jobs["simulate"] == len(CASE_IDS), jobs
-    assert not set(jobs) & {"import_pose", "kinematics", "body_model", "com", "grf"}, jobs
-    assert "newton_euler" not in jobs, jobs
-    downstream = {"sim_vs_id", "export_opensim", "case_figures", "tables", "fig3"}
+    assert not set(jobs) & {"kinematics", "dynamics"}, jobs
+    downstream = {"case_figures", "tables", "fig3"}
     assert set(jobs) <= {"simulate", "accuracy_table", "input_quality", "all"} | downstream
 
 

@@ -194,23 +194,25 @@ def write_table_set(
     write_text_atomic(f"{caption}\n\n{md}\n", stem.with_suffix(".md"))
 
 
-def save_figure(fig, path: str | Path, *, close: bool = True) -> None:
-    """Save a matplotlib figure atomically, format from the suffix; closes the figure unless
-    ``close`` is False (to save it again in another format)."""
+def save_figure(fig, *paths: str | Path) -> None:
+    """Save a matplotlib figure atomically to every path (format from the suffix), then close
+    it. The layout is computed once, at the first save, and kept for the other formats."""
     import matplotlib.pyplot as plt
 
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
-    os.close(fd)
     try:
-        metadata = {"Date": None} if path.suffix == ".svg" else {"Software": None}
-        fig.savefig(tmp, bbox_inches="tight", metadata=metadata)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+        for k, path in enumerate(map(Path, paths)):
+            path.parent.mkdir(parents=True, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
+            os.close(fd)
+            try:
+                metadata = {"Date": None} if path.suffix == ".svg" else {"Software": None}
+                fig.savefig(tmp, bbox_inches="tight", metadata=metadata)
+                os.chmod(tmp, 0o644)
+                os.replace(tmp, path)
+            except BaseException:
+                Path(tmp).unlink(missing_ok=True)
+                raise
+            if k == 0:
+                fig.set_layout_engine("none")
     finally:
-        if close:
-            plt.close(fig)
+        plt.close(fig)

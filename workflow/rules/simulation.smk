@@ -1,11 +1,19 @@
 rule simulate:
-    """MuJoCo tracking simulation: knees and ankles driven by net-muscle-torque motors."""
+    """MuJoCo tracking simulation (knees and ankles driven by net-muscle-torque motors, every
+    other joint prescribed), its comparison with the inverse dynamics, and the OpenSim
+    exports of the coordinates, the GRF and both sets of joint moments."""
     input:
         model="results/{case}/model.xml",
         kinematics="results/{case}/kinematics.parquet",
         grf="results/{case}/grf.parquet",
+        newton_euler="results/{case}/newton_euler.parquet",
     output:
         simulation="results/{case}/simulation.parquet",
+        sim_vs_id="results/{case}/sim_vs_id.parquet",
+        opensim_coordinates="results/{case}/opensim/coordinates.mot",
+        opensim_grf="results/{case}/opensim/grf.mot",
+        opensim_moments="results/{case}/opensim/moments_inverse_dynamics.sto",
+        opensim_sim_moments="results/{case}/opensim/moments_simulation.sto",
     log:
         "logs/simulate/{case}.log",
     benchmark:
@@ -14,31 +22,10 @@ rule simulate:
         "../envs/aclmoments.yaml"
     params:
         code=code("simulate.py"),
-        case=case_params("injured_side"),
+        case=case_params("injured_side", "body_mass_kg"),
         simulation=SIMULATION_RUN,
     script:
         "../scripts/simulate.py"
-
-
-rule sim_vs_id:
-    """Simulation against inverse dynamics of one case: peaks, RMS difference, correlation."""
-    input:
-        simulation="results/{case}/simulation.parquet",
-        newton_euler="results/{case}/newton_euler.parquet",
-        grf="results/{case}/grf.parquet",
-    output:
-        table="results/{case}/sim_vs_id.parquet",
-    log:
-        "logs/sim_vs_id/{case}.log",
-    benchmark:
-        "benchmarks/sim_vs_id/{case}.tsv"
-    conda:
-        "../envs/aclmoments.yaml"
-    params:
-        code=code("sim_vs_id.py"),
-        case=case_params("body_mass_kg"),
-    script:
-        "../scripts/sim_vs_id.py"
 
 
 rule gain_study:

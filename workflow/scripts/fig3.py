@@ -21,5 +21,4 @@ for per_kg, paths in (
     (True, (sm.output.per_kg, sm.output.per_kg_svg)),
 ):
     fig = figures.plot_fig3(curves, per_kg=per_kg)
-    io.save_figure(fig, paths[0], close=False)
-    io.save_figure(fig, paths[1])
+    io.save_figure(fig, *paths)

@@ -18,8 +18,7 @@ for case, path in zip(sm.params.cases, sm.input.simulation, strict=True):
     curves[case["case_id"]] = (sim["time_s"].to_numpy() - ic, sim)
     rows += input_quality_rows(case["case_id"], sim, truth, ic, side)
 fig = figures.plot_input_quality(curves, side)
-io.save_figure(fig, sm.output.png, close=False)
-io.save_figure(fig, sm.output.svg)
+io.save_figure(fig, sm.output.png, sm.output.svg)
 io.write_table_set(
     rows,
     Path(sm.output.table).with_suffix(""),

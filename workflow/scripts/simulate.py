@@ -1,6 +1,13 @@
-"""Snakemake script of rule simulate: tracking simulation -> simulation.parquet."""
+"""Snakemake script of rule simulate: the tracking simulation (simulation.parquet), its
+comparison with the inverse dynamics (sim_vs_id.parquet) and the OpenSim exports of one case."""
+
+from pathlib import Path
+
+import pandas as pd
 
 from aclmoments import engines, io, runlog
+from aclmoments.comparison import KNEE_ANKLE, sim_vs_id_rows
+from aclmoments.opensim_export import case_storage_files
 from aclmoments.simulation import (
     TRANSIENT_S,
     gains_from_config,
@@ -11,29 +18,33 @@ from aclmoments.simulation import (
 
 sm = snakemake  # noqa: F821
 log = runlog.configure(sm.log[0])
-case, config_sim = sm.params.case, sm.params.simulation
+case, config_sim, out, code = sm.params.case, sm.params.simulation, sm.output, sm.params.code
+cid = case["case_id"]
 kin, kin_meta = io.read_table(sm.input.kinematics)
 grf, grf_meta = io.read_table(sm.input.grf)
+ne, _ = io.read_table(sm.input.newton_euler)
 ic = grf_meta["diagnostics"].get("ic_time_s")
 mj, _, cmap = engines.load_model(sm.input.model)
+
+# Tracking simulation: knee and ankle motors, every other joint prescribed.
 gains = gains_from_config(config_sim)
 result, keep = simulate_case(mj, cmap, kin, grf, ic, gains, config_sim["timestep_s"])
-table, window = moments_table(result, keep, config_sim["moment_smoothing_window_s"])
+sim, window = moments_table(result, keep, config_sim["moment_smoothing_window_s"])
 contact = grf[f"{case['injured_side']}_contact"].to_numpy(bool)[: len(keep)]
-rows = tracking_rms_rows(case["case_id"], result, keep, contact)
+rows = tracking_rms_rows(cid, result, keep, contact)
 worst = max(rows, key=lambda r: r["rms_run_deg"])
 log.info(
     "case %s: simulated %d steps of %.4g s; worst tracking RMS %.4f deg (%s)",
-    case["case_id"],
+    cid,
     result.n_steps,
     result.timestep_s,
     worst["rms_run_deg"],
     worst["coordinate"],
 )
 io.write_table(
-    table,
-    sm.output.simulation,
-    case_id=case["case_id"],
+    sim,
+    out.simulation,
+    case_id=cid,
     stage="simulation",
     frame=kin_meta.get("frame", io.WORLD_FRAME)
     + "; moments: motor + damping torque on the hinge, proximal on distal",
@@ -44,5 +55,28 @@ io.write_table(
         "transient_s": TRANSIENT_S,
         "n_steps": result.n_steps,
     },
-    code=sm.params.code,
+    code=code,
 )
+
+# Simulation against inverse dynamics: peaks, RMS difference and correlation after IC.
+io.write_table(
+    pd.DataFrame(sim_vs_id_rows(cid, sim, ne, ic, case["body_mass_kg"])),
+    out.sim_vs_id,
+    case_id=cid,
+    stage="sim_vs_id",
+    frame="",
+    params=case,
+    allow_nan=True,
+    code=code,
+)
+
+# OpenSim Storage files of the coordinates, the GRF and both sets of joint moments.
+net = ["time_s"] + [f"{coord}_Nm" for coord in KNEE_ANKLE]
+files = case_storage_files(
+    case_id=cid,
+    kinematics=kin,
+    grf=grf,
+    moments={"inverse_dynamics": ne, "simulation": sim[net]},
+)
+for name, text in files.items():
+    io.write_text_atomic(text, Path(out.opensim_coordinates).parent / name)

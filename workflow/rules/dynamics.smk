@@ -1,0 +1,43 @@
+rule dynamics:
+    """The body model (de Leva anthropometry on the case's skeleton or body height, the MJCF of
+    the 16-segment model and its foot-contact variant, both engines checked), its COM
+    kinematics, the ground reaction force with contact phases and COP, and the Newton-Euler
+    inverse dynamics (Pinocchio, checked against MuJoCo) with the root residuals."""
+    input:
+        kinematics="results/{case}/kinematics.parquet",
+    output:
+        anthropometry="results/{case}/anthropometry.parquet",
+        anthropometry_csv=report(
+            "results/{case}/anthropometry.csv",
+            caption="../report/anthropometry.rst",
+            category="Body model",
+            labels={"case": "{case}", "table": "anthropometry"},
+        ),
+        model="results/{case}/model.xml",
+        contact_model="results/{case}/model_contact.xml",
+        com="results/{case}/com.parquet",
+        grf="results/{case}/grf.parquet",
+        newton_euler="results/{case}/newton_euler.parquet",
+    log:
+        "logs/dynamics/{case}.log",
+    benchmark:
+        "benchmarks/dynamics/{case}.tsv"
+    conda:
+        "../envs/aclmoments.yaml"
+    params:
+        code=code("dynamics.py"),
+        case=case_params(
+            "body_mass_kg",
+            "height_m",
+            "sex",
+            "injured_side",
+            "ic_time_s",
+            "contact_end_s",
+            "cop_method",
+        ),
+        body_model=config["body_model"],
+        model_tolerance=1e-9,
+        grf=grf_params,
+        engine_tolerance=config["newton_euler"]["engine_tolerance"],
+    script:
+        "../scripts/dynamics.py"

@@ -1,0 +1,103 @@
+"""Snakemake script of rule dynamics: the body model (anthropometry.parquet and .csv, model.xml,
+model_contact.xml, both engines checked), its COM kinematics (com.parquet), the ground reaction
+force (grf.parquet) and the Newton-Euler inverse dynamics (newton_euler.parquet) of one case."""
+
+from aclmoments import bodymodel, engines, io, runlog
+from aclmoments.com import com_kinematics, state_arrays
+from aclmoments.grf import GrfSettings, compute_grf, sole_trajectories
+from aclmoments.inverse_dynamics import joint_moments_table, residual_summary
+from aclmoments.loads import FootLoads
+
+sm = snakemake  # noqa: F821
+log = runlog.configure(sm.log[0])
+case, body, out, code = sm.params.case, sm.params.body_model, sm.output, sm.params.code
+cid = case["case_id"]
+kin, kin_meta = io.read_table(sm.input.kinematics)
+frame = kin_meta.get("frame", io.WORLD_FRAME)
+
+# Body model: de Leva anthropometry on the case's skeleton (or height), MJCF, engine check.
+skeleton = kin_meta.get("skeleton") or {}
+table, geometry = bodymodel.case_anthropometry(
+    skeleton, case["body_mass_kg"], case["height_m"], case["sex"], body["inertia_source"]
+)
+log.info(
+    "case %s: 16 segments, total mass %.12g kg (body mass %s kg), lengths from %s",
+    cid,
+    float(table["mass_kg"].sum()),
+    case["body_mass_kg"],
+    "the skeleton" if skeleton else "body height",
+)
+model, contact_model = bodymodel.case_models(
+    table,
+    geometry,
+    model_name=cid,
+    timestep_s=body["timestep_s"],
+    contact_friction=body["contact_friction"],
+    contact_radius_m=body["contact_radius_m"],
+)
+mj, pm, cmap = engines.load_model_text(model)
+worst = engines.compare_engines(mj, pm, cmap)
+log.info("case %s: largest relative engine differences at 20 states: %s", cid, worst)
+if max(worst.values()) > sm.params.model_tolerance:
+    raise RuntimeError(f"case {cid}: MuJoCo and Pinocchio disagree on the model: {worst}")
+io.write_table(
+    table,
+    out.anthropometry,
+    case_id=cid,
+    stage="anthropometry",
+    frame="segment frames in the upright rest pose: x anterior, y left, z up",
+    params={**case, "inertia_source": body["inertia_source"]},
+    extra={"geometry": bodymodel.geometry_to_json(geometry)},
+    code=code,
+)
+io.write_text_atomic(table.to_csv(index=False, float_format="%.10g"), out.anthropometry_csv)
+io.write_text_atomic(model, out.model)
+io.write_text_atomic(contact_model, out.contact_model)
+
+# Whole-body and segment COM kinematics and angular momentum.
+time_s = kin["time_s"].to_numpy()
+q, v, a = state_arrays(kin)
+com = com_kinematics(pm, cmap, engines.pinocchio_body_joints(mj, pm), time_s, q, v, a)
+mass = float(sum(mj.body_mass))
+io.write_table(
+    com, out.com, case_id=cid, stage="com", frame=frame, extra={"total_mass_kg": mass}, code=code
+)
+
+# Ground reaction force, contact phases and centre of pressure.
+settings = GrfSettings.from_config(sm.params.grf, case["cop_method"])
+sole, _, _ = sole_trajectories(mj, cmap, q)
+ic, end = case["ic_time_s"], case["contact_end_s"]
+grf, info = compute_grf(
+    time_s, com, sole, mass, case["injured_side"], settings, ic_time_s=ic, contact_end_s=end
+)
+log.info("case %s: GRF diagnostics %s", cid, info)
+io.write_table(
+    grf,
+    out.grf,
+    case_id=cid,
+    stage="grf",
+    frame=frame,
+    params={"settings": settings.__dict__, "case": case},
+    extra={"diagnostics": info, "body_mass_kg": mass},
+    code=code,
+)
+
+# Newton-Euler inverse dynamics (Pinocchio, checked against MuJoCo) and the root residuals.
+tolerance = sm.params.engine_tolerance
+moments, agreement = joint_moments_table(
+    mj, pm, cmap, time_s, q, v, a, FootLoads.from_table(grf), tolerance=tolerance
+)
+log.info("case %s: Pinocchio vs MuJoCo inverse dynamics: %s", cid, agreement)
+residuals = residual_summary(moments, grf, float(com["com_z_m"].mean()))
+log.info("case %s: root residuals over contact: %s", cid, residuals)
+io.write_table(
+    moments,
+    out.newton_euler,
+    case_id=cid,
+    stage="newton_euler",
+    frame=frame + "; joint moments: generalised forces of the hinges, proximal on distal; "
+    "residual: world frame, moment about the pelvis origin",
+    params={"tolerance": tolerance},
+    extra={"engine_agreement": agreement, "residuals": residuals},
+    code=code,
+)
