@@ -99,33 +99,63 @@ def pinocchio_inverse_dynamics(
     ``(F, (p - o) x F + T e_z)`` rotated by ``R^T`` (the same as ``oMi.actInv`` of the wrench
     at the world origin, without the round trip through the possibly distant world origin).
     External forces act on the bodies, so ``tau = M a + b - sum J^T f_ext``.
+
+    The frames are processed in one pass with one ``pin.Data``: the foot placements ``oMi``
+    of the loaded frames first (forward kinematics), then the local wrenches of all frames at
+    once (array operations), then ``rnea`` frame by frame, with the external forces only on
+    the frames where a foot is loaded.
     """
     q, v, a = _states(q, v, a, len(cmap.names))
     n = len(q)
     qp, vp, ap = cmap.to_pinocchio(q), cmap.to_pinocchio(v), cmap.to_pinocchio(a)
     feet = [(body_joint[body], f, p, t) for body, f, p, t in _foot_wrenches(loads, foot_bodies, n)]
     data = pm.createData()
+    rnea, kinematics, placements = pin.rnea, pin.forwardKinematics, data.oMi
+    # The frames where each foot joint carries a load, and the joints loaded at each frame.
+    loaded: dict[int, np.ndarray] = {}
+    for joint, force, _, free in feet:
+        mask = np.any(force != 0.0, axis=1) | (free != 0.0)
+        loaded[joint] = loaded.get(joint, np.zeros(n, bool)) | mask
+    union = np.zeros(n, bool)
+    for mask in loaded.values():
+        union |= mask
+    frames = np.flatnonzero(union).tolist()
+    joints_at = [[j for j, mask in loaded.items() if mask[k]] for k in frames]
+    # Placements (rotation, origin) of the loaded joints at their loaded frames.
+    rot = {j: np.tile(np.eye(3), (n, 1, 1)) for j in loaded}
+    origin = {j: np.zeros((n, 3)) for j in loaded}
+    for k, joints in zip(frames, joints_at, strict=True):
+        kinematics(pm, data, qp[k])
+        for j in joints:
+            placement = placements[j]
+            rot[j][k] = placement.rotation
+            origin[j][k] = placement.translation
+    # Local wrenches (linear, angular) at the joint origins: R^T (F, (p - o) x F + T e_z).
+    local = {j: np.zeros((n, 6)) for j in loaded}
+    for joint, force, point, free in feet:
+        moment = np.cross(point - origin[joint], force)
+        moment[:, 2] += free
+        rot_t = np.swapaxes(rot[joint], 1, 2)
+        local[joint][:, :3] += np.einsum("kij,kj->ki", rot_t, force)
+        local[joint][:, 3:] += np.einsum("kij,kj->ki", rot_t, moment)
+    external: list = [None] * n
+    for k, joints in zip(frames, joints_at, strict=True):
+        external[k] = [(j, pin.Force(local[j][k])) for j in joints]
     fext = pin.StdVec_Force()
     for _ in range(pm.njoints):
         fext.append(pin.Force.Zero())
-    out = np.empty((n, len(cmap.names)))
-    for k in range(n):
-        if not feet:
-            out[k] = cmap.from_pinocchio(pin.rnea(pm, data, qp[k], vp[k], ap[k]))
+    zero = pin.Force.Zero()
+    out = np.empty((n, pm.nv))
+    for k, (qk, vk, ak, wrenches) in enumerate(zip(qp, vp, ap, external, strict=True)):
+        if wrenches is None:
+            out[k] = rnea(pm, data, qk, vk, ak)
             continue
-        pin.forwardKinematics(pm, data, qp[k])
-        local = {}
-        for joint, force, point, free in feet:
-            placement = data.oMi[joint]
-            rot_t = placement.rotation.T
-            moment = np.cross(point[k] - placement.translation, force[k]) + free[k] * _EZ
-            local[joint] = local.get(joint, np.zeros(6)) + np.concatenate(
-                [rot_t @ force[k], rot_t @ moment]
-            )
-        for j in range(pm.njoints):
-            fext[j] = pin.Force(local[j]) if j in local else pin.Force.Zero()
-        out[k] = cmap.from_pinocchio(pin.rnea(pm, data, qp[k], vp[k], ap[k], fext))
-    return out
+        for j, wrench in wrenches:
+            fext[j] = wrench
+        out[k] = rnea(pm, data, qk, vk, ak, fext)
+        for j, _ in wrenches:
+            fext[j] = zero
+    return cmap.from_pinocchio(out)
 
 
 # --------------------------------------------------------------------------------------------
