@@ -16,6 +16,7 @@ include: "workflow/rules/simulation.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/accuracy.smk"
 include: "workflow/rules/groundtruth.smk"
+include: "workflow/rules/benchmark.smk"
 
 
 rule all:

@@ -89,6 +89,7 @@ def pinocchio_inverse_dynamics(
     a: np.ndarray,
     loads: FootLoads | None,
     foot_bodies: Mapping[str, str] = FOOT_BODIES,
+    data: pin.Data | None = None,
 ) -> np.ndarray:
     """Generalised forces (N, n), named order, by Pinocchio's RNEA with the foot loads.
 
@@ -100,61 +101,54 @@ def pinocchio_inverse_dynamics(
     at the world origin, without the round trip through the possibly distant world origin).
     External forces act on the bodies, so ``tau = M a + b - sum J^T f_ext``.
 
-    The frames are processed in one pass with one ``pin.Data``: the foot placements ``oMi``
-    of the loaded frames first (forward kinematics), then the local wrenches of all frames at
-    once (array operations), then ``rnea`` frame by frame, with the external forces only on
-    the frames where a foot is loaded.
+    The frames are processed with one ``pin.Data`` (``data``, made from ``pm`` if not given;
+    pass one to reuse it across calls): the foot placements ``oMi`` of the loaded frames first
+    (forward kinematics), then the local wrenches of all of them at once (array operations),
+    then ``rnea`` frame by frame, with external forces only on the frames where a foot is
+    loaded.
     """
     q, v, a = _states(q, v, a, len(cmap.names))
     n = len(q)
     qp, vp, ap = cmap.to_pinocchio(q), cmap.to_pinocchio(v), cmap.to_pinocchio(a)
     feet = [(body_joint[body], f, p, t) for body, f, p, t in _foot_wrenches(loads, foot_bodies, n)]
-    data = pm.createData()
+    data = pm.createData() if data is None else data
     rnea, kinematics, placements = pin.rnea, pin.forwardKinematics, data.oMi
-    # The frames where each foot joint carries a load, and the joints loaded at each frame.
-    loaded: dict[int, np.ndarray] = {}
-    for joint, force, _, free in feet:
-        mask = np.any(force != 0.0, axis=1) | (free != 0.0)
-        loaded[joint] = loaded.get(joint, np.zeros(n, bool)) | mask
-    union = np.zeros(n, bool)
-    for mask in loaded.values():
-        union |= mask
-    frames = np.flatnonzero(union).tolist()
-    joints_at = [[j for j, mask in loaded.items() if mask[k]] for k in frames]
-    # Placements (rotation, origin) of the loaded joints at their loaded frames.
-    rot = {j: np.tile(np.eye(3), (n, 1, 1)) for j in loaded}
-    origin = {j: np.zeros((n, 3)) for j in loaded}
-    for k, joints in zip(frames, joints_at, strict=True):
+    joints = sorted({joint for joint, *_ in feet})
+    # The frames where a foot carries a load (elsewhere rnea runs without external forces).
+    loaded = np.zeros(n, bool)
+    for _, force, _, free in feet:
+        loaded |= np.any(force != 0.0, axis=1) | (free != 0.0)
+    frames = np.flatnonzero(loaded)
+    # Placements (homogeneous: rotation, origin) of the foot joints at the loaded frames.
+    pose = {j: np.empty((len(frames), 4, 4)) for j in joints}
+    for i, k in enumerate(frames.tolist()):
         kinematics(pm, data, qp[k])
         for j in joints:
-            placement = placements[j]
-            rot[j][k] = placement.rotation
-            origin[j][k] = placement.translation
-    # Local wrenches (linear, angular) at the joint origins: R^T (F, (p - o) x F + T e_z).
-    local = {j: np.zeros((n, 6)) for j in loaded}
+            pose[j][i] = placements[j].homogeneous
+    # Local wrenches (linear, angular) at the joint origins: R^T (F, (p - o) x F + T e_z),
+    # zero where the joint's foot is not loaded.
+    local = {j: np.zeros((len(frames), 6)) for j in joints}
     for joint, force, point, free in feet:
-        moment = np.cross(point - origin[joint], force)
-        moment[:, 2] += free
-        rot_t = np.swapaxes(rot[joint], 1, 2)
-        local[joint][:, :3] += np.einsum("kij,kj->ki", rot_t, force)
+        rot_t = np.swapaxes(pose[joint][:, :3, :3], 1, 2)
+        f, moment = force[frames], np.cross(point[frames] - pose[joint][:, :3, 3], force[frames])
+        moment[:, 2] += free[frames]
+        local[joint][:, :3] += np.einsum("kij,kj->ki", rot_t, f)
         local[joint][:, 3:] += np.einsum("kij,kj->ki", rot_t, moment)
-    external: list = [None] * n
-    for k, joints in zip(frames, joints_at, strict=True):
-        external[k] = [(j, pin.Force(local[j][k])) for j in joints]
     fext = pin.StdVec_Force()
     for _ in range(pm.njoints):
         fext.append(pin.Force.Zero())
-    zero = pin.Force.Zero()
+    # The foot joints' entries of fext, written in place frame by frame.
+    slots = [(fext[j].vector, local[j]) for j in joints]
     out = np.empty((n, pm.nv))
-    for k, (qk, vk, ak, wrenches) in enumerate(zip(qp, vp, ap, external, strict=True)):
-        if wrenches is None:
+    i = 0
+    for k, (qk, vk, ak, load) in enumerate(zip(qp, vp, ap, loaded.tolist(), strict=True)):
+        if not load:
             out[k] = rnea(pm, data, qk, vk, ak)
             continue
-        for j, wrench in wrenches:
-            fext[j] = wrench
+        for slot, wrench in slots:
+            slot[:] = wrench[i]
         out[k] = rnea(pm, data, qk, vk, ak, fext)
-        for j, _ in wrenches:
-            fext[j] = zero
+        i += 1
     return cmap.from_pinocchio(out)
 
 

@@ -1,0 +1,79 @@
+# A SLURM cluster through snakemake-executor-plugin-slurm (pinned in requirements.txt):
+#   snakemake --profile profiles/slurm
+# Cluster settings and resources only; the workflow's configuration stays in config/.
+# Set your account and partition below, or per run with --default-resources.
+
+# Submit jobs with sbatch and follow them with squeue/sacct.
+executor: slurm
+# At most this many cluster jobs queued or running at once.
+jobs: 100
+# Outputs may show up late on a shared file system: wait this long (s) before failing a job.
+latency-wait: 60
+# Resubmit a failed job once (a node failure should not stop a large run).
+retries: 1
+# Rerun jobs whose output a killed run left incomplete.
+rerun-incomplete: true
+# Print the shell command of a job when it runs.
+printshellcmds: true
+# When a job fails, print its log file.
+show-failed-logs: true
+
+# Resources of every job unless set below: memory (MB), wall time (min), one thread.
+default-resources:
+  mem_mb: 1000
+  runtime: 10
+  cpus_per_task: 1
+  # slurm_account: my_account
+  # slurm_partition: my_partition
+
+# Per rule: the measured peak memory per job is 0.2-0.5 GB (benchmarks/*/*.tsv, column
+# max_rss) and the run time a few seconds; these leave ample headroom.
+set-resources:
+  kinematics:
+    mem_mb: 1000
+    runtime: 10
+  dynamics:
+    mem_mb: 1500
+    runtime: 15
+  simulate:
+    mem_mb: 1500
+    runtime: 15
+  case_figures:
+    mem_mb: 2000
+    runtime: 15
+  tables:
+    mem_mb: 2000
+    runtime: 20
+  fig3:
+    mem_mb: 2000
+    runtime: 20
+  accuracy_table:
+    mem_mb: 1000
+    runtime: 10
+  input_quality:
+    mem_mb: 1000
+    runtime: 10
+  gain_study:
+    mem_mb: 2000
+    runtime: 120
+  groundtruth:
+    mem_mb: 4000
+    runtime: 240
+
+# Every job is single-threaded (NumPy's BLAS is not worth threading at these sizes).
+set-threads:
+  kinematics: 1
+  dynamics: 1
+  simulate: 1
+  case_figures: 1
+
+# One case's chain (kinematics -> dynamics -> simulate -> figures) runs as one cluster job:
+# four short jobs cost one queue wait instead of four.
+groups:
+  kinematics: case
+  dynamics: case
+  simulate: case
+  case_figures: case
+# Cases per cluster job: raise it to pack several cases into one job (e.g. 10 for 1,000 cases).
+group-components:
+  case: 1

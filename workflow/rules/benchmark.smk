@@ -1,0 +1,24 @@
+rule benchmark:
+    """How long the workflow takes (full rebuild, no-op rerun, job seconds per rule and per
+    case, scale runs with copies of the sample case) and how fast the simulation and the
+    inverse dynamics run against bare mj_step and pin.rnea. Runs in temporary copies of the
+    repository; not part of the default target: snakemake --cores 2 benchmark"""
+    output:
+        md="results/tables/benchmark.md",
+    log:
+        "logs/benchmark/all.log",
+    benchmark:
+        "benchmarks/benchmark/all.tsv"
+    conda:
+        "../envs/aclmoments.yaml"
+    threads: workflow.cores
+    params:
+        code=code("benchmark.py"),
+        repo=workflow.basedir,
+        cores=2,
+        sample_case="cmu_127_13",
+        scale=[10, 50, 200],
+        repeats=5,
+        targets={"rebuild_s": 40, "per_case_s": 6, "noop_s": 2, "ratio": 0.5},
+    script:
+        "../scripts/benchmark.py"
