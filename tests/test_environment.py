@@ -20,8 +20,8 @@ RUNTIME = (
     "pin",
     "pyyaml",
     "jsonschema",
-    "snakemake-executor-plugin-slurm",
 )
+SLURM = ("snakemake-executor-plugin-slurm", "snakemake-executor-plugin-slurm-jobstep")
 TOOLS = ("pytest", "ruff", "snakefmt")
 INSTALL = "pip install -e . -r requirements.txt"
 TEST_COMMAND = "pip install -e . -r requirements-dev.txt && python -m pytest"
@@ -47,17 +47,21 @@ def test_requirements_pin_every_direct_dependency_exactly():
     runtime = runtime_pins()
     for name in RUNTIME:
         assert name in runtime, f"{name} is not pinned in requirements.txt"
-    for name in TOOLS:
-        assert name not in runtime, f"{name} is a test or lint tool, not a runtime need"
 
 
-def test_dev_requirements_add_the_tools_to_the_runtime_pins():
+def test_slurm_and_dev_requirements_add_to_the_runtime_pins():
+    slurm_lines = (REPO / "requirements-slurm.txt").read_text().splitlines()
+    assert "-r requirements.txt" in slurm_lines
+    slurm = pins(slurm_lines, includes=("-r requirements.txt",))
+    assert set(slurm) == set(SLURM)
     lines = (REPO / "requirements-dev.txt").read_text().splitlines()
-    assert "-r requirements.txt" in lines
-    dev = pins(lines, includes=("-r requirements.txt",))
+    assert "-r requirements-slurm.txt" in lines
+    dev = pins(lines, includes=("-r requirements-slurm.txt",))
     for name in TOOLS:
         assert name in dev, f"{name} is not pinned in requirements-dev.txt"
-    assert not set(dev) & set(runtime_pins()), "a pin is in both files"
+    assert not set(dev) & (set(runtime_pins()) | set(slurm)), "a pin is in two files"
+    for name in (*SLURM, *TOOLS):
+        assert name not in runtime_pins(), f"{name} is not a need of the rules"
 
 
 def test_conda_environment_has_the_runtime_pins_only():

@@ -113,9 +113,9 @@ def test_new_row_builds_only_that_case(built):
         sheet.write_text(original)
 
 
-def planned_jobs(repo) -> dict[str, int]:
+def planned_jobs(repo, *args) -> dict[str, int]:
     """Rule -> number of jobs that ``snakemake -n`` plans in ``repo`` (none: {})."""
-    out = run([*SNAKEMAKE, "-n", "--cores", "2"], repo).stdout
+    out = run([*SNAKEMAKE, "-n", *(args or ("--cores", "2"))], repo).stdout
     if "Job stats:" not in out:
         assert "Nothing to be done" in out, out
         return {}
@@ -184,6 +184,21 @@ def test_simulation_gain_plans_only_that_stage_and_what_depends_on_it(built):
 def test_unused_setting_plans_nothing(built, old, new):
     with edited(built / "config" / "config.yaml", old, new):
         assert planned_jobs(built) == {}
+
+
+def test_slurm_profile_plans_the_whole_workflow(tmp_path):
+    import snakemake_executor_plugin_slurm  # noqa: F401  (the profile's executor)
+
+    repo = copy_repo(tmp_path / "repo")
+    proc = run([*SNAKEMAKE, "--profile", "profiles/slurm", "-n"], repo)
+    out = proc.stdout
+    assert "Using profiles profiles/slurm" in proc.stdout + proc.stderr
+    jobs = planned_jobs(repo, "--profile", "profiles/slurm")
+    per_case = {"kinematics", "dynamics", "simulate", "case_figures"}
+    assert {rule: jobs.get(rule) for rule in per_case} == dict.fromkeys(per_case, len(CASE_IDS))
+    assert {"tables", "fig3", "accuracy_table", "input_quality", "all"} <= set(jobs)
+    # One cluster job per case runs its chain.
+    assert out.count("Group job case") == len(CASE_IDS)
 
 
 def test_bad_config_stops_before_any_job(tmp_path):

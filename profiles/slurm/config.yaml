@@ -1,4 +1,4 @@
-# A SLURM cluster through snakemake-executor-plugin-slurm (pinned in requirements.txt):
+# A SLURM cluster through snakemake-executor-plugin-slurm (pinned in requirements-slurm.txt):
 #   snakemake --profile profiles/slurm
 # Cluster settings and resources only; the workflow's configuration stays in config/.
 # Set your account and partition below, or per run with --default-resources.

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import ast
 import hashlib
+import re
 from functools import cache
 from pathlib import Path
 
@@ -33,6 +34,21 @@ def _module_path(name: str) -> Path | None:
     return None
 
 
+def _statements(body: list):
+    """Every statement of a module, also inside functions, classes and blocks (imports are
+    statements; expressions need not be visited)."""
+    todo = list(body)
+    while todo:
+        node = todo.pop()
+        yield node
+        for field in ("body", "orelse", "finalbody", "handlers", "cases"):
+            todo += [n for n in getattr(node, field, ()) if isinstance(n, ast.AST)]
+
+
+#: Short string literals (candidate file and directory names) in a module's source.
+_LITERAL = re.compile(r"""["']([A-Za-z0-9_.\-]{1,63})["']""")
+
+
 def imported_modules(source: str, module: str | None = None, is_package: bool = False) -> set:
     """Names of the package modules that ``source`` imports anywhere (also inside functions).
 
@@ -40,7 +56,7 @@ def imported_modules(source: str, module: str | None = None, is_package: bool = 
     ``is_package``: the source is that package's ``__init__``.
     """
     found = set()
-    for node in ast.walk(ast.parse(source)):
+    for node in _statements(ast.parse(source).body):
         if isinstance(node, ast.Import):
             names = [alias.name for alias in node.names]
         elif isinstance(node, ast.ImportFrom):
@@ -69,11 +85,7 @@ def imported_modules(source: str, module: str | None = None, is_package: bool = 
 def _data_files(source: str, module_file: Path) -> set[Path]:
     """Package data files that a module names in string literals: a file name, or a data
     directory (every file in it, unless the module names files of that directory)."""
-    literals = {
-        node.value
-        for node in ast.walk(ast.parse(source))
-        if isinstance(node, ast.Constant) and isinstance(node.value, str)
-    }
+    literals = set(_LITERAL.findall(source))
     out = set()
     for directory in sorted(p for p in module_file.parent.iterdir() if p.is_dir()):
         if (directory / "__init__.py").exists() or directory.name.startswith((".", "_")):
@@ -88,35 +100,44 @@ def _data_files(source: str, module_file: Path) -> set[Path]:
 
 
 @cache
+def _module_facts(name: str) -> tuple[frozenset, frozenset]:
+    """(package modules imported, files whose content counts) of one module, parsed once."""
+    path = _module_path(name)
+    if path is None:
+        raise ModuleNotFoundError(f"{name!r} is not a module of the {PACKAGE} package")
+    source = path.read_text()
+    imports = imported_modules(source, name, path.name == "__init__.py")
+    return frozenset(imports), frozenset({path} | _data_files(source, path))
+
+
+@cache
 def module_closure(*modules: str) -> tuple[str, ...]:
     """The given package modules and every package module they import, transitively."""
     todo, seen = list(modules), set()
     while todo:
         name = todo.pop()
-        if name in seen:
-            continue
-        path = _module_path(name)
-        if path is None:
-            raise ModuleNotFoundError(f"{name!r} is not a module of the {PACKAGE} package")
-        seen.add(name)
-        todo += imported_modules(path.read_text(), name, path.name == "__init__.py") - seen
+        if name not in seen:
+            seen.add(name)
+            todo += _module_facts(name)[0] - seen
     return tuple(sorted(seen))
+
+
+@cache
+def _file_digest(path: Path) -> bytes:
+    return hashlib.sha256(path.read_bytes()).digest()
 
 
 @cache
 def code_fingerprint(*modules: str) -> str:
     """SHA-256 (first 16 hex digits) of the source of ``modules`` and of everything of the
     package they import, with the package data files those modules name."""
-    digest = hashlib.sha256()
     files = set()
     for name in module_closure(*modules):
-        path = _module_path(name)
-        source = path.read_text()
-        files.add(path)
-        files |= _data_files(source, path)
+        files |= _module_facts(name)[1]
+    digest = hashlib.sha256()
     for path in sorted(files):
         digest.update(path.relative_to(PACKAGE_DIR).as_posix().encode() + b"\0")
-        digest.update(path.read_bytes() + b"\0")
+        digest.update(_file_digest(path))
     return digest.hexdigest()[:16]
 
 

@@ -19,7 +19,6 @@ dependencies:
       - PyYAML==6.0.4
       - jsonschema==4.26.0
       - tabulate==0.10.0
-      - snakemake-executor-plugin-slurm==2.8.0
       - annotated-types==0.8.0
       - argparse-dataclass==2.0.0
       - attrs==26.1.0
@@ -79,7 +78,6 @@ dependencies:
       - rpds-py==2026.9.1
       - smart_open==7.7.1
       - smmap==5.0.3
-      - snakemake-executor-plugin-slurm-jobstep==0.6.1
       - snakemake-interface-common==1.23.0
       - snakemake-interface-executor-plugins==9.4.0
       - snakemake-interface-logger-plugins==2.1.0
