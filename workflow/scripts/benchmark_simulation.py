@@ -3,9 +3,10 @@ engines' bare calls (mj_step and pin.rnea on the same model), outside the workfl
 
 Usage::
 
-    python workflow/scripts/benchmark_simulation.py MODEL.xml KINEMATICS.parquet GRF.parquet
+    python workflow/scripts/benchmark_simulation.py MODEL.xml KINEMATICS.parquet [GRF.parquet]
         [--repeats N]
 
+Without a GRF table the feet are unloaded (flight).
 The same measurements for the sample case are part of ``snakemake --cores 2 benchmark``.
 """
 
@@ -21,15 +22,18 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("model", type=Path)
     parser.add_argument("kinematics", type=Path)
-    parser.add_argument("grf", type=Path)
+    parser.add_argument("grf", type=Path, nargs="?")
     parser.add_argument("--repeats", type=int, default=5)
     args = parser.parse_args(argv)
     mj, pm, cmap = engines.load_model(args.model)
     kin, _ = io.read_table(args.kinematics)
-    grf, meta = io.read_table(args.grf)
     q, v, a = state_arrays(kin)
-    loads = FootLoads.from_table(grf)
-    ic = meta.get("diagnostics", {}).get("ic_time_s")
+    loads, ic = None, None
+    if args.grf is not None:
+        grf, meta = io.read_table(args.grf)
+        loads = FootLoads.from_table(grf)
+        ic = meta.get("diagnostics", {}).get("ic_time_s")
+    print(f"grf               {args.grf if args.grf else 'none (flight, no load)'}")
     sim = benchmark.simulation_speed(
         mj, cmap, kin["time_s"].to_numpy(), q, v, a, loads, ic_s=ic, repeats=args.repeats
     )
