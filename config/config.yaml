@@ -59,6 +59,11 @@ simulation:
   sweep_kp_per_s: [250.0, 500.0, 1000.0, 2000.0, 4000.0]       # gain study (snakemake gain_study)
   sweep_kv_Nm_s_per_rad: [1000.0, 3000.0, 10000.0, 30000.0]
 
+benchmark:                       # snakemake --cores 2 benchmark (not part of the default run)
+  scale_cases: [10, 50, 200]     # scale runs: this many copies of the sample case
+  sample_case: cmu_127_13        # copied in the scale runs; its stages are timed
+  repeats: 5                     # timings of the stages: the fastest of this many
+
 groundtruth:                     # snakemake --cores 2 groundtruth (not part of the default run)
   seed: 0
   mass_mismatch_percent: 0.0     # truth body's segment masses off de Leva's by up to this (%)

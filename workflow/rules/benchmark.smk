@@ -16,9 +16,9 @@ rule benchmark:
         code=code("benchmark.py"),
         repo=workflow.basedir,
         cores=2,
-        sample_case="cmu_127_13",
-        scale=[10, 50, 200],
-        repeats=5,
+        sample_case=config["benchmark"]["sample_case"],
+        scale=config["benchmark"]["scale_cases"],
+        repeats=config["benchmark"]["repeats"],
         targets={"rebuild_s": 40, "per_case_s": 6, "noop_s": 2, "ratio": 0.5},
     script:
         "../scripts/benchmark.py"

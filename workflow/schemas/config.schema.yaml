@@ -179,6 +179,27 @@ properties:
         description: Largest allowed difference between Pinocchio and MuJoCo joint moments (relative, and N m).
         exclusiveMinimum: 0
         default: 1.0e-6
+  benchmark:
+    type: object
+    description: The workflow benchmark (snakemake --cores 2 benchmark, outside the default run).
+    additionalProperties: false
+    default: {}
+    properties:
+      scale_cases:
+        type: array
+        description: Numbers of copies of the sample case in the scale runs.
+        items: {type: integer, minimum: 1}
+        minItems: 2
+        default: [10, 50, 200]
+      sample_case:
+        type: string
+        description: The case whose copies the scale runs use and on which the stages are timed.
+        default: cmu_127_13
+      repeats:
+        type: integer
+        description: Repeats of each timing of a stage against its engine (the fastest counts).
+        minimum: 1
+        default: 5
   simulation:
     type: object
     description: MuJoCo tracking simulation with net-muscle-torque motors at knees and ankles.

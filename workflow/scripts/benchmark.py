@@ -74,6 +74,7 @@ with tempfile.TemporaryDirectory(prefix="aclmoments-benchmark-") as tmp:
     repo = copy_repo(Path(tmp) / "default")
     rebuild_s = snakemake_wall_s(repo)
     noop_s = snakemake_wall_s(repo)
+    log.info("full rebuild %.1f s, no-op rerun %.2f s", rebuild_s, noop_s)
     jobs = job_records(repo)
     cases = n_cases(repo)
     per_rule = (
@@ -88,6 +89,7 @@ with tempfile.TemporaryDirectory(prefix="aclmoments-benchmark-") as tmp:
         .reset_index()
     )
     per_case_s = float(jobs["s"].sum()) / cases
+    log.info("job seconds per rule:\n%s\nper case %.2f s", per_rule, per_case_s)
 
     # 3. The dynamics stages against their engines on the sample case of the rebuild.
     results = repo / "results" / sample
@@ -101,6 +103,7 @@ with tempfile.TemporaryDirectory(prefix="aclmoments-benchmark-") as tmp:
         mj, cmap, kin["time_s"].to_numpy(), q, v, a, loads, ic_s=ic, repeats=sm.params.repeats
     )
     idyn = benchmark.inverse_dynamics_speed(mj, pm, cmap, q, v, a, loads, repeats=sm.params.repeats)
+    log.info("simulation %s; inverse dynamics %s", sim, idyn)
 
     # 4. Scale runs: N copies of the sample case.
     header, *rows = (repo / "config" / "cases.tsv").read_text().splitlines()
