@@ -10,16 +10,13 @@ report: "workflow/report/workflow.rst"
 
 
 include: "workflow/rules/common.smk"
-include: "workflow/rules/pose.smk"
 include: "workflow/rules/kinematics.smk"
-include: "workflow/rules/body.smk"
-include: "workflow/rules/grf.smk"
-include: "workflow/rules/newton_euler.smk"
+include: "workflow/rules/dynamics.smk"
 include: "workflow/rules/simulation.smk"
-include: "workflow/rules/export.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/accuracy.smk"
 include: "workflow/rules/groundtruth.smk"
+include: "workflow/rules/benchmark.smk"
 
 
 rule all:

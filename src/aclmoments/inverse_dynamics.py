@@ -26,10 +26,12 @@ from types import MappingProxyType
 
 import mujoco
 import numpy as np
+import pandas as pd
 import pinocchio as pin
 
 from . import conventions as cv
 from .engines import CoordinateMap
+from .engines import pinocchio_body_joints as body_joints
 from .loads import FootLoads
 
 #: Side -> body carrying that foot's load.
@@ -87,6 +89,7 @@ def pinocchio_inverse_dynamics(
     a: np.ndarray,
     loads: FootLoads | None,
     foot_bodies: Mapping[str, str] = FOOT_BODIES,
+    data: pin.Data | None = None,
 ) -> np.ndarray:
     """Generalised forces (N, n), named order, by Pinocchio's RNEA with the foot loads.
 
@@ -97,33 +100,56 @@ def pinocchio_inverse_dynamics(
     ``(F, (p - o) x F + T e_z)`` rotated by ``R^T`` (the same as ``oMi.actInv`` of the wrench
     at the world origin, without the round trip through the possibly distant world origin).
     External forces act on the bodies, so ``tau = M a + b - sum J^T f_ext``.
+
+    The frames are processed with one ``pin.Data`` (``data``, made from ``pm`` if not given;
+    pass one to reuse it across calls): the foot placements ``oMi`` of the loaded frames first
+    (forward kinematics), then the local wrenches of all of them at once (array operations),
+    then ``rnea`` frame by frame, with external forces only on the frames where a foot is
+    loaded.
     """
     q, v, a = _states(q, v, a, len(cmap.names))
     n = len(q)
     qp, vp, ap = cmap.to_pinocchio(q), cmap.to_pinocchio(v), cmap.to_pinocchio(a)
     feet = [(body_joint[body], f, p, t) for body, f, p, t in _foot_wrenches(loads, foot_bodies, n)]
-    data = pm.createData()
+    data = pm.createData() if data is None else data
+    rnea, kinematics, placements = pin.rnea, pin.forwardKinematics, data.oMi
+    joints = sorted({joint for joint, *_ in feet})
+    # The frames where a foot carries a load (elsewhere rnea runs without external forces).
+    loaded = np.zeros(n, bool)
+    for _, force, _, free in feet:
+        loaded |= np.any(force != 0.0, axis=1) | (free != 0.0)
+    frames = np.flatnonzero(loaded)
+    # Placements (homogeneous: rotation, origin) of the foot joints at the loaded frames.
+    pose = {j: np.empty((len(frames), 4, 4)) for j in joints}
+    for i, k in enumerate(frames.tolist()):
+        kinematics(pm, data, qp[k])
+        for j in joints:
+            pose[j][i] = placements[j].homogeneous
+    # Local wrenches (linear, angular) at the joint origins: R^T (F, (p - o) x F + T e_z),
+    # zero where the joint's foot is not loaded.
+    local = {j: np.zeros((len(frames), 6)) for j in joints}
+    for joint, force, point, free in feet:
+        rot_t = np.swapaxes(pose[joint][:, :3, :3], 1, 2)
+        f, moment = force[frames], np.cross(point[frames] - pose[joint][:, :3, 3], force[frames])
+        moment[:, 2] += free[frames]
+        local[joint][:, :3] += np.einsum("kij,kj->ki", rot_t, f)
+        local[joint][:, 3:] += np.einsum("kij,kj->ki", rot_t, moment)
     fext = pin.StdVec_Force()
     for _ in range(pm.njoints):
         fext.append(pin.Force.Zero())
-    out = np.empty((n, len(cmap.names)))
-    for k in range(n):
-        if not feet:
-            out[k] = cmap.from_pinocchio(pin.rnea(pm, data, qp[k], vp[k], ap[k]))
+    # The foot joints' entries of fext, written in place frame by frame.
+    slots = [(fext[j].vector, local[j]) for j in joints]
+    out = np.empty((n, pm.nv))
+    i = 0
+    for k, (qk, vk, ak, load) in enumerate(zip(qp, vp, ap, loaded.tolist(), strict=True)):
+        if not load:
+            out[k] = rnea(pm, data, qk, vk, ak)
             continue
-        pin.forwardKinematics(pm, data, qp[k])
-        local = {}
-        for joint, force, point, free in feet:
-            placement = data.oMi[joint]
-            rot_t = placement.rotation.T
-            moment = np.cross(point[k] - placement.translation, force[k]) + free[k] * _EZ
-            local[joint] = local.get(joint, np.zeros(6)) + np.concatenate(
-                [rot_t @ force[k], rot_t @ moment]
-            )
-        for j in range(pm.njoints):
-            fext[j] = pin.Force(local[j]) if j in local else pin.Force.Zero()
-        out[k] = cmap.from_pinocchio(pin.rnea(pm, data, qp[k], vp[k], ap[k], fext))
-    return out
+        for slot, wrench in slots:
+            slot[:] = wrench[i]
+        out[k] = rnea(pm, data, qk, vk, ak, fext)
+        i += 1
+    return cmap.from_pinocchio(out)
 
 
 # --------------------------------------------------------------------------------------------
@@ -395,3 +421,76 @@ def bottom_up_leg_moments(
         knee_force_N=f_knee,
         ankle_force_N=f_ankle,
     )
+
+
+# --------------------------------------------------------------------------------------------
+# The newton_euler stage of one case
+# --------------------------------------------------------------------------------------------
+
+
+def residual_summary(table: pd.DataFrame, grf: pd.DataFrame, com_height_m: float) -> dict:
+    """Peak and RMS of the root residual wrench over contact, with thresholds flagged.
+
+    Thresholds after Hicks et al. (2015, J Biomech Eng 137:020905): residual force below 5 %
+    of the peak external force, residual moment below 1 % of COM height times that force.
+    """
+    contact = (grf["left_contact"] | grf["right_contact"]).to_numpy(bool)
+    peak_grf = float(np.max(np.linalg.norm(grf[[f"grf_{a}_N" for a in "xyz"]].to_numpy(), axis=1)))
+    out = {
+        "peak_grf_N": peak_grf,
+        "contact_samples": int(contact.sum()),
+        "force_threshold_N": 0.05 * peak_grf,
+        "moment_threshold_Nm": 0.01 * com_height_m * peak_grf,
+    }
+    for kind, unit, limit in (
+        ("f", "N", out["force_threshold_N"]),
+        ("m", "Nm", out["moment_threshold_Nm"]),
+    ):
+        values = table[[f"residual_{kind}{a}_{unit}" for a in "xyz"]].to_numpy()[contact]
+        norm = np.linalg.norm(values, axis=1) if len(values) else np.zeros(1)
+        out[f"residual_{kind}_peak_{unit}"] = float(norm.max())
+        out[f"residual_{kind}_rms_{unit}"] = float(np.sqrt(np.mean(norm**2)))
+        out[f"residual_{kind}_peak_exceeds_threshold"] = bool(norm.max() > limit)
+    return out
+
+
+def joint_moments_table(
+    mj: mujoco.MjModel,
+    pm: pin.Model,
+    cmap: CoordinateMap,
+    time_s: np.ndarray,
+    q: np.ndarray,
+    v: np.ndarray,
+    a: np.ndarray,
+    loads: FootLoads | None,
+    tolerance: float = 1e-6,
+) -> tuple[pd.DataFrame, dict]:
+    """The newton_euler.parquet table and the agreement of the two engines.
+
+    Joint moments ``{coordinate}_Nm`` of every joint hinge by Pinocchio's RNEA, checked
+    against MuJoCo's ``mj_inverse`` on the same inputs; the root residual wrench
+    ``residual_{fx,fy,fz}_N``, ``residual_{mx,my,mz}_Nm`` (world frame, moment about the
+    pelvis origin). Raises RuntimeError if the engines differ by more than ``tolerance`` both
+    relative and absolute (N m).
+    """
+    tau = pinocchio_inverse_dynamics(pm, cmap, body_joints(mj, pm), q, v, a, loads)
+    tau_mj = mujoco_inverse_dynamics(mj, cmap, q, v, a, loads)
+    d = engine_difference(tau, tau_mj, cmap.names)
+    agreement = {
+        "max_abs_Nm": d["max_abs"],
+        "max_tau_Nm": d["max_tau"],
+        "max_rel": d["max_rel"],
+        "worst_coordinate": d["worst_coordinate"],
+    }
+    if agreement["max_abs_Nm"] > tolerance and agreement["max_rel"] > tolerance:
+        raise RuntimeError(f"the engines disagree: {agreement}")
+    out = {"time_s": np.asarray(time_s, float)}
+    for k, name in enumerate(cmap.names):
+        if name not in cv.ROOT_TRANSLATIONS and not name.startswith("pelvis_"):
+            out[f"{name}_Nm"] = tau[:, k]
+    force, moment = root_residual_wrench(q, tau, cmap.names)
+    for k, ax in enumerate("xyz"):
+        out[f"residual_f{ax}_N"] = force[:, k]
+    for k, ax in enumerate("xyz"):
+        out[f"residual_m{ax}_Nm"] = moment[:, k]
+    return pd.DataFrame(out), agreement

@@ -1,19 +1,82 @@
-"""Snakemake script of rule simulate: tracking simulation -> simulation.parquet."""
+"""Snakemake script of rule simulate: the tracking simulation (simulation.parquet), its
+comparison with the inverse dynamics (sim_vs_id.parquet) and the OpenSim exports of one case."""
 
-import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(snakemake.scriptdir).parents[1] / "src"))  # noqa: F821
+import pandas as pd
 
-from aclmoments import runlog, stages  # noqa: E402
+from aclmoments import engines, io, runlog
+from aclmoments.comparison import KNEE_ANKLE, sim_vs_id_rows
+from aclmoments.opensim_export import case_storage_files
+from aclmoments.simulation import (
+    TRANSIENT_S,
+    gains_from_config,
+    moments_table,
+    simulate_case,
+    tracking_rms_rows,
+)
 
 sm = snakemake  # noqa: F821
-runlog.configure(sm.log[0])
-stages.simulation_case(
-    sm.input.model,
-    sm.input.kinematics,
-    sm.input.grf,
-    sm.output.simulation,
-    case=sm.params.case,
-    config_sim=sm.params.simulation,
+log = runlog.configure(sm.log[0])
+case, config_sim, out, code = sm.params.case, sm.params.simulation, sm.output, sm.params.code
+cid = case["case_id"]
+kin, kin_meta = io.read_table(sm.input.kinematics)
+grf, grf_meta = io.read_table(sm.input.grf)
+ne, _ = io.read_table(sm.input.newton_euler)
+ic = grf_meta["diagnostics"].get("ic_time_s")
+mj, _, cmap = engines.load_model(sm.input.model)
+
+# Tracking simulation: knee and ankle motors, every other joint prescribed.
+gains = gains_from_config(config_sim)
+result, keep = simulate_case(mj, cmap, kin, grf, ic, gains, config_sim["timestep_s"])
+sim, window = moments_table(result, keep, config_sim["moment_smoothing_window_s"])
+contact = grf[f"{case['injured_side']}_contact"].to_numpy(bool)[: len(keep)]
+rows = tracking_rms_rows(cid, result, keep, contact)
+worst = max(rows, key=lambda r: r["rms_run_deg"])
+log.info(
+    "case %s: simulated %d steps of %.4g s; worst tracking RMS %.4f deg (%s)",
+    cid,
+    result.n_steps,
+    result.timestep_s,
+    worst["rms_run_deg"],
+    worst["coordinate"],
 )
+io.write_table(
+    sim,
+    out.simulation,
+    case_id=cid,
+    stage="simulation",
+    frame=kin_meta.get("frame", io.WORLD_FRAME)
+    + "; moments: motor + damping torque on the hinge, proximal on distal",
+    params={**config_sim, "smoothing_window_samples": window, "case": case},
+    extra={
+        "tracking_rms": rows,
+        "ic_time_s": ic,
+        "transient_s": TRANSIENT_S,
+        "n_steps": result.n_steps,
+    },
+    code=code,
+)
+
+# Simulation against inverse dynamics: peaks, RMS difference and correlation after IC.
+io.write_table(
+    pd.DataFrame(sim_vs_id_rows(cid, sim, ne, ic, case["body_mass_kg"])),
+    out.sim_vs_id,
+    case_id=cid,
+    stage="sim_vs_id",
+    frame="",
+    params=case,
+    allow_nan=True,
+    code=code,
+)
+
+# OpenSim Storage files of the coordinates, the GRF and both sets of joint moments.
+net = ["time_s"] + [f"{coord}_Nm" for coord in KNEE_ANKLE]
+files = case_storage_files(
+    case_id=cid,
+    kinematics=kin,
+    grf=grf,
+    moments={"inverse_dynamics": ne, "simulation": sim[net]},
+)
+for name, text in files.items():
+    io.write_text_atomic(text, Path(out.opensim_coordinates).parent / name)
