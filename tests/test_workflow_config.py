@@ -85,7 +85,7 @@ def test_good_sheet_loads_with_defaults(tmp_path):
         (
             {"skeleton_preset": "vicon"},
             "skeleton_preset",
-            "allowed: aclmoments, cmu, cmu_hipknee, poser",
+            "allowed: aclmoments, cmu, cmu_hipknee, mixamo, poser",
         ),
         ({"pose_file": "missing.bvh"}, "pose_file", "no such file"),
         ({"pose_file": "."}, "pose_file", "no such file"),

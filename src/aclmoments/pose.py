@@ -98,7 +98,7 @@ class SkeletonPreset:
     name: str
     description: str
     forward_axis: str
-    joints: dict[str, str]
+    joints: dict[str, tuple[str, ...]]
     landmarks: dict[str, tuple[str, ...]]
     segment_frames: dict[str, str] = field(default_factory=dict)
     source: str = ""
@@ -136,7 +136,9 @@ def load_preset(name: str, extra_dirs: tuple[str | Path, ...] = ()) -> SkeletonP
     }
     if unknown:
         raise PoseImportError(f"{path}: unknown keys {sorted(unknown)}")
-    joints = dict(raw.get("joints") or {})
+    joints = {
+        k: tuple(v) if isinstance(v, list) else (v,) for k, v in (raw.get("joints") or {}).items()
+    }
     missing = [j for j in cv.JOINTS if j not in joints]
     extra = [j for j in joints if j not in cv.JOINTS]
     if missing or extra:
@@ -148,12 +150,10 @@ def load_preset(name: str, extra_dirs: tuple[str | Path, ...] = ()) -> SkeletonP
         k: tuple(v) if isinstance(v, list) else (v,)
         for k, v in (raw.get("landmarks") or {}).items()
     }
-    missing = [lm for lm in REQUIRED_LANDMARKS if lm not in landmarks]
     extra = [lm for lm in landmarks if lm not in LANDMARK_SEGMENT]
-    if missing or extra:
+    if extra:
         raise PoseImportError(
-            f"{path}: 'landmarks' lacks {missing} or has unknown {extra}; "
-            f"allowed: {list(LANDMARK_SEGMENT)}"
+            f"{path}: 'landmarks' has unknown {extra}; allowed: {list(LANDMARK_SEGMENT)}"
         )
     frames = dict(raw.get("segment_frames") or {})
     bad = [s for s in frames if s not in cv.SEGMENTS]
@@ -216,21 +216,215 @@ def coordinate_columns() -> list[str]:
     return [f"{c}_{cv.coordinate_unit(c)}" for c in cv.COORDINATES]
 
 
+def _name_index(motion: BvhMotion) -> dict[str, int]:
+    """Joint name -> index, also under the name without a namespace prefix ("rig:LeftLeg" is
+    found as "LeftLeg") when that short name is unique in the file."""
+    index = {name: i for i, name in enumerate(motion.joint_names)}
+    short: dict[str, list[int]] = {}
+    for name, i in index.items():
+        if ":" in name:
+            short.setdefault(name.rsplit(":", 1)[1], []).append(i)
+    for name, hits in short.items():
+        if name not in index and len(hits) == 1:
+            index[name] = hits[0]
+    return index
+
+
+def _find(index: dict[str, int], names: tuple[str, ...]) -> int | None:
+    return next((index[n] for n in names if n in index), None)
+
+
 def _resolve(motion: BvhMotion, names: tuple[str, ...], what: str) -> int:
-    for name in names:
-        if name in motion.joint_names:
-            return motion.index(name)
-    raise PoseImportError(
-        f"{motion.source}: none of {list(names)} (for {what}) is in the file's hierarchy; "
-        "is the skeleton preset right?"
+    found = _find(_name_index(motion), names)
+    if found is None:
+        raise PoseImportError(
+            f"{motion.source}: none of {list(names)} (for {what}) is in the file's hierarchy; "
+            "is the skeleton preset right?"
+        )
+    return found
+
+
+@dataclass(frozen=True)
+class PresetMatch:
+    """How a preset's names resolve in one file: BVH index of every joint and landmark found,
+    and what is missing."""
+
+    preset: SkeletonPreset
+    joints: dict[str, int]
+    landmarks: dict[str, int]
+    missing_joints: tuple[str, ...]
+    missing_landmarks: tuple[str, ...]
+
+    @property
+    def complete(self) -> bool:
+        return not self.missing_joints
+
+
+def match_preset(motion: BvhMotion, preset: SkeletonPreset) -> PresetMatch:
+    """Resolve a preset's joint and landmark names in a file (first candidate present wins)."""
+    index = _name_index(motion)
+    joints, landmarks, missing_j, missing_lm = {}, {}, [], []
+    for joint, names in preset.joints.items():
+        hit = _find(index, names)
+        if hit is None:
+            missing_j.append(joint)
+        else:
+            joints[joint] = hit
+    for lm in LANDMARK_SEGMENT:
+        hit = _find(index, preset.landmarks.get(lm, ()))
+        if hit is not None:
+            landmarks[lm] = hit
+        elif lm in REQUIRED_LANDMARKS:
+            missing_lm.append(lm)
+    return PresetMatch(preset, joints, landmarks, tuple(missing_j), tuple(missing_lm))
+
+
+#: Name of the automatic choice of preset (cases sheet ``skeleton_preset``).
+AUTO_PRESET = "auto"
+
+
+def detect_preset(
+    motion: BvhMotion, extra_dirs: tuple[str | Path, ...] = ()
+) -> tuple[SkeletonPreset, dict]:
+    """Pick the preset whose names fit the file's hierarchy, and say why.
+
+    A preset qualifies when every one of the model's 15 joints resolves; among those the one
+    that resolves the most landmarks wins, then the one that names the most of the file's joints
+    (a more specific preset), then the preset from the extra directories, then the name. Returns
+    the preset and a JSON-able report (the choice and every preset's missing joints and
+    landmarks). Raises PoseImportError when no preset qualifies, naming the closest ones.
+    """
+    extra = {Path(p).resolve() for d in extra_dirs for p in Path(d).glob("*.yaml")}
+    index = _name_index(motion)
+    matches = []
+    for name, path in available_presets(extra_dirs).items():
+        match = match_preset(motion, load_preset(name, extra_dirs))
+        named = {index[n] for names in match.preset.joints.values() for n in names if n in index}
+        matches.append((match, len(named), Path(path).resolve() in extra))
+    report = {
+        "method": "auto",
+        "candidates": {
+            m.preset.name: {
+                "missing_joints": list(m.missing_joints),
+                "missing_landmarks": list(m.missing_landmarks),
+            }
+            for m, _, _ in matches
+        },
+    }
+    complete = [t for t in matches if t[0].complete]
+    if not complete:
+        closest = sorted(matches, key=lambda t: len(t[0].missing_joints))[:3]
+        detail = "; ".join(
+            f"{m.preset.name} lacks {[m.preset.joints[j][0] for j in m.missing_joints][:6]}"
+            for m, _, _ in closest
+        )
+        raise PoseImportError(
+            f"{motion.source}: no skeleton preset fits the file's hierarchy (closest: {detail}); "
+            "name a preset or write one (config/README.md, 'Skeleton presets')"
+        )
+    best = sorted(
+        complete,
+        key=lambda t: (-len(t[0].landmarks), -t[1], not t[2], t[0].preset.name),
+    )[0][0]
+    report["chosen"] = best.preset.name
+    report["also_complete"] = sorted(
+        m.preset.name for m, _, _ in complete if m.preset.name != best.preset.name
     )
+    log.info(
+        "%s: skeleton preset %r chosen automatically (complete presets: %s)",
+        motion.source,
+        best.preset.name,
+        ", ".join(sorted(m.preset.name for m, _, _ in complete)),
+    )
+    return best.preset, report
 
 
-def _point_indices(motion: BvhMotion, preset: SkeletonPreset) -> dict[str, int]:
-    idx = {j: _resolve(motion, (name,), f"joint {j}") for j, name in preset.joints.items()}
-    for lm, names in preset.landmarks.items():
-        idx[lm] = _resolve(motion, names, f"landmark {lm}")
-    return idx
+def resolve_preset(
+    motion: BvhMotion, name: str | SkeletonPreset, extra_dirs: tuple[str | Path, ...] = ()
+) -> tuple[SkeletonPreset, dict]:
+    """The preset named by a case (``auto`` detects it) and how it was chosen."""
+    if isinstance(name, SkeletonPreset):
+        return name, {"method": "given", "chosen": name.name}
+    if name is None or str(name).strip().lower() in ("", AUTO_PRESET, "none", "nan"):
+        return detect_preset(motion, extra_dirs)
+    preset = load_preset(str(name), extra_dirs)
+    return preset, {"method": "named", "chosen": preset.name}
+
+
+# --------------------------------------------------------------------------------------------
+# Landmarks a file lacks: estimated from anthropometry
+# --------------------------------------------------------------------------------------------
+
+
+def _de_leva_male_mm(segment: str, origin: str, other: str) -> float:
+    from .anthropometry import load_de_leva_table
+
+    table = load_de_leva_table()
+    row = table[
+        (table["sex"] == "male")
+        & (table["de_leva_segment"] == segment)
+        & (table["origin_landmark"] == origin)
+        & (table["other_landmark"] == other)
+    ]
+    return float(row["length_mm"].iloc[0])
+
+
+def estimate_landmark(name: str, rest: dict[str, np.ndarray]) -> tuple[np.ndarray, str]:
+    """Rest-pose position (model axes, metres) of a landmark the file lacks, and the method.
+
+    The stature is estimated from the skeleton's legs (hip to knee to ankle) with de Leva's
+    (1996) male mean proportions (thigh HJC-KJC plus shank KJC-AJC = 862.5 of 1741 mm); then
+    head vertex: the head length VERT-CERV (242.9 / 1741 of stature) above the neck joint along
+    the thoracic-to-neck direction; hand tip: the hand length WJC-MET3 (86.2 / 1741) beyond the
+    wrist along the elbow-to-wrist direction; toe tip: 0.8 of the foot length HEEL-TTIP
+    (258.1 / 1741) ahead of the ankle (along the toe base's horizontal direction when the file
+    has one, else straight ahead) and the ankle height (0.039 of stature) below it, where the
+    body model puts a toe tip.
+    """
+    from .anthropometry import DE_LEVA_STATURE_MM, HEEL_OFFSET_FRACTION
+    from .bodymodel import ANKLE_HEIGHT_PER_HEIGHT
+
+    reference = DE_LEVA_STATURE_MM["male"]
+    leg_ref = _de_leva_male_mm("thigh", "HJC", "KJC") + _de_leva_male_mm("shank", "KJC", "AJC")
+    leg = np.mean(
+        [
+            np.linalg.norm(rest[f"{s}_knee"] - rest[f"{s}_hip"])
+            + np.linalg.norm(rest[f"{s}_ankle"] - rest[f"{s}_knee"])
+            for s in cv.SIDES
+        ]
+    )
+    stature = leg * reference / leg_ref
+
+    def unit(v):
+        return v / np.linalg.norm(v)
+
+    if name == "head_vertex":
+        length = stature * _de_leva_male_mm("head", "VERT", "CERV") / reference
+        point = rest["neck"] + length * unit(rest["neck"] - rest["thoracic"])
+        return point, f"neck + {length:.3f} m along the upper trunk (de Leva head VERT-CERV)"
+    side, kind = name.split("_", 1)
+    if kind == "hand_tip":
+        length = stature * _de_leva_male_mm("hand", "WJC", "MET3") / reference
+        wrist = rest[f"{side}_wrist"]
+        point = wrist + length * unit(wrist - rest[f"{side}_elbow"])
+        return point, f"wrist + {length:.3f} m along the forearm (de Leva hand WJC-MET3)"
+    if kind == "toe_tip":
+        foot = stature * _de_leva_male_mm("foot", "HEEL", "TTIP") / reference
+        ankle = rest[f"{side}_ankle"]
+        forward = np.array([1.0, 0.0, 0.0])
+        base = rest.get(f"{side}_toe_base")
+        if base is not None and np.linalg.norm((base - ankle)[:2]) > 1e-6:
+            forward = np.array([*(unit((base - ankle)[:2])), 0.0])
+        point = (
+            ankle
+            + (1.0 - HEEL_OFFSET_FRACTION) * foot * forward
+            - np.array([0.0, 0.0, ANKLE_HEIGHT_PER_HEIGHT * stature])
+        )
+        return point, (
+            f"ankle + {(1.0 - HEEL_OFFSET_FRACTION) * foot:.3f} m ahead, "
+            f"{ANKLE_HEIGHT_PER_HEIGHT * stature:.3f} m down (de Leva foot HEEL-TTIP)"
+        )
+    raise PoseImportError(f"no estimate for landmark {name!r}")
 
 
 def _rest_frames(rest: dict[str, np.ndarray], source: str) -> dict[str, np.ndarray]:
@@ -266,20 +460,23 @@ def _rest_frames(rest: dict[str, np.ndarray], source: str) -> dict[str, np.ndarr
 
 def import_bvh(
     motion: BvhMotion,
-    preset: SkeletonPreset,
+    preset: SkeletonPreset | str = AUTO_PRESET,
     *,
     metres_per_unit: float,
     up_axis: str,
     frame_rate_hz: float | None = None,
     drop_first_frame: bool = False,
     fold_warn_m: float = 0.02,
+    preset_dirs: tuple[str | Path, ...] = (),
 ) -> PoseTrack:
     """Turn a parsed BVH into model coordinates (see the module docstring for the method).
 
     Parameters
     ----------
     motion, preset
-        The parsed file and the preset naming its joints.
+        The parsed file and the preset naming its joints: a SkeletonPreset, a preset's name,
+        or ``"auto"`` to pick it from the hierarchy (:func:`detect_preset`, logged, and kept
+        in ``quality['preset_choice']``).
     metres_per_unit
         Length of one file unit in metres (CMU: 0.0254 / 0.45 = 0.056444).
     up_axis
@@ -291,12 +488,27 @@ def import_bvh(
         frame numbering: frame k is at ``k / rate`` seconds.
     fold_warn_m
         Log a warning when a folded joint moves a joint centre or end point by more than this.
+    preset_dirs
+        Extra preset directories for a preset given by name or detected.
+
+    A head vertex, toe tip or hand tip that none of the preset's candidate names finds in the
+    file is estimated from anthropometry (:func:`estimate_landmark`), logged as a warning,
+    flagged in ``quality['estimated_landmarks']`` and marked ``estimated`` in the skeleton.
+    Missing joints are an error.
     """
     source = motion.source
     if not metres_per_unit > 0:
         raise PoseImportError(f"{source}: metres per file unit must be positive")
+    preset, choice = resolve_preset(motion, preset, tuple(preset_dirs))
     a = file_to_model_axes(up_axis, preset.forward_axis)
-    idx = _point_indices(motion, preset)
+    match = match_preset(motion, preset)
+    if match.missing_joints:
+        j = match.missing_joints[0]
+        raise PoseImportError(
+            f"{source}: none of {list(preset.joints[j])} (for joint {j}) is in the file's "
+            f"hierarchy; is the skeleton preset right (preset {preset.name!r})?"
+        )
+    idx = {**match.joints, **match.landmarks}
 
     rest_pos, _ = forward_kinematics(motion, rest=True)
     pos, rot = forward_kinematics(motion)
@@ -305,6 +517,17 @@ def import_bvh(
     points = {k: scale * np.einsum("ij,fj->fi", a, pos[:, i]) for k, i in idx.items()}
     rest["pelvis_origin"] = 0.5 * (rest["left_hip"] + rest["right_hip"])
     points["pelvis_origin"] = 0.5 * (points["left_hip"] + points["right_hip"])
+    estimated = {}
+    for lm in match.missing_landmarks:
+        rest[lm], how = estimate_landmark(lm, rest)
+        estimated[lm] = how
+        log.warning(
+            "%s: the file has none of %s for landmark %s; estimated from anthropometry: %s",
+            source,
+            list(preset.landmarks.get(lm, ())),
+            lm,
+            how,
+        )
 
     dt = 1.0 / frame_rate_hz if frame_rate_hz else motion.frame_time_s
     frame_index = np.arange(motion.frames.shape[0])
@@ -317,14 +540,11 @@ def import_bvh(
     # Segment orientations over time: A @ B(t) @ A.T @ R0.
     seg_rot = {}
     for seg in cv.SEGMENTS:
-        driver = preset.segment_frames.get(seg)
-        if driver is None:
-            driver = (
-                motion.joints[0].name
-                if seg == "pelvis"
-                else preset.joints[cv.SEGMENT_PROXIMAL_JOINT[seg]]
-            )
-        b = rot[:, _resolve(motion, (driver,), f"the frame of segment {seg}")]
+        driver = preset.segment_frames.get(seg, motion.joints[0].name)
+        if seg == "pelvis" or seg in preset.segment_frames:
+            b = rot[:, _resolve(motion, (driver,), f"the frame of segment {seg}")]
+        else:
+            b = rot[:, match.joints[cv.SEGMENT_PROXIMAL_JOINT[seg]]]
         seg_rot[seg] = a @ b @ a.T @ rest_frames[seg]
 
     def origin(seg, source_points):
@@ -335,10 +555,13 @@ def import_bvh(
     skeleton = {"joint_centres": {}, "landmarks": {}, "segment_lengths_m": {}}
     fold = {}
     placed = [(j, parent, "joint_centres") for j, (parent, _) in cv.JOINTS.items()]
-    placed += [(lm, seg, "landmarks") for lm, seg in LANDMARK_SEGMENT.items() if lm in idx]
+    placed += [(lm, seg, "landmarks") for lm, seg in LANDMARK_SEGMENT.items() if lm in rest]
     for name, seg, kind in placed:
         local = rest_frames[seg].T @ (rest[name] - origin(seg, rest))
         skeleton[kind][name] = {"segment": seg, "position_m": local.tolist()}
+        if name in estimated:
+            skeleton[kind][name]["estimated"] = True
+            continue
         predicted = origin(seg, points) + np.einsum("fij,j->fi", seg_rot[seg], local)
         fold[name] = float(np.max(np.linalg.norm(predicted - points[name], axis=1)[keep]))
     for seg in cv.SEGMENTS[1:]:
@@ -392,6 +615,10 @@ def import_bvh(
         "fold_warn_m": fold_warn_m,
         "gimbal_frames": gimbal,
         "preset": preset.name,
+        "preset_choice": choice,
+        "bvh_names": {k: motion.joint_names[i] for k, i in idx.items()},
+        "estimated_landmarks": estimated,
+        "landmarks_estimated": bool(estimated),
     }
     return PoseTrack(data=data, skeleton=skeleton, quality=quality)
 

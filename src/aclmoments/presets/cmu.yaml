@@ -1,7 +1,9 @@
 # Skeleton preset: CMU motion-capture database, BVH conversion with the names
 # LeftUpLeg/LeftLeg/LeftFoot, LowerBack/Spine/Spine1/Neck/Neck1/Head, LeftShoulder (clavicle)/
 # LeftArm/LeftForeArm/LeftHand. Rest pose (all channels zero): facing +Z, Y up, arms in a T-pose,
-# legs abducted by about 20 degrees.
+# legs abducted by about 20 degrees. Hand variants: LeftFingerBase/LeftHandIndex1/LThumb, or
+# LFingers/LThumb, or no finger joints; toe variants: LeftToeBase, LeftToe, or none (the foot's
+# end site). A landmark none of the candidates finds is estimated (see pose.estimate_landmark).
 name: cmu
 description: CMU mocap BVH, name set LeftUpLeg/LeftLeg/LeftFoot/LowerBack/Spine/Spine1
 # Direction the skeleton faces in its rest pose, in file axes.
@@ -29,12 +31,14 @@ joints:
 # the first present in the file is used.
 landmarks:
   head_vertex: Head/end
-  left_toe_base: LeftToeBase
-  left_toe_tip: LeftToeBase/end
-  right_toe_base: RightToeBase
-  right_toe_tip: RightToeBase/end
-  left_hand_tip: [LeftHandIndex1/end, LeftFingerBase/end, LeftHand/end]
-  right_hand_tip: [RightHandIndex1/end, RightFingerBase/end, RightHand/end]
+  left_toe_base: [LeftToeBase, LeftToe]
+  left_toe_tip: [LeftToeBase/end, LeftToe/end, LeftFoot/end]
+  right_toe_base: [RightToeBase, RightToe]
+  right_toe_tip: [RightToeBase/end, RightToe/end, RightFoot/end]
+  left_hand_tip: [LeftHandIndex1/end, LeftFingerBase/end, LFingers/end, LeftFingers/end,
+                  LeftHand/end]
+  right_hand_tip: [RightHandIndex1/end, RightFingerBase/end, RFingers/end, RightFingers/end,
+                   RightHand/end]
 # Segment -> BVH joint whose rotation orients the segment. Default: the BVH joint at the
 # segment's proximal joint centre (the root for the pelvis).
 segment_frames: {}
