@@ -37,6 +37,8 @@ def test_requirements_pin_every_direct_dependency_exactly():
         "pytest",
         "ruff",
         "snakefmt",
+        "opensim",
+        "ezc3d",
     ):
         assert name in req, f"{name} is not pinned in requirements.txt"
 

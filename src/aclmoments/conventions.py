@@ -40,6 +40,12 @@ Root
     ``pelvis_list`` (about the twice-rotated x axis, right side down +). So the pelvis orientation
     is ``Rz(rotation) @ Ry(tilt) @ Rx(list)``.
 
+OpenSim's ground frame
+    x forward, y up, z to the right. A vector in it maps to the world by the proper rotation
+    :data:`OPENSIM_TO_WORLD`: x_world = x_OpenSim, y_world = -z_OpenSim, z_world = y_OpenSim
+    (and back by its transpose). OpenSim body frames in the model's default pose (every
+    coordinate zero: upright, arms hanging) are aligned with ground for the models in use.
+
 Heading frame (for reporting ground reaction forces)
     Vertical is world z; anterior is the horizontal direction of travel at initial contact;
     medial points from the injured foot toward the body's midline.
@@ -156,6 +162,20 @@ ANGLE_COORDINATES = tuple(name for name, _ in ROOT_ROTATIONS) + tuple(
 
 #: Every generalised coordinate (root translations first).
 COORDINATES = ROOT_TRANSLATIONS + ANGLE_COORDINATES
+
+
+#: ``v_world = OPENSIM_TO_WORLD @ v_opensim`` (OpenSim ground: x forward, y up, z right).
+OPENSIM_TO_WORLD = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
+
+
+def opensim_to_world(vectors: np.ndarray) -> np.ndarray:
+    """Vectors (..., 3) in OpenSim's ground axes -> the world's (z up)."""
+    return np.asarray(vectors, float) @ OPENSIM_TO_WORLD.T
+
+
+def world_to_opensim(vectors: np.ndarray) -> np.ndarray:
+    """Vectors (..., 3) in the world's axes (z up) -> OpenSim's ground axes (y up)."""
+    return np.asarray(vectors, float) @ OPENSIM_TO_WORLD
 
 
 def coordinate_unit(coord: str) -> str:

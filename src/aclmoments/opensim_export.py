@@ -34,8 +34,7 @@ PREFIX = {"right": "r_", "left": "l_"}
 
 def to_opensim_axes(vectors: np.ndarray) -> np.ndarray:
     """(N, 3) in the project's world (z up) -> OpenSim ground axes (y up)."""
-    v = np.asarray(vectors, float)
-    return np.stack([v[:, 0], v[:, 2], -v[:, 1]], axis=1)
+    return cv.world_to_opensim(vectors)
 
 
 def storage_text(

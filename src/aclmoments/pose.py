@@ -356,7 +356,8 @@ def resolve_preset(
 # --------------------------------------------------------------------------------------------
 
 
-def _de_leva_male_mm(segment: str, origin: str, other: str) -> float:
+def de_leva_male_mm(segment: str, origin: str, other: str) -> float:
+    """Mean length (mm) of a segment between two landmarks in de Leva's (1996) male sample."""
     from .anthropometry import load_de_leva_table
 
     table = load_de_leva_table()
@@ -367,6 +368,22 @@ def _de_leva_male_mm(segment: str, origin: str, other: str) -> float:
         & (table["other_landmark"] == other)
     ]
     return float(row["length_mm"].iloc[0])
+
+
+def stature_from_legs(rest: dict[str, np.ndarray]) -> float:
+    """Stature (m) from the mean hip-knee-ankle length of the legs, by de Leva's (1996) male
+    mean proportions (thigh HJC-KJC 422.2 plus shank KJC-AJC 440.3 of 1741 mm)."""
+    from .anthropometry import DE_LEVA_STATURE_MM
+
+    leg_ref = de_leva_male_mm("thigh", "HJC", "KJC") + de_leva_male_mm("shank", "KJC", "AJC")
+    leg = np.mean(
+        [
+            np.linalg.norm(rest[f"{s}_knee"] - rest[f"{s}_hip"])
+            + np.linalg.norm(rest[f"{s}_ankle"] - rest[f"{s}_knee"])
+            for s in cv.SIDES
+        ]
+    )
+    return float(leg * DE_LEVA_STATURE_MM["male"] / leg_ref)
 
 
 def estimate_landmark(name: str, rest: dict[str, np.ndarray]) -> tuple[np.ndarray, str]:
@@ -385,31 +402,23 @@ def estimate_landmark(name: str, rest: dict[str, np.ndarray]) -> tuple[np.ndarra
     from .bodymodel import ANKLE_HEIGHT_PER_HEIGHT
 
     reference = DE_LEVA_STATURE_MM["male"]
-    leg_ref = _de_leva_male_mm("thigh", "HJC", "KJC") + _de_leva_male_mm("shank", "KJC", "AJC")
-    leg = np.mean(
-        [
-            np.linalg.norm(rest[f"{s}_knee"] - rest[f"{s}_hip"])
-            + np.linalg.norm(rest[f"{s}_ankle"] - rest[f"{s}_knee"])
-            for s in cv.SIDES
-        ]
-    )
-    stature = leg * reference / leg_ref
+    stature = stature_from_legs(rest)
 
     def unit(v):
         return v / np.linalg.norm(v)
 
     if name == "head_vertex":
-        length = stature * _de_leva_male_mm("head", "VERT", "CERV") / reference
+        length = stature * de_leva_male_mm("head", "VERT", "CERV") / reference
         point = rest["neck"] + length * unit(rest["neck"] - rest["thoracic"])
         return point, f"neck + {length:.3f} m along the upper trunk (de Leva head VERT-CERV)"
     side, kind = name.split("_", 1)
     if kind == "hand_tip":
-        length = stature * _de_leva_male_mm("hand", "WJC", "MET3") / reference
+        length = stature * de_leva_male_mm("hand", "WJC", "MET3") / reference
         wrist = rest[f"{side}_wrist"]
         point = wrist + length * unit(wrist - rest[f"{side}_elbow"])
         return point, f"wrist + {length:.3f} m along the forearm (de Leva hand WJC-MET3)"
     if kind == "toe_tip":
-        foot = stature * _de_leva_male_mm("foot", "HEEL", "TTIP") / reference
+        foot = stature * de_leva_male_mm("foot", "HEEL", "TTIP") / reference
         ankle = rest[f"{side}_ankle"]
         forward = np.array([1.0, 0.0, 0.0])
         base = rest.get(f"{side}_toe_base")

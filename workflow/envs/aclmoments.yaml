@@ -20,6 +20,8 @@ dependencies:
       - pytest==9.2.0
       - ruff==0.17.7
       - snakefmt==2.1.0
+      - opensim==4.6
+      - ezc3d==1.7.2
       - annotated-types==0.8.0
       - argparse-dataclass==2.0.0
       - attrs==26.1.0
