@@ -13,8 +13,9 @@ angle keeps the project's coordinate name and sign convention, in degrees.
 
 GRF columns follow OpenSim's external-loads naming, per foot (``r_`` and ``l_`` prefixes):
 ``ground_force_v{x,y,z}`` (N), ``ground_force_p{x,y,z}`` (m, the centre of pressure) and
-``ground_torque_{x,y,z}`` (N m, the free moment, about the vertical through the COP). In
-OpenSim, an ExternalLoads file names these columns and the bodies that receive them.
+``ground_torque_{x,y,z}`` (N m, the free moment, about the vertical through the COP).
+:func:`external_loads_xml` writes the ExternalLoads file that names these columns and the foot
+bodies that receive them, so that OpenSim applies ``grf.mot`` in one step.
 """
 
 from __future__ import annotations
@@ -99,6 +100,59 @@ def grf_table(grf: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(out)
 
 
+#: OpenSim foot bodies that receive each foot's load by default (the calcaneus of the gait
+#: models: gait2392, Hamner 2010, Rajagopal 2015, LaiUhlrich 2022).
+DEFAULT_FOOT_BODIES = {"right": "calcn_r", "left": "calcn_l"}
+
+
+def external_loads_xml(
+    datafile: str = "grf.mot",
+    bodies: dict[str, str] | None = None,
+    *,
+    name: str = "external_loads",
+    lowpass_cutoff_hz: float = -1.0,
+) -> str:
+    """Text of an OpenSim ExternalLoads file for :func:`grf_table`'s columns.
+
+    One ExternalForce per foot, applied to ``bodies[side]`` (default
+    :data:`DEFAULT_FOOT_BODIES`), with force and point expressed in ground and the identifiers
+    ``r_ground_force_v``, ``r_ground_force_p``, ``r_ground_torque_`` (``l_`` for the left foot);
+    ``datafile`` is written as given (the name of ``grf.mot`` beside the XML).
+    ``lowpass_cutoff_hz`` is OpenSim's cutoff for the load kinematics (-1: none).
+    """
+    from xml.sax.saxutils import escape
+
+    bodies = {**DEFAULT_FOOT_BODIES, **(bodies or {})}
+    forces = []
+    for side in ("right", "left"):
+        p = PREFIX[side]
+        forces.append(
+            f"""\t\t\t<ExternalForce name="{side}_foot">
+\t\t\t\t<applied_to_body>{escape(bodies[side])}</applied_to_body>
+\t\t\t\t<force_expressed_in_body>ground</force_expressed_in_body>
+\t\t\t\t<point_expressed_in_body>ground</point_expressed_in_body>
+\t\t\t\t<force_identifier>{p}ground_force_v</force_identifier>
+\t\t\t\t<point_identifier>{p}ground_force_p</point_identifier>
+\t\t\t\t<torque_identifier>{p}ground_torque_</torque_identifier>
+\t\t\t\t<data_source_name>Unassigned</data_source_name>
+\t\t\t</ExternalForce>"""
+        )
+    body = "\n".join(forces)
+    return f"""<?xml version="1.0" encoding="UTF-8" ?>
+<OpenSimDocument Version="40000">
+\t<ExternalLoads name="{escape(name)}">
+\t\t<objects>
+{body}
+\t\t</objects>
+\t\t<groups />
+\t\t<datafile>{escape(datafile)}</datafile>
+\t\t<external_loads_model_kinematics_file />
+\t\t<lowpass_cutoff_frequency_for_load_kinematics>{lowpass_cutoff_hz:g}</lowpass_cutoff_frequency_for_load_kinematics>
+\t</ExternalLoads>
+</OpenSimDocument>
+"""
+
+
 def moments_table(moments: pd.DataFrame) -> pd.DataFrame:
     """Joint moments ``{coord}_Nm`` as OpenSim's ``{coord}_moment`` columns (N m)."""
     out = {"time": moments["time_s"].to_numpy()}
@@ -116,7 +170,9 @@ def export_case(
     grf: pd.DataFrame,
     moments: dict[str, pd.DataFrame],
 ) -> list[Path]:
-    """Write ``coordinates.mot``, ``grf.mot`` and ``moments_<source>.sto`` for one case."""
+    """Write ``coordinates.mot``, ``grf.mot`` with its ExternalLoads file
+    ``grf_external_loads.xml`` (feet on :data:`DEFAULT_FOOT_BODIES`) and
+    ``moments_<source>.sto`` for one case."""
     out_dir = Path(out_dir)
     frame = (
         "frame: OpenSim ground, y up; x_OpenSim = x, y_OpenSim = z, z_OpenSim = -y of the "
@@ -133,6 +189,7 @@ def export_case(
         "grf.mot": storage_text(
             f"{case_id} ground reaction forces", grf_table(grf), in_degrees=False, comments=(frame,)
         ),
+        "grf_external_loads.xml": external_loads_xml("grf.mot", name=f"{case_id}_grf"),
     }
     for source, table in moments.items():
         files[f"moments_{source}.sto"] = storage_text(
