@@ -448,3 +448,65 @@ def plot_overview(
     axes[-1].set_xlabel("time after initial contact (s)")
     fig.suptitle(f"{case_id}: {side} leg, kinematics, GRF and moments")
     return fig
+
+
+def plot_grf_vs_measured(
+    estimated: pd.DataFrame,
+    measured: pd.DataFrame,
+    moments_estimated: pd.DataFrame,
+    moments_measured: pd.DataFrame,
+    *,
+    case_id: str,
+    side: str,
+    body_mass_kg: float,
+    height_m: float,
+    reference: pd.DataFrame | None = None,
+    correspondence: dict | None = None,
+) -> plt.Figure:
+    """Estimated against measured GRF of one foot (world x, y, z, in body weights), and the
+    knee and ankle moments computed with each load (external moments, % BW x height), with
+    OpenSim's inverse-dynamics result where given; the measured stance is shaded."""
+    from .forceplate import KNEE_ANKLE_AXES
+    from .grf import G_M_S2
+
+    bw = body_mass_kg * G_M_S2
+    scale = bw * height_m / 100.0
+    t = measured["time_s"].to_numpy()
+    on = measured[f"{side}_contact"].to_numpy(bool)
+    span = (t[on][0], t[on][-1]) if on.any() else None
+    fig, axes = plt.subplots(3, 3, figsize=(11, 8), sharex=True, constrained_layout=True)
+    for ax, axis, title in zip(
+        axes[0], "zxy", ("vertical (z)", "forward (world x)", "left (world y)"), strict=True
+    ):
+        for table, label, style in (
+            (measured, "measured (force plate)", {"color": "k", "lw": 1.4}),
+            (estimated, "estimated (Newton's law)", {"color": "C0", "lw": 1.2, "ls": "--"}),
+        ):
+            ax.plot(table["time_s"], table[f"{side}_grf_{axis}_N"] / bw, label=label, **style)
+        ax.set_title(f"GRF {title}")
+        ax.set_ylabel("body weights")
+    ref_t = reference["time"].to_numpy() if reference is not None else None
+    for row, (joint, names) in zip(axes[1:], KNEE_ANKLE_AXES, strict=True):
+        for ax, name in zip(row, names, strict=True):
+            col = f"{side}_{joint}_{name}_Nm"
+            for table, label, style in (
+                (moments_measured, "measured load", {"color": "k", "lw": 1.4}),
+                (moments_estimated, "estimated load", {"color": "C0", "lw": 1.2, "ls": "--"}),
+            ):
+                ax.plot(table["time_s"], -table[col] / scale, label=label, **style)
+            spec = (correspondence or {}).get(f"{side}_{joint}_{name}")
+            if reference is not None and spec and f"{spec['coordinate']}_moment" in reference:
+                ref = spec["sign"] * reference[f"{spec['coordinate']}_moment"].to_numpy()
+                ax.plot(ref_t, -ref / scale, color="C3", lw=1.0, label="OpenSim ID")
+            ax.set_title(f"{joint} {name.replace('_', ' ')} (external, +)")
+            ax.set_ylabel("% BW x height")
+    for ax in axes.flat:
+        if span is not None:
+            ax.axvspan(*span, color="0.92", lw=0, zorder=0)
+        ax.axhline(0.0, color="0.6", lw=0.5)
+    for ax in axes[-1]:
+        ax.set_xlabel("time (s)")
+    axes[0, 0].legend(frameon=False, fontsize=7)
+    axes[1, 0].legend(frameon=False, fontsize=7)
+    fig.suptitle(f"{case_id}: {side} foot, estimated against measured load")
+    return fig

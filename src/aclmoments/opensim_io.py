@@ -302,7 +302,8 @@ def _model_poses(model, state, values: np.ndarray, coords: list, bodies: set[str
 
 
 def _uniform_time(time: np.ndarray, values: np.ndarray, source: str, rate_hz: float | None):
-    """Drop repeated time stamps (OpenCap repeats its first), check a uniform step."""
+    """Drop repeated time stamps, check a uniform step (to 0.1 %) and return the exact
+    uniform grid from the first to the last time."""
     keep = np.concatenate([[True], np.diff(time) > 0])
     dropped = int((~keep).sum())
     if dropped:
@@ -320,6 +321,8 @@ def _uniform_time(time: np.ndarray, values: np.ndarray, source: str, rate_hz: fl
             f"{source}: time is not uniformly spaced (steps from {step.min():.6g} to "
             f"{step.max():.6g} s); resample the motion or give a frame rate"
         )
+    # Time stamps written with few decimals (0.00666667): the exact uniform grid.
+    time = time[0] + np.arange(len(time)) * (time[-1] - time[0]) / (len(time) - 1)
     return time, values, dropped
 
 
