@@ -12,12 +12,31 @@ properties:
     description: Pose track, relative to the working directory (usually under data/raw/).
   format:
     type: string
-    description: Format of the pose file.
-    enum: [bvh, csv]
+    description: Format of the pose file (opensim - an IK motion .mot of the model in model_file).
+    enum: [bvh, csv, opensim]
   skeleton_preset:
     type: string
-    description: Skeleton preset naming the BVH joints (a file in the presets directories); ignored for csv.
-    default: none
+    description: Skeleton preset naming the BVH joints (a file in the presets directories), or auto to pick it from the hierarchy; ignored for csv and opensim.
+    default: auto
+  model_file:
+    type: string
+    description: OpenSim model (.osim) of an opensim case, relative to the working directory.
+  body_map:
+    type: string
+    description: Map from the OpenSim model's bodies to the 16 segments (a packaged map name or a YAML file); empty picks a packaged map from the body names.
+  force_file:
+    type: string
+    description: Measured ground reaction force - an OpenSim external-loads .mot (with external_loads_file) or a .c3d with force platforms.
+  external_loads_file:
+    type: string
+    description: OpenSim ExternalLoads .xml naming the body each force of force_file acts on.
+  force_plate_feet:
+    type: string
+    description: Foot on each force platform of a .c3d force_file, e.g. 1:right,2:left; empty assigns each platform to the nearest foot.
+    pattern: "^[0-9]+:(left|right)(,[0-9]+:(left|right))*$"
+  reference_moments_file:
+    type: string
+    description: OpenSim inverse-dynamics result (.sto) to compare the measured-load moments with.
   metres_per_unit:
     type: number
     description: Length of one file unit in metres (bvh).
@@ -40,7 +59,7 @@ properties:
     default: false
   body_mass_kg:
     type: number
-    description: Body mass (kg).
+    description: Body mass (kg); an opensim case may leave it empty to take the model's mass.
     minimum: 20
     maximum: 250
   height_m:
@@ -91,4 +110,13 @@ properties:
     type: string
     description: Where the data come from, and notes (free text).
     default: ""
-required: [case_id, pose_file, format, body_mass_kg, height_m, sex, injured_side]
+required: [case_id, pose_file, format, height_m, sex, injured_side]
+allOf:
+  - if:
+      properties:
+        format:
+          const: opensim
+    then:
+      required: [model_file]
+    else:
+      required: [body_mass_kg]

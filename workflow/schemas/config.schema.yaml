@@ -168,6 +168,21 @@ properties:
         description: angular_momentum method, below this vertical force (body weights) fall back to foot_point.
         minimum: 0
         default: 0.1
+      method:
+        type: string
+        description: measured - a case with a force_file takes its moments from the measured force (the Newton's-law estimate is still computed and scored); estimate - always the estimate.
+        enum: [measured, estimate]
+        default: measured
+      measured_cutoff_hz:
+        type: ["number", "null"]
+        description: Low-pass cutoff of the measured force (Hz); null takes the case's kinematics cutoff.
+        exclusiveMinimum: 0
+        default: null
+      contact_threshold_N:
+        type: number
+        description: A measured vertical force above this is contact (N); below it the load is zero.
+        minimum: 0
+        default: 20.0
   newton_euler:
     type: object
     description: Inverse-dynamics cross-check.
