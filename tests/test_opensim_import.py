@@ -61,7 +61,7 @@ def test_running_trial_knee_hip_and_lumbar_reappear_with_the_project_signs(runni
     _, ik = read_storage_file(BMC / "ik_output_run.mot")
     data = running.data
     assert list(data.columns) == ["time_s", *coordinate_columns()]
-    assert_allclose(data["time_s"], ik["time"])
+    assert_allclose(data["time_s"], ik["time"], atol=1e-7)  # the file rounds to 1e-8 s
     deg = {c: np.rad2deg(data[f"{c}_rad"].to_numpy()) for c in cv.ANGLE_COORDINATES}
     # Hip: OpenSim's CustomJoint has the same flexion-adduction-rotation Cardan sequence.
     for side, s in (("right", "r"), ("left", "l")):

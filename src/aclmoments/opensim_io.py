@@ -359,11 +359,17 @@ def import_opensim(
     if not model_path.is_file():
         raise PoseImportError(f"{model_path}: no such model file")
     header, table = read_storage_file(motion_path)
+    # OpenSim logs every missing geometry file (.vtp, not needed here) as a warning: keep
+    # its log to errors while the model loads.
+    level = osim.Logger.getLevelString()
+    osim.Logger.setLevelString("Error")
     try:
         model = osim.Model(str(model_path))
         state = model.initSystem()
     except Exception as exc:  # opensim raises its own exception types
         raise PoseImportError(f"{model_path}: OpenSim cannot load the model ({exc})") from exc
+    finally:
+        osim.Logger.setLevelString(level)
     body_names = {b.getName() for b in model.getBodySet()}
     bmap = choose_body_map(body_names) if body_map is None else load_body_map(body_map)
     lacking = sorted(bmap.bodies() - body_names)

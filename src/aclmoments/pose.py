@@ -98,10 +98,17 @@ class SkeletonPreset:
     name: str
     description: str
     forward_axis: str
-    joints: dict[str, tuple[str, ...]]
+    joints: dict[str, str]
     landmarks: dict[str, tuple[str, ...]]
     segment_frames: dict[str, str] = field(default_factory=dict)
     source: str = ""
+    #: Joint -> candidate BVH names, the first present in a file is used (``joints`` holds the
+    #: first candidate); empty: ``joints`` alone.
+    joint_candidates: dict[str, tuple[str, ...]] = field(default_factory=dict)
+
+    def candidates(self, joint: str) -> tuple[str, ...]:
+        """The BVH names that may stand for a model joint, in order of preference."""
+        return self.joint_candidates.get(joint) or (self.joints[joint],)
 
 
 def available_presets(extra_dirs: tuple[str | Path, ...] = ()) -> dict[str, Path]:
@@ -136,9 +143,10 @@ def load_preset(name: str, extra_dirs: tuple[str | Path, ...] = ()) -> SkeletonP
     }
     if unknown:
         raise PoseImportError(f"{path}: unknown keys {sorted(unknown)}")
-    joints = {
+    candidates = {
         k: tuple(v) if isinstance(v, list) else (v,) for k, v in (raw.get("joints") or {}).items()
     }
+    joints = {k: v[0] for k, v in candidates.items()}
     missing = [j for j in cv.JOINTS if j not in joints]
     extra = [j for j in joints if j not in cv.JOINTS]
     if missing or extra:
@@ -169,6 +177,7 @@ def load_preset(name: str, extra_dirs: tuple[str | Path, ...] = ()) -> SkeletonP
         landmarks=landmarks,
         segment_frames=frames,
         source=str(path),
+        joint_candidates=candidates,
     )
 
 
@@ -264,8 +273,8 @@ def match_preset(motion: BvhMotion, preset: SkeletonPreset) -> PresetMatch:
     """Resolve a preset's joint and landmark names in a file (first candidate present wins)."""
     index = _name_index(motion)
     joints, landmarks, missing_j, missing_lm = {}, {}, [], []
-    for joint, names in preset.joints.items():
-        hit = _find(index, names)
+    for joint in preset.joints:
+        hit = _find(index, preset.candidates(joint))
         if hit is None:
             missing_j.append(joint)
         else:
@@ -299,7 +308,9 @@ def detect_preset(
     matches = []
     for name, path in available_presets(extra_dirs).items():
         match = match_preset(motion, load_preset(name, extra_dirs))
-        named = {index[n] for names in match.preset.joints.values() for n in names if n in index}
+        named = {
+            index[n] for j in match.preset.joints for n in match.preset.candidates(j) if n in index
+        }
         matches.append((match, len(named), Path(path).resolve() in extra))
     report = {
         "method": "auto",
@@ -315,7 +326,7 @@ def detect_preset(
     if not complete:
         closest = sorted(matches, key=lambda t: len(t[0].missing_joints))[:3]
         detail = "; ".join(
-            f"{m.preset.name} lacks {[m.preset.joints[j][0] for j in m.missing_joints][:6]}"
+            f"{m.preset.name} lacks {[m.preset.joints[j] for j in m.missing_joints][:6]}"
             for m, _, _ in closest
         )
         raise PoseImportError(
@@ -514,7 +525,7 @@ def import_bvh(
     if match.missing_joints:
         j = match.missing_joints[0]
         raise PoseImportError(
-            f"{source}: none of {list(preset.joints[j])} (for joint {j}) is in the file's "
+            f"{source}: none of {list(preset.candidates(j))} (for joint {j}) is in the file's "
             f"hierarchy; is the skeleton preset right (preset {preset.name!r})?"
         )
     idx = {**match.joints, **match.landmarks}
