@@ -115,6 +115,9 @@ def test_measured_grf_table_has_the_estimates_columns_and_the_measured_ic(trial)
     bw = trial["mass"] * 9.81
     assert table["grf_vertical_BW"].max() == pytest.approx(1729.0 / bw, abs=0.03)
     assert not table["double_support"].any()
+    # The right foot lands again at about 0.74 s, beside the plates.
+    late = info["unmeasured_contact_intervals_s"][-1]
+    assert late[0] == pytest.approx(0.74, abs=0.03) and table["unmeasured_contact"].any()
 
 
 def test_figure_of_estimated_against_measured(trial, tmp_path):

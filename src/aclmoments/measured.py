@@ -50,8 +50,10 @@ def measured_grf_table(
     loads, totals, the injured foot's COP, free moment and heading-frame force (with the
     estimate's heading axes), the BW columns, contact and flight flags come from the measured
     loads, and so does the initial contact (the first measured contact of the injured foot);
-    ``newton_grf_z_N`` keeps the estimate's vertical force. Returns the table and the
-    diagnostics, updated (``grf_source: measured``).
+    ``newton_grf_z_N`` keeps the estimate's vertical force. ``unmeasured_contact`` flags the
+    samples where the estimate has a foot in contact and no platform measured it (a step
+    beside the plates: zero measured load there). Returns the table and the diagnostics,
+    updated (``grf_source: measured``, ``unmeasured_contact_intervals_s``).
     """
     if not np.allclose(estimated["time_s"], measured["time_s"], rtol=0, atol=1e-9):
         raise ValueError("the measured loads must be on the analysis grid (same time_s)")
@@ -91,6 +93,17 @@ def measured_grf_table(
         s: [[float(t[a]), float(t[b - 1])] for a, b in intervals(measured[f"{s}_contact"])]
         for s in SIDES
     }
+    # Contacts the estimate sees and no platform measured (a step beside the plates): the
+    # measured load there is zero, which the moments cannot know. Flagged and listed.
+    unmeasured = np.zeros(len(t), bool)
+    for side in SIDES:
+        unmeasured |= estimated[f"{side}_contact"].to_numpy(bool) & ~measured[
+            f"{side}_contact"
+        ].to_numpy(bool)
+    table["unmeasured_contact"] = unmeasured
+    out["unmeasured_contact_intervals_s"] = [
+        [float(t[a]), float(t[b - 1])] for a, b in intervals(unmeasured)
+    ]
     out["grf_source"] = "measured"
     out["double_support_samples"] = int((left & right).sum())
     return table, out
