@@ -26,6 +26,14 @@ How a BVH skeleton becomes the model
        segments are rigid, a folded joint that rotates moves the child joint centres relative
        to the segment: the largest such displacement over the trial is reported per point
        (``quality['fold_displacement_m']``) and logged when above a threshold.
+
+Dialects
+    A preset names each model joint by one or more candidate BVH names (namespace prefixes
+    such as ``mixamorig:`` are ignored). ``auto`` picks the preset that resolves every joint
+    and the most landmarks (:func:`detect_preset`), logs it and keeps the report in
+    ``quality['preset_choice']``. A head vertex, toe tip or hand tip that the file lacks is
+    estimated from de Leva's proportions of the skeleton's legs (:func:`estimate_landmark`),
+    with a warning, ``quality['estimated_landmarks']`` and ``estimated: true`` in the skeleton.
 """
 
 from __future__ import annotations
