@@ -241,6 +241,9 @@ def _opensim():
         raise PoseImportError(
             "reading OpenSim models needs the 'opensim' package (pip install opensim)"
         ) from exc
+    # OpenSim writes its messages to opensim.log in the working directory unless told not to;
+    # they go to the console (and so to the rule's log) only.
+    opensim.Logger.removeFileSink()
     return opensim
 
 
