@@ -18,6 +18,8 @@ RUNTIME = (
     "matplotlib",
     "mujoco",
     "pin",
+    "opensim",
+    "ezc3d",
     "pyyaml",
     "jsonschema",
 )

@@ -19,6 +19,8 @@ dependencies:
       - PyYAML==6.0.4
       - jsonschema==4.26.0
       - tabulate==0.10.0
+      - opensim==4.6
+      - ezc3d==1.7.2
       - annotated-types==0.8.0
       - argparse-dataclass==2.0.0
       - attrs==26.1.0

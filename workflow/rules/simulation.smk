@@ -12,6 +12,7 @@ rule simulate:
         sim_vs_id="results/{case}/sim_vs_id.parquet",
         opensim_coordinates="results/{case}/opensim/coordinates.mot",
         opensim_grf="results/{case}/opensim/grf.mot",
+        opensim_external_loads="results/{case}/opensim/grf_external_loads.xml",
         opensim_moments="results/{case}/opensim/moments_inverse_dynamics.sto",
         opensim_sim_moments="results/{case}/opensim/moments_simulation.sto",
     log:
