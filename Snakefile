@@ -17,6 +17,7 @@ include: "workflow/rules/report.smk"
 include: "workflow/rules/accuracy.smk"
 include: "workflow/rules/groundtruth.smk"
 include: "workflow/rules/benchmark.smk"
+include: "workflow/rules/validation.smk"
 
 
 rule all:

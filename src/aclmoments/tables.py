@@ -166,12 +166,12 @@ CAPTIONS = {
     "injuries 0.022-1.32 deg).",
     "sim_vs_id": "Simulation (sim) against inverse dynamics (id): peak in 0-100 ms after IC "
     "and its time, RMS difference and correlation in 0-150 ms.",
-    "accuracy": "Accuracy against ground truth (synthetic cases): peak vertical GRF of the "
+    "accuracy_cases": "Accuracy against ground truth (synthetic cases): peak vertical GRF of the "
     "injured foot (error in N and %, timing error in ms), GRF RMS error (N, force vector) and "
     "COP RMS error (mm) over its first contact; knee and ankle moment errors over 0-150 ms "
     "after IC (RMS pooled over the three axes, and the largest peak error), for the "
     "simulation (sim) and the Newton-Euler inverse dynamics (id), in N m and N m/kg.",
-    "accuracy_moments": "Knee and ankle moment errors against ground truth per source and "
+    "accuracy_cases_moments": "Knee and ankle moment errors against ground truth per source and "
     "axis, 0-150 ms after IC: RMS error, peak (largest magnitude) against the truth's, and "
     "timing of the peak.",
     "input_quality": "Input quality: per case and knee/ankle coordinate, the time shift of the "

@@ -165,3 +165,90 @@ def summarise_draws(draws: pd.DataFrame, keys=("design", "quality")) -> pd.DataF
                 }
             )
     return pd.DataFrame(rows)
+
+
+#: The moment estimates scored: source -> table key.
+SOURCES = {"id": "newton_euler", "sim": "simulation"}
+
+
+def analysis_cutoff_hz(kinematics_meta: dict) -> float | None:
+    """The Butterworth cutoff a case's kinematics were smoothed at (None for other filters)."""
+    params = kinematics_meta.get("params", {})
+    info = kinematics_meta.get("smoothing_info", {}) or {}
+    if params.get("case_cutoff_hz"):
+        return float(params["case_cutoff_hz"])
+    for key in ("cutoff_hz", "butterworth_cutoff_hz"):
+        if isinstance(info.get(key), int | float):
+            return float(info[key])
+    smoothing = params.get("smoothing", {})
+    if smoothing.get("method") == "butterworth":
+        return float(smoothing.get("butterworth", {}).get("cutoff_hz", 0.0)) or None
+    return None
+
+
+def score_draws(draws: list[dict], tables: dict[str, list], cutoffs: list) -> pd.DataFrame:
+    """One row per draw and moment source (``id``: inverse dynamics, ``sim``: simulation):
+    the draw's fields and :func:`draw_metrics`, with the pooled knee and ankle RMS errors
+    (% BW x height, raw and low-passed truth)."""
+    rows = []
+    for k, draw in enumerate(draws):
+        truth = tables["truth"][k]
+        for source, key in SOURCES.items():
+            metrics = draw_metrics(
+                tables["grf"][k],
+                tables[key][k],
+                truth,
+                side=draw["injured_side"],
+                mass_kg=float(draw["body_mass_kg"]),
+                height_m=float(draw["height_m"]),
+                cutoff_hz=cutoffs[k],
+            )
+            for joint in ("knee", "ankle"):
+                for suffix in ("", "_lowpass"):
+                    metrics[f"{joint}_rms_error_pct_BW_h{suffix}"] = pooled_moment_rms(
+                        metrics, joint, "pct_BW_h", suffix
+                    )
+            rows.append({**draw, "source": source, "cutoff_hz": cutoffs[k], **metrics})
+    return pd.DataFrame(rows)
+
+
+#: Metrics shown in the Markdown summary (the full set is in the Parquet and CSV files).
+SUMMARY_METRICS = (
+    "peak_vertical_grf_error_percent",
+    "vertical_grf_rms_error_BW",
+    "cop_rms_error_mm",
+    "knee_rms_error_pct_BW_h",
+    "ankle_rms_error_pct_BW_h",
+    "knee_rms_error_pct_BW_h_lowpass",
+    "ankle_rms_error_pct_BW_h_lowpass",
+)
+
+
+def summary_markdown(summary: pd.DataFrame, metrics=SUMMARY_METRICS) -> str:
+    """The summary as a Markdown table: one row per design, quality and source, mean +- SD
+    of the main metrics (n draws)."""
+    keys = [k for k in ("design", "quality", "source") if k in summary]
+    lines = []
+    header = keys + ["n"] + list(metrics)
+    lines.append("| " + " | ".join(header) + " |")
+    lines.append("|" + "---|" * len(header))
+    for group, table in summary.groupby(keys, sort=True):
+        values = table.set_index("metric")
+        cells = list(group) + [str(int(values["n_draws"].max()))]
+        for metric in metrics:
+            if metric not in values.index:
+                cells.append("")
+                continue
+            m, s = values.loc[metric, "mean"], values.loc[metric, "sd"]
+            scale = 100.0 if metric.startswith("vertical_grf_rms_error_BW") else 1.0
+            cells.append(f"{m * scale:.3g} ± {s * scale:.2g}" if np.isfinite(s) else
+                         f"{m * scale:.3g}")  # fmt: skip
+        lines.append("| " + " | ".join(cells) + " |")
+    caption = (
+        "Accuracy over draws (mean ± SD): peak vertical GRF error (%), vertical GRF RMS error "
+        "(% BW), COP RMS error (mm, where the truth's Fz > 0.1 BW), knee and ankle moment RMS "
+        "error over 0-150 ms after IC pooled over the three axes (% BW x height), against the "
+        "raw truth and against the truth low-passed at the analysis cutoff. Sources: id = "
+        "inverse dynamics, sim = tracking simulation. Made by the validation target."
+    )
+    return caption + "\n\n" + "\n".join(lines) + "\n"

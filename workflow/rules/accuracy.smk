@@ -6,17 +6,17 @@ rule accuracy_table:
         newton_euler=per_case("results/{case}/newton_euler.parquet", TRUTH_CASES),
         truth=[CASES.loc[c, "truth_file"] for c in TRUTH_CASES],
     output:
-        table="results/tables/accuracy.parquet",
+        table="results/tables/accuracy_cases.parquet",
         csv=report(
-            "results/tables/accuracy.csv",
+            "results/tables/accuracy_cases.csv",
             caption="../report/accuracy.rst",
             category="Validation",
             labels={"table": "accuracy against truth"},
         ),
-        md="results/tables/accuracy.md",
-        moments="results/tables/accuracy_moments.parquet",
-        moments_csv="results/tables/accuracy_moments.csv",
-        moments_md="results/tables/accuracy_moments.md",
+        md="results/tables/accuracy_cases.md",
+        moments="results/tables/accuracy_cases_moments.parquet",
+        moments_csv="results/tables/accuracy_cases_moments.csv",
+        moments_md="results/tables/accuracy_cases_moments.md",
     log:
         "logs/accuracy_table/all.log",
     benchmark:

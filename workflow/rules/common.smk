@@ -1,6 +1,8 @@
 from pathlib import Path
 
+import pandas as pd
 from aclmoments.fingerprint import script_fingerprint
+from aclmoments.groundtruth.draws import validation_cases
 from aclmoments.kinematics import used_smoothing_config
 from aclmoments.pose import available_presets
 from aclmoments.workflow_config import ConfigError, load_cases, validate_config
@@ -18,6 +20,14 @@ try:
     )
 except ConfigError as exc:
     raise WorkflowError(f"Invalid configuration: {exc}") from None
+
+# The validation draws (snakemake --cores 2 validation): cases of their own, never part of the
+# default run; their rows are known from the designs without solving them.
+VALIDATION_CASES = validation_cases(
+    config["groundtruth"], config["validation"], CASES.columns, "results/validation"
+)
+#: Every case a job can be asked for: the sheet's and the validation draws.
+LOOKUP = pd.concat([CASES, VALIDATION_CASES[CASES.columns]])
 
 SIMULATION = config["simulation"]
 #: The simulation keys of one case's run (the gain study's grid is not among them).
@@ -56,7 +66,7 @@ def _plain(value):
 
 def case_fields(case, fields):
     """The case id and the listed columns of one case: all a rule may see of its row."""
-    return {f: _plain(CASES.loc[case, f]) for f in ("case_id", *fields)}
+    return {f: _plain(LOOKUP.loc[case, f]) for f in ("case_id", *fields)}
 
 
 def case_params(*fields):
@@ -69,26 +79,26 @@ def all_case_fields(cases, *fields):
 
 
 def pose_file(wildcards):
-    return CASES.loc[wildcards.case, "pose_file"]
+    return LOOKUP.loc[wildcards.case, "pose_file"]
 
 
 def preset_file(wildcards):
     """The skeleton preset a BVH case is read with (none for CSV cases)."""
-    if CASES.loc[wildcards.case, "format"] != "bvh":
+    if LOOKUP.loc[wildcards.case, "format"] != "bvh":
         return []
     presets = available_presets(tuple(config["preset_dirs"]))
-    return str(presets[CASES.loc[wildcards.case, "skeleton_preset"]])
+    return str(presets[LOOKUP.loc[wildcards.case, "skeleton_preset"]])
 
 
 def smoothing_params(wildcards):
     """The smoothing keys the case's filter reads (the selected method's)."""
-    cutoff = _plain(CASES.loc[wildcards.case, "smoothing_cutoff_hz"])
+    cutoff = _plain(LOOKUP.loc[wildcards.case, "smoothing_cutoff_hz"])
     return used_smoothing_config(config["kinematics"]["smoothing"], cutoff)
 
 
 def grf_params(wildcards):
     """The ``grf`` keys the case's contact detection and COP method read."""
-    own = _plain(CASES.loc[wildcards.case, "cop_method"])
+    own = _plain(LOOKUP.loc[wildcards.case, "cop_method"])
     method = own or config["grf"]["cop_method"]
     drop = {"cop_method"} if own else set()
     if method != "angular_momentum":
@@ -150,6 +160,7 @@ def all_outputs(wildcards):
         "results/figures/fig3_moments.png",
     ]
     if TRUTH_CASES:
-        outputs.append("results/tables/accuracy.md")
+        outputs.append("results/tables/accuracy_cases.md")
+        outputs.append("results/tables/accuracy_shipped.md")
         outputs += [f"results/figures/input_quality_{g}.png" for g in TRUTH_GROUPS]
     return outputs

@@ -261,6 +261,37 @@ properties:
         description: Kv values of the gain study (N m s/rad).
         items: {type: number, exclusiveMinimum: 0}
         default: [1000.0, 3000.0, 10000.0, 30000.0]
+  validation:
+    type: object
+    description: The validation draws (snakemake --cores 2 validation).
+    additionalProperties: false
+    default: {}
+    properties:
+      designs:
+        type: array
+        description: Designs (in src/aclmoments/data/groundtruth_designs.yaml) to validate on.
+        items: {type: string}
+        default: [L1, L2, L3, lab_cut, drop_landing]
+      qualities:
+        type: array
+        description: Input qualities (keys of groundtruth.qualities) to validate at.
+        items: {type: string}
+        default: [lab, video]
+      draws:
+        type: integer
+        description: Pose files per design and quality, each with its own seed.
+        minimum: 1
+        default: 20
+      first_seed:
+        type: integer
+        description: Seed of draw 0 (draw k has first_seed + k).
+        minimum: 0
+        default: 1000
+      cutoff_hz:
+        type: object
+        description: Smoothing cutoff per quality (Hz); qualities not listed use the kinematics.smoothing settings.
+        additionalProperties: {type: number, exclusiveMinimum: 0}
+        default: {video: 6.0}
   groundtruth:
     type: object
     description: The ground-truth generator (snakemake --cores 2 groundtruth).

@@ -79,61 +79,13 @@ def write_rows(rows: list[dict], path: str | Path) -> None:
     pd.DataFrame(rows, columns=list(ROW_COLUMNS)).to_csv(path, sep="\t", index=False)
 
 
-# --------------------------------------------------------------------------------------------
-# Validation draws (snakemake --cores 2 validation)
-# --------------------------------------------------------------------------------------------
-
-
-def validation_case_id(design: str, quality: str, draw: int) -> str:
-    return f"val_{design}_{quality}_{draw:03d}"
-
-
-def validation_draws(validation: dict) -> list[dict]:
-    """Every draw of the validation: design, quality, draw index and seed, case id."""
-    out = []
-    for design in validation["designs"]:
-        for quality in validation["qualities"]:
-            for k in range(int(validation["draws"])):
-                seed = int(validation["first_seed"]) + k
-                out.append({
-                    "design": design, "quality": quality, "draw": k, "seed": seed,
-                    "case_id": validation_case_id(design, quality, k),
-                })  # fmt: skip
-    return out
-
-
-def validation_rows(groundtruth: dict, validation: dict, out_dir: str = "results/validation"):
-    """Cases-sheet rows of the validation draws, known without solving the designs: the body
-    and the initial contact (to the nearest frame) come from the design and the quality."""
-    designs = load_designs()
-    quality = qualities(groundtruth)
-    rows = []
-    for spec in validation_draws(validation):
-        design, q = designs[spec["design"]], quality[spec["quality"]]
-        cutoff = validation["cutoff_hz"].get(spec["quality"])
-        rows.append({
-            "case_id": spec["case_id"],
-            "pose_file": f"{out_dir}/{design.name}/{spec['case_id']}.bvh",
-            "format": "bvh", "skeleton_preset": "aclmoments", "metres_per_unit": 0.01,
-            "up_axis": "+y", "frame_rate_hz": q.rate_hz, "drop_first_frame": False,
-            "body_mass_kg": design.body_mass_kg, "height_m": design.height_m,
-            "sex": design.sex, "injured_side": design.injured_side,
-            "ic_time_s": round(round(design.pre_ic_s * q.rate_hz) / q.rate_hz, 6),
-            "smoothing_cutoff_hz": cutoff,
-            "source": f"synthetic: validation draw {spec['draw']} (seed {spec['seed']}) of "
-            f"ground truth {design.name} at {q.name} quality",
-            "truth_file": f"{out_dir}/{design.name}/truth.parquet",
-            "design": design.name, "quality": q.name, "draw": spec["draw"],
-            "seed": spec["seed"],
-        })  # fmt: skip
-    return rows
-
-
 def write_validation_design(
     name: str, groundtruth: dict, validation: dict, out_dir: str | Path
 ) -> list[dict]:
     """Solve design ``name``, write its truth and every validation draw's pose file into
     ``out_dir``; returns the draws' records (seed, frame times, skeleton errors)."""
+    from .draws import validation_draws
+
     out_dir = Path(out_dir)
     truth = truths(groundtruth, [name])[name]
     write_truth(truth, out_dir)
