@@ -252,3 +252,37 @@ def test_report_builds(built):
     run([*SNAKEMAKE, "--report", "results/report.html"], built)
     html = (built / "results" / "report.html").read_text(errors="replace")
     assert "knee_ankle_angles.png" in html and "kinematics_summary.csv" in html
+
+
+#: Bounds on the accuracy of the shipped ground-truth cases (results/tables/accuracy_shipped,
+#: one draw each), set from what the estimator reaches with a margin: a change that makes the
+#: moments or the GRF worse fails here. Units: % (peak GRF), BW (vertical GRF RMS), % BW x
+#: height (knee and ankle moment RMS over 0-150 ms after IC, pooled over the three axes).
+ACCURACY_BOUNDS = {
+    "lab": {
+        "abs_peak_vertical_grf_error_percent": 15.0,
+        "vertical_grf_rms_error_BW": 0.9,
+        "knee_rms_error_pct_BW_h": 14.0,
+        "ankle_rms_error_pct_BW_h": 8.0,
+    },
+    "video": {
+        "abs_peak_vertical_grf_error_percent": 60.0,
+        "vertical_grf_rms_error_BW": 1.6,
+        "knee_rms_error_pct_BW_h": 26.0,
+        "ankle_rms_error_pct_BW_h": 9.0,
+    },
+}
+
+
+def test_accuracy_of_shipped_truth_cases_is_bounded(built):
+    """At least one lab and one video case are scored, and none is worse than its bound."""
+    draws, _ = read_table(built / "results" / "tables" / "accuracy_shipped_draws.parquet")
+    draws = draws[draws["source"] == "id"]
+    assert {"lab", "video"} <= set(draws["quality"])
+    draws = draws.assign(
+        abs_peak_vertical_grf_error_percent=draws["peak_vertical_grf_error_percent"].abs()
+    )
+    for _, row in draws.iterrows():
+        for metric, bound in ACCURACY_BOUNDS[row["quality"]].items():
+            assert np.isfinite(row[metric]), (row["case_id"], metric)
+            assert row[metric] <= bound, (row["case_id"], metric, row[metric], bound)
