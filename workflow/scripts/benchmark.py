@@ -171,8 +171,8 @@ summary = pd.DataFrame(
         (
             "job seconds linear in cases (R^2 of the line)",
             f"{fit_job['r2']:.4f}",
-            ">= 0.99",
-            verdict(fit_job["r2"] >= 0.99),
+            ">= 0.99, three sizes or more",
+            verdict(fit_job["r2"] >= 0.99 and len(scale) >= 3),
         ),
     ],
     columns=["measure", "value", "target", "verdict"],
