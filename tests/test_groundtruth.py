@@ -221,12 +221,12 @@ def test_designs_include_more_than_one_movement():
 
 def test_profiles_and_quintics_have_exact_derivatives():
     prof = Profile.from_spec([[0.0, 1.0], [0.1, 3.0], [0.3, -1.0]])
-    t = np.linspace(-0.05, 0.35, 401)
+    t = np.linspace(-0.05, 0.35, 401) + 3e-5  # off the knots, where the jerk jumps
     h = 1e-6
     y, dy, ddy = prof(t)
     np.testing.assert_allclose((prof(t + h)[0] - prof(t - h)[0]) / (2 * h), dy, atol=1e-5)
     np.testing.assert_allclose((prof(t + h)[1] - prof(t - h)[1]) / (2 * h), ddy, atol=1e-3)
-    assert y[0] == 1.0 and y[-1] == -1.0
+    assert prof(np.array(-1.0))[0] == 1.0 and prof(np.array(1.0))[0] == -1.0
     quint = Quintic.between(0.2, 0.1, (1.0, 2.0, 3.0), (0.0, -1.0, 0.5))
     for tt, state in ((0.2, (1.0, 2.0, 3.0)), (0.3, (0.0, -1.0, 0.5))):
         np.testing.assert_allclose(quint(tt), state, atol=1e-9)

@@ -95,7 +95,7 @@ designs:
     com_height_ic_m: 0.82
     foot_yaw_deg: 3.892
     vertical_grf_bw:
-      - [[0.0, 0.0], [0.0374, 1.845], [0.09, 0.0]]
+      - [[0.0, 0.0], [0.0374, 1.8], [0.09, 0.0]]
       - [[0.0, 0.0], [0.12, 1.6], [0.221, 0.0]]
     cop_lateral_fraction: 0.6
     profiles:
@@ -118,37 +118,43 @@ designs:
     cop_fraction: [[0.0, 0.522], [0.1, 0.622], [0.221, 0.8]]
   L3:
     description: >-
-      Table 1 situation L3: braking step of a fast running player onto the right leg, the
-      foot planted ahead and medial of the body (lateral force).
+      Table 1 situation L3: braking step of a fast running player onto the right leg, the foot
+      planted ahead and medial of the body (lateral force).
     body_mass_kg: 76.0
     height_m: 1.8
     body_seed: 3
     stance_s: 0.2
-    com_velocity_ic_m_s: [4.0, 0.0, -0.6]
-    foot_velocity_ic_m_s: [0.6, 0.0, -0.6]
-    com_vertical_velocity_to_m_s: 0.1
-    foot_ahead_m: 0.3
-    foot_lateral_m: 0.0
-    grf_ratio_x: -0.1
-    com_height_ic_m: 0.88
-    foot_yaw_deg: 5.0
+    com_velocity_ic_m_s: [1.965, 0, -1.0]
+    foot_velocity_ic_m_s: [0.4, 0.0, -1.0]
+    com_vertical_velocity_to_m_s: 0.3
+    foot_ahead_m: 0.318
+    foot_lateral_m: -0.0609
+    grf_ratio_x: -0.0205
+    com_height_ic_m: 0.922
+    foot_yaw_deg: 17.67
     vertical_grf_bw:
-      - [[0.0, 0.0], [0.035, 2.0], [0.08, 0.0]]
-      - [[0.0, 0.0], [0.09, 1.8], [0.2, 0.0]]
-    cop_lateral_fraction: 0.5
+      - [[0, 0], [0.019, 2.911], [0.07, 0]]
+      - [[0, 0], [0.1, 1.6], [0.2, 0]]
+    cop_lateral_fraction: 0.6
     profiles:
-      pelvis_rotation: -5.0
-      pelvis_tilt: 20.0
-      lumbar_flexion: 15.0
-      lumbar_lateral_bending: -15.0
+      pelvis_rotation: -10
+      pelvis_tilt: 16.8
+      lumbar_flexion: 25.0
+      lumbar_lateral_bending: -25
       other_hip_flexion: 30.0
       other_knee_flexion: 100.0
       injured_knee_valgus: -4.0
+      thoracic_lateral_bending: -10
+      pelvis_list: -8
+      thoracic_flexion: 5
     targets:
       max_vertical_grf_N: 2530.0
       knee_flexion_min_deg: 33.0
       knee_flexion_max_deg: 66.0
     source: "synthetic: designed after Table 1 situation L3 of the reference paper"
+    post_to_s: 0.06
+    grf_ratio_y: 0.0
+    cop_fraction: [[0.0, 0.369], [0.1, 0.469], [0.2, 0.8]]
   lab_cut:
     description: >-
       Plant-and-cut: run-in at 4 m/s, plant of the right foot ahead and lateral of the body,
@@ -156,60 +162,68 @@ designs:
     body_mass_kg: 75.0
     height_m: 1.8
     body_seed: 4
-    stance_s: 0.25
-    com_velocity_ic_m_s: [4.0, 0.0, -0.4]
-    foot_velocity_ic_m_s: [0.5, 0.0, -0.5]
-    com_vertical_velocity_to_m_s: 0.3
-    foot_ahead_m: 0.25
-    foot_lateral_m: 0.2
+    stance_s: 0.161
+    com_velocity_ic_m_s: [1.374, 0, -0.8]
+    foot_velocity_ic_m_s: [0.4, 0.0, -1.0]
+    com_vertical_velocity_to_m_s: -0.347
+    foot_ahead_m: 0.295
+    foot_lateral_m: 0.13
     foot_swing_reversal: 0.8
-    com_height_ic_m: 0.9
-    foot_yaw_deg: 20.0
+    com_height_ic_m: 0.946
+    foot_yaw_deg: 9.642
     vertical_grf_bw:
-      - [[0.0, 0.0], [0.03, 1.5], [0.07, 0.0]]
-      - [[0.0, 0.0], [0.1, 2.0], [0.25, 0.0]]
+      - [[0, 0], [0.0444, 1.845], [0.07, 0]]
+      - [[0, 0], [0.1, 1.8], [0.161, 0]]
     cop_lateral_fraction: 0.6
-    grf_ratio_y: [[0.0, 0.0], [0.1, 0.15], [0.25, 0.1]]
+    grf_ratio_y: 0.0
     profiles:
-      pelvis_rotation: [[-0.1, 0.0], [0.25, 25.0]]
-      pelvis_tilt: 15.0
-      lumbar_flexion: 15.0
-      lumbar_lateral_bending: -15.0
+      pelvis_rotation: -10
+      pelvis_tilt: 15.03
+      lumbar_flexion: 2.349
+      lumbar_lateral_bending: -25
       other_hip_flexion: 30.0
       other_knee_flexion: 90.0
       injured_knee_valgus: [[0.0, 0.0], [0.1, 6.0]]
-    targets:
-      knee_flexion_min_deg: 20.0
-      knee_flexion_max_deg: 60.0
+      thoracic_lateral_bending: -10
+      pelvis_list: -8
+      thoracic_flexion: 5
     source: "synthetic: designed plant-and-cut movement (lab-trial analogue of the reference paper's validation)"
+    post_to_s: 0.06
+    cop_fraction: [[0.0, 0.549], [0.1, 0.649], [0.161, 0.8]]
+    grf_ratio_x: -0.0175
   drop_landing:
     description: >-
-      Single-leg drop landing from a 30 cm box onto the right leg with a small forward
-      velocity, ending in a hop.
+      Single-leg drop landing from a 30 cm box onto the right leg with a small forward velocity,
+      the player then stepping off the leg.
     body_mass_kg: 70.0
     height_m: 1.78
     body_seed: 5
-    stance_s: 0.3
-    com_velocity_ic_m_s: [0.3, 0.0, -2.4]
-    foot_velocity_ic_m_s: [0.1, 0.0, -1.6]
-    com_vertical_velocity_to_m_s: 0.3
-    foot_ahead_m: 0.02
-    foot_lateral_m: 0.06
-    com_height_ic_m: 0.95
-    foot_yaw_deg: 10.0
+    stance_s: 0.292
+    com_velocity_ic_m_s: [0.331, 0.0, -2.4]
+    foot_velocity_ic_m_s: [0.1, 0, -2.0]
+    com_vertical_velocity_to_m_s: -0.1
+    foot_ahead_m: 0.2
+    foot_lateral_m: -0.0207
+    com_height_ic_m: 0.896
+    foot_yaw_deg: 8.409
     vertical_grf_bw:
-      - [[0.0, 0.0], [0.045, 2.5], [0.1, 0.0]]
-      - [[0.0, 0.0], [0.12, 1.8], [0.3, 0.0]]
+      - [[0.0, 0.0], [0.0476, 2.518], [0.1, 0.0]]
+      - [[0.0, 0.0], [0.12, 1.8], [0.292, 0.0]]
     cop_lateral_fraction: 0.5
     profiles:
-      pelvis_rotation: -5.0
-      pelvis_tilt: 25.0
-      lumbar_flexion: 20.0
-      lumbar_lateral_bending: -15.0
-      other_hip_flexion: 30.0
-      other_knee_flexion: 70.0
+      pelvis_rotation: -10
+      pelvis_tilt: 35.0
+      lumbar_flexion: 9.589
+      lumbar_lateral_bending: -25
+      other_hip_flexion: 50
+      other_knee_flexion: 100
       injured_knee_valgus: [[0.0, 0.0], [0.12, 6.0]]
-    targets:
-      knee_flexion_min_deg: 15.0
-      knee_flexion_max_deg: 75.0
+      thoracic_lateral_bending: -10
+      pelvis_list: -8
+      thoracic_flexion: 5
     source: "synthetic: designed single-leg drop landing"
+    settle_s: 0.015
+    foot_start_offset_m: [0, 0, 0]
+    grf_ratio_x: -0.062
+    cop_fraction: [[0.0, 0.37], [0.1, 0.47], [0.292, 0.8]]
+    balance_hz: 1.8

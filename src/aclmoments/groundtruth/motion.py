@@ -56,7 +56,7 @@ from .. import conventions as cv
 from ..bodymodel import FOOT_BREADTH_PER_HEIGHT
 from .body import TruthBody
 from .design import Design
-from .profiles import Profile, Quintic
+from .profiles import Profile, Quintic, smooth_step
 
 G = np.array([0.0, 0.0, -9.81])
 #: Integration step (s); output samples every :data:`OUTPUT_STEP_S`.
@@ -71,6 +71,8 @@ MIN_KNEE_FLEXION_RAD = np.deg2rad(5.0)
 MAX_CONDITION = 1e4
 #: Largest free moment per newton of vertical force (m).
 FREE_MOMENT_PER_FZ_M = 0.004
+#: The COP's balance feedback takes hold over this time after IC (s).
+FEEDBACK_ENGAGE_S = 0.04
 #: The COP stays this fraction of the sole's length (and breadth) inside its edges.
 COP_MARGIN_FRACTION = 0.1
 SOLVED_LEG = ("hip_flexion", "hip_adduction", "hip_int_rotation", "knee_flexion",
@@ -431,10 +433,17 @@ class _Solver:
         # A COP shift d under the vertical force adds the moment d x (0, 0, Fz); below one
         # body weight the shift is that of one body weight, so that the COP does not run to
         # the sole's edge as the load fades at IC and take-off.
-        f_ref = max(fz, self.mass * -G[2])
+        weight = self.mass * -G[2]
+        f_ref = max(fz, weight)
+        # The feedback takes hold over the first FEEDBACK_ENGAGE_S of the stance (a smooth
+        # step), so that the COP starts on its nominal path and does not sweep the sole within
+        # a few milliseconds of IC, however fast the load rises.
+        engage = float(smooth_step(np.array(tau / FEEDBACK_ENGAGE_S))[0])
         shift = np.array([-m_corr[1] / f_ref, m_corr[0] / f_ref, 0.0])
-        cop = sole.clip(nominal_cop + shift, COP_MARGIN_FRACTION)
-        free = float(np.clip(free, -FREE_MOMENT_PER_FZ_M * fz, FREE_MOMENT_PER_FZ_M * fz))
+        target = sole.clip(nominal_cop + shift, COP_MARGIN_FRACTION)
+        cop = sole.clip(nominal_cop, COP_MARGIN_FRACTION)
+        cop = cop + engage * (target - cop)
+        free = engage * float(np.clip(free, -FREE_MOMENT_PER_FZ_M * fz, FREE_MOMENT_PER_FZ_M * fz))
         return cop, free
 
     def accelerations(self, t, qu, vu, h_target):
