@@ -153,7 +153,7 @@ rule docs:
             "results/tables/{table}.md",
             table=[
                 "kinematics_summary",
-                "accuracy",
+                "accuracy_shipped",
                 "input_quality_lab_cut",
                 "tracking_rms",
                 "sim_vs_id",
