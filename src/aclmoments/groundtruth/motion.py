@@ -36,12 +36,13 @@ Design of the constrained quantities
       acceleration; over ``settle_s`` a quintic arrests it (the compliance of shoe and
       surface: a few millimetres); it rests until take-off, and after take-off it moves
       relative to the COM along a quintic from the take-off state.
-    * COP: the design's nominal path along the foot plus a balance feedback: the COP moves
-      (by the corrective moment over the vertical force, or over the body weight where the
-      force is smaller) (and a free moment within +-:data:`FREE_MOMENT_PER_FZ_M` times the vertical force acts)
-      so as to return the pelvis orientation to its nominal profile, as a player balances on
-      one foot; the COP is kept inside the sole's rectangle (heel to toe, +- half the foot
-      breadth, less :data:`COP_MARGIN_FRACTION`).
+    * COP: the design's nominal path along the foot plus a balance feedback that returns the
+      pelvis orientation to its nominal profile, as a player balances on one foot: the COP
+      moves by the corrective moment over the vertical force (over the body weight where the
+      force is smaller), and a free moment within +-:data:`FREE_MOMENT_PER_FZ_M` times the
+      vertical force acts; the feedback takes hold over the first :data:`FEEDBACK_ENGAGE_S`
+      of the stance; the COP is kept inside the sole's rectangle (heel to toe, +- half the
+      foot breadth, less :data:`COP_MARGIN_FRACTION`).
 """
 
 from __future__ import annotations
@@ -236,7 +237,7 @@ def design_stance(design: Design, mass_kg: float, sole: Sole, com_ic, com_veloci
     ry = Profile.from_spec(design.grf_ratio_y)(tau_fine)[0] * mirror
     frac = Profile.from_spec(design.cop_fraction)(tau_fine)[0]
     lat = Profile.from_spec(design.cop_lateral_fraction)(tau_fine)[0]
-    cop = np.array([sole.point(f, l) for f, l in zip(frac, lat, strict=True)])
+    cop = np.array([sole.point(f, s) for f, s in zip(frac, lat, strict=True)])
 
     def accel(k: int, c: np.ndarray) -> np.ndarray:
         rel = c - cop[k]
@@ -381,9 +382,10 @@ class _Solver:
         for name, prof in self.profiles.items():
             k = names.index(name)
             self.design_q[:, k], self.design_v[:, k], self.design_a[:, k] = prof(tau)
-        self.nominal_root = np.stack(
-            [self.design_q[:, names.index(c)] for c in ROOT[3:]], axis=1
-        ), np.stack([self.design_v[:, names.index(c)] for c in ROOT[3:]], axis=1)
+        self.nominal_root = (
+            np.stack([self.design_q[:, names.index(c)] for c in ROOT[3:]], axis=1),
+            np.stack([self.design_v[:, names.index(c)] for c in ROOT[3:]], axis=1),
+        )
         self.sole = body.sole_frame[self.side]
         self.rot_des = cv.elementary_rotation("z", targets.foot_yaw_rad)
         self.mass = body.mass_kg
