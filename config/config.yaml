@@ -46,6 +46,9 @@ grf:
   cop_end_fraction: 1.0      # foot_point: COP at contact end
   min_vertical_force_bw: 0.1 # angular_momentum: fall back to foot_point below this force (BW)
 
+qc:
+  strict: false              # true: stop the run at the first failed quality gate (README, "Quality gates")
+
 newton_euler:
   engine_tolerance: 1.0e-6   # Pinocchio vs MuJoCo joint moments: relative, and N m
 

@@ -24,12 +24,13 @@ from pathlib import Path
 import numpy as np
 
 from .conventions import elementary_rotation
+from .errors import InputError
 
 ROTATION_CHANNELS = {"Xrotation": "x", "Yrotation": "y", "Zrotation": "z"}
 POSITION_CHANNELS = {"Xposition": 0, "Yposition": 1, "Zposition": 2}
 
 
-class BvhFormatError(ValueError):
+class BvhFormatError(InputError):
     """A BVH file that cannot be read; the message names the file and the line."""
 
 
@@ -56,6 +57,9 @@ class BvhMotion:
     frame_time_s: float
     frames: np.ndarray
     source: str
+    #: File line (1-based) of motion frame 0; frame k is on line ``first_frame_line + k`` when
+    #: the motion section has no blank lines (0: not known).
+    first_frame_line: int = 0
 
     @property
     def joint_names(self) -> tuple[str, ...]:
@@ -72,12 +76,30 @@ def read_bvh(path: str | Path) -> BvhMotion:
     """Read a BVH file. Raises BvhFormatError (a ValueError) naming the file and line."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8", errors="strict")
-    except UnicodeDecodeError:
-        text = path.read_text(encoding="latin-1")
+        raw = path.read_bytes()
     except OSError as exc:
-        raise BvhFormatError(f"{path}: cannot read the file ({exc.strerror})") from exc
+        raise BvhFormatError(f"{path}: cannot read the file ({exc.strerror})") from None
+    if not raw.strip():
+        raise BvhFormatError(f"{path}: the file is empty (0 bytes or only white space)")
+    if _looks_binary(raw):
+        raise BvhFormatError(
+            f"{path}: the file is binary, not a BVH text file (it holds NUL or control bytes "
+            "within its first 8 kB)"
+        )
+    try:
+        text = raw.decode("utf-8", errors="strict")
+    except UnicodeDecodeError:
+        text = raw.decode("latin-1")
     return parse_bvh(text, source=str(path))
+
+
+def _looks_binary(raw: bytes) -> bool:
+    """NUL bytes, or more than 5 % control bytes other than white space, in the first 8 kB."""
+    head = raw[:8192]
+    if b"\x00" in head:
+        return True
+    control = sum(1 for b in head if b < 32 and b not in (9, 10, 12, 13))
+    return control > 0.05 * len(head)
 
 
 def _tokens(lines: list[str], start: int, stop: int):
@@ -89,14 +111,22 @@ def _tokens(lines: list[str], start: int, stop: int):
 def parse_bvh(text: str, source: str = "<string>") -> BvhMotion:
     """Parse the text of a BVH file (see :func:`read_bvh`)."""
     lines = text.replace("\r\n", "\n").replace("\r", "\n").split("\n")
+    if not text.strip():
+        raise BvhFormatError(f"{source}: the file is empty")
+    first = next((i for i, line in enumerate(lines) if line.strip()), 0)
+    if lines[first].strip().lstrip("\ufeff").upper() != "HIERARCHY":
+        raise BvhFormatError(
+            f"{source}: line {first + 1}: a BVH file starts with HIERARCHY, found "
+            f"{lines[first].strip()[:40]!r}; is this a BVH file?"
+        )
     motion_line = next(
         (i for i, line in enumerate(lines) if line.strip().upper() == "MOTION"), None
     )
     if motion_line is None:
         raise BvhFormatError(f"{source}: no MOTION section")
     joints, n_channels = _parse_hierarchy(lines, motion_line, source)
-    frame_time, frames = _parse_motion(lines, motion_line, n_channels, source)
-    return BvhMotion(tuple(joints), frame_time, frames, source)
+    frame_time, frames, first_line = _parse_motion(lines, motion_line, n_channels, source)
+    return BvhMotion(tuple(joints), frame_time, frames, source, first_line)
 
 
 def _parse_hierarchy(lines, motion_line, source):
@@ -206,10 +236,12 @@ def _parse_motion(lines, motion_line, n_channels, source):
     if not frame_time > 0:
         raise BvhFormatError(f"{source}: line {motion_line + 3}: Frame Time must be positive")
     rows = []
+    row_lines = []
     for lineno in range(i, len(lines)):
         parts = lines[lineno].split()
         if not parts:
             continue
+        row_lines.append(lineno + 1)
         if len(parts) != n_channels:
             raise BvhFormatError(
                 f"{source}: line {lineno + 1}: motion frame {len(rows)} has {len(parts)} values, "
@@ -218,8 +250,10 @@ def _parse_motion(lines, motion_line, n_channels, source):
         try:
             rows.append([float(p) for p in parts])
         except ValueError:
+            column = next(k for k, p in enumerate(parts) if not _is_float(p))
             raise BvhFormatError(
-                f"{source}: line {lineno + 1}: motion frame {len(rows)} has a non-numeric value"
+                f"{source}: line {lineno + 1}: motion frame {len(rows)}, value {column + 1}: "
+                f"{parts[column][:20]!r} is not a number"
             ) from None
     if len(rows) != int(n_frames):
         raise BvhFormatError(
@@ -227,9 +261,22 @@ def _parse_motion(lines, motion_line, n_channels, source):
         )
     frames = np.asarray(rows, dtype=float).reshape(len(rows), n_channels)
     if not np.all(np.isfinite(frames)):
-        bad = int(np.argwhere(~np.isfinite(frames))[0, 0])
-        raise BvhFormatError(f"{source}: motion frame {bad} holds a non-finite value")
-    return frame_time, frames
+        bad, column = (int(k) for k in np.argwhere(~np.isfinite(frames))[0])
+        raise BvhFormatError(
+            f"{source}: line {row_lines[bad]}: motion frame {bad}, value {column + 1} is "
+            f"{frames[bad, column]} (not a finite number)"
+        )
+    contiguous = row_lines == list(range(row_lines[0], row_lines[0] + len(rows)))
+    first_line = row_lines[0] if contiguous else 0
+    return frame_time, frames, first_line
+
+
+def _is_float(token: str) -> bool:
+    try:
+        float(token)
+    except ValueError:
+        return False
+    return True
 
 
 def local_transforms(motion: BvhMotion) -> tuple[np.ndarray, np.ndarray]:

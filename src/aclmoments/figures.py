@@ -5,6 +5,7 @@ from __future__ import annotations
 import matplotlib
 
 matplotlib.use("Agg")
+import matplotlib.patches  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
@@ -396,17 +397,54 @@ def plot_fig3(
     return fig
 
 
+def mark_failed_gates(fig: plt.Figure, failed: list[str]) -> plt.Figure:
+    """Put a visible mark on a figure of a case with failed quality gates: a red frame round
+    the figure and a red banner naming the gates (results/tables/qc.md). No gates: unchanged."""
+    if not failed:
+        return fig
+    names = ", ".join(failed[:4]) + (f" and {len(failed) - 4} more" if len(failed) > 4 else "")
+    fig.patches.append(
+        matplotlib.patches.Rectangle(
+            (0.0, 0.0),
+            1.0,
+            1.0,
+            transform=fig.transFigure,
+            fill=False,
+            edgecolor="red",
+            linewidth=6,
+            zorder=1000,
+        )
+    )
+    fig.text(
+        0.5,
+        0.995,
+        f"QC FAILED: {names} (see qc.md)",
+        ha="center",
+        va="top",
+        color="white",
+        fontsize=10,
+        fontweight="bold",
+        zorder=1001,
+        bbox={"facecolor": "red", "edgecolor": "red", "boxstyle": "round,pad=0.3"},
+    )
+    return fig
+
+
 def plot_overview(
     kin: pd.DataFrame,
     grf: pd.DataFrame,
     sim: pd.DataFrame,
     ne: pd.DataFrame,
     *,
-    ic_time_s: float,
+    ic_time_s: float | None,
     side: str,
     case_id: str,
 ) -> plt.Figure:
-    """Kinematics, GRF and moments of the injured leg stacked on one time axis (after IC)."""
+    """Kinematics, GRF and moments of the injured leg stacked on one time axis (after IC).
+
+    Without an initial contact (none found) the axis is the file's time."""
+    no_contact = ic_time_s is None
+    ic_time_s = 0.0 if no_contact else ic_time_s
     fig, axes = plt.subplots(4, 1, figsize=(8, 10), sharex=True, constrained_layout=True)
     t_kin = kin["time_s"].to_numpy() - ic_time_s
     for k, (coord, _) in enumerate(cv.JOINT_HINGES[f"{side}_knee"]):
@@ -440,7 +478,9 @@ def plot_overview(
         ax.axvline(0.0, color="0.3", lw=0.8, ls="--")
         ax.axhline(0.0, color="0.6", lw=0.5)
         ax.legend(frameon=False, fontsize=7, loc="upper right")
-    axes[-1].set_xlabel("time after initial contact (s)")
+    axes[-1].set_xlabel(
+        "time (s); no initial contact found" if no_contact else "time after initial contact (s)"
+    )
     fig.suptitle(f"{case_id}: {side} leg, kinematics, GRF and moments")
     return fig
 
@@ -461,7 +501,10 @@ def plot_sim_vs_id(
     case_name: str,
 ) -> tuple[plt.Figure, plt.Figure]:
     """The paper's Fig. 2 (knee valgus and internal-rotation moments, simulation against
-    inverse dynamics) and the same for all six knee and ankle axes of ``side``."""
+    inverse dynamics) and the same for all six knee and ankle axes of ``side``. Without an
+    initial contact the time axis is the file's."""
+    no_contact = ic_time_s is None
+    ic_time_s = 0.0 if no_contact else ic_time_s
     t_sim = sim["time_s"].to_numpy() - ic_time_s
     curves = {
         "simulation (motor + damping)": (t_sim, sim),
@@ -481,7 +524,8 @@ def plot_sim_vs_id(
             "inverse dynamics (IC dashed)",
         )
         for ax in fig.axes:
-            ax.set_xlim(-0.08, min(0.4, float(t_sim[-1])))
+            if not no_contact:
+                ax.set_xlim(-0.08, min(0.4, float(t_sim[-1])))
         out.append(fig)
     return out[0], out[1]
 
@@ -507,6 +551,7 @@ def plot_input_quality(curves: dict[str, tuple[np.ndarray, pd.DataFrame]], side:
     )
     for ax in fig.axes:
         ax.set_xlim(-0.05, 0.3)
+    return fig
 
 
 def plot_grf_vs_measured(

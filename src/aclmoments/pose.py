@@ -48,6 +48,7 @@ import yaml
 
 from . import conventions as cv
 from .bvh import BvhMotion, forward_kinematics
+from .errors import InputError
 
 log = logging.getLogger(__name__)
 
@@ -90,7 +91,7 @@ REQUIRED_LANDMARKS = (
 GIMBAL_WARN_RAD = np.deg2rad(80.0)
 
 
-class PoseImportError(ValueError):
+class PoseImportError(InputError):
     """A pose file or preset that cannot be turned into model coordinates."""
 
 

@@ -36,6 +36,8 @@ def _describe_allowed(schema: dict) -> str:
         parts.append("one of " + ", ".join(map(str, schema["enum"])))
     if "pattern" in schema:
         parts.append(f"matching {schema['pattern']}")
+    if "maxLength" in schema:
+        parts.append(f"at most {schema['maxLength']} characters")
     for key, word in (
         ("minimum", ">="),
         ("exclusiveMinimum", ">"),
@@ -128,8 +130,18 @@ def load_cases(
             comment="#",
             skip_blank_lines=True,
         )
+    except pd.errors.EmptyDataError:
+        raise ConfigError(
+            f"{sheet_path}: the cases sheet has no header and no rows (empty, or only comments "
+            "and blank lines); see config/README.md for the columns"
+        ) from None
+    except UnicodeDecodeError:
+        raise ConfigError(
+            f"{sheet_path}: the cases sheet is not a text file (not UTF-8); save it as a "
+            "tab-separated text file"
+        ) from None
     except (OSError, pd.errors.ParserError) as exc:
-        raise ConfigError(f"{sheet_path}: cannot read the cases sheet ({exc})") from exc
+        raise ConfigError(f"{sheet_path}: cannot read the cases sheet ({exc})") from None
     raw.columns = [c.strip() for c in raw.columns]
     unknown = [c for c in raw.columns if c not in props]
     if unknown:
@@ -137,7 +149,10 @@ def load_cases(
     if "case_id" not in raw.columns:
         raise ConfigError(f"{sheet_path}: the column 'case_id' is required")
     if raw.empty:
-        raise ConfigError(f"{sheet_path}: the cases sheet has no rows")
+        raise ConfigError(
+            f"{sheet_path}: the cases sheet has no rows (empty, or only a header, comments and "
+            "blank lines); see config/README.md for the columns"
+        )
 
     presets = available_presets(tuple(preset_dirs))
     base_dir = Path(base_dir)

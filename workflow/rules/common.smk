@@ -141,6 +141,7 @@ def all_outputs(wildcards):
             f"results/figures/{case}/overview.png",
         ]
     outputs += [
+        "results/tables/qc.md",
         "results/tables/kinematics_summary.md",
         "results/tables/grf_quality.md",
         "results/tables/residuals.md",

@@ -10,6 +10,7 @@ rule case_figures:
         grf="results/{case}/grf.parquet",
         simulation="results/{case}/simulation.parquet",
         newton_euler="results/{case}/newton_euler.parquet",
+        qc="results/{case}/qc.parquet",
     output:
         angles_png=case_figure(
             "knee_ankle_angles",

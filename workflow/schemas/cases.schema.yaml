@@ -5,8 +5,10 @@ additionalProperties: false
 properties:
   case_id:
     type: string
-    description: Unique name of the case; letters, digits, '_' and '-'.
+    description: Unique name of the case; letters, digits, '_' and '-', at most 64 characters (it names files and directories).
     pattern: "^[A-Za-z0-9_-]+$"
+    minLength: 1
+    maxLength: 64
   pose_file:
     type: string
     description: Pose track, relative to the working directory (usually under data/raw/).

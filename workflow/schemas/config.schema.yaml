@@ -183,6 +183,16 @@ properties:
         description: A measured vertical force above this is contact (N); below it the load is zero.
         minimum: 0
         default: 20.0
+  qc:
+    type: object
+    description: Quality gates (results/tables/qc.md; the gates and their thresholds are in the README).
+    additionalProperties: false
+    default: {}
+    properties:
+      strict:
+        type: boolean
+        description: Stop the run at the first case with a failed physics gate (off - flag the case in qc.md and on its figures, and go on).
+        default: false
   newton_euler:
     type: object
     description: Inverse-dynamics cross-check.

@@ -19,32 +19,38 @@ grf, grf_meta = io.read_table(sm.input.grf)
 sim, _ = io.read_table(sm.input.simulation)
 ne, _ = io.read_table(sm.input.newton_euler)
 diagnostics = grf_meta["diagnostics"]
+qc_table, _ = io.read_table(sm.input.qc)
+failed = qc_table.loc[qc_table["status"] == "fail", "gate"].tolist()  # marked on every figure
 ic = diagnostics.get("ic_time_s")  # given in the cases sheet, or detected
 mj, _, cmap = engines.load_model(sm.input.model)
 q, _, _ = state_arrays(kin)
 time_s = kin["time_s"].to_numpy()
 
 
+def save(figure, *paths):
+    io.save_figure(figures.mark_failed_gates(figure, failed), *paths)
+
+
 fig = figures.plot_knee_ankle_angles(pose, kin, side=side, case_id=name, ic_time_s=ic)
-io.save_figure(fig, out.angles_png, out.angles_svg)
+save(fig, out.angles_png, out.angles_svg)
 times, labels = figures.figure_instants(time_s, case["ic_time_s"])
 sites = engines.sites_at(mj, cmap, time_s, q, times)
 fig = figures.plot_stick_figures(sites, times, labels, com, case_id=name, injured_side=side)
-io.save_figure(fig, out.stick_png, out.stick_svg)
+save(fig, out.stick_png, out.stick_svg)
 fig = figures.plot_grf(grf, case_id=name, injured_side=side, body_mass_kg=grf_meta["body_mass_kg"])
-io.save_figure(fig, out.grf_png, out.grf_svg)
+save(fig, out.grf_png, out.grf_svg)
 sole, feet, _ = sole_trajectories(mj, cmap, q)
 pos, rot = feet[side]
 sole_local = {p: rot[0].T @ (xyz[0] - pos[0]) for p, xyz in sole[side].items()}
 fig = figures.plot_cop_on_foot(grf, pos, rot, sole_local, case_id=name, injured_side=side)
-io.save_figure(fig, out.cop_png, out.cop_svg)
+save(fig, out.cop_png, out.cop_svg)
 fig, how = render.model_frames_figure(
     mj, cmap, kin, grf, diagnostics, case_id=name, injured_side=side
 )
 log.info("case %s: model frames drawn with %s", case["case_id"], how)
-io.save_figure(fig, out.frames_png)
+save(fig, out.frames_png)
 fig2, six = figures.plot_sim_vs_id(sim, ne, ic, side=side, case_name=name)
-io.save_figure(fig2, out.fig2_png, out.fig2_svg)
-io.save_figure(six, out.six_png, out.six_svg)
+save(fig2, out.fig2_png, out.fig2_svg)
+save(six, out.six_png, out.six_svg)
 fig = figures.plot_overview(kin, grf, sim, ne, ic_time_s=ic, side=side, case_id=name)
-io.save_figure(fig, out.overview_png, out.overview_svg)
+save(fig, out.overview_png, out.overview_svg)

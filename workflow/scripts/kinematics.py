@@ -5,14 +5,18 @@ from aclmoments import io, runlog
 from aclmoments.bvh import read_bvh
 from aclmoments.kinematics import case_kinematics
 from aclmoments.pose import import_bvh, load_preset, read_angle_csv
+from aclmoments.qc import check_bvh_values, check_import
 
 sm = snakemake  # noqa: F821
 log = runlog.configure(sm.log[0])
 case, code = sm.params.case, sm.params.code
 log.info("case %s: importing %s (%s)", case["case_id"], sm.input.pose, case["format"])
+gates = []  # import gates: a failed one stops the case here, before any output
 if case["format"] == "bvh":
+    motion = read_bvh(sm.input.pose)
+    gates = check_bvh_values(case, motion, source=sm.input.pose)
     track = import_bvh(
-        read_bvh(sm.input.pose),
+        motion,
         load_preset(case["skeleton_preset"], tuple(sm.params.preset_dirs)),
         metres_per_unit=float(case["metres_per_unit"]),
         up_axis=case["up_axis"],
@@ -22,6 +26,7 @@ if case["format"] == "bvh":
     )
 else:
     track = read_angle_csv(sm.input.pose, frame_rate_hz=case["frame_rate_hz"])
+track.quality["gates"] = check_import(case, track, source=sm.input.pose, before=gates)
 import_fields = ("format", "skeleton_preset", "metres_per_unit", "up_axis", "frame_rate_hz")
 io.write_table(
     track.data,
