@@ -167,12 +167,17 @@ def failed(rows: Iterable[dict]) -> list[dict]:
     return [r for r in rows if r["status"] == "fail"]
 
 
+#: Gates whose failure explains most others (a wrong unit or rate): reported first.
+FIRST_GATES = ("frame_rate", "standing_height")
+
+
 def raise_on_failure(rows: list[dict], source: str) -> None:
-    """Raise :class:`ImportGateError` with the first failed row's message."""
-    bad = failed(rows)
+    """Raise :class:`ImportGateError` with the message of the most telling failed row (a
+    frame-rate or height gate before the bounds it explains), naming the others."""
+    bad = sorted(failed(rows), key=lambda r: r["gate"] not in FIRST_GATES)
     if bad:
         first = bad[0]
-        more = f" ({len(bad) - 1} more failed gate(s) in the log)" if len(bad) > 1 else ""
+        more = f" (also failed: {', '.join(r['gate'] for r in bad[1:])})" if len(bad) > 1 else ""
         raise ImportGateError(
             f"case {first['case_id']}: {source}: gate {first['gate']}: {first['message']}{more}"
         )
@@ -534,11 +539,14 @@ def check_import(case: dict, track, *, source: str, before: list[dict] = ()) -> 
 
 
 def check_bvh_values(case: dict, motion: BvhMotion, *, source: str) -> list[dict]:
-    """:func:`bvh_value_gates`, raising :class:`ImportGateError` at a failed gate."""
+    """:func:`bvh_value_gates`, raising :class:`ImportGateError` at a channel beyond its bound
+    (the rows go on to :func:`check_import` as ``before``)."""
     first = 1 if case.get("drop_first_frame") else 0
     scale = float(case.get("metres_per_unit") or 1.0)
     rows = bvh_value_gates(case["case_id"], motion, scale, first)
-    raise_on_failure(rows, source)
+    # Values beyond the bounds stop the case here; a speed beyond its bound is reported after
+    # the import, with the height gate that may explain it (a wrong unit).
+    raise_on_failure([r for r in rows if r["gate"] != "point_speed"], source)
     return rows
 
 

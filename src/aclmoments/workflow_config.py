@@ -160,6 +160,13 @@ def load_cases(
     seen = set()
     for line, record in enumerate(raw.to_dict("records"), start=2):
         case = record.get("case_id", "").strip() or f"<row at line {line}>"
+        longest = props["case_id"].get("maxLength")
+        if longest and len(case) > longest:
+            raise ConfigError(
+                f"{sheet_path}: line {line}, column 'case_id': the case id {case[:24]!r}... has "
+                f"{len(case)} characters, at most {longest} are allowed (it names files and "
+                "directories)"
+            )
         row = {}
         for column, value in record.items():
             value = value.strip()

@@ -1,3 +1,4 @@
+import sys
 from pathlib import Path
 
 from aclmoments.fingerprint import script_fingerprint
@@ -17,7 +18,9 @@ try:
         preset_dirs=tuple(config["preset_dirs"]),
     )
 except ConfigError as exc:
-    raise WorkflowError(f"Invalid configuration: {exc}") from None
+    # One clean line and exit status 1: a WorkflowError would add a traceback line.
+    print(f"Invalid configuration: {exc}", file=sys.stderr)
+    sys.exit(1)
 
 SIMULATION = config["simulation"]
 #: The simulation keys of one case's run (the gain study's grid is not among them).
