@@ -12,6 +12,7 @@ import numpy as np
 import pandas as pd
 
 from . import conventions as cv
+from .errors import NoContactError
 
 KNEE_ANKLE = tuple(
     name
@@ -151,7 +152,11 @@ def sim_vs_id_rows(
     """Simulation (simulation.parquet) against inverse dynamics (newton_euler.parquet) for
     every knee and ankle coordinate: :func:`compare_curves` with labels ``sim`` and ``id``."""
     if ic_time_s is None:
-        raise ValueError(f"case {case_id}: no initial contact, so no comparison after IC")
+        raise NoContactError(
+            f"case {case_id}: no initial contact of the injured foot was found in the GRF "
+            "stage, so there is nothing to compare after it; give ic_time_s in the cases sheet, "
+            "or check metres_per_unit, the frame rate and the grf contact thresholds"
+        )
     return compare_curves(
         case_id,
         sim["time_s"].to_numpy() - ic_time_s,

@@ -11,3 +11,7 @@ from __future__ import annotations
 
 class InputError(ValueError):
     """A problem of the input; the message names the file and the line, frame or column."""
+
+
+class NoContactError(InputError):
+    """No initial contact of the injured foot: the stages after the GRF cannot run."""

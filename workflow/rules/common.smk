@@ -5,7 +5,6 @@ from aclmoments.fingerprint import script_fingerprint
 from aclmoments.kinematics import used_smoothing_config
 from aclmoments.pose import available_presets
 from aclmoments.workflow_config import ConfigError, load_cases, validate_config
-from snakemake.exceptions import WorkflowError
 
 SCHEMAS = Path(workflow.basedir) / "workflow" / "schemas"
 SCRIPTS = Path(workflow.basedir) / "workflow" / "scripts"
