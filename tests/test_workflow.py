@@ -168,7 +168,7 @@ def test_simulation_gain_plans_only_that_stage_and_what_depends_on_it(built):
         jobs = planned_jobs(built)
     assert jobs["simulate"] == len(CASE_IDS), jobs
     assert not set(jobs) & {"kinematics", "dynamics"}, jobs
-    downstream = {"case_figures", "tables", "fig3"}
+    downstream = {"case_figures", "tables", "fig3", "qc_case", "qc_table"}
     assert set(jobs) <= {"simulate", "accuracy_table", "input_quality", "all"} | downstream
 
 
@@ -252,3 +252,63 @@ def test_report_builds(built):
     run([*SNAKEMAKE, "--report", "results/report.html"], built)
     html = (built / "results" / "report.html").read_text(errors="replace")
     assert "knee_ankle_angles.png" in html and "kinematics_summary.csv" in html
+
+
+def test_wrong_frame_time_is_carried_through_with_a_failed_gate_and_strict_stops(tmp_path):
+    """The sample file's Frame Time doubled (60 Hz read for 120 Hz data): the run finishes,
+    qc.md fails the case on its flight COM acceleration and the figures carry the mark; with
+    qc.strict the run stops at that gate."""
+    repo = copy_repo(tmp_path / "repo")
+    sheet = repo / "config" / "cases.tsv"
+    header, sample = sheet.read_text().splitlines()[:2]
+    row = sample.split("\t")
+    row[header.split("\t").index("frame_rate_hz")] = ""
+    sheet.write_text("\n".join([header, "\t".join(row)]) + "\n")
+    bvh = repo / "data" / "raw" / "cmu_127_13" / "cmu_127_13_run_sidestep_left.bvh"
+    text = bvh.read_text()
+    assert "Frame Time: 0.008333" in text
+    bvh.write_text(text.replace("Frame Time: 0.008333", "Frame Time: 0.016667", 1))
+    targets = ["results/tables/qc.md", "results/figures/cmu_127_13/overview.png"]
+    run([*SNAKEMAKE, "--cores", "2", *targets], repo)
+    qc_md = (repo / "results" / "tables" / "qc.md").read_text()
+    assert "| cmu_127_13 | FAIL | flight_com_acceleration" in qc_md
+    table, _ = read_table(repo / "results" / "tables" / "qc.parquet")
+    row = table[table["gate"] == "flight_com_acceleration"].iloc[0]
+    assert row["status"] == "fail" and -3.0 < row["value"] < -1.5
+    config = repo / "config" / "config.yaml"
+    config.write_text(config.read_text().replace("strict: false", "strict: true", 1))
+    proc = run([*SNAKEMAKE, "--cores", "2", *targets], repo, check=False)
+    assert proc.returncode != 0
+    message = proc.stdout + proc.stderr
+    assert "gate flight_com_acceleration failed" in message
+    assert "Traceback" not in message
+
+
+def test_bad_input_is_one_line_without_traceback(tmp_path):
+    repo = copy_repo(tmp_path / "repo")
+    sheet = repo / "config" / "cases.tsv"
+    header, sample = sheet.read_text().splitlines()[:2]
+    row = sample.split("\t")
+    row[header.split("\t").index("frame_rate_hz")] = "60"
+    sheet.write_text("\n".join([header, "\t".join(row)]) + "\n")
+    proc = run([*SNAKEMAKE, "--cores", "2", "results/cmu_127_13/pose.parquet"], repo, check=False)
+    assert proc.returncode != 0
+    message = proc.stdout + proc.stderr
+    assert (
+        "case cmu_127_13: data/raw/cmu_127_13/cmu_127_13_run_sidestep_left.bvh: gate "
+        "frame_rate" in message
+    )
+    assert "Traceback" not in message
+    assert not (repo / "results" / "cmu_127_13" / "pose.parquet").exists()
+
+
+@pytest.mark.parametrize("content", ["", "# a comment only\n\n", None])
+def test_empty_sheet_is_one_clean_line(tmp_path, content):
+    repo = copy_repo(tmp_path / "repo")
+    sheet = repo / "config" / "cases.tsv"
+    sheet.write_text(sheet.read_text().splitlines()[0] + "\n" if content is None else content)
+    proc = run([*SNAKEMAKE, "-n", "--cores", "2"], repo, check=False)
+    assert proc.returncode != 0
+    message = proc.stdout + proc.stderr
+    assert "Invalid configuration: config/cases.tsv: the cases sheet has no" in message
+    assert "Traceback" not in message and 'File "' not in message

@@ -260,8 +260,11 @@ def bvh_value_gates(
                     message=f"largest |{kind}| {worst:.4g} {unit}",
                 )
             )
-    pos, _ = forward_kinematics(motion)
-    rows.append(_speed_gate(case_id, motion, pos * metres_per_unit, first_frame))
+    if failed(rows):  # speeds of values beyond the bounds say nothing more
+        return rows
+    with np.errstate(all="ignore"):
+        pos, _ = forward_kinematics(motion)
+        rows.append(_speed_gate(case_id, motion, pos * metres_per_unit, first_frame))
     return rows
 
 
