@@ -419,3 +419,22 @@ def test_overview_without_initial_contact_draws():
     fig = figures.plot_overview(kin, grf, sim, sim, ic_time_s=None, side="right", case_id="c")
     assert "no initial contact" in fig.axes[-1].get_xlabel()
     plt.close(fig)
+
+
+def test_csv_rate_against_the_sheet(tmp_path):
+    from aclmoments.pose import coordinate_columns, read_angle_csv
+
+    table = pd.DataFrame({"time_s": np.arange(20) / 100.0})
+    for col in coordinate_columns():
+        table[col] = 0.0
+    table["pelvis_z_m"] = 0.9
+    path = tmp_path / "angles.csv"
+    table.to_csv(path, index=False)
+    case = {"case_id": "c", "height_m": 1.8, "frame_rate_hz": 50.0}
+    track = read_angle_csv(path, frame_rate_hz=50.0)
+    with pytest.raises(qc.ImportGateError, match="gate frame_rate"):
+        qc.check_import(case, track, source=str(path))
+    track = read_angle_csv(path, frame_rate_hz=100.0)
+    rows = by_gate(qc.check_import({**case, "frame_rate_hz": 100.0}, track, source=str(path)))
+    assert rows["frame_rate"]["status"] == "pass"
+    assert rows["standing_height"]["status"] == "not available"

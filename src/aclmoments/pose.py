@@ -704,6 +704,8 @@ def read_angle_csv(path: str | Path, frame_rate_hz: float | None = None) -> Pose
             f"{path}: rows {(bad_rows + 2).tolist()[:10]} (file lines) hold empty or "
             "non-numeric values"
         )
+    file_steps = np.diff(time)
+    file_step = float(np.median(file_steps)) if len(time) > 1 and np.all(file_steps > 0) else None
     if frame_rate_hz:
         time = np.arange(len(time)) / frame_rate_hz
     step = np.diff(time)
@@ -718,5 +720,9 @@ def read_angle_csv(path: str | Path, frame_rate_hz: float | None = None) -> Pose
     for col in coordinate_columns():
         values = frame[col].to_numpy()
         out[col] = np.unwrap(values) if col.endswith("_rad") else values
-    quality = {"frame_time_s": float(np.median(step)), "n_frames": len(time)}
+    quality = {
+        "frame_time_s": float(np.median(step)),
+        "source_frame_time_s": file_step,  # the file's own time step, for the frame-rate gate
+        "n_frames": len(time),
+    }
     return PoseTrack(data=out, skeleton={}, quality=quality)
