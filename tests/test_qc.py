@@ -438,3 +438,14 @@ def test_csv_rate_against_the_sheet(tmp_path):
     rows = by_gate(qc.check_import({**case, "frame_rate_hz": 100.0}, track, source=str(path)))
     assert rows["frame_rate"]["status"] == "pass"
     assert rows["standing_height"]["status"] == "not available"
+
+
+def test_ic_time_beyond_the_track_is_refused_with_the_sheet(tmp_path):
+    (tmp_path / "p.bvh").write_text(SAMPLE.read_text())
+    header = "case_id\tpose_file\tformat\tskeleton_preset\tmetres_per_unit\tframe_rate_hz"
+    header += "\tdrop_first_frame\tbody_mass_kg\theight_m\tsex\tinjured_side\tic_time_s"
+    row = "c1\tp.bvh\tbvh\tcmu\t0.0564444\t120\ttrue\t70\t1.75\tmale\tright\t"
+    with pytest.raises(ConfigError, match=r"case 'c1', column 'ic_time_s': 9.5 s lies outside"):
+        load_cases(write_sheet(tmp_path, f"{header}\n{row}9.5\n"), SCHEMA, base_dir=tmp_path)
+    cases = load_cases(write_sheet(tmp_path, f"{header}\n{row}0.36\n"), SCHEMA, base_dir=tmp_path)
+    assert cases.loc["c1", "ic_time_s"] == 0.36

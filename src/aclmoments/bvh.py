@@ -93,6 +93,29 @@ def read_bvh(path: str | Path) -> BvhMotion:
     return parse_bvh(text, source=str(path))
 
 
+def bvh_header_timing(path: str | Path) -> tuple[int, float] | None:
+    """``(Frames, Frame Time)`` from a BVH file's MOTION header, reading no motion lines;
+    None when the file has no readable header (the import reports why)."""
+    frames = frame_time = None
+    try:
+        with open(path, encoding="latin-1") as fh:
+            in_motion = False
+            for line in fh:
+                word = line.strip().lower()
+                if word == "motion":
+                    in_motion = True
+                elif in_motion and word.startswith("frames:"):
+                    frames = int(float(word.split(":", 1)[1]))
+                elif in_motion and word.startswith("frame time:"):
+                    frame_time = float(word.split(":", 1)[1])
+                    break
+    except (OSError, ValueError):
+        return None
+    if frames is None or frame_time is None or frames < 1 or not frame_time > 0:
+        return None
+    return frames, frame_time
+
+
 def _looks_binary(raw: bytes) -> bool:
     """NUL bytes, or more than 5 % control bytes other than white space, in the first 8 kB."""
     head = raw[:8192]

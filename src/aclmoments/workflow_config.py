@@ -15,6 +15,7 @@ import jsonschema
 import pandas as pd
 import yaml
 
+from .bvh import bvh_header_timing
 from .pose import available_presets
 
 TRUE_WORDS = {"true", "yes", "1", "y"}
@@ -220,9 +221,30 @@ def _check_case(row: dict, sheet_path: Path, base_dir: Path, presets: dict) -> N
             f"{where}, column 'skeleton_preset': {row.get('skeleton_preset')!r} is not a known "
             f"preset; allowed: {', '.join(sorted(presets))}"
         )
+    if row["format"] == "bvh":
+        _check_times_in_track(row, where, pose)
     start, end = row.get("window_start_s"), row.get("window_end_s")
     if start is not None and end is not None and not start < end:
         raise ConfigError(
             f"{where}, columns 'window_start_s'/'window_end_s': the start ({start}) must come "
             f"before the end ({end})"
         )
+
+
+def _check_times_in_track(row: dict, where: str, pose: Path) -> None:
+    """The sheet's times of a BVH case inside its track (frame k at k / rate), from the file's
+    header; a file without a readable header is left to the import, which names the problem."""
+    timing = bvh_header_timing(pose)
+    if timing is None:
+        return
+    frames, frame_time = timing
+    dt = 1.0 / row["frame_rate_hz"] if row.get("frame_rate_hz") else frame_time
+    t0 = dt if row.get("drop_first_frame") else 0.0
+    t1 = (frames - 1) * dt
+    for column in ("ic_time_s", "contact_end_s", "window_start_s", "window_end_s"):
+        value = row.get(column)
+        if value is not None and not t0 - 1e-9 <= value <= t1 + 1e-9:
+            raise ConfigError(
+                f"{where}, column {column!r}: {value:g} s lies outside the track, which spans "
+                f"{t0:g} to {t1:g} s ({frames} frames at {1.0 / dt:g} Hz in {str(pose)!r})"
+            )
