@@ -265,9 +265,11 @@ def test_wrong_frame_time_is_carried_through_with_a_failed_gate_and_strict_stops
     row[header.split("\t").index("frame_rate_hz")] = ""
     sheet.write_text("\n".join([header, "\t".join(row)]) + "\n")
     bvh = repo / "data" / "raw" / "cmu_127_13" / "cmu_127_13_run_sidestep_left.bvh"
-    text = bvh.read_text()
-    assert "Frame Time: 0.008333" in text
-    bvh.write_text(text.replace("Frame Time: 0.008333", "Frame Time: 0.016667", 1))
+    lines = bvh.read_text().splitlines()
+    k = next(i for i, line in enumerate(lines) if line.startswith("Frame Time:"))
+    assert float(lines[k].split(":")[1]) == pytest.approx(1 / 120, rel=1e-4)
+    lines[k] = "Frame Time: 0.0166667"
+    bvh.write_text("\n".join(lines) + "\n")
     targets = ["results/tables/qc.md", "results/figures/cmu_127_13/overview.png"]
     run([*SNAKEMAKE, "--cores", "2", *targets], repo)
     qc_md = (repo / "results" / "tables" / "qc.md").read_text()

@@ -38,6 +38,12 @@ set-resources:
   simulate:
     mem_mb: 1500
     runtime: 15
+  qc_case:
+    mem_mb: 1000
+    runtime: 10
+  qc_table:
+    mem_mb: 1000
+    runtime: 10
   case_figures:
     mem_mb: 2000
     runtime: 15
@@ -73,6 +79,7 @@ groups:
   kinematics: case
   dynamics: case
   simulate: case
+  qc_case: case
   case_figures: case
 # Cases per cluster job: raise it to pack several cases into one job (e.g. 10 for 1,000 cases).
 group-components:
