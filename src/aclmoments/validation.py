@@ -71,7 +71,8 @@ def grf_metrics(grf: pd.DataFrame, truth: pd.DataFrame, side: str, mass_kg: floa
         "truth_peak_vertical_grf_N": peak_truth,
         "peak_vertical_grf_N": peak_est,
         "peak_vertical_grf_error_percent": 100.0 * (peak_est - peak_truth) / peak_truth,
-        "vertical_grf_rms_error_BW": float(np.sqrt(np.mean((fz_est - fz_truth)[stance] ** 2))) / bw,
+        "vertical_grf_rms_error_BW": float(np.sqrt(np.mean((fz_est - fz_truth)[stance] ** 2)))
+        / bw,
         "cop_rms_error_mm": 1000.0 * float(np.sqrt(np.mean(err**2))) if err.size else np.nan,
     }
 

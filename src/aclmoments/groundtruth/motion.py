@@ -379,10 +379,9 @@ class _Solver:
         for name, prof in self.profiles.items():
             k = names.index(name)
             self.design_q[:, k], self.design_v[:, k], self.design_a[:, k] = prof(tau)
-        self.nominal_root = (
-            np.stack([self.design_q[:, names.index(c)] for c in ROOT[3:]], axis=1),
-            np.stack([self.design_v[:, names.index(c)] for c in ROOT[3:]], axis=1),
-        )
+        self.nominal_root = np.stack(
+            [self.design_q[:, names.index(c)] for c in ROOT[3:]], axis=1
+        ), np.stack([self.design_v[:, names.index(c)] for c in ROOT[3:]], axis=1)
         self.sole = body.sole_frame[self.side]
         self.rot_des = cv.elementary_rotation("z", targets.foot_yaw_rad)
         self.mass = body.mass_kg

@@ -61,7 +61,9 @@ def write_truth(truth: Truth, out_dir: str | Path) -> dict:
     return summary
 
 
-def pose_case(truth: Truth, quality: Quality, seed: int, out_dir: str | Path, case_id: str) -> dict:
+def pose_case(
+    truth: Truth, quality: Quality, seed: int, out_dir: str | Path, case_id: str
+) -> dict:
     """Write ``<case_id>.bvh`` of ``quality`` (draw ``seed``) into ``out_dir``; returns the
     case's row of the cases sheet (pose file path relative to ``out_dir``'s parent's parent,
     as written by the caller) and the draw's record under ``"draw"``."""
