@@ -48,6 +48,7 @@ import yaml
 
 from . import conventions as cv
 from .bvh import BvhMotion, forward_kinematics
+from .errors import InputError
 
 log = logging.getLogger(__name__)
 
@@ -90,7 +91,7 @@ REQUIRED_LANDMARKS = (
 GIMBAL_WARN_RAD = np.deg2rad(80.0)
 
 
-class PoseImportError(ValueError):
+class PoseImportError(InputError):
     """A pose file or preset that cannot be turned into model coordinates."""
 
 
@@ -703,6 +704,8 @@ def read_angle_csv(path: str | Path, frame_rate_hz: float | None = None) -> Pose
             f"{path}: rows {(bad_rows + 2).tolist()[:10]} (file lines) hold empty or "
             "non-numeric values"
         )
+    file_steps = np.diff(time)
+    file_step = float(np.median(file_steps)) if len(time) > 1 and np.all(file_steps > 0) else None
     if frame_rate_hz:
         time = np.arange(len(time)) / frame_rate_hz
     step = np.diff(time)
@@ -717,5 +720,9 @@ def read_angle_csv(path: str | Path, frame_rate_hz: float | None = None) -> Pose
     for col in coordinate_columns():
         values = frame[col].to_numpy()
         out[col] = np.unwrap(values) if col.endswith("_rad") else values
-    quality = {"frame_time_s": float(np.median(step)), "n_frames": len(time)}
+    quality = {
+        "frame_time_s": float(np.median(step)),
+        "source_frame_time_s": file_step,  # the file's own time step, for the frame-rate gate
+        "n_frames": len(time),
+    }
     return PoseTrack(data=out, skeleton={}, quality=quality)

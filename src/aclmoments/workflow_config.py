@@ -15,6 +15,7 @@ import jsonschema
 import pandas as pd
 import yaml
 
+from .bvh import bvh_header_timing
 from .pose import available_presets
 
 TRUE_WORDS = {"true", "yes", "1", "y"}
@@ -36,6 +37,8 @@ def _describe_allowed(schema: dict) -> str:
         parts.append("one of " + ", ".join(map(str, schema["enum"])))
     if "pattern" in schema:
         parts.append(f"matching {schema['pattern']}")
+    if "maxLength" in schema:
+        parts.append(f"at most {schema['maxLength']} characters")
     for key, word in (
         ("minimum", ">="),
         ("exclusiveMinimum", ">"),
@@ -128,8 +131,18 @@ def load_cases(
             comment="#",
             skip_blank_lines=True,
         )
+    except pd.errors.EmptyDataError:
+        raise ConfigError(
+            f"{sheet_path}: the cases sheet has no header and no rows (empty, or only comments "
+            "and blank lines); see config/README.md for the columns"
+        ) from None
+    except UnicodeDecodeError:
+        raise ConfigError(
+            f"{sheet_path}: the cases sheet is not a text file (not UTF-8); save it as a "
+            "tab-separated text file"
+        ) from None
     except (OSError, pd.errors.ParserError) as exc:
-        raise ConfigError(f"{sheet_path}: cannot read the cases sheet ({exc})") from exc
+        raise ConfigError(f"{sheet_path}: cannot read the cases sheet ({exc})") from None
     raw.columns = [c.strip() for c in raw.columns]
     unknown = [c for c in raw.columns if c not in props]
     if unknown:
@@ -137,7 +150,10 @@ def load_cases(
     if "case_id" not in raw.columns:
         raise ConfigError(f"{sheet_path}: the column 'case_id' is required")
     if raw.empty:
-        raise ConfigError(f"{sheet_path}: the cases sheet has no rows")
+        raise ConfigError(
+            f"{sheet_path}: the cases sheet has no rows (empty, or only a header, comments and "
+            "blank lines); see config/README.md for the columns"
+        )
 
     presets = available_presets(tuple(preset_dirs))
     base_dir = Path(base_dir)
@@ -145,6 +161,13 @@ def load_cases(
     seen = set()
     for line, record in enumerate(raw.to_dict("records"), start=2):
         case = record.get("case_id", "").strip() or f"<row at line {line}>"
+        longest = props["case_id"].get("maxLength")
+        if longest and len(case) > longest:
+            raise ConfigError(
+                f"{sheet_path}: line {line}, column 'case_id': the case id {case[:24]!r}... has "
+                f"{len(case)} characters, at most {longest} are allowed (it names files and "
+                "directories)"
+            )
         row = {}
         for column, value in record.items():
             value = value.strip()
@@ -198,9 +221,30 @@ def _check_case(row: dict, sheet_path: Path, base_dir: Path, presets: dict) -> N
             f"{where}, column 'skeleton_preset': {row.get('skeleton_preset')!r} is not a known "
             f"preset; allowed: {', '.join(sorted(presets))}"
         )
+    if row["format"] == "bvh":
+        _check_times_in_track(row, where, pose)
     start, end = row.get("window_start_s"), row.get("window_end_s")
     if start is not None and end is not None and not start < end:
         raise ConfigError(
             f"{where}, columns 'window_start_s'/'window_end_s': the start ({start}) must come "
             f"before the end ({end})"
         )
+
+
+def _check_times_in_track(row: dict, where: str, pose: Path) -> None:
+    """The sheet's times of a BVH case inside its track (frame k at k / rate), from the file's
+    header; a file without a readable header is left to the import, which names the problem."""
+    timing = bvh_header_timing(pose)
+    if timing is None:
+        return
+    frames, frame_time = timing
+    dt = 1.0 / row["frame_rate_hz"] if row.get("frame_rate_hz") else frame_time
+    t0 = dt if row.get("drop_first_frame") else 0.0
+    t1 = (frames - 1) * dt
+    for column in ("ic_time_s", "contact_end_s", "window_start_s", "window_end_s"):
+        value = row.get(column)
+        if value is not None and not t0 - 1e-9 <= value <= t1 + 1e-9:
+            raise ConfigError(
+                f"{where}, column {column!r}: {value:g} s lies outside the track, which spans "
+                f"{t0:g} to {t1:g} s ({frames} frames at {1.0 / dt:g} Hz in {str(pose)!r})"
+            )

@@ -1,3 +1,4 @@
+import sys
 from pathlib import Path
 
 import pandas as pd
@@ -6,7 +7,6 @@ from aclmoments.groundtruth.draws import validation_cases
 from aclmoments.kinematics import used_smoothing_config
 from aclmoments.pose import available_presets
 from aclmoments.workflow_config import ConfigError, load_cases, validate_config
-from snakemake.exceptions import WorkflowError
 
 SCHEMAS = Path(workflow.basedir) / "workflow" / "schemas"
 SCRIPTS = Path(workflow.basedir) / "workflow" / "scripts"
@@ -19,7 +19,9 @@ try:
         preset_dirs=tuple(config["preset_dirs"]),
     )
 except ConfigError as exc:
-    raise WorkflowError(f"Invalid configuration: {exc}") from None
+    # One clean line and exit status 1: a WorkflowError would add a traceback line.
+    print(f"Invalid configuration: {exc}", file=sys.stderr)
+    sys.exit(1)
 
 # The validation draws (snakemake --cores 2 validation): cases of their own, never part of the
 # default run; their rows are known from the designs without solving them.
@@ -151,6 +153,7 @@ def all_outputs(wildcards):
             f"results/figures/{case}/overview.png",
         ]
     outputs += [
+        "results/tables/qc.md",
         "results/tables/kinematics_summary.md",
         "results/tables/grf_quality.md",
         "results/tables/residuals.md",
