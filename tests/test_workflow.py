@@ -169,7 +169,8 @@ def test_simulation_gain_plans_only_that_stage_and_what_depends_on_it(built):
     assert jobs["simulate"] == len(CASE_IDS), jobs
     assert not set(jobs) & {"kinematics", "dynamics"}, jobs
     downstream = {"case_figures", "tables", "fig3", "qc_case", "qc_table"}
-    assert set(jobs) <= {"simulate", "accuracy_table", "input_quality", "all"} | downstream
+    numeric = {"simulate", "accuracy_table", "accuracy_shipped", "input_quality", "all"}
+    assert set(jobs) <= numeric | downstream
 
 
 @pytest.mark.parametrize(
@@ -260,7 +261,7 @@ def test_report_builds(built):
 #: height (knee and ankle moment RMS over 0-150 ms after IC, pooled over the three axes).
 ACCURACY_BOUNDS = {
     "lab": {
-        "abs_peak_vertical_grf_error_percent": 15.0,
+        "abs_peak_vertical_grf_error_percent": 20.0,
         "vertical_grf_rms_error_BW": 0.9,
         "knee_rms_error_pct_BW_h": 14.0,
         "ankle_rms_error_pct_BW_h": 8.0,

@@ -167,3 +167,23 @@ def all_outputs(wildcards):
         outputs.append("results/tables/accuracy_shipped.md")
         outputs += [f"results/figures/input_quality_{g}.png" for g in TRUTH_GROUPS]
     return outputs
+
+
+def shipped_draws():
+    """The sheet's ground-truth cases as draws: design (the truth's folder) and quality (from
+    the groundtruth section's case list, else lab above 100 Hz and video below)."""
+    spec = {c["case_id"]: c for c in config["groundtruth"]["cases"]}
+    out = []
+    for c in TRUTH_CASES:
+        given = spec.get(c, {})
+        rate = _plain(CASES.loc[c, "frame_rate_hz"]) or 0.0
+        out.append(
+            {
+                **case_fields(c, ("injured_side", "body_mass_kg", "height_m")),
+                "design": Path(CASES.loc[c, "truth_file"]).parent.name,
+                "quality": given.get("quality", "lab" if rate >= 100 else "video"),
+                "draw": given.get("draw", 0),
+                "seed": given.get("draw", 0),
+            }
+        )
+    return out

@@ -4,7 +4,8 @@ VALIDATION_DESIGNS = sorted(set(VALIDATION["designs"]))
 
 rule validation:
     """Accuracy over many draws per truth design and input quality: the mean (bias) and SD
-    (spread) of every error. Not part of the default target: snakemake --cores 2 validation."""
+    (spread) of every error. Not part of the default target: snakemake --cores 2 validation.
+    """
     input:
         "results/tables/accuracy.md",
 
@@ -45,10 +46,14 @@ rule validation_table:
     per design, quality and metric (accuracy)."""
     input:
         grf=per_case("results/{case}/grf.parquet", VALIDATION_CASES.index),
-        newton_euler=per_case("results/{case}/newton_euler.parquet", VALIDATION_CASES.index),
+        newton_euler=per_case(
+            "results/{case}/newton_euler.parquet", VALIDATION_CASES.index
+        ),
         simulation=per_case("results/{case}/simulation.parquet", VALIDATION_CASES.index),
         kinematics=per_case("results/{case}/kinematics.parquet", VALIDATION_CASES.index),
-        truth=[f"results/validation/{d}/truth.parquet" for d in VALIDATION_CASES["design"]],
+        truth=[
+            f"results/validation/{d}/truth.parquet" for d in VALIDATION_CASES["design"]
+        ],
     output:
         draws="results/tables/accuracy_draws.parquet",
         draws_csv="results/tables/accuracy_draws.csv",
@@ -69,34 +74,23 @@ rule validation_table:
     params:
         code=code("validation_table.py"),
         draws=[
-            {k: _plain(VALIDATION_CASES.loc[c, k]) for k in (
-                "case_id", "design", "quality", "draw", "seed", "injured_side",
-                "body_mass_kg", "height_m",
-            )}
+            {
+                k: _plain(VALIDATION_CASES.loc[c, k])
+                for k in (
+                    "case_id",
+                    "design",
+                    "quality",
+                    "draw",
+                    "seed",
+                    "injured_side",
+                    "body_mass_kg",
+                    "height_m",
+                )
+            }
             for c in VALIDATION_CASES.index
         ],
     script:
         "../scripts/validation_table.py"
-
-
-def shipped_draws():
-    """The sheet's ground-truth cases as draws: design (the truth's folder) and quality (from
-    the groundtruth section's case list, else lab above 100 Hz and video below)."""
-    spec = {c["case_id"]: c for c in config["groundtruth"]["cases"]}
-    out = []
-    for c in TRUTH_CASES:
-        given = spec.get(c, {})
-        rate = _plain(CASES.loc[c, "frame_rate_hz"]) or 0.0
-        out.append(
-            {
-                **case_fields(c, ("injured_side", "body_mass_kg", "height_m")),
-                "design": Path(CASES.loc[c, "truth_file"]).parent.name,
-                "quality": given.get("quality", "lab" if rate >= 100 else "video"),
-                "draw": given.get("draw", 0),
-                "seed": given.get("draw", 0),
-            }
-        )
-    return out
 
 
 rule accuracy_shipped:
