@@ -85,7 +85,7 @@ def test_good_sheet_loads_with_defaults(tmp_path):
         (
             {"skeleton_preset": "vicon"},
             "skeleton_preset",
-            "allowed: aclmoments, cmu, cmu_hipknee, mixamo, poser",
+            "allowed: auto, aclmoments, cmu, cmu_hipknee, mixamo, poser",
         ),
         ({"pose_file": "missing.bvh"}, "pose_file", "no such file"),
         ({"pose_file": "."}, "pose_file", "no such file"),
@@ -153,3 +153,57 @@ def test_bad_config_is_refused(path, value, words):
     with pytest.raises(ConfigError) as err:
         validate_config(config, SCHEMAS / "config.schema.yaml")
     assert words in str(err.value)
+
+
+def test_auto_preset_is_accepted(tmp_path):
+    cases = load(tmp_path, [{**GOOD, "skeleton_preset": "auto"}, {**GOOD, "case_id": "c2"}])
+    assert cases.loc["c1", "skeleton_preset"] == "auto"
+
+
+OPENSIM_HEADER = [*HEADER, "model_file", "force_file", "external_loads_file"]
+OPENSIM = {
+    **GOOD,
+    "format": "opensim",
+    "skeleton_preset": "",
+    "body_mass_kg": "",
+    "model_file": "model.osim",
+}
+
+
+def test_opensim_case_with_its_files_loads(tmp_path):
+    for name in ("model.osim", "grf.mot", "grf.xml"):
+        (tmp_path / name).write_text("x")
+    row = {**OPENSIM, "force_file": "grf.mot", "external_loads_file": "grf.xml"}
+    cases = load(tmp_path, [row], header=OPENSIM_HEADER)
+    assert cases.loc["c1", "model_file"] == "model.osim"
+    assert cases.loc["c1", "body_mass_kg"] != cases.loc["c1", "body_mass_kg"]  # empty: NaN
+
+
+@pytest.mark.parametrize(
+    "change, column",
+    [
+        ({}, "model_file"),
+        ({"model_file": "here.osim", "force_file": "grf.mot"}, "force_file"),
+        ({"model_file": "here.osim", "external_loads_file": "grf.xml"}, "external_loads_file"),
+    ],
+)
+def test_missing_input_file_names_case_column_and_file(tmp_path, change, column):
+    (tmp_path / "here.osim").write_text("x")
+    row = {**OPENSIM, **change}
+    with pytest.raises(ConfigError) as err:
+        load(tmp_path, [row], header=OPENSIM_HEADER)
+    message = str(err.value)
+    assert f"case 'c1', column {column!r}: no such file" in message
+    assert str(tmp_path / row[column]) in message
+
+
+def test_missing_reference_moments_file_is_refused(tmp_path):
+    row = {**GOOD, "reference_moments_file": "id.sto"}
+    with pytest.raises(ConfigError, match="column 'reference_moments_file': no such file"):
+        load(tmp_path, [row], header=[*HEADER, "reference_moments_file"])
+
+
+def test_opensim_case_needs_a_model_file_column(tmp_path):
+    row = {k: v for k, v in OPENSIM.items() if k != "model_file"}
+    with pytest.raises(ConfigError, match="model_file"):
+        load(tmp_path, [row])

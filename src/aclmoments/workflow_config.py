@@ -15,7 +15,7 @@ import jsonschema
 import pandas as pd
 import yaml
 
-from .pose import available_presets
+from .pose import AUTO_PRESET, available_presets
 
 TRUE_WORDS = {"true", "yes", "1", "y"}
 FALSE_WORDS = {"false", "no", "0", "n"}
@@ -112,7 +112,9 @@ def load_cases(
 
     Empty cells take the schema default (or stay missing, as NaN, for optional columns without
     one). Checks beyond the schema: unique case ids, a readable pose file, a known skeleton
-    preset for BVH cases, and a window with its start before its end.
+    preset (or ``auto``) for BVH cases, the model file of an OpenSim case, the force,
+    external-loads and reference-moment files where given, and a window with its start before
+    its end.
     """
     from snakemake.utils import validate
 
@@ -193,11 +195,20 @@ def _check_case(row: dict, sheet_path: Path, base_dir: Path, presets: dict) -> N
         raise ConfigError(
             f"{where}, column 'pose_file': cannot read {str(pose)!r} ({exc.strerror})"
         ) from None
-    if row["format"] == "bvh" and row.get("skeleton_preset") not in presets:
+    preset = row.get("skeleton_preset")
+    if row["format"] == "bvh" and preset != AUTO_PRESET and preset not in presets:
         raise ConfigError(
-            f"{where}, column 'skeleton_preset': {row.get('skeleton_preset')!r} is not a known "
-            f"preset; allowed: {', '.join(sorted(presets))}"
+            f"{where}, column 'skeleton_preset': {preset!r} is not a known "
+            f"preset; allowed: {AUTO_PRESET}, {', '.join(sorted(presets))}"
         )
+    files = ["model_file"] if row["format"] == "opensim" else []
+    files += ["force_file", "external_loads_file", "reference_moments_file"]
+    for column in files:
+        if row.get(column) is None:
+            continue
+        path = base_dir / row[column]
+        if not path.is_file():
+            raise ConfigError(f"{where}, column {column!r}: no such file {str(path)!r}")
     start, end = row.get("window_start_s"), row.get("window_end_s")
     if start is not None and end is not None and not start < end:
         raise ConfigError(
