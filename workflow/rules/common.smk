@@ -2,7 +2,7 @@ from pathlib import Path
 
 from aclmoments.fingerprint import script_fingerprint
 from aclmoments.kinematics import used_smoothing_config
-from aclmoments.pose import available_presets
+from aclmoments.pose import AUTO_PRESET, available_presets
 from aclmoments.workflow_config import ConfigError, load_cases, validate_config
 from snakemake.exceptions import WorkflowError
 
@@ -73,11 +73,56 @@ def pose_file(wildcards):
 
 
 def preset_file(wildcards):
-    """The skeleton preset a BVH case is read with (none for CSV cases)."""
+    """The skeleton preset a BVH case is read with (none for CSV and OpenSim cases; every
+    preset for ``auto``, which chooses among them)."""
     if CASES.loc[wildcards.case, "format"] != "bvh":
         return []
     presets = available_presets(tuple(config["preset_dirs"]))
-    return str(presets[CASES.loc[wildcards.case, "skeleton_preset"]])
+    name = CASES.loc[wildcards.case, "skeleton_preset"]
+    if name == AUTO_PRESET:
+        return sorted(str(p) for p in presets.values())
+    return str(presets[name])
+
+
+def opensim_files(wildcards):
+    """The model (and a body-map file) of an OpenSim case; none for other formats."""
+    row = CASES.loc[wildcards.case]
+    if row["format"] != "opensim":
+        return []
+    files = [row["model_file"]]
+    body_map = _plain(row["body_map"])
+    if body_map and Path(str(body_map)).suffix:
+        files.append(body_map)
+    return files
+
+
+#: The cases-sheet columns the import of each format reads (and the kinematics of every case).
+IMPORT_FIELDS = {
+    "bvh": (
+        "format",
+        "skeleton_preset",
+        "metres_per_unit",
+        "up_axis",
+        "frame_rate_hz",
+        "drop_first_frame",
+    ),
+    "csv": (
+        "format",
+        "skeleton_preset",
+        "metres_per_unit",
+        "up_axis",
+        "frame_rate_hz",
+        "drop_first_frame",
+    ),
+    "opensim": ("format", "body_map", "height_m", "frame_rate_hz"),
+}
+KINEMATICS_FIELDS = ("smoothing_cutoff_hz", "window_start_s", "window_end_s")
+
+
+def import_params(wildcards):
+    """The case's columns that its import and smoothing read."""
+    fields = IMPORT_FIELDS[CASES.loc[wildcards.case, "format"]]
+    return case_fields(wildcards.case, (*fields, *KINEMATICS_FIELDS))
 
 
 def smoothing_params(wildcards):

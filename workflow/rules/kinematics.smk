@@ -1,9 +1,11 @@
 rule kinematics:
-    """Read the case's pose file (BVH through a skeleton preset, or CSV) into model
-    coordinates, then smooth it and differentiate it on the analysis grid."""
+    """Read the case's pose file (BVH through a skeleton preset, CSV, or an OpenSim model's
+    inverse-kinematics motion) into model coordinates, then smooth it and differentiate it on
+    the analysis grid."""
     input:
         pose=pose_file,
         preset=preset_file,
+        opensim=opensim_files,
     output:
         pose="results/{case}/pose.parquet",
         kinematics="results/{case}/kinematics.parquet",
@@ -15,17 +17,7 @@ rule kinematics:
         "../envs/aclmoments.yaml"
     params:
         code=code("kinematics.py"),
-        case=case_params(
-            "format",
-            "skeleton_preset",
-            "metres_per_unit",
-            "up_axis",
-            "frame_rate_hz",
-            "drop_first_frame",
-            "smoothing_cutoff_hz",
-            "window_start_s",
-            "window_end_s",
-        ),
+        case=import_params,
         preset_dirs=config["preset_dirs"],
         fold_warn_m=config["import"]["fold_warn_m"],
         analysis_rate_hz=config["kinematics"]["analysis_rate_hz"],

@@ -1,38 +1,36 @@
-"""Snakemake script of rule kinematics: the pose file -> pose.parquet (the track as read, in
-model coordinates) -> kinematics.parquet (smoothed and differentiated on the analysis grid)."""
+"""Snakemake script of rule kinematics: the pose file (BVH, CSV, or an OpenSim model and its
+motion) -> pose.parquet (the track as read, in model coordinates) -> kinematics.parquet
+(smoothed and differentiated on the analysis grid)."""
 
 from aclmoments import io, runlog
-from aclmoments.bvh import read_bvh
+from aclmoments.inputs import read_case_pose
 from aclmoments.kinematics import case_kinematics
-from aclmoments.pose import import_bvh, load_preset, read_angle_csv
+
+#: Columns of the case's parameters that the smoothing reads (the rest are the import's).
+KINEMATICS_FIELDS = ("smoothing_cutoff_hz", "window_start_s", "window_end_s")
 
 sm = snakemake  # noqa: F821
 log = runlog.configure(sm.log[0])
 case, code = sm.params.case, sm.params.code
 log.info("case %s: importing %s (%s)", case["case_id"], sm.input.pose, case["format"])
-if case["format"] == "bvh":
-    track = import_bvh(
-        read_bvh(sm.input.pose),
-        load_preset(case["skeleton_preset"], tuple(sm.params.preset_dirs)),
-        metres_per_unit=float(case["metres_per_unit"]),
-        up_axis=case["up_axis"],
-        frame_rate_hz=case["frame_rate_hz"],
-        drop_first_frame=bool(case["drop_first_frame"]),
-        fold_warn_m=sm.params.fold_warn_m,
-    )
-else:
-    track = read_angle_csv(sm.input.pose, frame_rate_hz=case["frame_rate_hz"])
-import_fields = ("format", "skeleton_preset", "metres_per_unit", "up_axis", "frame_rate_hz")
+# The files come from the rule's inputs; the sheet's columns from its parameters.
+files = {"pose_file": sm.input.pose}
+if case["format"] == "opensim":
+    files["model_file"] = sm.input.opensim[0]
+track = read_case_pose(
+    {**case, **files},
+    base_dir=".",
+    preset_dirs=tuple(sm.params.preset_dirs),
+    fold_warn_m=sm.params.fold_warn_m,
+)
+import_fields = [k for k in case if k not in ("case_id", *KINEMATICS_FIELDS)]
 io.write_table(
     track.data,
     sm.output.pose,
     case_id=case["case_id"],
     stage="import",
     frame=io.WORLD_FRAME,
-    params={
-        **{k: case[k] for k in (*import_fields, "drop_first_frame")},
-        "fold_warn_m": sm.params.fold_warn_m,
-    },
+    params={**{k: case[k] for k in import_fields}, "fold_warn_m": sm.params.fold_warn_m},
     extra={"skeleton": track.skeleton, "quality": track.quality},
     code=code,
 )
