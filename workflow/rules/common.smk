@@ -23,6 +23,15 @@ SIMULATION = config["simulation"]
 #: The simulation keys of one case's run (the gain study's grid is not among them).
 SIMULATION_RUN = {k: v for k, v in SIMULATION.items() if not k.startswith("sweep_")}
 TRUTH_CASES = [c for c in CASES.index if isinstance(CASES.loc[c, "truth_file"], str)]
+#: Cases whose moments use their measured force (grf.method "measured" and a force_file).
+MEASURED_CASES = [
+    c
+    for c in CASES.index
+    if config["grf"]["method"] == "measured"
+    and isinstance(CASES.loc[c, "force_file"], str)
+]
+#: The grf keys that only the measured force reads.
+MEASURED_GRF_KEYS = ("method", "measured_cutoff_hz", "contact_threshold_N")
 
 
 def truth_groups():
@@ -138,7 +147,34 @@ def grf_params(wildcards):
     drop = {"cop_method"} if own else set()
     if method != "angular_momentum":
         drop.add("min_vertical_force_bw")
+    drop.update(MEASURED_GRF_KEYS)
     return {k: v for k, v in config["grf"].items() if k not in drop}
+
+
+def measured_params(wildcards):
+    """What the measured force of a case reads: the contact threshold and its low-pass
+    filter (``grf.measured_cutoff_hz``, else the case's Butterworth cutoff; the order of the
+    kinematics' filter)."""
+    butterworth = config["kinematics"]["smoothing"]["butterworth"]
+    out = {
+        "measured_cutoff_hz": config["grf"]["measured_cutoff_hz"],
+        "contact_threshold_N": config["grf"]["contact_threshold_N"],
+        "butterworth_order": butterworth["order"],
+    }
+    if out["measured_cutoff_hz"] is None:
+        own = _plain(CASES.loc[wildcards.case, "smoothing_cutoff_hz"])
+        out["butterworth_cutoff_hz"] = own or butterworth["cutoff_hz"]
+        out["cutoff_selection"] = butterworth["cutoff_selection"]
+    return out
+
+
+def force_files(wildcards):
+    """The measured force of a case and its ExternalLoads file (for an OpenSim .mot)."""
+    row = CASES.loc[wildcards.case]
+    files = {"force": row["force_file"]}
+    if isinstance(row["external_loads_file"], str):
+        files["external_loads"] = row["external_loads_file"]
+    return files
 
 
 def per_case(pattern, cases=None):

@@ -4,6 +4,7 @@ rule dynamics:
     kinematics, the ground reaction force with contact phases and COP, and the Newton-Euler
     inverse dynamics (Pinocchio, checked against MuJoCo) with the root residuals."""
     input:
+        pose="results/{case}/pose.parquet",
         kinematics="results/{case}/kinematics.parquet",
     output:
         anthropometry="results/{case}/anthropometry.parquet",
@@ -41,3 +42,48 @@ rule dynamics:
         engine_tolerance=config["newton_euler"]["engine_tolerance"],
     script:
         "../scripts/dynamics.py"
+
+
+if MEASURED_CASES:
+
+    ruleorder: dynamics_measured > dynamics
+
+    use rule dynamics as dynamics_measured with:
+        input:
+            unpack(force_files),
+            pose="results/{case}/pose.parquet",
+            kinematics="results/{case}/kinematics.parquet",
+        output:
+            anthropometry="results/{case}/anthropometry.parquet",
+            anthropometry_csv=report(
+                "results/{case}/anthropometry.csv",
+                caption="../report/anthropometry.rst",
+                category="Body model",
+                labels={"case": "{case}", "table": "anthropometry"},
+            ),
+            model="results/{case}/model.xml",
+            contact_model="results/{case}/model_contact.xml",
+            com="results/{case}/com.parquet",
+            grf="results/{case}/grf.parquet",
+            newton_euler="results/{case}/newton_euler.parquet",
+            grf_estimated="results/{case}/grf_estimated.parquet",
+            newton_euler_estimated="results/{case}/newton_euler_estimated.parquet",
+        wildcard_constraints:
+            case="|".join(MEASURED_CASES),
+        params:
+            code=code("dynamics.py"),
+            case=case_params(
+                "body_mass_kg",
+                "height_m",
+                "sex",
+                "injured_side",
+                "ic_time_s",
+                "contact_end_s",
+                "cop_method",
+                "force_plate_feet",
+            ),
+            body_model=config["body_model"],
+            model_tolerance=1e-9,
+            grf=grf_params,
+            measured=measured_params,
+            engine_tolerance=config["newton_euler"]["engine_tolerance"],

@@ -4,9 +4,13 @@ force (grf.parquet) and the Newton-Euler inverse dynamics (newton_euler.parquet)
 
 from aclmoments import bodymodel, engines, io, runlog
 from aclmoments.com import com_kinematics, state_arrays
+from aclmoments.forceplate import prepare_measured_loads
 from aclmoments.grf import GrfSettings, compute_grf, sole_trajectories
+from aclmoments.inputs import read_case_force
 from aclmoments.inverse_dynamics import joint_moments_table, residual_summary
 from aclmoments.loads import FootLoads
+from aclmoments.measured import measured_grf_table, measured_stance
+from aclmoments.opensim_io import body_mass_kg
 
 sm = snakemake  # noqa: F821
 log = runlog.configure(sm.log[0])
@@ -17,14 +21,16 @@ frame = kin_meta.get("frame", io.WORLD_FRAME)
 
 # Body model: de Leva anthropometry on the case's skeleton (or height), MJCF, engine check.
 skeleton = kin_meta.get("skeleton") or {}
+# The sheet's body mass, or an OpenSim case's model mass when the sheet leaves it empty.
+body_mass = body_mass_kg(case["body_mass_kg"], io.read_meta(sm.input.pose)["quality"])
 table, geometry = bodymodel.case_anthropometry(
-    skeleton, case["body_mass_kg"], case["height_m"], case["sex"], body["inertia_source"]
+    skeleton, body_mass, case["height_m"], case["sex"], body["inertia_source"]
 )
 log.info(
     "case %s: 16 segments, total mass %.12g kg (body mass %s kg), lengths from %s",
     cid,
     float(table["mass_kg"].sum()),
-    case["body_mass_kg"],
+    body_mass,
     "the skeleton" if skeleton else "body height",
 )
 model, contact_model = bodymodel.case_models(
@@ -67,10 +73,83 @@ io.write_table(
 settings = GrfSettings.from_config(sm.params.grf, case["cop_method"])
 sole, _, _ = sole_trajectories(mj, cmap, q)
 ic, end = case["ic_time_s"], case["contact_end_s"]
+
+# ---- Measured force (1/2): a case with a force_file under grf.method "measured" -----------
+measured = sm.params.get("measured")
+if measured:
+    side = case["injured_side"]
+    files = {"force_file": sm.input.force, "external_loads_file": sm.input.get("external_loads")}
+    # A C3D without force_plate_feet: each platform goes to the nearer ankle.
+    ankles = None
+    if str(files["force_file"]).lower().endswith(".c3d") and not case["force_plate_feet"]:
+        sites, _ = engines.site_and_body_trajectories(
+            mj, cmap, q, sites=tuple(f"{s}_ankle_centre" for s in ("left", "right")), bodies=()
+        )
+        ankles = {s: (time_s, sites[f"{s}_ankle_centre"]) for s in ("left", "right")}
+    loads, force_info = read_case_force(
+        {**case, **files},
+        base_dir=".",
+        threshold_N=measured["contact_threshold_N"],
+        foot_points=ankles,
+    )
+    smoothing_info = kin_meta.get("smoothing_info") or {}
+    cutoff = measured["measured_cutoff_hz"] or smoothing_info.get(
+        "butterworth_cutoff_hz", measured.get("butterworth_cutoff_hz")
+    )
+    plate = prepare_measured_loads(
+        loads,
+        time_s,
+        cutoff_hz=cutoff,
+        order=measured["butterworth_order"],
+        threshold_N=measured["contact_threshold_N"],
+    )
+    force_info["cutoff_hz"] = cutoff
+    stance = measured_stance(plate, side)
+    if ic is None and stance is not None:
+        ic = stance[0]
+    log.info("case %s: measured force %s, %s stance %s s", cid, force_info, side, stance)
+# ---- end of measured force (1/2) ----------------------------------------------------------
 grf, info = compute_grf(
     time_s, com, sole, mass, case["injured_side"], settings, ic_time_s=ic, contact_end_s=end
 )
 log.info("case %s: GRF diagnostics %s", cid, info)
+
+# ---- Measured force (2/2): the estimate and its moments kept, the measured load used ------
+if measured:
+    estimated_moments, estimated_agreement = joint_moments_table(
+        mj,
+        pm,
+        cmap,
+        time_s,
+        q,
+        v,
+        a,
+        FootLoads.from_table(grf),
+        tolerance=sm.params.engine_tolerance,
+    )
+    for table_, path, stage, extra in (
+        (grf, out.grf_estimated, "grf_estimated", {"diagnostics": info, "body_mass_kg": mass}),
+        (
+            estimated_moments,
+            out.newton_euler_estimated,
+            "newton_euler_estimated",
+            {"engine_agreement": estimated_agreement},
+        ),
+    ):
+        io.write_table(
+            table_,
+            path,
+            case_id=cid,
+            stage=stage,
+            frame=frame + "; the Newton's-law estimate of the GRF (not the measured force)",
+            params={"settings": settings.__dict__, "case": case},
+            extra=extra,
+            code=code,
+        )
+    grf, info = measured_grf_table(grf, info, plate, mass_kg=mass, injured_side=side)
+    info["measured_force"] = force_info
+    log.info("case %s: grf.parquet from the measured force; estimate in %s", cid, out.grf_estimated)
+# ---- end of measured force (2/2) ----------------------------------------------------------
 io.write_table(
     grf,
     out.grf,
