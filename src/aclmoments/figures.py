@@ -507,6 +507,7 @@ def plot_input_quality(curves: dict[str, tuple[np.ndarray, pd.DataFrame]], side:
     )
     for ax in fig.axes:
         ax.set_xlim(-0.05, 0.3)
+    return fig
 
 
 def plot_grf_vs_measured(
