@@ -33,6 +33,17 @@ CASE_IDS = [
     if line.strip() and not line.startswith("#")
 ]
 
+
+def _sheet_rows():
+    lines = (REPO / "config" / "cases.tsv").read_text().splitlines()
+    header = lines[0].split("\t")
+    rows = [line.split("\t") for line in lines[1:] if line.strip() and not line.startswith("#")]
+    return [dict(zip(header, row, strict=False)) for row in rows]
+
+
+#: Default cases with a measured force (grf.method is "measured" in the shipped config).
+MEASURED_CASE_IDS = [r["case_id"] for r in _sheet_rows() if r.get("force_file")]
+
 pytestmark = pytest.mark.workflow
 
 
@@ -140,7 +151,7 @@ def edited(path: Path, old: str, new: str):
         path.write_text(original)
 
 
-FIGURE_RULES = {"case_figures", "fig3", "input_quality", "all"}
+FIGURE_RULES = {"case_figures", "fig3", "input_quality", "grf_vs_measured_figure", "all"}
 
 
 def test_built_workflow_is_up_to_date(built):
@@ -194,8 +205,12 @@ def test_slurm_profile_plans_the_whole_workflow(tmp_path):
     out = proc.stdout
     assert "Using profiles profiles/slurm" in proc.stdout + proc.stderr
     jobs = planned_jobs(repo, "--profile", "profiles/slurm")
-    per_case = {"kinematics", "dynamics", "simulate", "case_figures"}
+    per_case = {"kinematics", "simulate", "case_figures"}
     assert {rule: jobs.get(rule) for rule in per_case} == dict.fromkeys(per_case, len(CASE_IDS))
+    # A case with a measured force has its own dynamics rule.
+    measured = len(MEASURED_CASE_IDS)
+    assert jobs.get("dynamics", 0) + jobs.get("dynamics_measured", 0) == len(CASE_IDS)
+    assert jobs.get("dynamics_measured", 0) == jobs.get("grf_vs_measured_figure", 0) == measured
     assert {"tables", "fig3", "accuracy_table", "input_quality", "all"} <= set(jobs)
     # One cluster job per case runs its chain.
     assert out.count("Group job case") == len(CASE_IDS)
@@ -252,3 +267,94 @@ def test_report_builds(built):
     run([*SNAKEMAKE, "--report", "results/report.html"], built)
     html = (built / "results" / "report.html").read_text(errors="replace")
     assert "knee_ankle_angles.png" in html and "kinematics_summary.csv" in html
+
+
+def test_real_running_trial_is_scored_against_its_force_plate(built):
+    """The shipped running trial (OpenSim model, IK motion, force plates, OpenSim inverse
+    dynamics) goes through every stage; its estimate is scored against the plate."""
+    tables = built / "results" / "tables"
+    scores, _ = read_table(tables / "grf_vs_measured.parquet")
+    row = scores.set_index("case_id").loc["bmc_running"]
+    assert row["side"] == "left"
+    # The left stance on the second plate: 0.40-0.66 s, peak about 1620 N (10 Hz filtered).
+    assert row["stance_start_s"] == pytest.approx(0.40, abs=0.01)
+    assert row["stance_end_s"] == pytest.approx(0.66, abs=0.01)
+    assert row["peak_vertical_measured_N"] == pytest.approx(1600.0, abs=60.0)
+    assert abs(row["peak_vertical_error_percent"]) < 30.0
+    assert row["opensim_id_knee_flexion_rms_percent_bw_height"] < 1.5
+    assert row["opensim_id_ankle_dorsiflexion_rms_percent_bw_height"] < 1.5
+    assert "grf_vs_measured" in (tables / "grf_vs_measured.md").read_text()
+    for table in ("kinematics_summary", "grf_quality", "residuals", "tracking_rms", "sim_vs_id"):
+        cases, _ = read_table(tables / f"{table}.parquet")
+        assert "bmc_running" in set(cases["case_id"]), table
+    summary, _ = read_table(tables / "kinematics_summary.parquet")
+    bmc = summary.set_index("case_id").loc["bmc_running"]
+    assert bmc["body_mass_kg"] == pytest.approx(70.0, abs=0.1)  # the model's mass
+    assert bmc["ic_source"] == "measured force"
+    grf, meta = read_table(built / "results" / "bmc_running" / "grf.parquet")
+    assert meta["diagnostics"]["grf_source"] == "measured"
+    assert meta["diagnostics"]["measured_force"]["source"] == "opensim_external_loads"
+    for name in ("grf_estimated", "newton_euler_estimated"):
+        assert (built / "results" / "bmc_running" / f"{name}.parquet").is_file()
+    for ext in ("png", "svg"):
+        path = built / "results" / "figures" / "bmc_running" / f"grf_vs_measured.{ext}"
+        assert path.stat().st_size > 10_000
+
+
+def test_cases_without_force_are_untouched_by_the_measured_force(built):
+    """A BVH case without a force file: no measured-force files or metadata, the Newton's-law
+    GRF in grf.parquet, and no setting of the measured force reruns any of its jobs."""
+    case = built / "results" / "cmu_127_13"
+    assert not (case / "grf_estimated.parquet").exists()
+    assert not (case / "newton_euler_estimated.parquet").exists()
+    grf, meta = read_table(case / "grf.parquet")
+    assert "grf_source" not in meta["diagnostics"]
+    assert "unmeasured_contact" not in grf
+    assert set(meta["params"]["settings"]) >= {"height_threshold_m", "cop_method"}
+    config = built / "config" / "config.yaml"
+    for old, new in (
+        ("grf:\n", "grf:\n  contact_threshold_N: 30.0\n"),
+        ("grf:\n", "grf:\n  measured_cutoff_hz: 12.0\n"),
+    ):
+        with edited(config, old, new):
+            jobs = planned_jobs(built)
+        cases = set(MEASURED_CASE_IDS)
+        assert jobs.get("dynamics", 0) == 0, jobs
+        assert jobs.get("dynamics_measured", 0) == len(cases), jobs
+        assert jobs.get("kinematics", 0) == 0, jobs
+
+
+def test_csv_case_without_force_builds_as_before(built):
+    """A CSV case of model coordinates (written from the sample case's pose) builds through
+    import and dynamics with the Newton's-law GRF, whatever the measured-force settings."""
+    pose, _ = read_table(built / "results" / "cmu_127_13" / "pose.parquet")
+    csv = built / "data" / "raw" / "csv_case" / "pose.csv"
+    csv.parent.mkdir(exist_ok=True)
+    pose.to_csv(csv, index=False)
+    sheet = built / "config" / "cases.tsv"
+    original = sheet.read_text()
+    header = original.splitlines()[0].split("\t")
+    row = dict.fromkeys(header, "")
+    row.update(
+        case_id="csv_case",
+        pose_file="data/raw/csv_case/pose.csv",
+        format="csv",
+        body_mass_kg="70",
+        height_m="1.75",
+        sex="male",
+        injured_side="right",
+    )
+    sheet.write_text(original + "\t".join(row[h] for h in header) + "\n")
+    try:
+        target = "results/csv_case/newton_euler.parquet"
+        run([*SNAKEMAKE, "--cores", "2", target], built)
+        grf, meta = read_table(built / "results" / "csv_case" / "grf.parquet")
+        assert "grf_source" not in meta["diagnostics"]
+        assert not (built / "results" / "csv_case" / "grf_estimated.parquet").exists()
+        ne, _ = read_table(built / target)
+        assert np.isfinite(ne["right_knee_flexion_Nm"]).all()
+        with edited(built / "config" / "config.yaml", "grf:\n", "grf:\n  method: estimate\n"):
+            jobs = planned_jobs(built, "--cores", "2", target)
+        assert jobs == {}, jobs
+    finally:
+        sheet.write_text(original)

@@ -35,6 +35,9 @@ set-resources:
   dynamics:
     mem_mb: 1500
     runtime: 15
+  dynamics_measured:
+    mem_mb: 1500
+    runtime: 15
   simulate:
     mem_mb: 1500
     runtime: 15
@@ -47,6 +50,12 @@ set-resources:
   fig3:
     mem_mb: 2000
     runtime: 20
+  grf_vs_measured:
+    mem_mb: 1000
+    runtime: 10
+  grf_vs_measured_figure:
+    mem_mb: 2000
+    runtime: 10
   accuracy_table:
     mem_mb: 1000
     runtime: 10
@@ -64,14 +73,18 @@ set-resources:
 set-threads:
   kinematics: 1
   dynamics: 1
+  dynamics_measured: 1
   simulate: 1
   case_figures: 1
 
 # One case's chain (kinematics -> dynamics -> simulate -> figures) runs as one cluster job:
-# four short jobs cost one queue wait instead of four.
+# four short jobs cost one queue wait instead of four (a case with a measured force: its
+# dynamics_measured job and the figure of its estimate against the force plate, too).
 groups:
   kinematics: case
   dynamics: case
+  dynamics_measured: case
+  grf_vs_measured_figure: case
   simulate: case
   case_figures: case
 # Cases per cluster job: raise it to pack several cases into one job (e.g. 10 for 1,000 cases).

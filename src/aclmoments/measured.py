@@ -153,3 +153,19 @@ def grf_vs_measured_row(
             row[f"opensim_id_{short}_rms_Nm"] = d["rms_difference_Nm"]
             row[f"opensim_id_{short}_rms_percent_bw_height"] = d["rms_difference_percent_bw_height"]
     return row
+
+
+def knee_ankle_moments(table: pd.DataFrame) -> pd.DataFrame:
+    """``time_s`` and the knee and ankle hinge moments of a newton_euler table, named
+    ``{coordinate}_Nm`` (internal: proximal on distal) as :func:`grf_vs_measured_row` and
+    :func:`aclmoments.figures.plot_grf_vs_measured` read them. The one place where the
+    workflow names these columns."""
+    from .forceplate import KNEE_ANKLE_AXES
+
+    columns = [
+        f"{side}_{joint}_{axis}_Nm"
+        for side in SIDES
+        for joint, axes in KNEE_ANKLE_AXES
+        for axis in axes
+    ]
+    return table[["time_s", *columns]]

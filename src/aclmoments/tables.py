@@ -178,6 +178,12 @@ CAPTIONS = {
     "simulated moment against the truth (ms, positive: late), its high-frequency noise (N m, "
     "what a 21 ms triangular average removes; the truth's own beside), RMS error and "
     "correlation over 0-150 ms after IC.",
+    "grf_vs_measured": "Newton's-law GRF against the measured force, per case with a force "
+    "file, over the injured foot's measured stance: peak vertical force (N) and its error (% of "
+    "the measured peak), RMS errors of the vertical and horizontal force (% BW), COP error "
+    "(mm); RMS differences of the knee and ankle hinge moments computed with the estimated "
+    "load against those computed with the measured load (N m, % BW x height); opensim_id_*: "
+    "the measured-load moments against the case's OpenSim inverse-dynamics result.",
     "gain_study": "Gain study: largest tracking RMS (deg) per case and Kp, Kv pair, and the "
     "knee and ankle moment RMS error against the truth (N m, 0-150 ms after IC) where a case "
     "has one.",

@@ -230,6 +230,11 @@ def all_outputs(wildcards):
         "results/tables/sim_vs_id.md",
         "results/figures/fig3_moments.png",
     ]
+    if MEASURED_CASES:
+        outputs.append("results/tables/grf_vs_measured.md")
+        outputs += per_case(
+            "results/figures/{case}/grf_vs_measured.png", MEASURED_CASES
+        )
     if TRUTH_CASES:
         outputs.append("results/tables/accuracy.md")
         outputs += [f"results/figures/input_quality_{g}.png" for g in TRUTH_GROUPS]

@@ -62,6 +62,7 @@ rule tables:
     """The tables across cases: the paper's Table 1, GRF quality, residuals, inertia of de
     Leva against the solids, tracking RMS, and simulation against inverse dynamics."""
     input:
+        pose=per_case("results/{case}/pose.parquet"),
         kinematics=per_case("results/{case}/kinematics.parquet"),
         grf=per_case("results/{case}/grf.parquet"),
         newton_euler=per_case("results/{case}/newton_euler.parquet"),
@@ -175,3 +176,80 @@ rule docs:
         code=code("docs.py"),
     script:
         "../scripts/docs.py"
+
+
+def measured_inputs(cases):
+    """The stage files that the scores of the measured cases read."""
+    names = ("pose", "grf", "grf_estimated", "newton_euler", "newton_euler_estimated")
+    return {name: per_case(f"results/{{case}}/{name}.parquet", cases) for name in names}
+
+
+def reference_files(cases):
+    return [
+        CASES.loc[c, "reference_moments_file"]
+        for c in cases
+        if isinstance(CASES.loc[c, "reference_moments_file"], str)
+    ]
+
+
+rule grf_vs_measured:
+    """The Newton's-law GRF and the moments computed with it, scored against the measured
+    force of every case that has one (and against OpenSim's inverse dynamics where given).
+    """
+    input:
+        **measured_inputs(MEASURED_CASES),
+        reference=reference_files(MEASURED_CASES),
+    output:
+        **table_set(
+            "grf_vs_measured",
+            "grf_vs_measured_table",
+            "Ground reaction force",
+            "estimated against measured GRF",
+        ),
+    log:
+        "logs/grf_vs_measured/all.log",
+    benchmark:
+        "benchmarks/grf_vs_measured/all.tsv"
+    conda:
+        "../envs/aclmoments.yaml"
+    params:
+        code=code("grf_vs_measured.py"),
+        cases=all_case_fields(
+            MEASURED_CASES,
+            "injured_side",
+            "body_mass_kg",
+            "height_m",
+            "reference_moments_file",
+        ),
+    script:
+        "../scripts/grf_vs_measured.py"
+
+
+rule grf_vs_measured_figure:
+    """Estimated against measured GRF of one case, and the knee and ankle moments of each."""
+    input:
+        pose="results/{case}/pose.parquet",
+        grf="results/{case}/grf.parquet",
+        grf_estimated="results/{case}/grf_estimated.parquet",
+        newton_euler="results/{case}/newton_euler.parquet",
+        newton_euler_estimated="results/{case}/newton_euler_estimated.parquet",
+        reference=lambda wildcards: reference_files([wildcards.case]),
+    output:
+        png=case_figure(
+            "grf_vs_measured",
+            "grf_vs_measured",
+            "Ground reaction force",
+            "estimated against measured GRF",
+        ),
+        svg="results/figures/{case}/grf_vs_measured.svg",
+    log:
+        "logs/grf_vs_measured_figure/{case}.log",
+    benchmark:
+        "benchmarks/grf_vs_measured_figure/{case}.tsv"
+    conda:
+        "../envs/aclmoments.yaml"
+    params:
+        code=code("grf_vs_measured_figure.py"),
+        case=case_params("injured_side", "body_mass_kg", "height_m", "source"),
+    script:
+        "../scripts/grf_vs_measured_figure.py"

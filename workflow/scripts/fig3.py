@@ -9,12 +9,14 @@ for case, sim_path, grf_path in zip(
     sm.params.cases, sm.input.simulation, sm.input.grf, strict=True
 ):
     sim, _ = io.read_table(sim_path)
-    ic = io.read_meta(grf_path)["diagnostics"]["ic_time_s"]
+    grf_meta = io.read_meta(grf_path)
+    ic = grf_meta["diagnostics"]["ic_time_s"]
     table = figures.injured_leg_table(sim, case["injured_side"], suffix="_smoothed_Nm")
     curves[figures.display_name(case["case_id"], case["source"])] = (
         sim["time_s"].to_numpy() - ic,
         table,
-        float(case["body_mass_kg"]),
+        # The sheet's body mass, else (an OpenSim case without one) the model's.
+        float(case["body_mass_kg"] or grf_meta["body_mass_kg"]),
     )
 for per_kg, paths in (
     (False, (sm.output.nm, sm.output.nm_svg)),

@@ -24,6 +24,8 @@ kin, kin_meta = io.read_table(sm.input.kinematics)
 grf, grf_meta = io.read_table(sm.input.grf)
 ne, _ = io.read_table(sm.input.newton_euler)
 ic = grf_meta["diagnostics"].get("ic_time_s")
+# The sheet's body mass, else (an OpenSim case without one) the model's, as the dynamics used.
+mass = case["body_mass_kg"] or grf_meta["body_mass_kg"]
 mj, _, cmap = engines.load_model(sm.input.model)
 
 # Tracking simulation: knee and ankle motors, every other joint prescribed.
@@ -60,7 +62,7 @@ io.write_table(
 
 # Simulation against inverse dynamics: peaks, RMS difference and correlation after IC.
 io.write_table(
-    pd.DataFrame(sim_vs_id_rows(cid, sim, ne, ic, case["body_mass_kg"])),
+    pd.DataFrame(sim_vs_id_rows(cid, sim, ne, ic, mass)),
     out.sim_vs_id,
     case_id=cid,
     stage="sim_vs_id",

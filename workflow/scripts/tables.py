@@ -3,6 +3,7 @@
 from pathlib import Path
 
 from aclmoments import bodymodel, io, runlog, tables
+from aclmoments.opensim_io import body_mass_kg
 
 sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])
@@ -10,6 +11,9 @@ inp, code = sm.input, sm.params.code
 truths = {path: io.read_meta(path)["summary"] for path in inp.truth}
 summary, quality, residuals, inertia, tracking, sim_vs_id = ([] for _ in range(6))
 for k, case in enumerate(sm.params.cases):
+    # The sheet's body mass, or an OpenSim case's model mass when the sheet leaves it empty.
+    mass = body_mass_kg(case["body_mass_kg"], io.read_meta(inp.pose[k])["quality"])
+    case = {**case, "body_mass_kg": mass}
     kin, _ = io.read_table(inp.kinematics[k])
     grf, grf_meta = io.read_table(inp.grf[k])
     diagnostics = grf_meta["diagnostics"]
