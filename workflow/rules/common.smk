@@ -181,6 +181,20 @@ def per_case(pattern, cases=None):
     return expand(pattern, case=CASES.index if cases is None else cases)
 
 
+def measured_inputs(cases):
+    """The stage files that the scores of the measured cases read."""
+    names = ("pose", "grf", "grf_estimated", "newton_euler", "newton_euler_estimated")
+    return {name: per_case(f"results/{{case}}/{name}.parquet", cases) for name in names}
+
+
+def reference_files(cases):
+    return [
+        CASES.loc[c, "reference_moments_file"]
+        for c in cases
+        if isinstance(CASES.loc[c, "reference_moments_file"], str)
+    ]
+
+
 def case_figure(name, caption, category, label):
     """A per-case PNG figure that goes into the report."""
     return report(

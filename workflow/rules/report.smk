@@ -178,20 +178,6 @@ rule docs:
         "../scripts/docs.py"
 
 
-def measured_inputs(cases):
-    """The stage files that the scores of the measured cases read."""
-    names = ("pose", "grf", "grf_estimated", "newton_euler", "newton_euler_estimated")
-    return {name: per_case(f"results/{{case}}/{name}.parquet", cases) for name in names}
-
-
-def reference_files(cases):
-    return [
-        CASES.loc[c, "reference_moments_file"]
-        for c in cases
-        if isinstance(CASES.loc[c, "reference_moments_file"], str)
-    ]
-
-
 rule grf_vs_measured:
     """The Newton's-law GRF and the moments computed with it, scored against the measured
     force of every case that has one (and against OpenSim's inverse dynamics where given).

@@ -116,6 +116,8 @@ log.info("case %s: GRF diagnostics %s", cid, info)
 
 # ---- Measured force (2/2): the estimate and its moments kept, the measured load used ------
 if measured:
+    if case["ic_time_s"] is None and stance is not None:
+        info["ic_source"] = "measured force (first measured contact of the injured foot)"
     estimated_moments, estimated_agreement = joint_moments_table(
         mj,
         pm,
