@@ -283,7 +283,7 @@ def test_real_running_trial_is_scored_against_its_force_plate(built):
     assert abs(row["peak_vertical_error_percent"]) < 30.0
     assert row["opensim_id_knee_flexion_rms_percent_bw_height"] < 1.5
     assert row["opensim_id_ankle_dorsiflexion_rms_percent_bw_height"] < 1.5
-    assert "grf_vs_measured" in (tables / "grf_vs_measured.md").read_text()
+    assert "bmc_running" in (tables / "grf_vs_measured.md").read_text()
     for table in ("kinematics_summary", "grf_quality", "residuals", "tracking_rms", "sim_vs_id"):
         cases, _ = read_table(tables / f"{table}.parquet")
         assert "bmc_running" in set(cases["case_id"]), table
