@@ -121,7 +121,8 @@ def test_measured_grf_table_has_the_estimates_columns_and_the_measured_ic(trial)
 
 
 def test_figure_of_estimated_against_measured(trial, tmp_path):
-    from aclmoments.figures import plot_grf_vs_measured, save_figure
+    from aclmoments.figures import plot_grf_vs_measured
+    from aclmoments.io import save_figure
 
     fig = plot_grf_vs_measured(
         *trial["figure_inputs"],
