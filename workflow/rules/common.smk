@@ -5,7 +5,7 @@ import pandas as pd
 from aclmoments.fingerprint import script_fingerprint
 from aclmoments.groundtruth.draws import validation_cases
 from aclmoments.kinematics import used_smoothing_config
-from aclmoments.pose import available_presets
+from aclmoments.pose import AUTO_PRESET, available_presets
 from aclmoments.workflow_config import ConfigError, load_cases, validate_config
 
 SCHEMAS = Path(workflow.basedir) / "workflow" / "schemas"
@@ -35,6 +35,15 @@ SIMULATION = config["simulation"]
 #: The simulation keys of one case's run (the gain study's grid is not among them).
 SIMULATION_RUN = {k: v for k, v in SIMULATION.items() if not k.startswith("sweep_")}
 TRUTH_CASES = [c for c in CASES.index if isinstance(CASES.loc[c, "truth_file"], str)]
+#: Cases whose moments use their measured force (grf.method "measured" and a force_file).
+MEASURED_CASES = [
+    c
+    for c in CASES.index
+    if config["grf"]["method"] == "measured"
+    and isinstance(CASES.loc[c, "force_file"], str)
+]
+#: The grf keys that only the measured force reads.
+MEASURED_GRF_KEYS = ("method", "measured_cutoff_hz", "contact_threshold_N")
 
 
 def truth_groups():
@@ -85,11 +94,63 @@ def pose_file(wildcards):
 
 
 def preset_file(wildcards):
-    """The skeleton preset a BVH case is read with (none for CSV cases)."""
+    """The skeleton preset a BVH case is read with (none for CSV and OpenSim cases; every
+    preset for ``auto``, which chooses among them)."""
     if LOOKUP.loc[wildcards.case, "format"] != "bvh":
         return []
     presets = available_presets(tuple(config["preset_dirs"]))
-    return str(presets[LOOKUP.loc[wildcards.case, "skeleton_preset"]])
+    name = LOOKUP.loc[wildcards.case, "skeleton_preset"]
+    if name == AUTO_PRESET:
+        return sorted(str(p) for p in presets.values())
+    return str(presets[name])
+
+
+def opensim_files(wildcards):
+    """The model (and a body-map file) of an OpenSim case; none for other formats."""
+    row = LOOKUP.loc[wildcards.case]
+    if row["format"] != "opensim":
+        return []
+    files = [row["model_file"]]
+    body_map = _plain(row["body_map"])
+    if body_map and Path(str(body_map)).suffix:
+        files.append(body_map)
+    return files
+
+
+#: The cases-sheet columns the import of each format reads (and the kinematics of every case).
+IMPORT_FIELDS = {
+    "bvh": (
+        "format",
+        "skeleton_preset",
+        "metres_per_unit",
+        "up_axis",
+        "frame_rate_hz",
+        "drop_first_frame",
+    ),
+    "csv": (
+        "format",
+        "skeleton_preset",
+        "metres_per_unit",
+        "up_axis",
+        "frame_rate_hz",
+        "drop_first_frame",
+    ),
+    "opensim": ("format", "body_map", "height_m", "frame_rate_hz"),
+}
+KINEMATICS_FIELDS = (
+    "smoothing_cutoff_hz",
+    "window_start_s",
+    "window_end_s",
+    "height_m",
+    "ic_time_s",
+    "contact_end_s",
+)
+
+
+def import_params(wildcards):
+    """The case's columns that its import and smoothing read."""
+    fields = IMPORT_FIELDS[LOOKUP.loc[wildcards.case, "format"]]
+    return case_fields(wildcards.case, (*fields, *KINEMATICS_FIELDS))
 
 
 def smoothing_params(wildcards):
@@ -105,11 +166,52 @@ def grf_params(wildcards):
     drop = {"cop_method"} if own else set()
     if method != "angular_momentum":
         drop.add("min_vertical_force_bw")
+    drop.update(MEASURED_GRF_KEYS)
     return {k: v for k, v in config["grf"].items() if k not in drop}
+
+
+def measured_params(wildcards):
+    """What the measured force of a case reads: the contact threshold and its low-pass
+    filter (``grf.measured_cutoff_hz``, else the case's Butterworth cutoff; the order of the
+    kinematics' filter)."""
+    butterworth = config["kinematics"]["smoothing"]["butterworth"]
+    out = {
+        "measured_cutoff_hz": config["grf"]["measured_cutoff_hz"],
+        "contact_threshold_N": config["grf"]["contact_threshold_N"],
+        "butterworth_order": butterworth["order"],
+    }
+    if out["measured_cutoff_hz"] is None:
+        own = _plain(CASES.loc[wildcards.case, "smoothing_cutoff_hz"])
+        out["butterworth_cutoff_hz"] = own or butterworth["cutoff_hz"]
+        out["cutoff_selection"] = butterworth["cutoff_selection"]
+    return out
+
+
+def force_files(wildcards):
+    """The measured force of a case and its ExternalLoads file (for an OpenSim .mot)."""
+    row = CASES.loc[wildcards.case]
+    files = {"force": row["force_file"]}
+    if isinstance(row["external_loads_file"], str):
+        files["external_loads"] = row["external_loads_file"]
+    return files
 
 
 def per_case(pattern, cases=None):
     return expand(pattern, case=CASES.index if cases is None else cases)
+
+
+def measured_inputs(cases):
+    """The stage files that the scores of the measured cases read."""
+    names = ("pose", "grf", "grf_estimated", "newton_euler", "newton_euler_estimated")
+    return {name: per_case(f"results/{{case}}/{name}.parquet", cases) for name in names}
+
+
+def reference_files(cases):
+    return [
+        CASES.loc[c, "reference_moments_file"]
+        for c in cases
+        if isinstance(CASES.loc[c, "reference_moments_file"], str)
+    ]
 
 
 def case_figure(name, caption, category, label):
@@ -162,6 +264,11 @@ def all_outputs(wildcards):
         "results/tables/sim_vs_id.md",
         "results/figures/fig3_moments.png",
     ]
+    if MEASURED_CASES:
+        outputs.append("results/tables/grf_vs_measured.md")
+        outputs += per_case(
+            "results/figures/{case}/grf_vs_measured.png", MEASURED_CASES
+        )
     if TRUTH_CASES:
         outputs.append("results/tables/accuracy_cases.md")
         outputs.append("results/tables/accuracy_shipped.md")
