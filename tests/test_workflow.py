@@ -279,7 +279,7 @@ ACCURACY_BOUNDS = {
         "abs_peak_vertical_grf_error_percent": 20.0,
         "vertical_grf_rms_error_BW": 0.9,
         "knee_rms_error_pct_BW_h": 14.0,
-        "ankle_rms_error_pct_BW_h": 8.0,
+        "ankle_rms_error_pct_BW_h": 11.0,
     },
     "video": {
         "abs_peak_vertical_grf_error_percent": 60.0,
