@@ -45,9 +45,22 @@ grf:
   cop_start_fraction: 0.0    # foot_point: COP at contact start, heel (0) to toe (1)
   cop_end_fraction: 1.0      # foot_point: COP at contact end
   min_vertical_force_bw: 0.1 # angular_momentum: fall back to foot_point below this force (BW)
+  estimator: consistent      # consistent (fit of the COM path under the laws of motion) | newton_filtered (the paper's M (a - g))
+  consistent_knot_s: 0.005   # consistent: force knot spacing (s)
+  consistent_smoothing: 1.0e-2 # consistent: weight of the force roughness penalty (m^2 per BW^2)
+  stance_end_force_bw: 0.05  # stance ends where the averaged Newton vertical force stays below this (BW) ...
+  stance_force_window_s: 0.1 # ... averaged over this centred window (s) ...
+  stance_rise_m: 0.15        # ... or where the foot's lowest sole point rises this far above the ground (m)
+  friction_mu: 1.0           # friction cone |F_h| <= mu F_z; clipped samples are flagged
+  ic_peak_window_s: 0.02     # tables flag peaks this close to IC (s)
 
 newton_euler:
   engine_tolerance: 1.0e-6   # Pinocchio vs MuJoCo joint moments: relative, and N m
+  cop_shift_m: 0.02          # COP sensitivity band: moments with the COP moved this far AP and ML (m)
+
+conventions:
+  moment_convention: external  # external (ACL literature: external knee abduction + = valgus loading) | internal
+  moment_frame: jcs            # jcs (Grood and Suntay joint coordinate system) | distal (the distal segment's frame)
 
 simulation:
   kp_per_s: 2000.0               # T = Kv (Kp (desired - angle) - angular velocity)

@@ -466,10 +466,12 @@ def test_one_step_gives_one_contact_interval():
     table, info = compute_grf(t, step_com(t), sole, MASS, "right", GrfSettings())
     runs = contact_runs(table, "right")
     assert len(runs) == 1
-    # Within one sample: at the touch-down and lift-off samples the central difference gives
-    # half the approach speed (1 m/s), right at the threshold.
+    # Within one sample: at the touch-down sample the central difference gives half the
+    # approach speed (1 m/s), right at the threshold. The COM here is at rest (the force stays
+    # one body weight), so the stance ends only where the foot has clearly risen: 0.15 m at
+    # 2 m/s after lift-off.
     assert runs[0][0] == pytest.approx(T_DOWN, abs=DT + 1e-12)
-    assert runs[0][1] == pytest.approx(T_UP, abs=DT + 1e-12)
+    assert runs[0][1] == pytest.approx(T_UP + 0.15 / 2.0, abs=DT + 1e-12)
     assert info["contact_intervals_s"]["right"] == [list(runs[0])]
     assert info["contact_intervals_s"]["left"] == []
     assert info["ic_source"] == "detected"
@@ -516,13 +518,12 @@ def test_gap_shorter_than_min_gap_is_filled():
     table, _ = compute_grf(t, step_com(t), sole, MASS, "right", GrfSettings())
     assert table["right_contact"].all()
 
-    # A slide of 0.1 s is a real gap and stays.
+    # A slide of 0.1 s interrupts the speed criterion, but once IC is known the stance is one
+    # interval that ends on force or height only (the COM force stays one body weight here).
     sole = {"right": sliding_foot(t, 0.2, 0.3), "left": swing_foot("left", t)}
     table, _ = compute_grf(t, step_com(t), sole, MASS, "right", GrfSettings())
     runs = contact_runs(table, "right")
-    assert len(runs) == 2
-    assert runs[0][1] == pytest.approx(0.2, abs=DT + 1e-12)
-    assert runs[1][0] == pytest.approx(0.3, abs=DT + 1e-12)
+    assert len(runs) == 1
 
 
 @pytest.mark.parametrize("ic", [0.2, 0.1])  # inside the detected contact, and before it
@@ -538,7 +539,7 @@ def test_given_ic_overrides_the_detected_start(ic):
     assert runs[0][1] == pytest.approx(detected_end, abs=1e-12)
     assert info["ic_time_s"] == ic
     assert info["ic_source"] == "cases sheet"
-    assert info["contact_end_source"] == "detected"
+    assert info["contact_end_source"].startswith("detected")
     k_ic = int(round(ic / DT))
     assert info["ic_index"] == k_ic
     assert table["time_from_ic_s"].iloc[k_ic] == pytest.approx(0.0, abs=1e-12)

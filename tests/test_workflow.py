@@ -235,13 +235,22 @@ def test_sample_case_body_model_grf_and_inverse_dynamics(built):
     assert not grf.select_dtypes("number").isna().any().any()
     # Running: the injured (right) foot's peak vertical force is 1.5-4 body weights.
     assert 1.5 < grf["grf_vertical_BW"].max() < 4.0
-    # In single support the foot force is M (a_com - g).
-    single = grf["right_contact"] & ~grf["left_contact"]
-    np.testing.assert_allclose(
-        grf.loc[single, "right_grf_z_N"], 70.0 * (com.loc[single, "com_z_m_s2"] + 9.81), rtol=1e-9
-    )
+    # The default (consistent) estimate: no pull, inside the friction cone (mu = 1), and the
+    # applied force's impulse is the COM momentum change between the flights around it.
+    for side in ("left", "right"):
+        f = grf[[f"{side}_grf_{a}_N" for a in "xyz"]].to_numpy()
+        assert (f[:, 2] >= 0).all()
+        assert (np.hypot(f[:, 0], f[:, 1]) <= f[:, 2] * (1 + 1e-9) + 1e-9).all()
+    assert meta["diagnostics"]["grf_estimator"] == "consistent"
     ne, ne_meta = read_table(case / "newton_euler.parquet")
     assert {"right_knee_valgus_Nm", "left_ankle_inversion_Nm", "residual_mz_Nm"} <= set(ne)
+    # Published moments: external (ACL convention), JCS, N m/kg and % BW x height, COP band.
+    assert ne_meta["moment_convention"] == "external" and ne_meta["moment_frame"] == "jcs"
+    np.testing.assert_allclose(ne["right_knee_valgus_ext_Nm"], -ne["right_knee_valgus_Nm"])
+    np.testing.assert_allclose(ne["right_knee_valgus_ext_Nm_kg"], -ne["right_knee_valgus_Nm"] / 70)
+    assert {"right_knee_valgus_ext_pct_BWh", "right_knee_valgus_ext_cop_lo_Nm"} <= set(ne)
+    assert ne_meta["units"]["right_knee_valgus_ext_pct_BWh"] == "% BW x height"
+    assert (ne["right_knee_valgus_ext_cop_lo_Nm"] <= ne["right_knee_valgus_ext_Nm"] + 1e-9).all()
     assert ne_meta["engine_agreement"]["max_rel"] < 1e-6
     for table in ("kinematics_summary", "grf_quality", "residuals"):
         for ext in ("parquet", "csv", "md"):

@@ -74,46 +74,61 @@ def moment_accuracy(
     ic_s: float,
     source: str,
     body_mass_kg: float,
+    suffix: str = "_Nm",
+    height_m: float | None = None,
 ) -> list[dict]:
-    """Per knee and ankle coordinate: RMS and peak errors over 0-150 ms after the truth IC."""
+    """Per knee and ankle coordinate: RMS and peak errors over 0-150 ms after the truth IC.
+
+    Both tables hold ``{coord}{suffix}`` columns in the same convention (``_ext_Nm``:
+    external); the output's moment columns carry the convention tag (``rms_error_ext_Nm``),
+    and with ``height_m`` also the error in % BW x height (``_pct_BWh``)."""
     rows = []
+    unit = suffix.removeprefix("_")
+    per_kg = unit.removesuffix("Nm") + "Nm_kg"
     t_e = estimate["time_s"].to_numpy() - ic_s
     t_t = truth["time_s"].to_numpy() - ic_s
     for coord in leg_coordinates(side):
-        e, t = estimate[f"{coord}_Nm"].to_numpy(), truth[f"{coord}_Nm"].to_numpy()
+        e, t = estimate[f"{coord}{suffix}"].to_numpy(), truth[f"{coord}{suffix}"].to_numpy()
         rms, r = rms_and_correlation(t_e, e, t_t, t, *MOMENT_WINDOW_S)
         pe, te = peak(t_e, e, *MOMENT_WINDOW_S)
         pt, tt = peak(t_t, t, *MOMENT_WINDOW_S)
-        rows.append(
-            {
-                "source": source,
-                "coordinate": coord,
-                "rms_error_Nm": rms,
-                "rms_error_Nm_kg": rms / body_mass_kg,
-                "peak_Nm": pe,
-                "truth_peak_Nm": pt,
-                "peak_error_Nm": pe - pt,
-                "peak_error_Nm_kg": (pe - pt) / body_mass_kg,
-                "peak_timing_error_ms": 1000.0 * (te - tt),
-                "correlation": r,
-            }
-        )
+        row = {
+            "source": source,
+            "coordinate": coord,
+            f"rms_error_{unit}": rms,
+            f"rms_error_{per_kg}": rms / body_mass_kg,
+            f"peak_{unit}": pe,
+            f"truth_peak_{unit}": pt,
+            f"peak_error_{unit}": pe - pt,
+            f"peak_error_{per_kg}": (pe - pt) / body_mass_kg,
+            "peak_timing_error_ms": 1000.0 * (te - tt),
+            "correlation": r,
+        }
+        if height_m:
+            scale = 100.0 / (body_mass_kg * 9.81 * float(height_m))
+            row[f"rms_error_{unit.removesuffix('Nm')}pct_BWh"] = rms * scale
+            row[f"peak_error_{unit.removesuffix('Nm')}pct_BWh"] = (pe - pt) * scale
+        rows.append(row)
     return rows
 
 
 def summarise_moments(rows: list[dict]) -> dict:
-    """Pooled RMS error and largest peak error per source and joint (knee, ankle)."""
+    """Pooled RMS error and largest peak error per source and joint (knee, ankle), in every
+    unit the rows carry (``_Nm``, ``_Nm_kg``, ``_pct_BWh``, with their convention tag)."""
     out = {}
     table = pd.DataFrame(rows)
+    rms_cols = [c for c in table.columns if c.startswith("rms_error_")]
+    peak_cols = [c for c in table.columns if c.startswith("peak_error_")]
+    first_peak = next(c for c in peak_cols if c.endswith("Nm"))
     for (source, joint), group in table.groupby(
         [table["source"], table["coordinate"].str.split("_").str[1]], sort=True
     ):
         key = f"{source}_{joint}"
-        out[f"{key}_rms_error_Nm"] = float(np.sqrt(np.mean(group["rms_error_Nm"] ** 2)))
-        out[f"{key}_rms_error_Nm_kg"] = float(np.sqrt(np.mean(group["rms_error_Nm_kg"] ** 2)))
-        worst = group.loc[group["peak_error_Nm"].abs().idxmax()]
-        out[f"{key}_max_peak_error_Nm"] = float(worst["peak_error_Nm"])
-        out[f"{key}_max_peak_error_Nm_kg"] = float(worst["peak_error_Nm_kg"])
+        for col in rms_cols:
+            out[f"{key}_{col}"] = float(np.sqrt(np.mean(group[col] ** 2)))
+        worst = group.loc[group[first_peak].abs().idxmax()]
+        for col in peak_cols:
+            out[f"{key}_max_{col}"] = float(worst[col])
     return out
 
 
@@ -125,13 +140,37 @@ def case_accuracy(
     sim: pd.DataFrame,
     ne: pd.DataFrame,
     truth: pd.DataFrame,
+    *,
+    convention: str | None = None,
+    frame: str = "jcs",
+    height_m: float | None = None,
 ) -> tuple[dict, list[dict]]:
     """Errors of the GRF, COP and knee and ankle moments of one case against its ground
-    truth: one summary row and one row per source (``sim``, ``id``) and coordinate."""
+    truth: one summary row and one row per source (``sim``, ``id``) and coordinate.
+
+    With ``convention`` the published moments (``{coord}_ext_Nm`` or ``_int_Nm``, ``frame``)
+    are compared with the truth's generalised forces published the same way; without, the
+    generalised forces ``{coord}_Nm`` themselves."""
+    from .conventions import moment_tag, publish_moments
+
     mass = float(body_mass_kg)
     ic = truth_ic_time_s(truth, side)
-    rows = moment_accuracy(sim, truth, side, ic, "sim", mass) + moment_accuracy(
-        ne, truth, side, ic, "id", mass
+    suffix = "_Nm"
+    if convention is not None:
+        suffix = f"_{moment_tag(convention)}_Nm"
+        published = publish_moments(
+            truth,
+            (f"{side}_knee", f"{side}_ankle"),
+            convention=convention,
+            frame=frame,
+            angles=truth,
+            body_mass_kg=mass,
+            height_m=float(height_m),
+        )
+        truth = truth.drop(columns=[c for c in published if c in truth]).join(published)
+    kw = {"suffix": suffix, "height_m": height_m}
+    rows = moment_accuracy(sim, truth, side, ic, "sim", mass, **kw) + moment_accuracy(
+        ne, truth, side, ic, "id", mass, **kw
     )
     for row in rows:
         row["case_id"] = case_id
@@ -139,6 +178,8 @@ def case_accuracy(
         "case_id": case_id,
         "body_mass_kg": mass,
         "truth_ic_time_s": ic,
+        "moment_convention": convention or "internal (generalised forces)",
+        "moment_frame": frame,
         **grf_accuracy(grf, truth, side),
         **summarise_moments(rows),
     }

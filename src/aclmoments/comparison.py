@@ -70,15 +70,19 @@ def compare_curves(
     peak_window_s: tuple[float, float] = (0.0, 0.1),
     rms_window_s: tuple[float, float] = (0.0, 0.15),
     body_mass_kg: float | None = None,
+    suffix: str = "_Nm",
 ) -> list[dict]:
     """One row per coordinate: peaks of both curves and their times, RMS difference and r.
 
-    ``t_a`` and ``t_b`` are times after IC (s); ``a`` and ``b`` hold ``{coord}_Nm`` columns.
+    ``t_a`` and ``t_b`` are times after IC (s); ``a`` and ``b`` hold ``{coord}{suffix}``
+    columns (e.g. ``_ext_Nm``); the output's moment columns carry the suffix's convention
+    tag (``peak_sim_ext_Nm``).
     """
     la, lb = labels
+    unit = suffix.removeprefix("_")  # 'Nm', 'ext_Nm' or 'int_Nm'
     rows = []
     for coord in coords:
-        x, y = a[f"{coord}_Nm"].to_numpy(), b[f"{coord}_Nm"].to_numpy()
+        x, y = a[f"{coord}{suffix}"].to_numpy(), b[f"{coord}{suffix}"].to_numpy()
         pa, ta = peak(t_a, x, *peak_window_s)
         pb, tb = peak(t_b, y, *peak_window_s)
         rms, r = rms_and_correlation(t_a, x, t_b, y, *rms_window_s)
@@ -88,23 +92,23 @@ def compare_curves(
             "coordinate": coord,
             "joint": joint,
             "axis": axis,
-            f"peak_{la}_Nm": pa,
+            f"peak_{la}_{unit}": pa,
             f"peak_time_{la}_ms": 1000 * ta,
-            f"peak_{lb}_Nm": pb,
+            f"peak_{lb}_{unit}": pb,
             f"peak_time_{lb}_ms": 1000 * tb,
-            "peak_difference_Nm": pa - pb,
+            f"peak_difference_{unit}": pa - pb,
             "peak_time_difference_ms": 1000 * (ta - tb),
-            "rms_difference_Nm": rms,
+            f"rms_difference_{unit}": rms,
             "correlation": r,
         }
         if body_mass_kg:
             for key in (
-                f"peak_{la}_Nm",
-                f"peak_{lb}_Nm",
-                "peak_difference_Nm",
-                "rms_difference_Nm",
+                f"peak_{la}_{unit}",
+                f"peak_{lb}_{unit}",
+                f"peak_difference_{unit}",
+                f"rms_difference_{unit}",
             ):
-                row[key.replace("_Nm", "_Nm_kg")] = row[key] / body_mass_kg
+                row[key.removesuffix("_Nm") + "_Nm_kg"] = row[key] / body_mass_kg
         rows.append(row)
     return rows
 
@@ -147,9 +151,11 @@ def sim_vs_id_rows(
     ne: pd.DataFrame,
     ic_time_s: float | None,
     body_mass_kg: float,
+    suffix: str = "_Nm",
 ) -> list[dict]:
     """Simulation (simulation.parquet) against inverse dynamics (newton_euler.parquet) for
-    every knee and ankle coordinate: :func:`compare_curves` with labels ``sim`` and ``id``."""
+    every knee and ankle coordinate (columns ``{coord}{suffix}``): :func:`compare_curves`
+    with labels ``sim`` and ``id``."""
     if ic_time_s is None:
         raise ValueError(f"case {case_id}: no initial contact, so no comparison after IC")
     return compare_curves(
@@ -161,6 +167,7 @@ def sim_vs_id_rows(
         KNEE_ANKLE,
         labels=("sim", "id"),
         body_mass_kg=float(body_mass_kg),
+        suffix=suffix,
     )
 
 
@@ -188,16 +195,23 @@ def truth_moment_rms(
 
 
 def input_quality_rows(
-    case_id: str, sim: pd.DataFrame, truth: pd.DataFrame, ic_time_s: float, side: str
+    case_id: str,
+    sim: pd.DataFrame,
+    truth: pd.DataFrame,
+    ic_time_s: float,
+    side: str,
+    suffix: str = "_Nm",
 ) -> list[dict]:
     """Per knee and ankle coordinate of ``side``: the time shift of the simulated moment
     against the truth, its high-frequency noise (and the truth's own), RMS error and
-    correlation over 0-150 ms after IC."""
+    correlation over 0-150 ms after IC; both tables hold ``{coord}{suffix}`` columns in the
+    same convention (the output's moment columns carry its tag)."""
+    unit = suffix.removeprefix("_")
     t = sim["time_s"].to_numpy() - ic_time_s
     t_truth = truth["time_s"].to_numpy() - ic_time_s
     rows = []
     for coord in leg_coordinates(side):
-        x, y = sim[f"{coord}_Nm"].to_numpy(), truth[f"{coord}_Nm"].to_numpy()
+        x, y = sim[f"{coord}{suffix}"].to_numpy(), truth[f"{coord}{suffix}"].to_numpy()
         window = window_mask(t, 0.0, 0.15)
         rms, r = rms_and_correlation(t, x, t_truth, y, 0.0, 0.15)
         rows.append(
@@ -205,9 +219,9 @@ def input_quality_rows(
                 "case_id": case_id,
                 "coordinate": coord,
                 "shift_ms": 1000 * best_lag_s(t, x, t_truth, y, 0.0, 0.15),
-                "noise_Nm": high_frequency_rms(x[window]),
-                "truth_noise_Nm": high_frequency_rms(y[window_mask(t_truth, 0.0, 0.15)]),
-                "rms_error_Nm": rms,
+                f"noise_{unit}": high_frequency_rms(x[window]),
+                f"truth_noise_{unit}": high_frequency_rms(y[window_mask(t_truth, 0.0, 0.15)]),
+                f"rms_error_{unit}": rms,
                 "correlation": r,
             }
         )

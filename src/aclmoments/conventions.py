@@ -275,3 +275,160 @@ def minimal_rotation(from_dir: np.ndarray, to_dir: np.ndarray) -> np.ndarray:
         raise ValueError(f"directions {a} and {b} are opposite: no unique minimal rotation")
     k = np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
     return np.eye(3) + k + (k @ k) / (1.0 + c)
+
+
+# --------------------------------------------------------------------------------------------
+# Published joint moments: convention, projection frame, normalisation
+# --------------------------------------------------------------------------------------------
+
+#: Moment conventions: column tag and description.
+MOMENT_CONVENTIONS = {
+    "external": (
+        "ext",
+        "external moment (the load of the environment on the joint): positive loads the joint "
+        "toward the positive angle, e.g. external knee abduction moment + = valgus loading, "
+        "external knee internal-rotation moment + = internal-rotation loading, external ankle "
+        "inversion moment + = inversion loading, external knee flexion moment + = flexion "
+        "loading, external ankle dorsiflexion moment + = dorsiflexion loading",
+    ),
+    "internal": (
+        "int",
+        "internal (net muscle) moment of the proximal segment on the distal one: positive acts "
+        "to increase the angle of the same name",
+    ),
+}
+
+#: Projection frames of the joint moment vector.
+MOMENT_FRAMES = {
+    "jcs": "joint coordinate system (Grood and Suntay): the moment vector projected on the "
+    "proximal segment's medio-lateral axis, the floating axis and the distal segment's long "
+    "axis (the hinges' generalised forces)",
+    "distal": "the distal segment's frame: the moment vector's components on its medio-lateral, "
+    "antero-posterior and long axes, signed as the angles",
+}
+
+#: Display names of the knee and ankle moment axes in the external convention.
+EXTERNAL_AXIS_NAMES = {
+    "knee_flexion": "knee flexion",
+    "knee_valgus": "knee abduction (valgus)",
+    "knee_int_rotation": "knee internal rotation",
+    "ankle_dorsiflexion": "ankle dorsiflexion",
+    "ankle_inversion": "ankle inversion",
+    "ankle_int_rotation": "ankle internal rotation",
+}
+
+
+def moment_tag(convention: str) -> str:
+    """'ext' or 'int': the tag of a convention in column names (``..._ext_Nm``)."""
+    if convention not in MOMENT_CONVENTIONS:
+        raise ValueError(
+            f"unknown moment convention {convention!r}; use one of {sorted(MOMENT_CONVENTIONS)}"
+        )
+    return MOMENT_CONVENTIONS[convention][0]
+
+
+def moment_columns(coord: str, convention: str) -> dict[str, str]:
+    """Column names of one published moment: unit -> column (N m, N m/kg, % BW x height)."""
+    tag = moment_tag(convention)
+    return {
+        "Nm": f"{coord}_{tag}_Nm",
+        "Nm_kg": f"{coord}_{tag}_Nm_kg",
+        "pct_BWh": f"{coord}_{tag}_pct_BWh",
+    }
+
+
+_MOMENT_UNITS = ("_Nm_kg", "_pct_BWh", "_Nm")
+
+
+def band_columns(column: str) -> tuple[str, str]:
+    """The COP-sensitivity band of a published moment column: ``{coord}_ext_Nm`` ->
+    (``{coord}_ext_cop_lo_Nm``, ``{coord}_ext_cop_hi_Nm``) (the unit stays last)."""
+    unit = next(u for u in _MOMENT_UNITS if column.endswith(u))
+    stem = column.removesuffix(unit)
+    return f"{stem}_cop_lo{unit}", f"{stem}_cop_hi{unit}"
+
+
+def moment_label(coord: str, convention: str, frame: str, unit: str = "N m") -> str:
+    """Axis label of a published moment, e.g. 'external knee abduction (valgus) moment
+    (+ valgus loading, JCS), N m'."""
+    tag = moment_tag(convention)
+    key = next((k for k in EXTERNAL_AXIS_NAMES if coord.endswith(k)), None)
+    name = EXTERNAL_AXIS_NAMES.get(key, coord.replace("_", " "))
+    kind = "external" if tag == "ext" else "internal"
+    frame_name = {"jcs": "JCS", "distal": "distal frame"}.get(frame, frame)
+    return f"{kind} {name} moment ({frame_name}), {unit}"
+
+
+def _frame_projection(joint: str, angles_rad: np.ndarray) -> np.ndarray:
+    """(N, 3, 3) matrices P with ``m_distal = P @ tau_jcs`` for one joint.
+
+    ``tau_jcs``: the hinges' generalised forces ``tau_i = m . a_i`` with the hinge axes
+    ``a_i`` (proximal frame: a1, R1 a2, R1 R2 a3); the moment vector is ``m = A^-T tau``
+    (A's columns the axes) and its component on the distal frame's axis signed as hinge i is
+    ``m . (R_rel a_i)`` (each hinge axis is a signed coordinate axis).
+    """
+    (_, a1), (_, a2), (_, a3) = JOINT_HINGES[joint]
+    angles = np.atleast_2d(np.asarray(angles_rad, float))
+    r1 = axis_rotation(a1, angles[:, 0])
+    r2 = axis_rotation(a2, angles[:, 1])
+    r3 = axis_rotation(a3, angles[:, 2])
+    axes = np.stack([np.broadcast_to(a1, r1.shape[:-1]), r1 @ a2, r1 @ r2 @ a3], axis=-1)
+    rel = r1 @ r2 @ r3
+    distal = np.stack([rel @ a1, rel @ a2, rel @ a3], axis=-2)  # rows: signed distal axes
+    return distal @ np.linalg.inv(np.swapaxes(axes, -1, -2))
+
+
+def publish_moments(
+    table,
+    joints: tuple[str, ...],
+    *,
+    convention: str,
+    frame: str,
+    angles,
+    body_mass_kg: float,
+    height_m: float,
+    source_suffix: str = "_Nm",
+    infix: str = "",
+):
+    """Published moments of ``joints`` from the hinges' generalised forces.
+
+    ``table`` holds ``{coord}{source_suffix}`` (generalised forces: internal, JCS) of every
+    coordinate of the joints; ``angles`` holds ``{coord}_rad`` on the same rows (needed for the
+    distal frame). Returns a DataFrame with, per coordinate, ``{coord}_{tag}_Nm``,
+    ``{coord}_{tag}_Nm_kg`` (per body mass) and ``{coord}_{tag}_pct_BWh`` (percent of body
+    weight times height); tag ``ext`` (external: the internal moment's negative) or ``int``.
+    ``infix`` goes between the coordinate and the tag (``_smoothed``: ``{coord}_smoothed_ext_Nm``).
+    """
+    import pandas as pd
+
+    tag = moment_tag(convention)
+    if frame not in MOMENT_FRAMES:
+        raise ValueError(f"unknown moment frame {frame!r}; use one of {sorted(MOMENT_FRAMES)}")
+    sign = -1.0 if tag == "ext" else 1.0
+    bwh = body_mass_kg * 9.81 * height_m
+    out = {}
+    for joint in joints:
+        coords = [c for c, _ in JOINT_HINGES[joint]]
+        tau = np.column_stack([np.asarray(table[f"{c}{source_suffix}"], float) for c in coords])
+        if frame == "distal":
+            q = np.column_stack([np.asarray(angles[f"{c}_rad"], float) for c in coords])
+            tau = np.einsum("nij,nj->ni", _frame_projection(joint, q), tau)
+        for k, c in enumerate(coords):
+            names = moment_columns(f"{c}{infix}", convention)
+            value = sign * tau[:, k]
+            out[names["Nm"]] = value
+            out[names["Nm_kg"]] = value / body_mass_kg
+            out[names["pct_BWh"]] = 100.0 * value / bwh
+    return pd.DataFrame(out, index=getattr(table, "index", None))
+
+
+def moment_metadata(convention: str, frame: str) -> dict:
+    """What the published moment columns of a file mean (for its metadata)."""
+    moment_tag(convention)
+    return {
+        "moment_convention": convention,
+        "moment_convention_description": MOMENT_CONVENTIONS[convention][1],
+        "moment_frame": frame,
+        "moment_frame_description": MOMENT_FRAMES[frame],
+        "moment_units": "N m; N m/kg (per body mass); % BW x height (pct_BWh)",
+    }

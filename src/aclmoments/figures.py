@@ -272,6 +272,14 @@ def _axis_title(coord: str) -> str:
     return coord.replace("_", " ")
 
 
+def moment_title(coord: str, convention: str | None, frame: str | None) -> str:
+    """Panel title of a moment: its convention and frame, e.g. 'external knee abduction
+    (valgus) moment (JCS)'; the bare axis name with '(+)' when no convention is given."""
+    if convention is None:
+        return f"{_axis_title(coord)} (+)"
+    return cv.moment_label(coord, convention, frame or "jcs", unit="").removesuffix(", ")
+
+
 def plot_moment_comparison(
     curves: dict[str, tuple[np.ndarray, pd.DataFrame]],
     coords: tuple[str, ...],
@@ -281,11 +289,18 @@ def plot_moment_comparison(
     shade_s: tuple[float, float] | None = None,
     per_kg: float | None = None,
     ncols: int = 3,
+    suffix: str = "_Nm",
+    convention: str | None = None,
+    frame: str | None = None,
 ) -> plt.Figure:
     """Moment curves against time after IC, one panel per coordinate.
 
-    ``curves``: label -> (time after IC (s), table with ``{coord}_Nm``). With ``per_kg`` the
-    moments are divided by that body mass (N m/kg). IC is marked by a dashed line.
+    ``curves``: label -> (time after IC (s), table with ``{coord}{suffix}``, e.g.
+    ``_ext_Nm``). With ``per_kg`` the moments are divided by that body mass (N m/kg). IC is
+    marked by a dashed line. A table that has the band columns of ``{coord}{suffix}``
+    (:func:`aclmoments.conventions.band_columns`) shows them as a band: the moments'
+    sensitivity to the COP. ``convention`` and ``frame`` name the moments in the panel
+    titles.
     """
     nrows = int(np.ceil(len(coords) / ncols))
     fig, axes = plt.subplots(
@@ -302,11 +317,23 @@ def plot_moment_comparison(
             ax.axvspan(*shade_s, color="0.9", lw=0)
         for label, (t, table) in curves.items():
             style = {"lw": 1.2, **((styles or {}).get(label, {}))}
-            y = table[f"{coord}_Nm"].to_numpy() / (per_kg or 1.0)
-            ax.plot(t, y, label=label, **style)
+            col = f"{coord}{suffix}"
+            y = table[col].to_numpy() / (per_kg or 1.0)
+            lines = ax.plot(t, y, label=label, **style)
+            lo, hi = cv.band_columns(col) if col.endswith("Nm") else (None, None)
+            if lo in table and hi in table:
+                ax.fill_between(
+                    t,
+                    table[lo].to_numpy() / (per_kg or 1.0),
+                    table[hi].to_numpy() / (per_kg or 1.0),
+                    color=lines[0].get_color(),
+                    alpha=0.2,
+                    lw=0,
+                    label=f"{label}: COP +-2 cm AP/ML",
+                )
         ax.axvline(0.0, color="C3", lw=0.8, ls="--")
         ax.axhline(0.0, color="0.6", lw=0.5)
-        ax.set_title(f"{_axis_title(coord)} (+)")
+        ax.set_title(moment_title(coord, convention, frame), fontsize=8)
         ax.set_ylabel(f"moment ({unit})")
     for ax in axes[-1]:
         ax.set_xlabel("time after initial contact (s)")
@@ -347,11 +374,21 @@ def plot_gain_heatmap(study: pd.DataFrame) -> plt.Figure:
 
 
 def injured_leg_table(table: pd.DataFrame, side: str, suffix: str = "_Nm") -> pd.DataFrame:
-    """``injured_{joint}_{axis}_Nm`` columns from the ``{side}_{joint}_{axis}{suffix}`` ones."""
+    """``injured_{joint}_{axis}{suffix}`` columns from the ``{side}_{joint}_{axis}{suffix}``
+    ones (with their COP band where the table has one)."""
     out = {}
     for joint in ("knee", "ankle"):
         for coord, _ in cv.JOINT_HINGES[f"{side}_{joint}"]:
-            out[f"injured_{coord.removeprefix(side + '_')}_Nm"] = table[f"{coord}{suffix}"]
+            name = f"injured_{coord.removeprefix(side + '_')}"
+            out[f"{name}{suffix}"] = table[f"{coord}{suffix}"]
+            if suffix.endswith("Nm"):
+                for mine, theirs in zip(
+                    cv.band_columns(f"{name}{suffix}"),
+                    cv.band_columns(f"{coord}{suffix}"),
+                    strict=True,
+                ):
+                    if theirs in table:
+                        out[mine] = table[theirs]
     return pd.DataFrame(out)
 
 
@@ -366,12 +403,17 @@ INJURED_COORDS = tuple(
 
 
 def plot_fig3(
-    curves: dict[str, tuple[np.ndarray, pd.DataFrame, float]], *, per_kg: bool
+    curves: dict[str, tuple[np.ndarray, pd.DataFrame, float]],
+    *,
+    per_kg: bool,
+    suffix: str = "_Nm",
+    convention: str | None = None,
+    frame: str | None = None,
 ) -> plt.Figure:
     """The paper's Fig. 3: knee and ankle moments of every case against time after IC.
 
-    ``curves``: case -> (time after IC (s), injured_leg_table, body mass kg). The 80-150 ms
-    window, where the paper judges the results reasonable, is shaded.
+    ``curves``: case -> (time after IC (s), injured_leg_table with ``{coord}{suffix}``, body
+    mass kg). The 80-150 ms window, where the paper judges the results reasonable, is shaded.
     """
     colours = case_colours(list(curves))
     fig, axes = plt.subplots(2, 3, figsize=(11, 6), sharex=True, constrained_layout=True)
@@ -379,18 +421,19 @@ def plot_fig3(
     for ax, coord in zip(axes.flat, INJURED_COORDS, strict=True):
         ax.axvspan(0.08, 0.15, color="0.9", lw=0)
         for case, (t, table, mass) in curves.items():
-            y = table[f"{coord}_Nm"].to_numpy() / (mass if per_kg else 1.0)
+            y = table[f"{coord}{suffix}"].to_numpy() / (mass if per_kg else 1.0)
             ax.plot(t, y, color=colours[case], lw=1.3, label=case)
         ax.axvline(0.0, color="0.3", lw=0.8, ls="--")
         ax.axhline(0.0, color="0.6", lw=0.5)
-        ax.set_title(f"{_axis_title(coord)} (+)")
+        ax.set_title(moment_title(coord, convention, frame), fontsize=8)
         ax.set_ylabel(f"moment ({unit})")
         ax.set_xlim(-0.05, 0.3)
     for ax in axes[-1]:
         ax.set_xlabel("time after initial contact (s)")
     axes[0, 0].legend(frameon=False, fontsize=7)
+    kind = f"{convention} moments" if convention else "moments"
     fig.suptitle(
-        "Knee (top) and ankle (bottom) moments of the injured leg, tracking "
+        f"Knee (top) and ankle (bottom) {kind} of the injured leg, tracking "
         "simulation, smoothed; shaded 80-150 ms after initial contact"
     )
     return fig
@@ -405,8 +448,12 @@ def plot_overview(
     ic_time_s: float,
     side: str,
     case_id: str,
+    suffix: str = "_Nm",
+    convention: str | None = None,
+    frame: str | None = None,
 ) -> plt.Figure:
-    """Kinematics, GRF and moments of the injured leg stacked on one time axis (after IC)."""
+    """Kinematics, GRF and moments (``{coord}{suffix}`` columns) of the injured leg stacked
+    on one time axis (after IC)."""
     fig, axes = plt.subplots(4, 1, figsize=(8, 10), sharex=True, constrained_layout=True)
     t_kin = kin["time_s"].to_numpy() - ic_time_s
     for k, (coord, _) in enumerate(cv.JOINT_HINGES[f"{side}_knee"]):
@@ -424,13 +471,18 @@ def plot_overview(
     t_ne = ne["time_s"].to_numpy() - ic_time_s
     for ax, joint in ((axes[2], "knee"), (axes[3], "ankle")):
         for k, (coord, _) in enumerate(cv.JOINT_HINGES[f"{side}_{joint}"]):
-            ax.plot(t_sim, sim[f"{coord}_Nm"], color=f"C{k}", label=_axis_title(coord))
-            ax.plot(t_ne, ne[f"{coord}_Nm"], color=f"C{k}", ls="--", lw=0.9)
-        ax.set_ylabel(f"{joint} moment (N m)")
+            ax.plot(t_sim, sim[f"{coord}{suffix}"], color=f"C{k}", label=_axis_title(coord))
+            ax.plot(t_ne, ne[f"{coord}{suffix}"], color=f"C{k}", ls="--", lw=0.9)
+            band = cv.band_columns(f"{coord}{suffix}")
+            if all(b in ne for b in band):
+                ax.fill_between(t_ne, ne[band[0]], ne[band[1]], color=f"C{k}", alpha=0.15, lw=0)
+        kind = f"{convention} " if convention else ""
+        where = {"jcs": ", JCS", "distal": ", distal frame"}.get(frame or "", "")
+        ax.set_ylabel(f"{joint} {kind}moment (N m{where})", fontsize=8)
     axes[2].text(
         0.99,
         0.02,
-        "solid: simulation, dashed: inverse dynamics",
+        "solid: simulation, dashed: inverse dynamics (band: COP +-2 cm AP/ML)",
         ha="right",
         va="bottom",
         transform=axes[2].transAxes,
@@ -459,9 +511,13 @@ def plot_sim_vs_id(
     *,
     side: str,
     case_name: str,
+    suffix: str = "_Nm",
+    convention: str | None = None,
+    frame: str | None = None,
 ) -> tuple[plt.Figure, plt.Figure]:
     """The paper's Fig. 2 (knee valgus and internal-rotation moments, simulation against
-    inverse dynamics) and the same for all six knee and ankle axes of ``side``."""
+    inverse dynamics) and the same for all six knee and ankle axes of ``side``; the inverse
+    dynamics with its COP sensitivity band where ``ne`` has one."""
     t_sim = sim["time_s"].to_numpy() - ic_time_s
     curves = {
         "simulation (motor + damping)": (t_sim, sim),
@@ -479,6 +535,9 @@ def plot_sim_vs_id(
             styles=SIM_VS_ID_STYLES,
             title=f"{case_name}: {side} knee and ankle moments, simulation against "
             "inverse dynamics (IC dashed)",
+            suffix=suffix,
+            convention=convention,
+            frame=frame,
         )
         for ax in fig.axes:
             ax.set_xlim(-0.08, min(0.4, float(t_sim[-1])))
@@ -486,7 +545,13 @@ def plot_sim_vs_id(
     return out[0], out[1]
 
 
-def plot_input_quality(curves: dict[str, tuple[np.ndarray, pd.DataFrame]], side: str) -> plt.Figure:
+def plot_input_quality(
+    curves: dict[str, tuple[np.ndarray, pd.DataFrame]],
+    side: str,
+    suffix: str = "_Nm",
+    convention: str | None = None,
+    frame: str | None = None,
+) -> plt.Figure:
     """Moments of one movement at several input qualities (``curves``: case id -> (time after
     IC, simulation table)) against its truth (key ``truth``, drawn black)."""
     colours = case_colours([c for c in curves if c != "truth"])
@@ -504,9 +569,13 @@ def plot_input_quality(curves: dict[str, tuple[np.ndarray, pd.DataFrame]], side:
         shade_s=(0.08, 0.15),
         title=f"Input quality: {side} knee and ankle moments (simulation) against the "
         "truth (black)",
+        suffix=suffix,
+        convention=convention,
+        frame=frame,
     )
     for ax in fig.axes:
         ax.set_xlim(-0.05, 0.3)
+    return fig
 
 
 def plot_grf_vs_measured(

@@ -58,6 +58,10 @@ SOLE_POINTS = ("heel", "forefoot_medial", "toe", "forefoot_lateral")  # polygon 
 #: Ground height when not configured: this percentile of the lowest sole point of both feet
 #: over the trial (robust to the few samples that filter edges or noise push lower).
 GROUND_PERCENTILE = 5.0
+#: GRF estimators: the paper's M (a_G - g) of the filtered kinematics, and the dynamically
+#: consistent fit of the COM trajectory (:func:`consistent_grf`).
+ESTIMATORS = ("newton_filtered", "consistent")
+COP_METHODS = ("foot_point", "angular_momentum", "sole_weighted")
 
 
 @dataclass(frozen=True)
@@ -73,6 +77,14 @@ class GrfSettings:
     cop_start_fraction: float = 0.0
     cop_end_fraction: float = 1.0
     min_vertical_force_bw: float = 0.1
+    stance_end_force_bw: float = 0.05
+    stance_rise_m: float = 0.15
+    stance_force_window_s: float = 0.1
+    friction_mu: float = 1.0
+    estimator: str = "newton_filtered"
+    consistent_knot_s: float = 0.005
+    consistent_smoothing: float = 1.0e-6
+    ic_peak_window_s: float = 0.02
 
     @classmethod
     def from_config(cls, config_grf: dict, cop_method: str | None = None) -> GrfSettings:
@@ -144,10 +156,15 @@ def contact_phases(
     settings: GrfSettings,
     ic_time_s: float | None = None,
     contact_end_s: float | None = None,
+    newton_fz_N: np.ndarray | None = None,
+    body_weight_N: float | None = None,
 ) -> tuple[dict[str, np.ndarray], dict]:
     """Contact masks of both feet and what decided them.
 
-    ``sole[side][point]`` (N, 3): world positions of the sole points over time.
+    ``sole[side][point]`` (N, 3): world positions of the sole points over time. With
+    ``newton_fz_N`` (the vertical Newton force ``M (a_G - g)_z``, N) and ``body_weight_N`` the
+    injured foot's stance is one interval: from IC (given, else the start of its first detected
+    contact) to the given end, else to :func:`stance_end` (force or height, with hysteresis).
     """
     dt = float(np.median(np.diff(time_s)))
     heights = {s: np.stack([sole[s][p][:, 2] for p in SOLE_POINTS]) for s in SIDES}
@@ -170,7 +187,44 @@ def contact_phases(
         if settings.ground_height_m is not None
         else f"{GROUND_PERCENTILE:g}th percentile of the lowest sole point",
     }
-    if ic_time_s is not None:
+    if newton_fz_N is not None and body_weight_N is not None:
+        runs = intervals(contact[injured_side])
+        if ic_time_s is not None:
+            i0 = int(np.searchsorted(time_s, ic_time_s - 1e-9))
+        elif runs:
+            i0 = runs[0][0]
+        else:
+            i0 = None
+        if i0 is not None:
+            lowest_inj = np.min(heights[injured_side], axis=0)
+            if contact_end_s is not None:
+                i1, end_source = int(np.searchsorted(time_s, contact_end_s + 1e-9)), "cases sheet"
+            else:
+                i1, end_source = stance_end(
+                    i0,
+                    np.asarray(newton_fz_N, float),
+                    lowest_inj - ground,
+                    dt,
+                    body_weight_N,
+                    settings,
+                )
+            mask = contact[injured_side].copy()
+            mask[:] = False
+            # Before IC the detected contacts of the injured foot stay (an earlier step).
+            for a, b in intervals(contact[injured_side]):
+                if b <= i0 - max(1, int(round(settings.min_gap_s / dt))):
+                    mask[a:b] = True
+            mask[i0:i1] = True
+            contact[injured_side] = mask
+            info["contact_end_source"] = end_source
+            info["stance_rule"] = (
+                f"one interval from IC; ends where the Newton vertical force stays below "
+                f"{settings.stance_end_force_bw:g} BW for {settings.min_gap_s:g} s or the "
+                f"lowest sole point rises {settings.stance_rise_m:g} m above the ground"
+            )
+        if ic_time_s is not None:
+            info["ic_source"] = "cases sheet"
+    elif ic_time_s is not None:
         near = clean_mask(
             np.any(heights[injured_side] - ground < settings.height_threshold_m, axis=0),
             dt,
@@ -198,6 +252,44 @@ def contact_phases(
         for s in SIDES
     }
     return contact, info
+
+
+def stance_end(
+    i0: int,
+    newton_fz_N: np.ndarray,
+    lowest_above_ground_m: np.ndarray,
+    dt_s: float,
+    body_weight_N: float,
+    settings: GrfSettings,
+) -> tuple[int, str]:
+    """End (exclusive index) of a stance that starts at ``i0``, and what ended it.
+
+    Hysteresis: the stance started on the foot's position (or a given IC) and ends only on
+    force or height: the first sample, at least ``min_contact_s`` after IC, from which the
+    vertical Newton force, averaged over a centred window of ``stance_force_window_s``, stays
+    below ``stance_end_force_bw`` body weights for ``min_gap_s``, or at which the lowest sole
+    point is ``stance_rise_m`` above the ground. Sole speed plays no part (video noise makes
+    soles "move"); the average keeps the noise of a differentiated video COM from ending it.
+    """
+    n = len(newton_fz_N)
+    first = min(n, i0 + max(1, int(round(settings.min_contact_s / dt_s))))
+    hold = max(1, int(round(settings.min_gap_s / dt_s)))
+    width = max(1, int(round(settings.stance_force_window_s / dt_s)) | 1)
+    fz = np.asarray(newton_fz_N, float)
+    padded = np.pad(fz, width // 2, mode="edge")
+    mean = np.convolve(padded, np.ones(width) / width, mode="valid")
+    low = mean < settings.stance_end_force_bw * body_weight_N
+    risen = np.asarray(lowest_above_ground_m) > settings.stance_rise_m
+    # run length of `low` from each sample on
+    run = np.zeros(n + 1, int)
+    for i in range(n - 1, -1, -1):
+        run[i] = run[i + 1] + 1 if low[i] else 0
+    for i in range(first, n):
+        if risen[i]:
+            return i, "detected: the foot rises"
+        if run[i] >= min(hold, n - i):
+            return i, "detected: the vertical force falls below the threshold"
+    return n, "end of the trial"
 
 
 def _contact_from_ic(
@@ -252,6 +344,108 @@ def total_grf(mass_kg: float, com_acc_m_s2: np.ndarray) -> np.ndarray:
     return mass_kg * (np.asarray(com_acc_m_s2, float) - GRAVITY)
 
 
+def _hat_basis(time_s: np.ndarray, knots_s: np.ndarray) -> np.ndarray:
+    """Piecewise-linear (hat) functions of the knots evaluated on ``time_s``: (N, K)."""
+    eye = np.eye(len(knots_s))
+    return np.stack([np.interp(time_s, knots_s, eye[k]) for k in range(len(knots_s))], axis=1)
+
+
+def _double_integral(time_s: np.ndarray, f: np.ndarray) -> np.ndarray:
+    """Double cumulative trapezoid integral of the columns of ``f`` (N, K) from time_s[0]."""
+    dt = np.diff(time_s)[:, None]
+    first = np.vstack([np.zeros((1, f.shape[1])), np.cumsum(0.5 * (f[1:] + f[:-1]) * dt, axis=0)])
+    return np.vstack(
+        [np.zeros((1, f.shape[1])), np.cumsum(0.5 * (first[1:] + first[:-1]) * dt, axis=0)]
+    )
+
+
+def consistent_grf(
+    time_s: np.ndarray,
+    com_m: np.ndarray,
+    mass_kg: float,
+    loaded: np.ndarray,
+    knot_s: float = 0.005,
+    smoothing: float = 1.0e-6,
+) -> tuple[np.ndarray, dict]:
+    """A dynamically consistent total GRF (N, 3): a regularised least-squares fit of the COM
+    trajectory under the laws of motion.
+
+    Model: ``M p'' = M g + F(t)`` with ``F`` piecewise linear on knots ``knot_s`` apart inside
+    every loaded interval (``loaded``: some foot in contact) and exactly zero outside it (the
+    COM is ballistic in flight), zero at the ends of an interval that lie inside the trial (no
+    step at contact or take-off), and ``F_z >= 0``. The unknowns (initial position and
+    velocity, force at the knots) minimise ``|p_model - com_m|^2 + smoothing |D2 F / (M g)|^2``
+    (m^2; D2 the second difference of the knot forces in body weights). By construction the
+    momentum change over a contact equals its impulse. Returns the force and fit diagnostics.
+    """
+    from scipy.optimize import lsq_linear
+
+    t = np.asarray(time_s, float) - float(time_s[0])
+    pos = np.asarray(com_m, float)
+    n = len(t)
+    bw = mass_kg * G_M_S2
+    knots, fixed_zero = [], []
+    for a, b in intervals(loaded):
+        ta, tb = t[a], t[min(b, n - 1)] if b < n else t[n - 1]
+        if a > 0:
+            ta = t[a - 1]  # the last flight sample: force zero there
+        m = max(2, int(np.ceil((tb - ta) / knot_s)) + 1)
+        k = np.linspace(ta, tb, m)
+        fixed_zero += [a > 0] + [False] * (m - 2) + [b < n]
+        knots.append(k)
+    if not knots:
+        return np.zeros((n, 3)), {"consistent_knots": 0}
+    knot_t = np.concatenate(knots)
+    free = ~np.asarray(fixed_zero, bool)
+    basis = np.zeros((n, len(knot_t)))
+    offset = 0
+    for k in knots:
+        inside = (t >= k[0]) & (t <= k[-1])
+        basis[inside, offset : offset + len(k)] = _hat_basis(t[inside], k)
+        offset += len(k)
+    basis = basis[:, free]
+    integral = _double_integral(t, basis) * (bw / mass_kg)  # knot values in body weights
+    design = np.hstack([np.ones((n, 1)), t[:, None], integral])
+    n_f = basis.shape[1]
+    d2 = np.zeros((max(n_f - 2, 0), 2 + n_f))
+    for i in range(n_f - 2):
+        d2[i, 2 + i : 2 + i + 3] = (1.0, -2.0, 1.0)
+    a_mat = np.vstack([design, np.sqrt(smoothing * n) * d2])
+    force = np.zeros((n, 3))
+    rms = []
+    for axis in range(3):
+        target = pos[:, axis] - (0.5 * GRAVITY[axis] * t**2)
+        rhs = np.concatenate([target, np.zeros(len(d2))])
+        lower = np.full(2 + n_f, -np.inf)
+        if axis == 2:
+            lower[2:] = 0.0
+        sol = lsq_linear(a_mat, rhs, bounds=(lower, np.full(2 + n_f, np.inf)), method="bvls")
+        force[:, axis] = basis @ sol.x[2:] * bw
+        rms.append(float(np.sqrt(np.mean((design @ sol.x - target) ** 2))))
+    return force, {
+        "consistent_knots": int(n_f),
+        "consistent_fit_rms_m": float(np.sqrt(np.mean(np.square(rms)))),
+    }
+
+
+def friction_clip(force_N: np.ndarray, mu: float) -> tuple[np.ndarray, np.ndarray]:
+    """Keep a foot's force inside the friction cone: ``F_z >= 0`` and ``|F_h| <= mu F_z``.
+
+    The horizontal part is scaled down onto the cone (its direction kept); a negative vertical
+    force becomes zero (and so does the horizontal part). Returns the force and the flags of
+    the changed samples.
+    """
+    f = np.asarray(force_N, float).copy()
+    fz = f[:, 2]
+    horizontal = np.linalg.norm(f[:, :2], axis=1)
+    limit = mu * np.clip(fz, 0.0, None)
+    clipped = (fz < 0) | (horizontal > limit * (1.0 + 1e-12))
+    scale = np.where(horizontal > limit, limit / np.maximum(horizontal, 1e-300), 1.0)
+    f[:, :2] *= scale[:, None]
+    f[:, 2] = np.clip(fz, 0.0, None)
+    return f, clipped
+
+
 def share_forces(total_N: np.ndarray, contact: dict[str, np.ndarray]) -> tuple[dict, np.ndarray]:
     """Per-foot forces and the double-support flag (linear transfer, see module doc)."""
     both = contact["left"] & contact["right"]
@@ -298,6 +492,32 @@ def cop_foot_point(
         frac = start_fraction + (end_fraction - start_fraction) * s
         cop[start:stop] = heel[start:stop] + frac[:, None] * (toe[start:stop] - heel[start:stop])
     cop[:, 2] = np.where(contact, ground_m, 0.0)
+    return cop
+
+
+def cop_sole_weighted(
+    contact: np.ndarray,
+    sole_points: dict[str, np.ndarray],
+    ground_m: np.ndarray,
+    dt_s: float,
+    height_scale_m: float = 0.01,
+    speed_scale_m_s: float = 0.5,
+) -> np.ndarray:
+    """COP (N, 3) as the weighted mean of the sole points' ground projections.
+
+    A sole point weighs ``exp(-h / height_scale_m) / (1 + (v / speed_scale_m_s)^2)`` with its
+    height ``h`` above the contact's ground (``ground_m`` (N,)) and its speed ``v``: the points
+    that are on the ground and at rest carry the load (heel at heel strike, forefoot at push
+    off). The COP lies in the convex hull of the sole points, at the ground's height.
+    """
+    pts = np.stack([np.asarray(sole_points[p], float) for p in SOLE_POINTS])  # (P, N, 3)
+    h = np.clip(pts[:, :, 2] - np.asarray(ground_m)[None, :], 0.0, None)
+    v = np.linalg.norm(np.gradient(pts, dt_s, axis=1), axis=2)
+    w = np.exp(-h / height_scale_m) / (1.0 + (v / speed_scale_m_s) ** 2)
+    w = w / np.maximum(w.sum(axis=0), 1e-300)
+    cop = np.einsum("pn,pnk->nk", w, pts)
+    cop[:, 2] = ground_m
+    cop[~np.asarray(contact, bool)] = 0.0
     return cop
 
 
@@ -423,15 +643,36 @@ def compute_grf(
     ``com``: com.parquet on the same ``time_s``; ``sole[side][point]`` (N, 3) world positions
     of the sole points heel, toe, forefoot_medial, forefoot_lateral.
     """
-    if settings.cop_method not in ("foot_point", "angular_momentum"):
+    if settings.cop_method not in COP_METHODS:
         raise ValueError(f"unknown COP method {settings.cop_method!r}")
-    contact, info = contact_phases(time_s, sole, injured_side, settings, ic_time_s, contact_end_s)
+    if settings.estimator not in ESTIMATORS:
+        raise ValueError(f"unknown GRF estimator {settings.estimator!r}; use one of {ESTIMATORS}")
     acc = com[[f"com_{a}_m_s2" for a in "xyz"]].to_numpy(float)
     pos = com[[f"com_{a}_m" for a in "xyz"]].to_numpy(float)
     vel = com[[f"com_{a}_m_s" for a in "xyz"]].to_numpy(float)
     hdot = com[[f"angular_momentum_rate_{a}_Nm" for a in "xyz"]].to_numpy(float)
-    total = total_grf(mass_kg, acc)
+    newton = total_grf(mass_kg, acc)
+    bw = mass_kg * G_M_S2
+    contact, info = contact_phases(
+        time_s, sole, injured_side, settings, ic_time_s, contact_end_s, newton[:, 2], bw
+    )
+    if settings.estimator == "consistent":
+        total, fit = consistent_grf(
+            time_s,
+            pos,
+            mass_kg,
+            contact["left"] | contact["right"],
+            settings.consistent_knot_s,
+            settings.consistent_smoothing,
+        )
+        info.update(fit)
+    else:
+        total = newton
     forces, double = share_forces(total, contact)
+    friction = np.zeros(len(time_s), bool)
+    for s in SIDES:
+        forces[s], clipped = friction_clip(forces[s], settings.friction_mu)
+        friction |= clipped & contact[s]
     flight = ~(contact["left"] | contact["right"])
     lowest = {s: np.min(np.stack([sole[s][p][:, 2] for p in SOLE_POINTS]), axis=0) for s in SIDES}
     floor = {s: contact_ground_heights(contact[s], lowest[s]) for s in SIDES}
@@ -447,6 +688,9 @@ def compute_grf(
         )
         for s in SIDES
     }
+    if settings.cop_method == "sole_weighted":
+        dt = float(np.median(np.diff(time_s)))
+        cop = {s: cop_sole_weighted(contact[s], sole[s], floor[s], dt) for s in SIDES}
     free = {s: np.zeros(len(time_s)) for s in SIDES}
     bound = np.zeros(len(time_s), bool)
     fallback = np.zeros(len(time_s), bool)
@@ -485,7 +729,9 @@ def compute_grf(
     bw = mass_kg * G_M_S2
     for name in ("grf_vertical", "grf_ap", "grf_ml", "grf_x", "grf_y", "grf_z"):
         table[f"{name}_BW"] = table[f"{name}_N"] / bw
-    table["newton_grf_z_N"] = total[:, 2]
+    table["newton_grf_z_N"] = newton[:, 2]
+    table["friction_clipped"] = friction
+    table["free_moment_estimated"] = np.full(len(time_s), settings.cop_method == "angular_momentum")
     table["time_from_ic_s"] = (
         (time_s - info["ic_time_s"])
         if info["ic_time_s"] is not None
@@ -497,7 +743,18 @@ def compute_grf(
     table["cop_fallback"] = fallback
     if info["ic_time_s"] is None:
         table = table.drop(columns="time_from_ic_s")
-    info.update(flight_check(flight, acc, mass_kg, float(np.median(np.diff(time_s)))))
+    # The flight check sees only true flight: no foot in contact and no sole point near the
+    # ground.
+    near_any = np.zeros(len(time_s), bool)
+    for s in SIDES:
+        low = np.min(np.stack([sole[s][p][:, 2] for p in SOLE_POINTS]), axis=0)
+        near_any |= low - info["ground_height_m"] < settings.height_threshold_m
+    true_flight = flight & ~near_any
+    if not true_flight.any():
+        true_flight = flight  # the ground estimate itself is in doubt: every flight sample
+    info.update(flight_check(true_flight, acc, mass_kg, float(np.median(np.diff(time_s)))))
+    info["flight_check_samples"] = info["flight_samples"]
+    info["flight_samples"] = int(flight.sum())
     info.update(
         {
             "heading_anterior": anterior.tolist(),
@@ -507,7 +764,13 @@ def compute_grf(
             "cop_bound_active_samples": int(bound.sum()),
             "cop_fallback_samples": int(fallback.sum()),
             "negative_vertical_in_contact_samples": int(np.sum((total[:, 2] < 0) & ~flight)),
+            "friction_clipped_samples": int(friction.sum()),
+            "friction_mu": settings.friction_mu,
+            "grf_estimator": settings.estimator,
             "cop_method": settings.cop_method,
+            "free_moment_source": "estimated from the angular momentum"
+            if settings.cop_method == "angular_momentum"
+            else "none: zero free moment (flagged)",
         }
     )
     return table, info

@@ -494,3 +494,74 @@ def joint_moments_table(
     for k, ax in enumerate("xyz"):
         out[f"residual_m{ax}_Nm"] = moment[:, k]
     return pd.DataFrame(out), agreement
+
+
+def cop_sensitivity(
+    mj: mujoco.MjModel,
+    pm: pin.Model,
+    cmap: CoordinateMap,
+    q: np.ndarray,
+    v: np.ndarray,
+    a: np.ndarray,
+    loads: FootLoads,
+    side: str,
+    anterior: np.ndarray,
+    medial: np.ndarray,
+    shift_m: float = 0.02,
+) -> dict[str, np.ndarray]:
+    """Generalised forces (N, n) with the COP of ``side``'s foot moved by ``shift_m`` forward,
+    backward, medially and laterally (``anterior``, ``medial``: unit vectors of the heading
+    frame), keyed ``ap+``, ``ap-``, ``ml+``, ``ml-``; the free moment is kept. The spread of
+    these about the estimate is the moments' sensitivity to the COP."""
+    out = {}
+    joints = body_joints(mj, pm)
+    for key, direction in (
+        ("ap+", anterior),
+        ("ap-", -np.asarray(anterior)),
+        ("ml+", medial),
+        ("ml-", -np.asarray(medial)),
+    ):
+        cop = {s: np.array(loads.cop_m[s], float) for s in loads.cop_m}
+        cop[side] = cop[side] + shift_m * np.asarray(direction, float)[None, :]
+        moved = FootLoads(loads.time_s, loads.force_N, cop, loads.free_moment_Nm, loads.contact)
+        out[key] = pinocchio_inverse_dynamics(pm, cmap, joints, q, v, a, moved)
+    return out
+
+
+def cop_band_columns(
+    tau_by_shift: dict[str, np.ndarray],
+    names: tuple[str, ...],
+    published: pd.DataFrame,
+    *,
+    joints: tuple[str, ...],
+    convention: str,
+    frame: str,
+    angles: pd.DataFrame,
+    body_mass_kg: float,
+    height_m: float,
+) -> pd.DataFrame:
+    """The band columns (:func:`aclmoments.conventions.band_columns`, e.g.
+    ``right_knee_valgus_ext_cop_lo_Nm`` and ``_cop_hi_Nm``) of every published moment: the
+    smallest and largest value over the COP shifts of :func:`cop_sensitivity` and the
+    estimate itself."""
+    per_shift = []
+    for tau in tau_by_shift.values():
+        table = pd.DataFrame({f"{c}_Nm": tau[:, k] for k, c in enumerate(names)})
+        per_shift.append(
+            cv.publish_moments(
+                table,
+                joints,
+                convention=convention,
+                frame=frame,
+                angles=angles,
+                body_mass_kg=body_mass_kg,
+                height_m=height_m,
+            ).to_numpy()
+        )
+    stack = np.stack(per_shift + [published.to_numpy()])
+    out = {}
+    for k, col in enumerate(published.columns):
+        lo, hi = cv.band_columns(col)
+        out[lo] = stack[:, :, k].min(axis=0)
+        out[hi] = stack[:, :, k].max(axis=0)
+    return pd.DataFrame(out, index=published.index)

@@ -50,6 +50,7 @@ _UNIT_SUFFIXES = (
     ("_m_s", "m/s"),
     ("_m", "m"),
     ("_Nm_kg", "N m/kg"),
+    ("_pct_BWh", "% BW x height"),
     ("_Nm", "N m"),
     ("_N", "N"),
     ("_BW", "body weights"),

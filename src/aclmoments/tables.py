@@ -44,14 +44,38 @@ def first_contact(grf: pd.DataFrame, side: str) -> tuple[int, int] | None:
     return runs[0] if runs else None
 
 
+def peak_context(
+    t: np.ndarray, vertical_N: np.ndarray, a: int, b: int, k: int, mass_kg: float
+) -> dict:
+    """Vertical impulse over the contact [a, b) and the mean force over the 50 ms centred on
+    the peak sample ``k`` (trapezoid rule)."""
+    impulse = float(np.trapezoid(vertical_N[a:b], t[a:b])) if b - a > 1 else 0.0
+    window = (t >= t[k] - 0.025 - 1e-9) & (t <= t[k] + 0.025 + 1e-9)
+    window[:a] = False
+    window[b:] = False
+    mean = float(np.mean(vertical_N[window]))
+    return {
+        "vertical_impulse_Ns": impulse,
+        "vertical_impulse_BWs": impulse / (mass_kg * G_M_S2),
+        "mean_vertical_grf_50ms_at_max_N": mean,
+        "mean_vertical_grf_50ms_at_max_BW": mean / (mass_kg * G_M_S2),
+    }
+
+
 def kinematics_summary_row(
     case: dict,
     kin: pd.DataFrame,
     grf: pd.DataFrame,
     diagnostics: dict,
     truth_summary: dict | None = None,
+    ic_peak_window_s: float = 0.02,
 ) -> dict:
     """One row of Table 1 for a case (angles in degrees over the injured foot's contact).
+
+    Beside the peak vertical GRF: the vertical impulse over the contact (N s, and BW s), the
+    mean vertical force over the 50 ms centred on the peak, ``peak_near_ic`` (the peak lies
+    within ``ic_peak_window_s`` of IC: likely an impact artefact of the estimate) and the
+    number of friction-clipped samples in the contact.
 
     ``truth_summary``: the ``summary`` of a synthetic case's truth file (its metadata), shown
     beside the estimate as ``truth_*`` columns.
@@ -83,6 +107,10 @@ def kinematics_summary_row(
         row["time_of_max_from_ic_s"] = float(t[k] - t[a])
         row["ap_grf_at_max_N"] = float(grf["grf_ap_N"].iloc[k])
         row["ml_grf_at_max_N"] = float(grf["grf_ml_N"].iloc[k])
+        row.update(peak_context(t, grf["grf_vertical_N"].to_numpy(), a, b, k, mass))
+        row["peak_near_ic"] = bool(row["time_of_max_from_ic_s"] <= ic_peak_window_s + 1e-9)
+        if "friction_clipped" in grf:
+            row["friction_clipped_samples"] = int(grf["friction_clipped"].to_numpy()[a:b].sum())
     row["flight_rms_force_BW"] = diagnostics.get("flight_rms_force_BW", np.nan)
     row["flight_core_mean_com_acc_z_m_s2"] = diagnostics.get(
         "flight_core_mean_com_acc_z_m_s2", np.nan
@@ -118,7 +146,12 @@ def grf_quality_row(case: dict, diagnostics: dict) -> dict:
         "cop_bound_active_samples",
         "cop_fallback_samples",
         "negative_vertical_in_contact_samples",
+        "friction_clipped_samples",
+        "friction_mu",
+        "grf_estimator",
+        "contact_end_source",
         "cop_method",
+        "free_moment_source",
         "heading_source",
     )
     return {"case_id": case["case_id"], **{k: diagnostics.get(k, np.nan) for k in keys}}
@@ -152,9 +185,12 @@ def with_paper_tracking_rms(row: dict) -> dict:
 CAPTIONS = {
     "kinematics_summary": "Kinematics summary (the paper's Table 1): knee angles over the "
     "injured foot's first contact (deg), maximum vertical GRF (N, BW) and AP/ML GRF at its "
-    "time (N), as the workflow estimates them; truth_* columns: the known values of synthetic "
-    "cases; paper_* columns: the paper's Table 1 for the cases matched to L1-L3.",
-    "grf_quality": "GRF quality: kinematic error M (a_com - g) in flight, and flags.",
+    "time (N), as the workflow estimates them, with the vertical impulse over the contact, "
+    "the mean vertical GRF over the 50 ms around the peak, peak_near_ic (peak within 20 ms "
+    "of IC: suspect) and the friction-clipped samples; truth_* columns: the known values of "
+    "synthetic cases; paper_* columns: the paper's Table 1 for the cases matched to L1-L3.",
+    "grf_quality": "GRF quality: kinematic error M (a_com - g) in true flight, the "
+    "estimator, how the stance ended, and flags (friction cone, COP, free moment).",
     "residuals": "Root residual wrench of the inverse dynamics over ground contact (peak and "
     "RMS of its norm; thresholds 5 % of the peak GRF and 1 % of COM height times the peak "
     "GRF), and the largest difference between the Pinocchio and MuJoCo joint moments.",
@@ -164,20 +200,25 @@ CAPTIONS = {
     "motors, over the injured foot's contact and over the whole run (start-up transient "
     "excluded), with the paper's ranges (lab trial: ankle 0.1007-0.3707, knee 0.0719-0.414; "
     "injuries 0.022-1.32 deg).",
-    "sim_vs_id": "Simulation (sim) against inverse dynamics (id): peak in 0-100 ms after IC "
-    "and its time, RMS difference and correlation in 0-150 ms.",
+    "sim_vs_id": "Simulation (sim) against inverse dynamics (id), knee and ankle moments in "
+    "the published convention (columns _ext_Nm: external moments, ACL convention: external "
+    "knee abduction + = valgus loading; _int_Nm: internal), joint coordinate system unless "
+    "the configuration says otherwise: peak in 0-100 ms after IC and its time, RMS "
+    "difference and correlation in 0-150 ms.",
     "accuracy": "Accuracy against ground truth (synthetic cases): peak vertical GRF of the "
     "injured foot (error in N and %, timing error in ms), GRF RMS error (N, force vector) and "
     "COP RMS error (mm) over its first contact; knee and ankle moment errors over 0-150 ms "
     "after IC (RMS pooled over the three axes, and the largest peak error), for the "
-    "simulation (sim) and the Newton-Euler inverse dynamics (id), in N m and N m/kg.",
+    "simulation (sim) and the Newton-Euler inverse dynamics (id), in N m, N m/kg and % BW x "
+    "height, in the published convention (_ext_: external moments, ACL convention; the "
+    "moment_convention and moment_frame columns say which).",
     "accuracy_moments": "Knee and ankle moment errors against ground truth per source and "
-    "axis, 0-150 ms after IC: RMS error, peak (largest magnitude) against the truth's, and "
-    "timing of the peak.",
+    "axis, 0-150 ms after IC, in the published convention (_ext_: external, ACL convention): "
+    "RMS error, peak (largest magnitude) against the truth's, and timing of the peak.",
     "input_quality": "Input quality: per case and knee/ankle coordinate, the time shift of the "
-    "simulated moment against the truth (ms, positive: late), its high-frequency noise (N m, "
-    "what a 21 ms triangular average removes; the truth's own beside), RMS error and "
-    "correlation over 0-150 ms after IC.",
+    "simulated moment (published convention, _ext_: external) against the truth (ms, "
+    "positive: late), its high-frequency noise (N m, what a 21 ms triangular average "
+    "removes; the truth's own beside), RMS error and correlation over 0-150 ms after IC.",
     "gain_study": "Gain study: largest tracking RMS (deg) per case and Kp, Kv pair, and the "
     "knee and ankle moment RMS error against the truth (N m, 0-150 ms after IC) where a case "
     "has one.",

@@ -25,7 +25,7 @@ rule accuracy_table:
         "../envs/aclmoments.yaml"
     params:
         code=code("accuracy_table.py"),
-        cases=all_case_fields(TRUTH_CASES, "injured_side", "body_mass_kg"),
+        cases=all_case_fields(TRUTH_CASES, "injured_side", "body_mass_kg", "height_m"),
     script:
         "../scripts/accuracy_table.py"
 
@@ -56,6 +56,8 @@ rule input_quality:
         "../envs/aclmoments.yaml"
     params:
         code=code("input_quality.py"),
-        cases=lambda w: all_case_fields(TRUTH_GROUPS[w.group], "injured_side"),
+        cases=lambda w: all_case_fields(
+            TRUTH_GROUPS[w.group], "injured_side", "body_mass_kg", "height_m"
+        ),
     script:
         "../scripts/input_quality.py"

@@ -39,5 +39,7 @@ rule dynamics:
         model_tolerance=1e-9,
         grf=grf_params,
         engine_tolerance=config["newton_euler"]["engine_tolerance"],
+        cop_shift_m=config["newton_euler"]["cop_shift_m"],
+        conventions=config["conventions"],
     script:
         "../scripts/dynamics.py"

@@ -107,6 +107,7 @@ rule tables:
             "paper_reference",
             "truth_file",
         ),
+        ic_peak_window_s=config["grf"]["ic_peak_window_s"],
     script:
         "../scripts/tables.py"
 

@@ -23,8 +23,9 @@ rule simulate:
         "../envs/aclmoments.yaml"
     params:
         code=code("simulate.py"),
-        case=case_params("injured_side", "body_mass_kg"),
+        case=case_params("injured_side", "body_mass_kg", "height_m"),
         simulation=SIMULATION_RUN,
+        conventions=config["conventions"],
     script:
         "../scripts/simulate.py"
 

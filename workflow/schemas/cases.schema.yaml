@@ -86,7 +86,7 @@ properties:
   cop_method:
     type: string
     description: Centre-of-pressure method of this case; empty takes config grf.cop_method.
-    enum: [foot_point, angular_momentum]
+    enum: [foot_point, angular_momentum, sole_weighted]
   paper_reference:
     type: string
     description: The reference paper's case (Table 1) this case corresponds to, for side-by-side values.

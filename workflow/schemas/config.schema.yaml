@@ -149,7 +149,7 @@ properties:
       cop_method:
         type: string
         description: Default centre-of-pressure method; a case can choose its own.
-        enum: [foot_point, angular_momentum]
+        enum: [foot_point, angular_momentum, sole_weighted]
         default: foot_point
       cop_start_fraction:
         type: number
@@ -168,6 +168,46 @@ properties:
         description: angular_momentum method, below this vertical force (body weights) fall back to foot_point.
         minimum: 0
         default: 0.1
+      estimator:
+        type: string
+        description: GRF estimate - consistent (regularised least-squares fit of the COM trajectory, ballistic in flight, F_z >= 0) or newton_filtered (the paper's M (a_G - g) of the filtered kinematics).
+        enum: [consistent, newton_filtered]
+        default: consistent
+      consistent_knot_s:
+        type: number
+        description: consistent estimator, spacing of the force knots (s).
+        exclusiveMinimum: 0
+        default: 0.005
+      consistent_smoothing:
+        type: number
+        description: consistent estimator, weight of the force roughness penalty (m^2 per BW^2).
+        minimum: 0
+        default: 1.0e-2
+      stance_end_force_bw:
+        type: number
+        description: The injured foot's stance ends where the averaged Newton vertical force stays below this (body weights).
+        minimum: 0
+        default: 0.05
+      stance_force_window_s:
+        type: number
+        description: Width of the centred average of the Newton vertical force for the stance end (s).
+        exclusiveMinimum: 0
+        default: 0.1
+      stance_rise_m:
+        type: number
+        description: The stance also ends where the foot's lowest sole point rises this far above the ground (m).
+        exclusiveMinimum: 0
+        default: 0.15
+      friction_mu:
+        type: number
+        description: Friction coefficient of the cone |F_h| <= mu F_z that the GRF is kept in (clipped samples flagged).
+        exclusiveMinimum: 0
+        default: 1.0
+      ic_peak_window_s:
+        type: number
+        description: Tables flag a peak this close to initial contact (s).
+        minimum: 0
+        default: 0.02
       method:
         type: string
         description: measured - a case with a force_file takes its moments from the measured force (the Newton's-law estimate is still computed and scored); estimate - always the estimate.
@@ -194,6 +234,27 @@ properties:
         description: Largest allowed difference between Pinocchio and MuJoCo joint moments (relative, and N m).
         exclusiveMinimum: 0
         default: 1.0e-6
+      cop_shift_m:
+        type: number
+        description: COP sensitivity band of the moments - the COP moved this far antero-posterior and medio-lateral (m).
+        minimum: 0
+        default: 0.02
+  conventions:
+    type: object
+    description: Sign convention and projection frame of the published knee and ankle moments.
+    additionalProperties: false
+    default: {}
+    properties:
+      moment_convention:
+        type: string
+        description: external (ACL literature - external knee abduction moment + = valgus loading, external internal-rotation moment + = internal-rotation loading) or internal (proximal on distal, + increases the angle).
+        enum: [external, internal]
+        default: external
+      moment_frame:
+        type: string
+        description: jcs (Grood and Suntay joint coordinate system axes) or distal (the distal segment's axes).
+        enum: [jcs, distal]
+        default: jcs
   benchmark:
     type: object
     description: The workflow benchmark (snakemake --cores 2 benchmark, outside the default run).

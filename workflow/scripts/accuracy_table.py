@@ -12,8 +12,15 @@ for k, case in enumerate(sm.params.cases):
     tables_of_case = (
         io.read_table(sm.input[key][k])[0] for key in ("grf", "simulation", "newton_euler", "truth")
     )
+    meta = io.read_meta(sm.input["newton_euler"][k])
     summary, rows = case_accuracy(
-        case["case_id"], case["injured_side"], case["body_mass_kg"], *tables_of_case
+        case["case_id"],
+        case["injured_side"],
+        case["body_mass_kg"],
+        *tables_of_case,
+        convention=meta["moment_convention"],
+        frame=meta["moment_frame"],
+        height_m=case["height_m"],
     )
     summaries.append(summary)
     moments += rows

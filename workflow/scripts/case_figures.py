@@ -6,6 +6,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # offscreen rendering; before MuJoCo 
 
 from aclmoments import engines, figures, io, render, runlog  # noqa: E402
 from aclmoments.com import state_arrays  # noqa: E402
+from aclmoments.conventions import moment_tag  # noqa: E402
 from aclmoments.grf import sole_trajectories  # noqa: E402
 
 sm = snakemake  # noqa: F821
@@ -17,7 +18,9 @@ kin, _ = io.read_table(sm.input.kinematics)
 com, _ = io.read_table(sm.input.com)
 grf, grf_meta = io.read_table(sm.input.grf)
 sim, _ = io.read_table(sm.input.simulation)
-ne, _ = io.read_table(sm.input.newton_euler)
+ne, ne_meta = io.read_table(sm.input.newton_euler)
+convention, frame = ne_meta["moment_convention"], ne_meta["moment_frame"]
+named = dict(suffix=f"_{moment_tag(convention)}_Nm", convention=convention, frame=frame)
 diagnostics = grf_meta["diagnostics"]
 ic = diagnostics.get("ic_time_s")  # given in the cases sheet, or detected
 mj, _, cmap = engines.load_model(sm.input.model)
@@ -43,8 +46,8 @@ fig, how = render.model_frames_figure(
 )
 log.info("case %s: model frames drawn with %s", case["case_id"], how)
 io.save_figure(fig, out.frames_png)
-fig2, six = figures.plot_sim_vs_id(sim, ne, ic, side=side, case_name=name)
+fig2, six = figures.plot_sim_vs_id(sim, ne, ic, side=side, case_name=name, **named)
 io.save_figure(fig2, out.fig2_png, out.fig2_svg)
 io.save_figure(six, out.six_png, out.six_svg)
-fig = figures.plot_overview(kin, grf, sim, ne, ic_time_s=ic, side=side, case_id=name)
+fig = figures.plot_overview(kin, grf, sim, ne, ic_time_s=ic, side=side, case_id=name, **named)
 io.save_figure(fig, out.overview_png, out.overview_svg)

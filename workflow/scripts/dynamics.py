@@ -4,8 +4,14 @@ force (grf.parquet) and the Newton-Euler inverse dynamics (newton_euler.parquet)
 
 from aclmoments import bodymodel, engines, io, runlog
 from aclmoments.com import com_kinematics, state_arrays
+from aclmoments.conventions import moment_metadata, publish_moments
 from aclmoments.grf import GrfSettings, compute_grf, sole_trajectories
-from aclmoments.inverse_dynamics import joint_moments_table, residual_summary
+from aclmoments.inverse_dynamics import (
+    cop_band_columns,
+    cop_sensitivity,
+    joint_moments_table,
+    residual_summary,
+)
 from aclmoments.loads import FootLoads
 
 sm = snakemake  # noqa: F821
@@ -89,15 +95,49 @@ moments, agreement = joint_moments_table(
 )
 log.info("case %s: Pinocchio vs MuJoCo inverse dynamics: %s", cid, agreement)
 residuals = residual_summary(moments, grf, float(com["com_z_m"].mean()))
+# Published knee and ankle moments (convention, frame, N m/kg, % BW x height) and their
+# sensitivity to the COP (moved +-cop_shift_m antero-posterior and medio-lateral).
+conv = sm.params.conventions
+publish = dict(
+    joints=tuple(f"{s}_{j}" for s in ("left", "right") for j in ("knee", "ankle")),
+    convention=conv["moment_convention"],
+    frame=conv["moment_frame"],
+    angles=kin,
+    body_mass_kg=float(case["body_mass_kg"]),
+    height_m=float(case["height_m"]),
+)
+published = publish_moments(moments, **publish)
+shifts = cop_sensitivity(
+    mj,
+    pm,
+    cmap,
+    q,
+    v,
+    a,
+    FootLoads.from_table(grf),
+    case["injured_side"],
+    info["heading_anterior"],
+    info["heading_medial"],
+    sm.params.cop_shift_m,
+)
+band = cop_band_columns(shifts, cmap.names, published, **publish)
+moments = moments.join(published).join(band)
 log.info("case %s: root residuals over contact: %s", cid, residuals)
 io.write_table(
     moments,
     out.newton_euler,
     case_id=cid,
     stage="newton_euler",
-    frame=frame + "; joint moments: generalised forces of the hinges, proximal on distal; "
-    "residual: world frame, moment about the pelvis origin",
-    params={"tolerance": tolerance},
-    extra={"engine_agreement": agreement, "residuals": residuals},
+    frame=frame + "; {coordinate}_Nm: generalised forces of the hinges (internal moments, "
+    "proximal on distal, joint coordinate system); {coordinate}_ext_Nm / _int_Nm: the "
+    "published moments (see moment_convention, moment_frame); residual: world frame, moment "
+    "about the pelvis origin",
+    params={"tolerance": tolerance, "cop_shift_m": sm.params.cop_shift_m, **conv},
+    extra={
+        "engine_agreement": agreement,
+        "residuals": residuals,
+        **moment_metadata(conv["moment_convention"], conv["moment_frame"]),
+        "cop_band": f"_cop_min/_cop_max: COP moved +-{sm.params.cop_shift_m} m AP and ML",
+    },
     code=code,
 )

@@ -1,6 +1,7 @@
 """Snakemake script of rule fig3: the paper's Fig. 3 over all cases."""
 
 from aclmoments import figures, io, runlog
+from aclmoments.conventions import moment_tag
 
 sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])
@@ -8,9 +9,11 @@ curves = {}
 for case, sim_path, grf_path in zip(
     sm.params.cases, sm.input.simulation, sm.input.grf, strict=True
 ):
-    sim, _ = io.read_table(sim_path)
+    sim, sim_meta = io.read_table(sim_path)
+    convention, frame = sim_meta["moment_convention"], sim_meta["moment_frame"]
+    suffix = f"_smoothed_{moment_tag(convention)}_Nm"
     ic = io.read_meta(grf_path)["diagnostics"]["ic_time_s"]
-    table = figures.injured_leg_table(sim, case["injured_side"], suffix="_smoothed_Nm")
+    table = figures.injured_leg_table(sim, case["injured_side"], suffix=suffix)
     curves[figures.display_name(case["case_id"], case["source"])] = (
         sim["time_s"].to_numpy() - ic,
         table,
@@ -20,5 +23,7 @@ for per_kg, paths in (
     (False, (sm.output.nm, sm.output.nm_svg)),
     (True, (sm.output.per_kg, sm.output.per_kg_svg)),
 ):
-    fig = figures.plot_fig3(curves, per_kg=per_kg)
+    fig = figures.plot_fig3(
+        curves, per_kg=per_kg, suffix=suffix, convention=convention, frame=frame
+    )
     io.save_figure(fig, *paths)

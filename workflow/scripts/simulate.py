@@ -7,6 +7,7 @@ import pandas as pd
 
 from aclmoments import engines, io, runlog
 from aclmoments.comparison import KNEE_ANKLE, sim_vs_id_rows
+from aclmoments.conventions import moment_metadata, moment_tag, publish_moments
 from aclmoments.opensim_export import case_storage_files
 from aclmoments.simulation import (
     TRANSIENT_S,
@@ -30,6 +31,20 @@ mj, _, cmap = engines.load_model(sm.input.model)
 gains = gains_from_config(config_sim)
 result, keep = simulate_case(mj, cmap, kin, grf, ic, gains, config_sim["timestep_s"])
 sim, window = moments_table(result, keep, config_sim["moment_smoothing_window_s"])
+# Published knee and ankle moments: net and smoothed, in the configured convention and frame.
+conv = sm.params.conventions
+publish = dict(
+    joints=tuple(f"{s}_{j}" for s in ("left", "right") for j in ("knee", "ankle")),
+    convention=conv["moment_convention"],
+    frame=conv["moment_frame"],
+    angles=pd.DataFrame({f"{c}_rad": sim[f"{c}_actual_rad"] for c in KNEE_ANKLE}),
+    body_mass_kg=float(case["body_mass_kg"]),
+    height_m=float(case["height_m"]),
+)
+sim = sim.join(publish_moments(sim, **publish)).join(
+    publish_moments(sim, **publish, source_suffix="_smoothed_Nm", infix="_smoothed")
+)
+tag = moment_tag(conv["moment_convention"])
 contact = grf[f"{case['injured_side']}_contact"].to_numpy(bool)[: len(keep)]
 rows = tracking_rms_rows(cid, result, keep, contact)
 worst = max(rows, key=lambda r: r["rms_run_deg"])
@@ -47,9 +62,12 @@ io.write_table(
     case_id=cid,
     stage="simulation",
     frame=kin_meta.get("frame", io.WORLD_FRAME)
-    + "; moments: motor + damping torque on the hinge, proximal on distal",
-    params={**config_sim, "smoothing_window_samples": window, "case": case},
+    + "; {coordinate}_Nm: motor + damping torque on the hinge (internal, proximal on distal, "
+    "joint coordinate system); {coordinate}_ext_Nm / _int_Nm: the published moments (see "
+    "moment_convention, moment_frame)",
+    params={**config_sim, "smoothing_window_samples": window, "case": case, **conv},
     extra={
+        **moment_metadata(conv["moment_convention"], conv["moment_frame"]),
         "tracking_rms": rows,
         "ic_time_s": ic,
         "transient_s": TRANSIENT_S,
@@ -60,12 +78,13 @@ io.write_table(
 
 # Simulation against inverse dynamics: peaks, RMS difference and correlation after IC.
 io.write_table(
-    pd.DataFrame(sim_vs_id_rows(cid, sim, ne, ic, case["body_mass_kg"])),
+    pd.DataFrame(sim_vs_id_rows(cid, sim, ne, ic, case["body_mass_kg"], suffix=f"_{tag}_Nm")),
     out.sim_vs_id,
     case_id=cid,
     stage="sim_vs_id",
-    frame="",
-    params=case,
+    frame=f"moments: {conv['moment_convention']}, projection {conv['moment_frame']}",
+    params={**case, **conv},
+    extra=moment_metadata(conv["moment_convention"], conv["moment_frame"]),
     allow_nan=True,
     code=code,
 )

@@ -14,7 +14,11 @@ for k, case in enumerate(sm.params.cases):
     grf, grf_meta = io.read_table(inp.grf[k])
     diagnostics = grf_meta["diagnostics"]
     truth = truths[case["truth_file"]] if case["truth_file"] else None
-    summary.append(tables.kinematics_summary_row(case, kin, grf, diagnostics, truth))
+    summary.append(
+        tables.kinematics_summary_row(
+            case, kin, grf, diagnostics, truth, ic_peak_window_s=sm.params.ic_peak_window_s
+        )
+    )
     quality.append(tables.grf_quality_row(case, diagnostics))
     ne_meta = io.read_meta(inp.newton_euler[k])
     agreement = {f"engines_{key}": v for key, v in ne_meta["engine_agreement"].items()}
