@@ -184,3 +184,43 @@ def test_band_and_labels_name_the_convention():
     assert label.startswith("external knee abduction (valgus) moment (JCS)")
     with pytest.raises(ValueError):
         cv.moment_tag("clinical")
+
+
+def test_refined_stance_end_is_where_the_fitted_force_stops():
+    from aclmoments.grf import refine_stance_end
+
+    stance = np.zeros(300, bool)
+    stance[50:280] = True
+    fz = np.zeros(300)
+    fz[50:200] = BW * np.sin(np.pi * np.arange(150) / 150)
+    end = refine_stance_end(stance, fz, 0.05 * BW)
+    assert 195 <= end <= 200
+    assert refine_stance_end(stance, np.full(300, BW), 0.05 * BW) is None
+
+
+def test_peak_context_reports_impulse_mean_and_near_ic_flag():
+    from aclmoments.tables import kinematics_summary_row, peak_context
+
+    t = np.arange(0.0, 0.3, DT)
+    fz = np.where((t >= 0.1) & (t < 0.2), 2.0 * BW, 0.0)
+    ctx = peak_context(t, fz, 100, 200, 100, MASS)
+    assert ctx["vertical_impulse_Ns"] == pytest.approx(2.0 * BW * 0.099, rel=1e-9)
+    assert ctx["mean_vertical_grf_50ms_at_max_BW"] == pytest.approx(2.0)
+    contact = fz > 0
+    grf = pd.DataFrame(
+        {
+            "time_s": t,
+            "right_contact": contact,
+            "grf_vertical_N": fz,
+            "grf_ap_N": 0.0,
+            "grf_ml_N": 0.0,
+            "friction_clipped": contact & (t < 0.105),
+        }
+    )
+    kin = pd.DataFrame(
+        {f"right_knee_{a}_rad": np.zeros(len(t)) for a in ("flexion", "valgus", "int_rotation")}
+    )
+    case = {"case_id": "x", "injured_side": "right", "body_mass_kg": MASS}
+    row = kinematics_summary_row(case, kin, grf, {"ic_time_s": 0.1}, ic_peak_window_s=0.02)
+    assert row["peak_near_ic"] is True  # a flat force peaks at its first sample: at IC
+    assert row["friction_clipped_samples"] == 5

@@ -292,6 +292,24 @@ def stance_end(
     return n, "end of the trial"
 
 
+def refine_stance_end(
+    stance: np.ndarray, fitted_fz_N: np.ndarray, threshold_N: float
+) -> int | None:
+    """Index where the last stance interval of ``stance`` ends by the fitted vertical force:
+    the first sample after the force's peak in that interval from which it stays below
+    ``threshold_N`` to the interval's end; None if it never does (or the interval is the
+    trial's end with force still on)."""
+    runs = intervals(stance)
+    if not runs:
+        return None
+    a, b = runs[-1]
+    fz = np.asarray(fitted_fz_N)[a:b]
+    k = int(np.argmax(fz))
+    above = np.flatnonzero(fz[k:] >= threshold_N)
+    end = a + k + (int(above[-1]) + 1 if above.size else 0)
+    return end if end < b else None
+
+
 def _contact_from_ic(
     time_s: np.ndarray,
     detected: np.ndarray,
@@ -657,14 +675,32 @@ def compute_grf(
         time_s, sole, injured_side, settings, ic_time_s, contact_end_s, newton[:, 2], bw
     )
     if settings.estimator == "consistent":
-        total, fit = consistent_grf(
-            time_s,
-            pos,
-            mass_kg,
-            contact["left"] | contact["right"],
-            settings.consistent_knot_s,
-            settings.consistent_smoothing,
-        )
+
+        def fit_loads():
+            return consistent_grf(
+                time_s,
+                pos,
+                mass_kg,
+                contact["left"] | contact["right"],
+                settings.consistent_knot_s,
+                settings.consistent_smoothing,
+            )
+
+        total, fit = fit_loads()
+        if contact_end_s is None and info.get("stance_rule"):
+            # The stance end found on the averaged Newton force, refined on the fitted force:
+            # with the COM ballistic after it, the fit's own vertical force shows take-off.
+            i_end = refine_stance_end(
+                contact[injured_side], total[:, 2], settings.stance_end_force_bw * bw
+            )
+            if i_end is not None:
+                contact[injured_side][i_end:] &= False
+                stop = intervals(contact[injured_side])
+                info["contact_end_source"] += "; refined on the consistent fit's force"
+                info["contact_intervals_s"][injured_side] = [
+                    [float(time_s[a]), float(time_s[b - 1])] for a, b in stop
+                ]
+                total, fit = fit_loads()
         info.update(fit)
     else:
         total = newton
