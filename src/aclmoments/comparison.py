@@ -21,6 +21,10 @@ KNEE_ANKLE = tuple(
 )
 
 
+#: Peaks within this time after IC are flagged (``peak_*_near_ic``).
+IC_PEAK_WINDOW_S = 0.02
+
+
 def leg_coordinates(side: str) -> tuple[str, ...]:
     """The six knee and ankle coordinates of one side (knee first)."""
     return tuple(
@@ -100,6 +104,9 @@ def compare_curves(
             "peak_time_difference_ms": 1000 * (ta - tb),
             f"rms_difference_{unit}": rms,
             "correlation": r,
+            # A peak this close to IC is likely an impact artefact of the loads.
+            f"peak_{la}_near_ic": bool(ta <= IC_PEAK_WINDOW_S + 1e-9),
+            f"peak_{lb}_near_ic": bool(tb <= IC_PEAK_WINDOW_S + 1e-9),
         }
         if body_mass_kg:
             for key in (

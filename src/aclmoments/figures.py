@@ -10,6 +10,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from . import conventions as cv  # noqa: E402
+from .io import save_figure  # noqa: E402, F401  (figures are saved with io.save_figure)
 
 plt.rcParams.update(
     {

@@ -210,12 +210,15 @@ def contact_phases(
                 )
             mask = contact[injured_side].copy()
             mask[:] = False
-            # Before IC the detected contacts of the injured foot stay (an earlier step).
+            # Detected contacts of the injured foot before IC and after the stance stay
+            # (earlier and later steps).
+            gap = max(1, int(round(settings.min_gap_s / dt)))
             for a, b in intervals(contact[injured_side]):
-                if b <= i0 - max(1, int(round(settings.min_gap_s / dt))):
+                if b <= i0 - gap or a >= i1 + gap:
                     mask[a:b] = True
             mask[i0:i1] = True
             contact[injured_side] = mask
+            info["stance_indices"] = [int(i0), int(i1)]
             info["contact_end_source"] = end_source
             info["stance_rule"] = (
                 f"one interval from IC; ends where the Newton vertical force stays below "
@@ -295,7 +298,7 @@ def stance_end(
 def refine_stance_end(
     stance: np.ndarray, fitted_fz_N: np.ndarray, threshold_N: float
 ) -> int | None:
-    """Index where the last stance interval of ``stance`` ends by the fitted vertical force:
+    """Index where the (last) stance interval of ``stance`` ends by the fitted vertical force:
     the first sample after the force's peak in that interval from which it stays below
     ``threshold_N`` to the interval's end; None if it never does (or the interval is the
     trial's end with force still on)."""
@@ -690,11 +693,13 @@ def compute_grf(
         if contact_end_s is None and info.get("stance_rule"):
             # The stance end found on the averaged Newton force, refined on the fitted force:
             # with the COM ballistic after it, the fit's own vertical force shows take-off.
-            i_end = refine_stance_end(
-                contact[injured_side], total[:, 2], settings.stance_end_force_bw * bw
-            )
+            i0, i1 = info["stance_indices"]
+            stance = np.zeros(len(time_s), bool)
+            stance[i0:i1] = True
+            i_end = refine_stance_end(stance, total[:, 2], settings.stance_end_force_bw * bw)
             if i_end is not None:
-                contact[injured_side][i_end:] &= False
+                contact[injured_side][i_end:i1] = False
+                info["stance_indices"] = [int(i0), int(i_end)]
                 stop = intervals(contact[injured_side])
                 info["contact_end_source"] += "; refined on the consistent fit's force"
                 info["contact_intervals_s"][injured_side] = [

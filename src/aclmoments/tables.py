@@ -204,7 +204,8 @@ CAPTIONS = {
     "the published convention (columns _ext_Nm: external moments, ACL convention: external "
     "knee abduction + = valgus loading; _int_Nm: internal), joint coordinate system unless "
     "the configuration says otherwise: peak in 0-100 ms after IC and its time, RMS "
-    "difference and correlation in 0-150 ms.",
+    "difference and correlation in 0-150 ms; peak_*_near_ic flags a peak within 20 ms of IC "
+    "(likely an impact artefact).",
     "accuracy": "Accuracy against ground truth (synthetic cases): peak vertical GRF of the "
     "injured foot (error in N and %, timing error in ms), GRF RMS error (N, force vector) and "
     "COP RMS error (mm) over its first contact; knee and ankle moment errors over 0-150 ms "
