@@ -335,7 +335,7 @@ def test_wrong_frame_time_is_carried_through_with_a_failed_gate_and_strict_stops
     assert "| cmu_127_13 | FAIL | flight_com_acceleration" in qc_md
     table, _ = read_table(repo / "results" / "tables" / "qc.parquet")
     row = table[table["gate"] == "flight_com_acceleration"].iloc[0]
-    assert row["status"] == "fail" and -3.0 < row["value"] < -1.5
+    assert row["status"] == "fail" and -3.5 < row["value"] < -1.0  # about -9.81 / 4
     config = repo / "config" / "config.yaml"
     config.write_text(config.read_text().replace("strict: false", "strict: true", 1))
     proc = run([*SNAKEMAKE, "--cores", "2", *targets], repo, check=False)

@@ -184,7 +184,7 @@ publish = dict(
     convention=conv["moment_convention"],
     frame=conv["moment_frame"],
     angles=kin,
-    body_mass_kg=float(case["body_mass_kg"]),
+    body_mass_kg=float(body_mass),
     height_m=float(case["height_m"]),
 )
 published = publish_moments(moments, **publish)

@@ -30,7 +30,7 @@ for k, case in enumerate(sm.params.cases):
     anthro_meta = io.read_meta(inp.anthropometry[k])
     table = bodymodel.inertia_comparison(
         bodymodel.geometry_from_json(anthro_meta["geometry"]),
-        case["body_mass_kg"],
+        mass,
         case["height_m"],
         case["sex"],
     )
