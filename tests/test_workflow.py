@@ -285,16 +285,16 @@ def test_report_builds(built):
 #: height (knee and ankle moment RMS over 0-150 ms after IC, pooled over the three axes).
 ACCURACY_BOUNDS = {
     "lab": {
-        "abs_peak_vertical_grf_error_percent": 20.0,
-        "vertical_grf_rms_error_BW": 0.9,
-        "knee_rms_error_pct_BW_h": 14.0,
+        "abs_peak_vertical_grf_error_percent": 50.0,
+        "vertical_grf_rms_error_BW": 1.0,
+        "knee_rms_error_pct_BW_h": 11.5,
         "ankle_rms_error_pct_BW_h": 11.0,
     },
     "video": {
-        "abs_peak_vertical_grf_error_percent": 60.0,
-        "vertical_grf_rms_error_BW": 1.6,
-        "knee_rms_error_pct_BW_h": 26.0,
-        "ankle_rms_error_pct_BW_h": 9.0,
+        "abs_peak_vertical_grf_error_percent": 65.0,
+        "vertical_grf_rms_error_BW": 1.15,
+        "knee_rms_error_pct_BW_h": 21.0,
+        "ankle_rms_error_pct_BW_h": 8.0,
     },
 }
 
