@@ -254,3 +254,22 @@ def test_pose_error_is_temporally_correlated():
     assert np.std(err) == pytest.approx(np.sqrt(10.0), rel=0.15)
     assert max(abs(v) for v in record["skeleton_length_error_m"].values()) <= 0.02
     assert file_geometry.lengths_m["right_thigh"] != geometry.lengths_m["right_thigh"]
+
+
+def test_shipped_truth_is_what_the_generator_makes():
+    """The shipped truth of a design is reproduced by the generator from the design file and
+    the configuration (the same numbers to 1e-9), so anyone can regenerate and check it."""
+    import yaml
+
+    from aclmoments.groundtruth.generate import truths
+    from aclmoments.groundtruth.truth import truth_table
+
+    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())["groundtruth"]
+    made = truth_table(truths(config, ["lab_cut"])["lab_cut"])
+    shipped, _ = read_table(REPO / "data" / "raw" / "lab_cut" / "truth.parquet")
+    assert list(made.columns) == list(shipped.columns)
+    for column in made.columns:
+        np.testing.assert_allclose(
+            made[column].to_numpy(float), shipped[column].to_numpy(float), atol=1e-9,
+            err_msg=column,
+        )  # fmt: skip
