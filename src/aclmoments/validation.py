@@ -171,18 +171,12 @@ SOURCES = {"id": "newton_euler", "sim": "simulation"}
 
 
 def analysis_cutoff_hz(kinematics_meta: dict) -> float | None:
-    """The Butterworth cutoff a case's kinematics were smoothed at (None for other filters)."""
-    params = kinematics_meta.get("params", {})
-    info = kinematics_meta.get("smoothing_info", {}) or {}
-    if params.get("case_cutoff_hz"):
-        return float(params["case_cutoff_hz"])
-    for key in ("cutoff_hz", "butterworth_cutoff_hz"):
-        if isinstance(info.get(key), int | float):
-            return float(info[key])
-    smoothing = params.get("smoothing", {})
-    if smoothing.get("method") == "butterworth":
-        return float(smoothing.get("butterworth", {}).get("cutoff_hz", 0.0)) or None
-    return None
+    """The Butterworth cutoff a case's kinematics were smoothed at, as the kinematics stage
+    recorded it (the case's own, the configured or Winter's choice); None for other filters."""
+    info = kinematics_meta.get("smoothing_info") or {}
+    if info.get("method") != "butterworth":
+        return None
+    return float(info["butterworth_cutoff_hz"])
 
 
 def score_draws(draws: list[dict], tables: dict[str, list], cutoffs: list) -> pd.DataFrame:

@@ -14,9 +14,9 @@ log = runlog.configure(sm.log[0])
 draws = sm.params.draws
 tables = {
     key: [io.read_table(path)[0] for path in sm.input[key]]
-    for key in ("grf", "newton_euler", "simulation", "kinematics", "truth")
+    for key in ("grf", "newton_euler", "simulation", "truth")
 }
-cutoffs = [analysis_cutoff_hz(io.read_table(path)[1]) for path in sm.input.kinematics]
+cutoffs = [analysis_cutoff_hz(io.read_meta(path)) for path in sm.input.kinematics]
 rows = score_draws(draws, tables, cutoffs)
 meta = {"caption": "Accuracy of every draw against its truth (see aclmoments.validation)"}
 io.write_table(rows, sm.output.draws, case_id=None, stage="accuracy_draws", frame="",

@@ -18,6 +18,12 @@ from .design import load_designs
 DRAW_FIELDS = ("design", "quality", "draw", "seed")
 
 
+def ic_at_frame(ic_s: float, rate_hz: float) -> float:
+    """The initial contact to the nearest frame of a file at ``rate_hz`` (what a user of the
+    file knows), s."""
+    return round(round(ic_s * rate_hz) / rate_hz, 6)
+
+
 def validation_case_id(design: str, quality: str, draw: int) -> str:
     return f"val_{design}_{quality}_{draw:03d}"
 
@@ -57,7 +63,7 @@ def validation_rows(groundtruth: dict, validation: dict, out_dir: str) -> list[d
             "up_axis": "+y", "frame_rate_hz": rate, "drop_first_frame": False,
             "body_mass_kg": design.body_mass_kg, "height_m": design.height_m,
             "sex": design.sex, "injured_side": design.injured_side,
-            "ic_time_s": round(round(design.pre_ic_s * rate) / rate, 6),
+            "ic_time_s": ic_at_frame(design.pre_ic_s, rate),
             "smoothing_cutoff_hz": math.nan if cutoff is None else float(cutoff),
             "source": f"synthetic: validation draw {spec['draw']} (seed {spec['seed']}) of "
             f"ground truth {design.name} at {spec['quality']} quality",

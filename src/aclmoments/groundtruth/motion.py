@@ -368,7 +368,6 @@ class _Solver:
         names = list(cv.COORDINATES)
         solved = solved_coordinates(self.side)
         self.u_named = np.array([names.index(c) for c in solved])
-        self.d_named = np.array([k for k in range(len(names)) if names[k] not in solved])
         self.pin_idx = np.asarray(body.cmap.pinocchio)
         self.u_pin = self.pin_idx[self.u_named]
         self.profiles = designed_profiles(design)

@@ -107,14 +107,14 @@ def truth_table(truth: Truth) -> pd.DataFrame:
     # (what Newton-Euler gives from the solved motion is the integration's round-off, below
     # 1e-6 N; it shows up as the truth's root residual).
     stance = stance_mask(truth)
+    # The complete wrench: its moment about the world origin (a plate's own moment output).
+    plate_moment = loads.moment_com_Nm + np.cross(loads.com_m, loads.force_N)
     for foot in cv.SIDES:
         on = foot == side
         force = np.where(stance[:, None], loads.force_N, 0.0) if on else np.zeros((n, 3))
         cop = np.where(stance[:, None], loads.cop_m, np.nan) if on else np.full((n, 3), np.nan)
         free = np.where(stance, loads.free_moment_Nm, 0.0) if on else np.zeros(n)
-        # The complete wrench: moment about the world origin (a plate's own moment output).
-        moment_o = loads.moment_com_Nm + np.cross(loads.com_m, loads.force_N)
-        moment_o = np.where(stance[:, None], moment_o, 0.0) if on else np.zeros((n, 3))
+        moment_o = np.where(stance[:, None], plate_moment, 0.0) if on else np.zeros((n, 3))
         for i, a in enumerate("xyz"):
             cols[f"{foot}_grf_{a}_N"] = force[:, i]
         for i, a in enumerate("xyz"):

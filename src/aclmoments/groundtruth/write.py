@@ -13,6 +13,7 @@ from ..bodymodel import geometry_to_json
 from ..bvh_export import write_bvh
 from ..io import write_table, write_text_atomic
 from .degrade import Quality, degrade
+from .draws import ic_at_frame
 from .truth import Truth, realism_checks, table1_summary, truth_table
 
 
@@ -63,15 +64,14 @@ def write_truth(truth: Truth, out_dir: str | Path) -> dict:
 
 def pose_case(truth: Truth, quality: Quality, seed: int, out_dir: str | Path, case_id: str) -> dict:
     """Write ``<case_id>.bvh`` of ``quality`` (draw ``seed``) into ``out_dir``; returns the
-    case's row of the cases sheet (pose file path relative to ``out_dir``'s parent's parent,
-    as written by the caller) and the draw's record under ``"draw"``."""
+    case's row of the cases sheet (the caller sets the pose file's path as the sheet should
+    name it) and the draw's record under ``"draw"``."""
     out_dir = Path(out_dir)
     m = truth.motion
     step, q, geometry, record = degrade(m.time_s, m.q, truth.body.geometry, quality, seed)
     path = out_dir / f"{case_id}.bvh"
     write_bvh(path, step, q, geometry)
     design = truth.design
-    ic = round(m.ic_s * quality.rate_hz) / quality.rate_hz  # IC to the nearest frame
     source = (
         f"synthetic: ground truth {design.name} ({design.description.strip()}), "
         f"{quality.name} quality ({quality.describe()}), draw {seed}"
@@ -89,7 +89,7 @@ def pose_case(truth: Truth, quality: Quality, seed: int, out_dir: str | Path, ca
         "height_m": design.height_m,
         "sex": design.sex,
         "injured_side": design.injured_side,
-        "ic_time_s": round(ic, 6),
+        "ic_time_s": ic_at_frame(m.ic_s, quality.rate_hz),
         "source": source,
         "draw": record,
     }
