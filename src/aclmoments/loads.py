@@ -94,3 +94,79 @@ class FootLoads:
             out[f"{s}_free_moment_Nm"] = self.free_moment_Nm[s]
             out[f"{s}_contact"] = self.contact[s]
         return pd.DataFrame(out)
+
+
+#: Loads below this vertical force (fraction of body weight) after the bandwidth match carry
+#: no COP and are set to zero (the COP of a near-zero force is undefined).
+MATCHED_MIN_FZ_BW = 0.01
+
+
+def load_bandwidth(smoothing_info: dict, already_matched: str | None = None) -> dict:
+    """How the loads are brought to the kinematics' bandwidth before inverse dynamics and
+    simulation (Kristianslund et al. 2012: forces and segment kinematics filtered alike, so
+    no impact artefact appears where a sharp force meets smoothed segment accelerations).
+
+    ``smoothing_info``: what the kinematics stage recorded. The loads get the same filter:
+    the zero-lag Butterworth of the same cutoff and order, or the same weighted moving
+    average; for a GCV spline or no smoothing there is no equivalent filter, and the loads
+    are used as estimated (``method: none`` with the reason). ``already_matched``: a reason
+    the loads already have that bandwidth (a measured force filtered when read).
+    """
+    method = smoothing_info.get("method")
+    if already_matched:
+        return {"method": "none", "reason": already_matched}
+    if method == "butterworth":
+        return {
+            "method": "butterworth",
+            "cutoff_hz": float(smoothing_info["butterworth_cutoff_hz"]),
+            "order": int(smoothing_info["butterworth_order"]),
+        }
+    if method == "wma":
+        return {
+            "method": "wma",
+            "window_s": float(smoothing_info["wma_window_s"]),
+            "weights": str(smoothing_info["wma_weights"]),
+        }
+    return {
+        "method": "none",
+        "reason": f"the kinematics smoothing {method!r} has no equivalent load filter",
+    }
+
+
+def matched_load_table(table: pd.DataFrame, bandwidth: dict, body_weight_N: float) -> pd.DataFrame:
+    """``table`` (grf.parquet) with each foot's load filtered as :func:`load_bandwidth` says.
+
+    Each foot's force and moment about the world origin are filtered (so the COP is never
+    averaged where the force is small) and turned back into COP and free moment; where the
+    filtered vertical force is below ``MATCHED_MIN_FZ_BW`` body weights the load is zero and
+    the foot is not in contact. The totals ``grf_{x,y,z}_N`` follow; other columns are kept.
+    """
+    if bandwidth.get("method", "none") == "none":
+        return table.copy()
+    from .forceplate import _wrenches, load_table
+    from .smoothing import (
+        butterworth_zero_lag,
+        weighted_moving_average,
+        window_samples_from_seconds,
+    )
+
+    t = table["time_s"].to_numpy(float)
+    rate = 1.0 / float(np.median(np.diff(t)))
+    force, moment, height = _wrenches(table)
+    out_f, out_m = {}, {}
+    for side in SIDES:
+        sig = np.concatenate([force[side], moment[side]], axis=1)
+        if bandwidth["method"] == "butterworth":
+            sig = butterworth_zero_lag(sig, rate, bandwidth["cutoff_hz"], bandwidth["order"])
+        elif bandwidth["method"] == "wma":
+            width = window_samples_from_seconds(bandwidth["window_s"], rate)
+            sig = weighted_moving_average(sig, width, bandwidth["weights"])
+        else:
+            raise ValueError(f"unknown load bandwidth method {bandwidth['method']!r}")
+        out_f[side], out_m[side] = sig[:, :3], sig[:, 3:]
+    matched = load_table(t, out_f, out_m, height, MATCHED_MIN_FZ_BW * body_weight_N)
+    result = table.copy()
+    for col in matched.columns:
+        if col in result.columns and col != "time_s":
+            result[col] = matched[col].to_numpy()
+    return result

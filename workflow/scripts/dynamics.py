@@ -14,7 +14,7 @@ from aclmoments.inverse_dynamics import (
     joint_moments_table,
     residual_summary,
 )
-from aclmoments.loads import FootLoads
+from aclmoments.loads import FootLoads, load_bandwidth, matched_load_table
 from aclmoments.measured import measured_grf_table, measured_stance
 from aclmoments.opensim_io import body_mass_kg
 
@@ -119,6 +119,15 @@ grf, info = compute_grf(
     time_s, com, sole, mass, case["injured_side"], settings, ic_time_s=ic, contact_end_s=end
 )
 log.info("case %s: GRF diagnostics %s", cid, info)
+# The loads of inverse dynamics and simulation get the kinematics' bandwidth (the measured
+# force was filtered at the kinematics' cutoff when it was read).
+bandwidth = load_bandwidth(
+    kin_meta.get("smoothing_info") or {},
+    already_matched="the measured force was filtered when read" if measured else None,
+)
+estimate_bandwidth = load_bandwidth(kin_meta.get("smoothing_info") or {})
+weight = mass * 9.81
+log.info("case %s: loads of inverse dynamics and simulation: %s", cid, bandwidth)
 
 # ---- Measured force (2/2): the estimate and its moments kept, the measured load used ------
 if measured:
@@ -132,11 +141,16 @@ if measured:
         q,
         v,
         a,
-        FootLoads.from_table(grf),
+        FootLoads.from_table(matched_load_table(grf, estimate_bandwidth, weight)),
         tolerance=sm.params.engine_tolerance,
     )
     for table_, path, stage, extra in (
-        (grf, out.grf_estimated, "grf_estimated", {"diagnostics": info, "body_mass_kg": mass}),
+        (
+            grf,
+            out.grf_estimated,
+            "grf_estimated",
+            {"diagnostics": info, "body_mass_kg": mass, "load_bandwidth": estimate_bandwidth},
+        ),
         (
             estimated_moments,
             out.newton_euler_estimated,
@@ -165,17 +179,19 @@ io.write_table(
     stage="grf",
     frame=frame,
     params={"settings": settings.__dict__, "case": case},
-    extra={"diagnostics": info, "body_mass_kg": mass},
+    extra={"diagnostics": info, "body_mass_kg": mass, "load_bandwidth": bandwidth},
     code=code,
 )
+applied_table = matched_load_table(grf, bandwidth, weight)
+applied = FootLoads.from_table(applied_table)
 
 # Newton-Euler inverse dynamics (Pinocchio, checked against MuJoCo) and the root residuals.
 tolerance = sm.params.engine_tolerance
 moments, agreement = joint_moments_table(
-    mj, pm, cmap, time_s, q, v, a, FootLoads.from_table(grf), tolerance=tolerance
+    mj, pm, cmap, time_s, q, v, a, applied, tolerance=tolerance
 )
 log.info("case %s: Pinocchio vs MuJoCo inverse dynamics: %s", cid, agreement)
-residuals = residual_summary(moments, grf, float(com["com_z_m"].mean()))
+residuals = residual_summary(moments, applied_table, float(com["com_z_m"].mean()))
 # Published knee and ankle moments (convention, frame, N m/kg, % BW x height) and their
 # sensitivity to the COP (moved +-cop_shift_m antero-posterior and medio-lateral).
 conv = sm.params.conventions
@@ -195,7 +211,7 @@ shifts = cop_sensitivity(
     q,
     v,
     a,
-    FootLoads.from_table(grf),
+    applied,
     case["injured_side"],
     info["heading_anterior"],
     info["heading_medial"],
@@ -215,6 +231,7 @@ io.write_table(
     "about the pelvis origin",
     params={"tolerance": tolerance, "cop_shift_m": sm.params.cop_shift_m, **conv},
     extra={
+        "load_bandwidth": bandwidth,
         "engine_agreement": agreement,
         "residuals": residuals,
         **moment_metadata(conv["moment_convention"], conv["moment_frame"]),

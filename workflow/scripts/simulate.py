@@ -8,6 +8,7 @@ import pandas as pd
 from aclmoments import engines, io, runlog
 from aclmoments.comparison import KNEE_ANKLE, sim_vs_id_rows
 from aclmoments.conventions import moment_metadata, moment_tag, publish_moments
+from aclmoments.loads import matched_load_table
 from aclmoments.opensim_export import case_storage_files
 from aclmoments.simulation import (
     TRANSIENT_S,
@@ -31,7 +32,9 @@ mj, _, cmap = engines.load_model(sm.input.model)
 
 # Tracking simulation: knee and ankle motors, every other joint prescribed.
 gains = gains_from_config(config_sim)
-result, keep = simulate_case(mj, cmap, kin, grf, ic, gains, config_sim["timestep_s"])
+# The loads as the inverse dynamics applied them: at the kinematics' bandwidth.
+applied = matched_load_table(grf, grf_meta["load_bandwidth"], grf_meta["body_mass_kg"] * 9.81)
+result, keep = simulate_case(mj, cmap, kin, applied, ic, gains, config_sim["timestep_s"])
 sim, window = moments_table(result, keep, config_sim["moment_smoothing_window_s"])
 # Published knee and ankle moments: net and smoothed, in the configured convention and frame.
 conv = sm.params.conventions
