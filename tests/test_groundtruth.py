@@ -258,7 +258,9 @@ def test_pose_error_is_temporally_correlated():
 
 def test_shipped_truth_is_what_the_generator_makes():
     """The shipped truth of a design is reproduced by the generator from the design file and
-    the configuration (the same numbers to 1e-9), so anyone can regenerate and check it."""
+    the configuration, so anyone can regenerate and check it: every column to 1 ppm of its
+    largest magnitude (the solve and the RK4 integration round differently on other CPUs
+    and BLAS builds, by about 1e-10 relative; a changed design or setting moves far more)."""
     import yaml
 
     from aclmoments.groundtruth.generate import truths
@@ -269,7 +271,9 @@ def test_shipped_truth_is_what_the_generator_makes():
     shipped, _ = read_table(REPO / "data" / "raw" / "lab_cut" / "truth.parquet")
     assert list(made.columns) == list(shipped.columns)
     for column in made.columns:
+        expected = shipped[column].to_numpy(float)
+        scale = float(np.nanmax(np.abs(expected))) if np.isfinite(expected).any() else 0.0
         np.testing.assert_allclose(
-            made[column].to_numpy(float), shipped[column].to_numpy(float), atol=1e-9,
+            made[column].to_numpy(float), expected, rtol=0, atol=1e-9 + 1e-6 * scale,
             err_msg=column,
         )  # fmt: skip
