@@ -47,7 +47,8 @@ grf:
   min_vertical_force_bw: 0.1 # angular_momentum: fall back to foot_point below this force (BW)
   estimator: consistent      # consistent (fit of the COM path under the laws of motion) | newton_filtered (the paper's M (a - g))
   consistent_knot_s: 0.005   # consistent: force knot spacing (s)
-  consistent_smoothing: 1.0e-2 # consistent: weight of the force roughness penalty (m^2 per BW^2)
+  consistent_smoothing: 1.0e-2 # consistent: weight of the force roughness penalty (m^2 per BW^2 per fitted pose frame), or gcv (config/README.md)
+  takeoff: force             # consistent: stance end by force and height, refined on the fit (force) | where the COM turns ballistic (fit; config/README.md)
   stance_end_force_bw: 0.05  # stance ends where the averaged Newton vertical force stays below this (BW) ...
   stance_force_window_s: 0.1 # ... averaged over this centred window (s) ...
   stance_rise_m: 0.15        # ... or where the foot's lowest sole point rises this far above the ground (m)

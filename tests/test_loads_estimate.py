@@ -186,16 +186,40 @@ def test_band_and_labels_name_the_convention():
         cv.moment_tag("clinical")
 
 
-def test_refined_stance_end_is_where_the_fitted_force_stops():
-    from aclmoments.grf import refine_stance_end
+def noisy_samples(t, pos, rate_hz=200.0, noise_m=0.001, seed=3):
+    """COM samples of a capture at ``rate_hz`` with white position noise (seeded)."""
+    step = int(round(1.0 / (rate_hz * DT)))
+    rng = np.random.default_rng(seed)
+    return t[::step], pos[::step] + rng.normal(0.0, noise_m, pos[::step].shape)
 
-    stance = np.zeros(300, bool)
-    stance[50:280] = True
-    fz = np.zeros(300)
-    fz[50:200] = BW * np.sin(np.pi * np.arange(150) / 150)
-    end = refine_stance_end(stance, fz, 0.05 * BW)
-    assert 195 <= end <= 200
-    assert refine_stance_end(stance, np.full(300, BW), 0.05 * BW) is None
+
+def test_take_off_is_where_the_com_turns_ballistic():
+    from aclmoments.grf import consistent_takeoff
+
+    t = np.arange(0.0, 0.5, DT)
+    pos, _ = landing(t, t0=0.1, t1=0.35)
+    fit_t, fit_pos = noisy_samples(t, pos)
+    end, info = consistent_takeoff(
+        t, pos, MASS, np.zeros(len(t), bool), 100, 130, len(t),
+        fit_time_s=fit_t, fit_com_m=fit_pos,
+    )  # fmt: skip
+    assert abs(t[min(end, len(t) - 1)] - 0.35) <= 0.015
+    assert info["takeoff_candidates"] > 10
+
+
+def test_gcv_fit_of_noisy_lab_samples_recovers_the_peak():
+    t = np.arange(0.0, 0.5, DT)
+    pos, truth = landing(t)
+    fit_t, fit_pos = noisy_samples(t, pos)
+    loaded = (t >= 0.1) & (t <= 0.35)
+    force, info = consistent_grf(
+        t, pos, MASS, loaded, smoothing="gcv", fit_time_s=fit_t, fit_com_m=fit_pos
+    )
+    assert info["consistent_smoothing_source"] == "generalised cross-validation"
+    assert info["consistent_fit_samples"] == len(fit_t)
+    assert force[:, 2].max() == pytest.approx(truth[:, 2].max(), rel=0.05)
+    # Residual of the order of the position noise (1 mm), not fitted to zero.
+    assert 0.0005 < info["consistent_fit_rms_m"] < 0.0015
 
 
 def test_peak_context_reports_impulse_mean_and_near_ic_flag():

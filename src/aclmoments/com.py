@@ -78,3 +78,11 @@ def com_kinematics(
         for ax in range(3):
             out[f"{seg}_com_{'xyz'[ax]}_m"] = seg_com[:, i, ax]
     return pd.DataFrame(out)[com_columns()]
+
+
+def com_positions(pm: pin.Model, cmap: CoordinateMap, q: np.ndarray) -> np.ndarray:
+    """Whole-body COM (N, 3), world frame, m, of the named coordinates ``q`` (N, n): e.g. of
+    the raw pose frames, before any smoothing."""
+    data = pm.createData()
+    qp = cmap.to_pinocchio(np.asarray(q, float))
+    return np.stack([pin.centerOfMass(pm, data, qp[k]).copy() for k in range(len(qp))])

@@ -1,6 +1,12 @@
 """Ground reaction force and centre of pressure from whole-body kinematics (Newton's second law).
 
 Total force
+    ``estimator: consistent`` (default): :func:`consistent_grf`, a fit of the COM of the raw
+    pose frames under the laws of motion (ballistic in flight, ``F_z >= 0``, no step at IC),
+    its roughness weight configured or chosen by generalised cross-validation; the injured
+    foot's stance ends by force and height, refined on the fitted force, or (``takeoff:
+    fit``) where the COM path turns ballistic (:func:`consistent_takeoff`).
+    ``estimator: newton_filtered`` (the paper's):
     ``F = M (a_G - g)`` with the whole-body COM acceleration ``a_G`` and ``g = (0, 0, -9.81)``
     m/s^2. In flight the same expression is the kinematic error (a perfect flight phase gives
     zero); it is reported by :func:`flight_check`, and the force applied in flight is zero.
@@ -58,6 +64,11 @@ SOLE_POINTS = ("heel", "forefoot_medial", "toe", "forefoot_lateral")  # polygon 
 #: Ground height when not configured: this percentile of the lowest sole point of both feet
 #: over the trial (robust to the few samples that filter edges or noise push lower).
 GROUND_PERCENTILE = 5.0
+#: With a given IC the ground height is the injured foot's over this long after IC (s).
+GROUND_STANCE_S = 0.1
+#: A detected contact of the injured foot that starts this long after its stance's force and
+#: height end is its next step; closer, it is the same stance broken by pose noise (s).
+NEXT_STEP_GAP_S = 0.05
 #: GRF estimators: the paper's M (a_G - g) of the filtered kinematics, and the dynamically
 #: consistent fit of the COM trajectory (:func:`consistent_grf`).
 ESTIMATORS = ("newton_filtered", "consistent")
@@ -83,8 +94,9 @@ class GrfSettings:
     friction_mu: float = 1.0
     estimator: str = "newton_filtered"
     consistent_knot_s: float = 0.005
-    consistent_smoothing: float = 1.0e-6
+    consistent_smoothing: float | str = 1.0e-2
     ic_peak_window_s: float = 0.02
+    takeoff: str = "force"
 
     @classmethod
     def from_config(cls, config_grf: dict, cop_method: str | None = None) -> GrfSettings:
@@ -175,18 +187,22 @@ def contact_phases(
         for s in SIDES
     }
     lowest = np.min(np.concatenate([heights[s] for s in SIDES]), axis=0)
-    ground = (
-        settings.ground_height_m
-        if settings.ground_height_m is not None
-        else float(np.percentile(lowest, GROUND_PERCENTILE))
-    )
+    if settings.ground_height_m is not None:
+        ground, ground_source = float(settings.ground_height_m), "config"
+    elif ic_time_s is not None:
+        # The floor is where the injured foot stands: the median of its lowest sole point
+        # over the first GROUND_STANCE_S after the given IC (robust to the filter's edges
+        # and to a foot that pose error puts below the floor elsewhere).
+        first = (time_s >= ic_time_s - 1e-9) & (time_s <= ic_time_s + GROUND_STANCE_S)
+        ground = float(np.median(np.min(heights[injured_side][:, first], axis=0)))
+        ground_source = (
+            f"median of the injured foot's lowest sole point over {GROUND_STANCE_S:g} s after IC"
+        )
+    else:
+        ground = float(np.percentile(lowest, GROUND_PERCENTILE))
+        ground_source = f"{GROUND_PERCENTILE:g}th percentile of the lowest sole point"
     contact = {s: detect_contact(heights[s], speeds[s], ground, dt, settings) for s in SIDES}
-    info = {
-        "ground_height_m": ground,
-        "ground_height_source": "config"
-        if settings.ground_height_m is not None
-        else f"{GROUND_PERCENTILE:g}th percentile of the lowest sole point",
-    }
+    info = {"ground_height_m": ground, "ground_height_source": ground_source}
     if newton_fz_N is not None and body_weight_N is not None:
         runs = intervals(contact[injured_side])
         if ic_time_s is not None:
@@ -380,45 +396,55 @@ def _double_integral(time_s: np.ndarray, f: np.ndarray) -> np.ndarray:
     )
 
 
-def consistent_grf(
-    time_s: np.ndarray,
-    com_m: np.ndarray,
-    mass_kg: float,
-    loaded: np.ndarray,
-    knot_s: float = 0.005,
-    smoothing: float = 1.0e-6,
-) -> tuple[np.ndarray, dict]:
-    """A dynamically consistent total GRF (N, 3): a regularised least-squares fit of the COM
-    trajectory under the laws of motion.
-
-    Model: ``M p'' = M g + F(t)`` with ``F`` piecewise linear on knots ``knot_s`` apart inside
-    every loaded interval (``loaded``: some foot in contact) and exactly zero outside it (the
-    COM is ballistic in flight), zero at the ends of an interval that lie inside the trial (no
-    step at contact or take-off), and ``F_z >= 0``. The unknowns (initial position and
-    velocity, force at the knots) minimise ``|p_model - com_m|^2 + smoothing |D2 F / (M g)|^2``
-    (m^2; D2 the second difference of the knot forces in body weights). By construction the
-    momentum change over a contact equals its impulse. Returns the force and fit diagnostics.
-    """
+def _penalised_solve(design, d2, target, lam, lower):
+    """argmin |design x - target|^2 + lam |d2 x|^2 subject to x >= lower (elementwise)."""
     from scipy.optimize import lsq_linear
 
-    t = np.asarray(time_s, float) - float(time_s[0])
-    pos = np.asarray(com_m, float)
+    a_mat = np.vstack([design, np.sqrt(lam) * d2])
+    rhs = np.concatenate([target, np.zeros(len(d2))])
+    if np.all(np.isneginf(lower)):
+        return np.linalg.lstsq(a_mat, rhs, rcond=None)[0]
+    upper = np.full(len(lower), np.inf)
+    return lsq_linear(a_mat, rhs, bounds=(lower, upper), method="bvls").x
+
+
+def gcv_smoothing(design: np.ndarray, d2: np.ndarray, targets: np.ndarray, grid) -> tuple:
+    """The roughness weight that minimises the generalised cross-validation score
+    ``n |r|^2 / (n - tr H)^2`` of the unconstrained penalised fit, summed over the columns of
+    ``targets`` (n, 3) (one weight for the three axes: they share the noise of the pose).
+    Returns the weight and the scores over ``grid``."""
+    n = design.shape[0]
+    xtx, dtd = design.T @ design, d2.T @ d2
+    scores = []
+    for lam in grid:
+        inv = np.linalg.pinv(xtx + lam * dtd)
+        hat_trace = float(np.trace(design @ inv @ design.T))
+        resid = targets - design @ (inv @ (design.T @ targets))
+        scores.append(n * float(np.sum(resid**2)) / max(n - hat_trace, 1e-9) ** 2)
+    return float(grid[int(np.argmin(scores))]), np.asarray(scores)
+
+
+#: Roughness weights the GCV choice searches (m^2 per BW^2 per fitted sample).
+GCV_GRID = np.logspace(-9, 0, 37)
+
+
+def _consistent_design(t, fit_t, loaded, knot_s, bw, mass_kg):
+    """The linear model of :func:`consistent_grf` for one contact mask: the force basis on
+    ``t`` (n, F), the design matrix at ``fit_t`` (K, 2 + F) and the second-difference
+    penalty (F - 2, 2 + F); None if nothing is loaded."""
     n = len(t)
-    bw = mass_kg * G_M_S2
     knots, fixed_zero = [], []
     for a, b in intervals(loaded):
         ta, tb = t[a], t[min(b, n - 1)] if b < n else t[n - 1]
         if a > 0:
             ta = t[a - 1]  # the last flight sample: force zero there
         m = max(2, int(np.ceil((tb - ta) / knot_s)) + 1)
-        k = np.linspace(ta, tb, m)
         fixed_zero += [a > 0] + [False] * (m - 2) + [b < n]
-        knots.append(k)
+        knots.append(np.linspace(ta, tb, m))
     if not knots:
-        return np.zeros((n, 3)), {"consistent_knots": 0}
-    knot_t = np.concatenate(knots)
+        return None
     free = ~np.asarray(fixed_zero, bool)
-    basis = np.zeros((n, len(knot_t)))
+    basis = np.zeros((n, sum(len(k) for k in knots)))
     offset = 0
     for k in knots:
         inside = (t >= k[0]) & (t <= k[-1])
@@ -426,26 +452,137 @@ def consistent_grf(
         offset += len(k)
     basis = basis[:, free]
     integral = _double_integral(t, basis) * (bw / mass_kg)  # knot values in body weights
-    design = np.hstack([np.ones((n, 1)), t[:, None], integral])
+    at_fit = np.stack([np.interp(fit_t, t, integral[:, j]) for j in range(integral.shape[1])], 1)
+    design = np.hstack([np.ones((len(fit_t), 1)), fit_t[:, None], at_fit])
     n_f = basis.shape[1]
     d2 = np.zeros((max(n_f - 2, 0), 2 + n_f))
     for i in range(n_f - 2):
         d2[i, 2 + i : 2 + i + 3] = (1.0, -2.0, 1.0)
-    a_mat = np.vstack([design, np.sqrt(smoothing * n) * d2])
+    return basis, design, d2
+
+
+def _fit_samples(time_s, com_m, fit_time_s, fit_com_m):
+    """Times (from time_s[0]) and COM positions the consistent fit uses, and time_s - t0."""
+    t_abs = np.asarray(time_s, float)
+    t = t_abs - float(t_abs[0])
+    if fit_time_s is None:
+        return t, t, np.asarray(com_m, float)
+    fit_t = np.asarray(fit_time_s, float) - float(t_abs[0])
+    pos = np.asarray(fit_com_m, float)
+    inside = (fit_t >= -1e-9) & (fit_t <= t[-1] + 1e-9)
+    return t, fit_t[inside], pos[inside]
+
+
+def _ballistic_targets(fit_t, pos):
+    return np.stack([pos[:, ax] - 0.5 * GRAVITY[ax] * fit_t**2 for ax in range(3)], axis=1)
+
+
+def consistent_grf(
+    time_s: np.ndarray,
+    com_m: np.ndarray,
+    mass_kg: float,
+    loaded: np.ndarray,
+    knot_s: float = 0.005,
+    smoothing: float | str = "gcv",
+    fit_time_s: np.ndarray | None = None,
+    fit_com_m: np.ndarray | None = None,
+) -> tuple[np.ndarray, dict]:
+    """A dynamically consistent total GRF (N, 3) on ``time_s``: a regularised least-squares fit
+    of the COM trajectory under the laws of motion.
+
+    Model: ``M p'' = M g + F(t)`` with ``F`` piecewise linear on knots ``knot_s`` apart inside
+    every loaded interval (``loaded`` on ``time_s``: some foot in contact) and exactly zero
+    outside it (the COM is ballistic in flight), zero at the ends of an interval that lie
+    inside the trial (no step at contact or take-off), and ``F_z >= 0``. The model is fitted
+    to the COM positions ``fit_com_m`` (K, 3) at ``fit_time_s`` (K,): the COM of the raw pose
+    frames, so the pose noise is independent from sample to sample and no filter has spread
+    the impact before the fit (default: ``com_m`` on ``time_s``). The unknowns (initial
+    position and velocity, force at the knots) minimise
+    ``|p_model - com|^2 + smoothing K |D2 F / (M g)|^2`` (m^2; D2 the second difference of
+    the knot forces in body weights); ``smoothing="gcv"`` chooses the weight by generalised
+    cross-validation (:func:`gcv_smoothing`, on the unconstrained fit). By construction the
+    momentum change over a contact equals its impulse. Returns the force and diagnostics.
+    """
+    t, fit_t, pos = _fit_samples(time_s, com_m, fit_time_s, fit_com_m)
+    n = len(t)
+    bw = mass_kg * G_M_S2
+    model = _consistent_design(t, fit_t, loaded, knot_s, bw, mass_kg)
+    if model is None:
+        return np.zeros((n, 3)), {"consistent_knots": 0}
+    basis, design, d2 = model
+    n_f = basis.shape[1]
+    targets = _ballistic_targets(fit_t, pos)
+    k_fit = len(fit_t)
+    if smoothing == "gcv":
+        lam, _ = gcv_smoothing(design, d2, targets, GCV_GRID * k_fit)
+        weight, source = lam / k_fit, "generalised cross-validation"
+    else:
+        weight, source = float(smoothing), "configured"
     force = np.zeros((n, 3))
     rms = []
     for axis in range(3):
-        target = pos[:, axis] - (0.5 * GRAVITY[axis] * t**2)
-        rhs = np.concatenate([target, np.zeros(len(d2))])
         lower = np.full(2 + n_f, -np.inf)
         if axis == 2:
             lower[2:] = 0.0
-        sol = lsq_linear(a_mat, rhs, bounds=(lower, np.full(2 + n_f, np.inf)), method="bvls")
-        force[:, axis] = basis @ sol.x[2:] * bw
-        rms.append(float(np.sqrt(np.mean((design @ sol.x - target) ** 2))))
+        x = _penalised_solve(design, d2, targets[:, axis], weight * k_fit, lower)
+        force[:, axis] = basis @ x[2:] * bw
+        rms.append(float(np.sqrt(np.mean((design @ x - targets[:, axis]) ** 2))))
     return force, {
         "consistent_knots": int(n_f),
+        "consistent_fit_samples": int(k_fit),
+        "consistent_smoothing": weight,
+        "consistent_smoothing_source": source,
         "consistent_fit_rms_m": float(np.sqrt(np.mean(np.square(rms)))),
+    }
+
+
+def consistent_takeoff(
+    time_s: np.ndarray,
+    com_m: np.ndarray,
+    mass_kg: float,
+    other_loaded: np.ndarray,
+    i0: int,
+    first_end: int,
+    last_end: int,
+    knot_s: float = 0.005,
+    fit_time_s: np.ndarray | None = None,
+    fit_com_m: np.ndarray | None = None,
+    step_s: float = 0.005,
+    smoothing: float | str = "gcv",
+) -> tuple[int, dict]:
+    """The end (exclusive index on ``time_s``) of a stance that starts at ``i0``, chosen where
+    the laws of motion say it ends: the COM is ballistic after take-off.
+
+    For every candidate end from ``first_end`` to ``last_end`` (``step_s`` apart), the
+    consistent model (:func:`consistent_grf`) with the stance ``[i0, end)`` plus
+    ``other_loaded`` (the other foot's contact) is fitted to the COM samples, and its
+    generalised cross-validation score is taken at the roughness weight ``smoothing`` (or its
+    minimum over the weights, for ``"gcv"``). The candidate
+    with the smallest score wins: an end too early forces a ballistic path on a COM still
+    pushed by the ground; an end too late spends degrees of freedom on fitting noise. Returns
+    the index and diagnostics (the winning score and the runner-up end).
+    """
+    t, fit_t, pos = _fit_samples(time_s, com_m, fit_time_s, fit_com_m)
+    n = len(t)
+    bw = mass_kg * G_M_S2
+    targets = _ballistic_targets(fit_t, pos)
+    k_fit = len(fit_t)
+    step = max(1, int(round(step_s / float(np.median(np.diff(t))))))
+    last_end = min(last_end, n)
+    candidates = list(range(min(first_end, last_end), last_end, step)) + [last_end]
+    scores = []
+    for end in candidates:
+        loaded = np.asarray(other_loaded, bool).copy()
+        loaded[i0:end] = True
+        basis, design, d2 = _consistent_design(t, fit_t, loaded, knot_s, bw, mass_kg)
+        grid = GCV_GRID if smoothing == "gcv" else np.array([float(smoothing)])
+        _, grid_scores = gcv_smoothing(design, d2, targets, grid * k_fit)
+        scores.append(float(np.min(grid_scores)))
+    best = int(np.argmin(scores))
+    return candidates[best], {
+        "takeoff_gcv_score_m2": scores[best],
+        "takeoff_candidates": len(candidates),
+        "takeoff_step_s": step * float(np.median(np.diff(t))),
     }
 
 
@@ -658,8 +795,12 @@ def compute_grf(
     settings: GrfSettings,
     ic_time_s: float | None = None,
     contact_end_s: float | None = None,
+    raw_com: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> tuple[pd.DataFrame, dict]:
     """The grf.parquet table and a dict of diagnostics.
+
+    ``raw_com``: (time (K,), COM (K, 3)) of the raw pose frames, which the consistent
+    estimator fits (default: the smoothed COM of ``com``).
 
     ``com``: com.parquet on the same ``time_s``; ``sole[side][point]`` (N, 3) world positions
     of the sole points heel, toe, forefoot_medial, forefoot_lateral.
@@ -687,10 +828,54 @@ def compute_grf(
                 contact["left"] | contact["right"],
                 settings.consistent_knot_s,
                 settings.consistent_smoothing,
+                *(raw_com if raw_com is not None else (None, None)),
             )
 
+        if contact_end_s is None and info.get("stance_rule") and settings.takeoff == "fit":
+            # The stance end where the laws of motion put it: the COM is ballistic after
+            # take-off (the force and height rule above only bounds the search from below).
+            i0, i1 = info["stance_indices"]
+            other = "left" if injured_side == "right" else "right"
+            dt = float(np.median(np.diff(time_s)))
+            first = i0 + max(1, int(round(settings.min_contact_s / dt)))
+            # The search ends where the injured foot's next step begins: a detected contact
+            # that starts more than NEXT_STEP_GAP_S after the force-and-height end (a contact
+            # closer than that is the same stance, broken by pose noise).
+            gap = int(round(NEXT_STEP_GAP_S / dt))
+            later = [a for a, _ in intervals(contact[injured_side]) if a > i1 + gap]
+            last = later[0] if later else len(time_s)
+            i_end, takeoff = consistent_takeoff(
+                time_s,
+                pos,
+                mass_kg,
+                contact[other],
+                i0,
+                first,
+                last,
+                settings.consistent_knot_s,
+                *(raw_com if raw_com is not None else (None, None)),
+                smoothing=settings.consistent_smoothing,
+            )
+            contact[injured_side][i0:last] = False
+            contact[injured_side][i0:i_end] = True
+            info["stance_indices"] = [int(i0), int(i_end)]
+            info["contact_end_source"] = (
+                "detected: the take-off that best explains the COM path (generalised "
+                "cross-validation of the consistent fit over candidate ends)"
+                if i_end < len(time_s)
+                else "end of the trial (the consistent fit finds no take-off)"
+            )
+            info["stance_rule"] = (
+                "one interval from IC; ends at the take-off after which the COM path is "
+                "ballistic (consistent fit)"
+            )
+            info.update(takeoff)
+            info["contact_intervals_s"][injured_side] = [
+                [float(time_s[a]), float(time_s[b - 1])]
+                for a, b in intervals(contact[injured_side])
+            ]
         total, fit = fit_loads()
-        if contact_end_s is None and info.get("stance_rule"):
+        if contact_end_s is None and info.get("stance_rule") and settings.takeoff == "force":
             # The stance end found on the averaged Newton force, refined on the fitted force:
             # with the COM ballistic after it, the fit's own vertical force shows take-off.
             i0, i1 = info["stance_indices"]

@@ -170,7 +170,7 @@ def grf_params(wildcards):
     if method != "foot_point":
         drop |= {"cop_start_fraction", "cop_end_fraction"}
     if config["grf"].get("estimator", "consistent") != "consistent":
-        drop |= {"consistent_knot_s", "consistent_smoothing"}
+        drop |= {"consistent_knot_s", "consistent_smoothing", "takeoff"}
     drop.add("ic_peak_window_s")  # read by the tables, not by the dynamics
     return {k: v for k, v in config["grf"].items() if k not in drop}
 

@@ -179,10 +179,16 @@ properties:
         exclusiveMinimum: 0
         default: 0.005
       consistent_smoothing:
-        type: number
-        description: consistent estimator, weight of the force roughness penalty (m^2 per BW^2).
+        type: [number, string]
+        description: consistent estimator, weight of the force roughness penalty (m^2 per BW^2 per fitted pose frame), or "gcv" (chosen per case by generalised cross-validation).
+        pattern: "^gcv$"
         minimum: 0
         default: 1.0e-2
+      takeoff:
+        type: string
+        description: consistent estimator, how the injured foot's stance ends - force (the force and height rule, refined on the fitted force) or fit (the candidate end with the best generalised cross-validation score of the fit).
+        enum: [force, fit]
+        default: force
       stance_end_force_bw:
         type: number
         description: The injured foot's stance ends where the averaged Newton vertical force stays below this (body weights).

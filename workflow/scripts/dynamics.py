@@ -3,7 +3,7 @@ model_contact.xml, both engines checked), its COM kinematics (com.parquet), the 
 force (grf.parquet) and the Newton-Euler inverse dynamics (newton_euler.parquet) of one case."""
 
 from aclmoments import bodymodel, engines, io, runlog
-from aclmoments.com import com_kinematics, state_arrays
+from aclmoments.com import com_kinematics, com_positions, state_arrays
 from aclmoments.conventions import moment_metadata, publish_moments
 from aclmoments.forceplate import prepare_measured_loads
 from aclmoments.grf import GrfSettings, compute_grf, sole_trajectories
@@ -17,6 +17,7 @@ from aclmoments.inverse_dynamics import (
 from aclmoments.loads import FootLoads, load_bandwidth, matched_load_table
 from aclmoments.measured import measured_grf_table, measured_stance
 from aclmoments.opensim_io import body_mass_kg
+from aclmoments.pose import coordinate_columns
 
 sm = snakemake  # noqa: F821
 log = runlog.configure(sm.log[0])
@@ -115,8 +116,22 @@ if measured:
         ic = stance[0]
     log.info("case %s: measured force %s, %s stance %s s", cid, force_info, side, stance)
 # ---- end of measured force (1/2) ----------------------------------------------------------
+# The COM of the raw pose frames: what the consistent estimator fits.
+pose, _ = io.read_table(sm.input.pose)
+raw_com = (
+    pose["time_s"].to_numpy(float),
+    com_positions(pm, cmap, pose[coordinate_columns()].to_numpy(float)),
+)
 grf, info = compute_grf(
-    time_s, com, sole, mass, case["injured_side"], settings, ic_time_s=ic, contact_end_s=end
+    time_s,
+    com,
+    sole,
+    mass,
+    case["injured_side"],
+    settings,
+    ic_time_s=ic,
+    contact_end_s=end,
+    raw_com=raw_com,
 )
 log.info("case %s: GRF diagnostics %s", cid, info)
 # The loads of inverse dynamics and simulation get the kinematics' bandwidth (the measured

@@ -216,7 +216,7 @@ designs:
       lumbar_flexion: 9.589
       lumbar_lateral_bending: -25
       other_hip_flexion: 50
-      other_knee_flexion: 100
+      other_knee_flexion: 115
       injured_knee_valgus: [[0.0, 0.0], [0.12, 6.0]]
       thoracic_lateral_bending: -10
       pelvis_list: -8

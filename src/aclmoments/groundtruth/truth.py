@@ -51,6 +51,11 @@ LIMITS = {
     "ankle_rotation_Nm_kg": (0.5, "peak ankle axial moment, |M| <= 0.5 N m/kg"),
     "pre_ic_s": (0.1, "the record starts at least 100 ms before IC"),
     "post_takeoff_s": (0.05, "the record ends at least 50 ms after take-off"),
+    "other_foot_clearance_m": (
+        0.005,
+        "the foot without contact stays at least 5 mm above the floor over the whole record "
+        "(no load acts on it, so it must not touch or pierce the ground)",
+    ),
 }
 
 
@@ -213,6 +218,17 @@ def external_moment_peaks(truth: Truth, window_s=(0.0, 0.15)) -> dict:
     }
 
 
+def other_foot_clearance_m(truth: Truth) -> float:
+    """Lowest height (m) of the sole points of the foot without contact over the record."""
+    from ..engines import load_model_text
+    from ..grf import SOLE_POINTS, sole_trajectories
+
+    mj, _, cmap = load_model_text(truth.body.mjcf)
+    sole, _, _ = sole_trajectories(mj, cmap, truth.motion.q)
+    other = "left" if truth.side == "right" else "right"
+    return float(np.min([sole[other][p][:, 2] for p in SOLE_POINTS]))
+
+
 def realism_checks(truth: Truth) -> list[dict]:
     """One row per limit of :data:`LIMITS`: value, limit, pass."""
     loads = truth.loads
@@ -227,13 +243,14 @@ def realism_checks(truth: Truth) -> list[dict]:
         **external_moment_peaks(truth),
         "pre_ic_s": float(truth.motion.ic_s - truth.motion.time_s[0]),
         "post_takeoff_s": float(truth.motion.time_s[-1] - truth.motion.takeoff_s),
+        "other_foot_clearance_m": other_foot_clearance_m(truth),
     }
     rows = []
     for key, (limit, source) in LIMITS.items():
         value = values[key]
         if isinstance(limit, tuple):
             ok = limit[0] <= value <= limit[1]
-        elif key in ("pre_ic_s", "post_takeoff_s"):
+        elif key in ("pre_ic_s", "post_takeoff_s", "other_foot_clearance_m"):
             ok = value >= limit - 1e-9
         else:
             ok = value <= limit
