@@ -1,0 +1,247 @@
+"""The swap analysis of the accuracy errors (aclmoments.error_sources), on a shipped truth:
+known answers without a workflow run."""
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from aclmoments import conventions as cv
+from aclmoments import error_sources as es
+from aclmoments.com import com_kinematics, state_arrays
+from aclmoments.engines import load_model, pinocchio_body_joints
+from aclmoments.grf import GrfSettings, compute_grf, sole_trajectories
+from aclmoments.inverse_dynamics import joint_moments_table
+from aclmoments.io import read_table
+from aclmoments.loads import FootLoads, load_bandwidth, matched_load_table
+from aclmoments.validation import draw_metrics
+
+REPO = Path(__file__).resolve().parents[1]
+TRUTH = REPO / "data" / "raw" / "lab_cut" / "truth.parquet"
+NO_FILTER = {"smoothing_info": {"method": "none"}}
+BUTTERWORTH = {
+    "smoothing_info": {"method": "butterworth", "butterworth_cutoff_hz": 10.0,
+                       "butterworth_order": 2}
+}  # fmt: skip
+LOAD_METRICS = ("peak_vertical_grf_error_percent", "vertical_grf_rms_error_BW", "cop_rms_error_mm")
+
+
+@pytest.fixture(scope="module")
+def shipped():
+    """The truth, its body (the truth model), exact kinematics and loads on its own grid."""
+    truth, meta = read_table(TRUTH)
+    model = load_model(TRUTH.parent / meta["model_file"])
+    time_s = truth["time_s"].to_numpy()
+    case = es.Case.from_fields({**meta, "case_id": "lab_cut", "contact_end_s": None})
+    return {
+        "truth": truth,
+        "model": model,
+        "case": case,
+        "kinematics": es.truth_kinematics_on(truth, time_s),
+        "loads": es.truth_loads_on(truth, time_s),
+        "weight": float(sum(model[0].body_mass)) * 9.81,
+    }
+
+
+def perturbed(loads: pd.DataFrame, side: str, late_samples: int = 10) -> pd.DataFrame:
+    """An 'estimate' of the truth's loads: force x 0.8, COP 3 cm anterior and 1 cm lateral,
+    free moment x 0.5, and contact starting ``late_samples`` late."""
+    est = loads.copy()
+    est[[f"{side}_grf_{a}_N" for a in "xyz"]] *= 0.8
+    on = est[f"{side}_contact"].to_numpy(bool)
+    est.loc[on, f"{side}_cop_x_m"] += 0.03
+    est.loc[on, f"{side}_cop_y_m"] -= 0.01
+    est[f"{side}_free_moment_Nm"] *= 0.5
+    late = np.flatnonzero(on)[:late_samples]
+    cols = [c for c in est if c.startswith(f"{side}_") and not c.endswith("_contact")]
+    est.loc[late, cols] = 0.0
+    est.loc[late, f"{side}_contact"] = False
+    return est
+
+
+def test_truth_loads_on_the_truth_grid_are_the_truth(shipped):
+    truth, loads, side = shipped["truth"], shipped["loads"], shipped["case"].injured_side
+    for a in "xyz":
+        np.testing.assert_allclose(loads[f"{side}_grf_{a}_N"], truth[f"{side}_grf_{a}_N"])
+    given = np.isfinite(truth[f"{side}_cop_x_m"]).to_numpy()
+    assert given.sum() > 100
+    for a in "xyz":
+        np.testing.assert_allclose(
+            loads.loc[given, f"{side}_cop_{a}_m"], truth.loc[given, f"{side}_cop_{a}_m"], atol=1e-9
+        )
+    np.testing.assert_allclose(
+        loads.loc[given, f"{side}_free_moment_Nm"],
+        truth.loc[given, f"{side}_free_moment_Nm"],
+        atol=1e-6,
+    )
+    # Below the truth's COP threshold the foot is still loaded (the wrench is kept).
+    assert loads[f"{side}_contact"].sum() >= given.sum()
+
+
+def test_resampled_truth_loads_keep_the_wrench(shipped):
+    """Between the truth's samples, force and moment about the origin are the interpolated
+    ones; the COP lies on the ground."""
+    truth, side = shipped["truth"], shipped["case"].injured_side
+    t = truth["time_s"].to_numpy()
+    grid = t[:-1] + 0.0004
+    loads = es.truth_loads_on(truth, grid)
+    table = FootLoads.from_table(loads)
+    on = table.contact[side]
+    moment = table.moment_about(side, np.zeros(3))[on]
+    for k, a in enumerate("xyz"):
+        want = np.interp(grid, t, truth[f"{side}_plate_moment_{a}_Nm"])[on]
+        np.testing.assert_allclose(moment[:, k], want, atol=1e-6)
+        np.testing.assert_allclose(
+            table.force_N[side][:, k], np.interp(grid, t, truth[f"{side}_grf_{a}_N"]), atol=1e-9
+        )
+    np.testing.assert_allclose(table.cop_m[side][on, 2], 0.0)
+
+
+def test_exact_kinematics_truth_body_and_true_loads_give_no_error(shipped):
+    """The true loads on the exact kinematics through the truth body give zero load error
+    and, without a load filter, the truth's joint moments (round-off)."""
+    est = perturbed(shipped["loads"], shipped["case"].injured_side)
+    rows, moments = es.case_variants(
+        shipped["model"],
+        shipped["kinematics"],
+        NO_FILTER,
+        est,
+        shipped["truth"],
+        shipped["case"],
+        GrfSettings(),
+        variants=("true_loads", "exact_kinematics_true_loads"),
+    )
+    for row in rows:
+        for metric in LOAD_METRICS:
+            assert abs(row[metric]) < 1e-9, (row["variant"], metric, row[metric])
+        for joint in ("knee", "ankle"):
+            assert row[f"{joint}_rms_error_pct_BW_h"] < 1e-6, (row["variant"], joint)
+    side = shipped["case"].injured_side
+    for joint in ("knee", "ankle"):
+        for coord, _ in cv.JOINT_HINGES[f"{side}_{joint}"]:
+            np.testing.assert_allclose(
+                moments["true_loads"][f"{coord}_Nm"], shipped["truth"][f"{coord}_Nm"], atol=1e-6
+            )
+
+
+def test_true_loads_have_no_load_error_through_the_load_filter(shipped):
+    """Loads are scored as given, before the bandwidth step."""
+    est = perturbed(shipped["loads"], shipped["case"].injured_side)
+    rows, _ = es.case_variants(
+        shipped["model"], shipped["kinematics"], BUTTERWORTH, est, shipped["truth"],
+        shipped["case"], GrfSettings(), variants=("true_loads", "estimate"),
+    )  # fmt: skip
+    true_row, estimate_row = rows
+    for metric in LOAD_METRICS:
+        assert abs(true_row[metric]) < 1e-9
+    assert estimate_row["peak_vertical_grf_error_percent"] == pytest.approx(-20.0, abs=1e-6)
+    assert estimate_row["cop_rms_error_mm"] == pytest.approx(1000 * np.hypot(0.03, 0.01), rel=1e-6)
+    assert estimate_row["knee_rms_error_pct_BW_h"] > true_row["knee_rms_error_pct_BW_h"]
+
+
+def test_swapping_nothing_reproduces_the_estimate(shipped):
+    """The estimate variant is the pipeline's computation: its loads are the estimate's, its
+    moments those of joint_moments_table with the matched loads, its scores draw_metrics."""
+    case, truth = shipped["case"], shipped["truth"]
+    est = perturbed(shipped["loads"], case.injured_side)
+    est["newton_grf_z_N"] = 1.0  # a column the loads do not carry
+    loads = es.swapped_loads(est, shipped["loads"], "estimate", shipped["weight"])
+    pd.testing.assert_frame_equal(loads, es.load_columns(est))
+    rows, moments = es.case_variants(
+        shipped["model"], shipped["kinematics"], BUTTERWORTH, est, truth, case, GrfSettings(),
+        variants=("estimate",),
+    )  # fmt: skip
+    mj, pm, cmap = shipped["model"]
+    q, v, a = state_arrays(shipped["kinematics"])
+    bandwidth = load_bandwidth(BUTTERWORTH["smoothing_info"])
+    applied = FootLoads.from_table(matched_load_table(est, bandwidth, shipped["weight"]))
+    want, _ = joint_moments_table(mj, pm, cmap, truth["time_s"].to_numpy(), q, v, a, applied)
+    pd.testing.assert_frame_equal(moments["estimate"], want)
+    metrics = draw_metrics(
+        est, want, truth, side=case.injured_side, mass_kg=case.body_mass_kg,
+        height_m=case.height_m, cutoff_hz=10.0,
+    )  # fmt: skip
+    for key, value in metrics.items():
+        assert rows[0][key] == pytest.approx(value, nan_ok=True), key
+
+
+def test_true_cop_and_true_force_take_the_truth_where_stated(shipped):
+    side, weight = shipped["case"].injured_side, shipped["weight"]
+    true = shipped["loads"]
+    est = perturbed(true, side)
+    force = [f"{side}_grf_{a}_N" for a in "xyz"]
+    cop = [f"{side}_cop_{a}_m" for a in "xyz"]
+    free = f"{side}_free_moment_Nm"
+    loaded = (true[f"{side}_grf_z_N"] > es.LOADED_FZ_BW * weight).to_numpy()
+    assert 0 < loaded.sum() < len(true)
+
+    swapped = es.swapped_loads(est, true, "true_cop", weight)
+    np.testing.assert_array_equal(swapped[force], est[force])
+    np.testing.assert_array_equal(swapped.loc[loaded, cop], true.loc[loaded, cop])
+    np.testing.assert_array_equal(swapped.loc[loaded, free], true.loc[loaded, free])
+    np.testing.assert_array_equal(swapped.loc[~loaded, cop], est.loc[~loaded, cop])
+    np.testing.assert_array_equal(swapped[f"{side}_contact"], est[f"{side}_contact"])
+
+    swapped = es.swapped_loads(est, true, "true_force", weight)
+    np.testing.assert_array_equal(swapped[force], true[force])
+    est_on = est[f"{side}_contact"].to_numpy(bool)
+    np.testing.assert_array_equal(swapped.loc[est_on, cop], est.loc[est_on, cop])
+    np.testing.assert_array_equal(swapped.loc[est_on, free], est.loc[est_on, free])
+    # Where only the truth touches, the estimate's nearest COP in contact is held.
+    late = true[f"{side}_contact"].to_numpy(bool) & ~est_on
+    assert late.sum() == 10
+    first = np.flatnonzero(est_on)[0]
+    np.testing.assert_array_equal(
+        swapped.loc[late, cop].to_numpy(), np.repeat(est.loc[[first], cop].to_numpy(), 10, axis=0)
+    )
+    assert (swapped.loc[late, free] == 0.0).all()
+    assert swapped[f"{side}_contact"].sum() == true[f"{side}_contact"].sum()
+    np.testing.assert_allclose(swapped["grf_z_N"], true["grf_z_N"])
+
+
+def test_exact_kinematics_estimated_loads_are_the_projects_estimate(shipped):
+    """The estimated-loads variant uses compute_grf on the COM kinematics of the exact
+    coordinates through the given body, with the case's IC."""
+    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    settings = GrfSettings.from_config(config["grf"])
+    case, kin = shipped["case"], shipped["kinematics"]
+    est = perturbed(shipped["loads"], case.injured_side)
+    rows, _ = es.case_variants(
+        shipped["model"], kin, NO_FILTER, est, shipped["truth"], case, settings,
+        variants=("exact_kinematics_estimated_loads",),
+    )  # fmt: skip
+    mj, pm, cmap = shipped["model"]
+    t = kin["time_s"].to_numpy()
+    q, v, a = state_arrays(kin)
+    com = com_kinematics(pm, cmap, pinocchio_body_joints(mj, pm), t, q, v, a)
+    sole, _, _ = sole_trajectories(mj, cmap, q)
+    grf, _ = compute_grf(
+        t, com, sole, float(sum(mj.body_mass)), case.injured_side, settings,
+        ic_time_s=case.ic_time_s,
+    )  # fmt: skip
+    peak = grf.loc[grf[f"{case.injured_side}_contact"], f"{case.injured_side}_grf_z_N"].max()
+    assert rows[0]["peak_vertical_grf_N"] == pytest.approx(peak)
+    assert np.isfinite(rows[0]["knee_rms_error_pct_BW_h"])
+
+
+def test_markdown_has_the_caption_and_a_row_per_variant(shipped):
+    est = perturbed(shipped["loads"], shipped["case"].injured_side)
+    rows, _ = es.case_variants(
+        shipped["model"], shipped["kinematics"], NO_FILTER, est, shipped["truth"],
+        shipped["case"], GrfSettings(), variants=("estimate", "true_loads", "true_cop"),
+    )  # fmt: skip
+    text = es.markdown(pd.DataFrame(rows))
+    caption, table = text.split("\n\n")
+    for name in es.VARIANTS:
+        assert f"{name}:" in caption
+    assert "% BW x height" in caption and "(mm)" in caption
+    lines = table.strip().splitlines()
+    assert len(lines) == 2 + 3
+    assert lines[3].split(" | ")[2:5] == ["0", "0", "0"]  # true_loads: no load error
+
+
+def test_unknown_variant_is_refused(shipped):
+    with pytest.raises(ValueError, match="unknown"):
+        es.swapped_loads(shipped["loads"], shipped["loads"], "true_mass", shipped["weight"])
