@@ -19,6 +19,7 @@ include: "workflow/rules/accuracy.smk"
 include: "workflow/rules/groundtruth.smk"
 include: "workflow/rules/benchmark.smk"
 include: "workflow/rules/validation.smk"
+include: "workflow/rules/error_sources.smk"
 
 
 rule all:

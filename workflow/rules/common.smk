@@ -1,5 +1,6 @@
 import sys
 from pathlib import Path
+from types import SimpleNamespace
 
 import pandas as pd
 from aclmoments.fingerprint import script_fingerprint
@@ -173,6 +174,11 @@ def grf_params(wildcards):
         drop |= {"consistent_knot_s", "consistent_smoothing"}
     drop.add("ic_peak_window_s")  # read by the tables, not by the dynamics
     return {k: v for k, v in config["grf"].items() if k not in drop}
+
+
+def all_grf_params(cases):
+    """:func:`grf_params` of each case, in the order of ``cases``."""
+    return [grf_params(SimpleNamespace(case=c)) for c in cases]
 
 
 def measured_params(wildcards):

@@ -4,10 +4,12 @@ VALIDATION_DESIGNS = sorted(set(VALIDATION["designs"]))
 
 rule validation:
     """Accuracy over many draws per truth design and input quality: the mean (bias) and SD
-    (spread) of every error. Not part of the default target: snakemake --cores 2 validation.
+    (spread) of every error, and the shipped truth cases' errors by source. Not part of the
+    default target: snakemake --cores 2 validation.
     """
     input:
         "results/tables/accuracy.md",
+        "results/tables/error_sources.md",
 
 
 for _design in VALIDATION_DESIGNS:

@@ -1,0 +1,40 @@
+rule error_sources:
+    """The accuracy errors of the ground-truth cases by source: each variant swaps one input
+    (loads, COP, force, kinematics) for the truth and is scored like a validation draw. Part
+    of the validation target (snakemake --cores 2 error_sources builds it alone)."""
+    input:
+        kinematics=per_case("results/{case}/kinematics.parquet", TRUTH_CASES),
+        grf=per_case("results/{case}/grf.parquet", TRUTH_CASES),
+        model=per_case("results/{case}/model.xml", TRUTH_CASES),
+        newton_euler=per_case("results/{case}/newton_euler.parquet", TRUTH_CASES),
+        truth=[CASES.loc[c, "truth_file"] for c in TRUTH_CASES],
+    output:
+        table="results/tables/error_sources.parquet",
+        csv=report(
+            "results/tables/error_sources.csv",
+            caption="../report/error_sources.rst",
+            category="Validation",
+            labels={"table": "error sources"},
+        ),
+        md="results/tables/error_sources.md",
+    log:
+        "logs/error_sources/all.log",
+    benchmark:
+        "benchmarks/error_sources/all.tsv"
+    conda:
+        "../envs/aclmoments.yaml"
+    params:
+        code=code("error_sources.py"),
+        cases=all_case_fields(
+            TRUTH_CASES,
+            "injured_side",
+            "body_mass_kg",
+            "height_m",
+            "ic_time_s",
+            "contact_end_s",
+            "cop_method",
+        ),
+        grf=all_grf_params(TRUTH_CASES),
+        engine_tolerance=config["newton_euler"]["engine_tolerance"],
+    script:
+        "../scripts/error_sources.py"
