@@ -82,6 +82,14 @@ def test_dry_run_plans_import_and_kinematics_for_every_case():
         assert f"rule {rule}:" in out or f"localrule {rule}:" in out
 
 
+def test_error_sources_is_planned_by_the_validation_target_only():
+    """The error-source table (several seconds) is not part of the default run."""
+    default = run([*SNAKEMAKE, "-n", "--forceall", "--cores", "2"], REPO).stdout
+    validation = run([*SNAKEMAKE, "-n", "--forceall", "--cores", "2", "validation"], REPO).stdout
+    assert "rule error_sources:" not in default
+    assert "rule error_sources:" in validation
+
+
 def test_sample_case_outputs(built):
     kin, meta = read_table(built / "results" / "cmu_127_13" / "kinematics.parquet")
     assert list(kin.columns) == kinematics_columns()
