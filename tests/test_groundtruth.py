@@ -40,6 +40,7 @@ def shipped(request):
         "name": request.param.parent.name,
         "table": table,
         "meta": meta,
+        "mj": mj,
         "pm": pm,
         "cmap": cmap,
         "body_joint": pinocchio_body_joints(mj, pm),
@@ -142,6 +143,12 @@ def test_contact_is_realistic(shipped):
     assert reversals <= 6, reversals
     other = "left" if side == "right" else "right"
     assert not t[f"{other}_contact"].any()
+    # ... and its sole stays at least 5 mm above the floor (z = 0) over the whole record: no
+    # load acts on it, so it must not touch or pierce the ground.
+    from aclmoments.grf import SOLE_POINTS, sole_trajectories
+
+    sole, _, _ = sole_trajectories(shipped["mj"], shipped["cmap"], shipped["q"])
+    assert min(sole[other][p][:, 2].min() for p in SOLE_POINTS) >= 0.005
     # The COP lies inside the sole rectangle of the planted foot.
     geometry = shipped["meta"]["geometry"]["foot_points"]
     heel, toe = np.array(geometry[f"{side}_heel"]), np.array(geometry[f"{side}_toe"])
