@@ -13,6 +13,8 @@ contact for the moments):
   weights (x 100 gives % BW);
 * ``cop_rms_error_mm``: horizontal COP error where the truth's vertical force exceeds 0.1 BW
   and the estimate has a COP;
+* ``stance_start_error_ms``, ``stance_end_error_ms``: (estimated - true) start and end of the
+  injured foot's stance (the estimate's contact interval that overlaps the truth's most);
 * per knee and ankle axis: ``{axis}_rms_error_{Nm,Nm_kg,pct_BW_h}`` and
   ``{axis}_peak_error_{Nm,Nm_kg,pct_BW_h}`` (signed, at the largest-magnitude sample of each
   curve) and ``{axis}_peak_timing_error_ms``; ``% BW x height`` is the moment divided by body
@@ -30,6 +32,7 @@ import numpy as np
 import pandas as pd
 
 from .comparison import leg_coordinates, peak, rms_and_correlation
+from .grf import intervals
 from .smoothing import butterworth_zero_lag
 
 G_M_S2 = 9.81
@@ -67,7 +70,20 @@ def grf_metrics(grf: pd.DataFrame, truth: pd.DataFrame, side: str, mass_kg: floa
     )
     has = np.interp(t_truth[loaded], t_est, grf[f"{side}_contact"].to_numpy(float)) > 0.5
     err = np.linalg.norm(cop_est - cop_truth, axis=1)[has & np.isfinite(cop_truth).all(axis=1)]
+    t_contact = t_est[grf[f"{side}_contact"].to_numpy(bool)]
+    runs = intervals(grf[f"{side}_contact"].to_numpy(bool))
+    overlap = [
+        (min(t_est[b - 1], end) - max(t_est[a], start), a, b) for a, b in runs
+    ]  # fmt: skip
+    best = max(overlap) if overlap else None
+    stance_errors = (
+        (1000.0 * (t_est[best[1]] - start), 1000.0 * (t_est[best[2] - 1] - end))
+        if best is not None and best[0] > 0 and t_contact.size
+        else (np.nan, np.nan)
+    )
     return {
+        "stance_start_error_ms": stance_errors[0],
+        "stance_end_error_ms": stance_errors[1],
         "truth_peak_vertical_grf_N": peak_truth,
         "peak_vertical_grf_N": peak_est,
         "peak_vertical_grf_error_percent": 100.0 * (peak_est - peak_truth) / peak_truth,
@@ -207,6 +223,7 @@ def score_draws(draws: list[dict], tables: dict[str, list], cutoffs: list) -> pd
 
 #: Metrics shown in the Markdown summary (the full set is in the Parquet and CSV files).
 SUMMARY_METRICS = (
+    "stance_end_error_ms",
     "peak_vertical_grf_error_percent",
     "vertical_grf_rms_error_BW",
     "cop_rms_error_mm",
@@ -238,7 +255,8 @@ def summary_markdown(summary: pd.DataFrame, metrics=SUMMARY_METRICS) -> str:
                          f"{m * scale:.3g}")  # fmt: skip
         lines.append("| " + " | ".join(cells) + " |")
     caption = (
-        "Accuracy over draws (mean ± SD): peak vertical GRF error (%), vertical GRF RMS error "
+        "Accuracy over draws (mean ± SD): stance end error (ms, estimated - true), peak vertical "
+        "GRF error (%), vertical GRF RMS error "
         "(% BW), COP RMS error (mm, where the truth's Fz > 0.1 BW), knee and ankle moment RMS "
         "error over 0-150 ms after IC pooled over the three axes (% BW x height), against the "
         "raw truth and against the truth low-passed at the analysis cutoff. Sources: id = "

@@ -1,0 +1,54 @@
+"""Known answers of the accuracy metrics against a truth (aclmoments.validation)."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from aclmoments.validation import grf_metrics
+
+MASS = 70.0
+BW = MASS * 9.81
+
+
+def table(start_s, end_s, peak_bw=2.0, cop_x=0.1):
+    t = np.arange(0.0, 0.5, 0.001)
+    on = (t >= start_s - 1e-9) & (t <= end_s + 1e-9)
+    fz = np.where(on, peak_bw * BW * np.sin(np.pi * (t - start_s) / (end_s - start_s)), 0.0)
+    return pd.DataFrame(
+        {
+            "time_s": t,
+            "right_contact": on,
+            "right_grf_z_N": fz,
+            "right_cop_x_m": np.where(on, cop_x, np.nan),
+            "right_cop_y_m": np.where(on, 0.0, np.nan),
+        }
+    )
+
+
+def test_a_perfect_estimate_scores_zero():
+    truth = table(0.1, 0.35)
+    m = grf_metrics(truth, truth, "right", MASS)
+    assert m["stance_start_error_ms"] == pytest.approx(0.0, abs=1e-9)
+    assert m["stance_end_error_ms"] == pytest.approx(0.0, abs=1e-9)
+    assert m["peak_vertical_grf_error_percent"] == pytest.approx(0.0, abs=1e-9)
+    assert m["vertical_grf_rms_error_BW"] == pytest.approx(0.0, abs=1e-12)
+    assert m["cop_rms_error_mm"] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_stance_timing_peak_and_cop_errors_have_their_signs():
+    truth = table(0.1, 0.35)
+    late = table(0.11, 0.38, peak_bw=2.2, cop_x=0.12)
+    m = grf_metrics(late.fillna(0.0), truth, "right", MASS)
+    assert m["stance_start_error_ms"] == pytest.approx(10.0, abs=1e-6)
+    assert m["stance_end_error_ms"] == pytest.approx(30.0, abs=1e-6)
+    assert m["peak_vertical_grf_error_percent"] == pytest.approx(10.0, rel=1e-3)
+    assert m["cop_rms_error_mm"] == pytest.approx(20.0, abs=1e-6)
+
+
+def test_no_estimated_contact_gives_no_stance_timing():
+    truth = table(0.1, 0.35)
+    none = truth.copy()
+    none["right_contact"] = False
+    none["right_grf_z_N"] = 0.0
+    m = grf_metrics(none.fillna(0.0), truth, "right", MASS)
+    assert np.isnan(m["stance_start_error_ms"]) and np.isnan(m["stance_end_error_ms"])
