@@ -20,6 +20,7 @@ include: "workflow/rules/groundtruth.smk"
 include: "workflow/rules/benchmark.smk"
 include: "workflow/rules/validation.smk"
 include: "workflow/rules/error_sources.smk"
+include: "workflow/rules/uncertainty.smk"
 
 
 rule all:

@@ -81,11 +81,26 @@ benchmark:                       # snakemake --cores 2 benchmark (not part of th
   sample_case: cmu_127_13        # copied in the scale runs; its stages are timed
   repeats: 5                     # timings of the stages: the fastest of this many
 
+uncertainty:                     # bands of the knee and ankle moments (aclmoments.uncertainty)
+  draws: 20                      # perturbed re-runs per case with every error source (200 for a paper)
+  batch_size: 20                 # draws per job (a cluster runs the batches in parallel)
+  share_draws: 8                 # draws per one-source batch of the variance shares
+  body_variants: 5               # body models per case; draw k uses variant k mod this
+  seed: 20240                    # draw k of case c: default_rng([seed, crc32(c), stream, k])
+  body_mass_sd_percent: 5.0      # SD of the body mass error (%, normal, limited to 3 SD)
+  ic_frames: 1                   # IC moved by -ic_frames..+ic_frames pose frames (uniform)
+  cop_shift_m: 0.02              # injured foot's COP moved uniformly in +- this AP and ML (m)
+  cutoff_factor: [0.75, 1.25]    # Butterworth cutoff scaled uniformly in this range
+  window_s: [-0.05, 0.3]         # stored window after IC (s)
+  coverage_window_s: [0.0, 0.15] # coverage of the truth over this window after IC (s)
+  coverage_target: 0.8           # fraction of the truth's samples inside the 90 % band
+
 groundtruth:                     # snakemake --cores 2 groundtruth (not part of the default run)
   mass_mismatch_percent: 15.0    # truth body's segment masses off de Leva's by up to this (%)
   length_mismatch_m: 0.015       # truth body's segment lengths off de Leva's proportions by up to this (m)
   qualities:                     # pose error of a capture (see aclmoments.groundtruth.degrade)
     lab: {rate_hz: 200.0, drift_deg: 1.0, drift_m: 0.003, drift_time_s: 0.2, frame_noise_deg: 0.3, frame_noise_m: 0.001, jitter_s: 0.0, skeleton_error_m: 0.01}
+    markerless: {rate_hz: 60.0, drift_deg: 4.0, drift_m: 0.01, drift_time_s: 0.3, frame_noise_deg: 1.0, frame_noise_m: 0.003, jitter_s: 0.0, skeleton_error_m: 0.02}
     video: {rate_hz: 50.0, drift_deg: 3.0, drift_m: 0.02, drift_time_s: 0.25, frame_noise_deg: 2.0, frame_noise_m: 0.01, jitter_s: 0.004, skeleton_error_m: 0.02}
   cases:                         # the shipped cases (copied to data/raw/<design>/)
     - {case_id: lab_cut_lab, design: lab_cut, quality: lab, draw: 0}

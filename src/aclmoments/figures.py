@@ -683,3 +683,93 @@ def plot_grf_vs_measured(
     axes[1, 0].legend(frameon=False, fontsize=7)
     fig.suptitle(f"{case_id}: {side} foot, estimated against measured load")
     return fig
+
+
+def _band_column(column: str, pct: int) -> str:
+    for unit in ("_Nm_kg", "_Nm", "_N"):
+        if column.endswith(unit):
+            return f"{column.removesuffix(unit)}_p{pct:02d}{unit}"
+    raise ValueError(f"no unit in {column!r}")
+
+
+def _plot_band(ax, t, band: pd.DataFrame, column: str, colour, label=None, scale=1.0) -> None:
+    """The deterministic curve of ``column`` with its 5-95 % (light) and 25-75 % (dark) bands
+    (``{stem}_pNN{unit}`` columns of uncertainty.parquet)."""
+    lo, q1, q3, hi = (band[_band_column(column, p)].to_numpy() * scale for p in (5, 25, 75, 95))
+    ax.fill_between(t, lo, hi, color=colour, alpha=0.18, lw=0)
+    ax.fill_between(t, q1, q3, color=colour, alpha=0.3, lw=0)
+    ax.plot(t, band[column].to_numpy() * scale, color=colour, lw=1.2, label=label)
+
+
+def plot_fig3_bands(
+    curves: dict[str, tuple[pd.DataFrame, str]],
+    *,
+    per_kg: bool,
+    tag: str,
+    convention: str | None = None,
+    frame: str | None = None,
+) -> plt.Figure:
+    """The paper's Fig. 3 with uncertainty bands: the knee and ankle moments of the injured
+    leg of every case (inverse dynamics, the deterministic curve) with the 5-95 % and 25-75 %
+    bands of the perturbed re-runs, against time after IC.
+
+    ``curves``: case -> (uncertainty.parquet table, injured side)."""
+    colours = case_colours(list(curves))
+    fig, axes = plt.subplots(2, 3, figsize=(11, 6), sharex=True, constrained_layout=True)
+    unit, suffix = ("N m/kg", "_Nm_kg") if per_kg else ("N m", "_Nm")
+    for ax, coord in zip(axes.flat, INJURED_COORDS, strict=True):
+        ax.axvspan(0.08, 0.15, color="0.93", lw=0)
+        for case, (band, side) in curves.items():
+            column = f"{side}_{coord.removeprefix('injured_')}_{tag}{suffix}"
+            t = band["time_from_ic_s"].to_numpy()
+            _plot_band(ax, t, band, column, colours[case], label=case)
+        ax.axvline(0.0, color="0.3", lw=0.8, ls="--")
+        ax.axhline(0.0, color="0.6", lw=0.5)
+        ax.set_title(moment_title(coord, convention, frame), fontsize=8)
+        ax.set_ylabel(f"moment ({unit})")
+    for ax in axes[-1]:
+        ax.set_xlabel("time after initial contact (s)")
+    axes[0, 0].legend(frameon=False, fontsize=7)
+    kind = f"{convention} moments" if convention else "moments"
+    fig.suptitle(
+        f"Knee (top) and ankle (bottom) {kind} of the injured leg, inverse dynamics, with "
+        "5-95 % (light) and 25-75 % (dark) bands of the perturbed re-runs; shaded 80-150 ms"
+    )
+    return fig
+
+
+def plot_overview_bands(
+    band: pd.DataFrame,
+    *,
+    side: str,
+    case_id: str,
+    tag: str,
+    convention: str | None = None,
+    frame: str | None = None,
+) -> plt.Figure:
+    """One case's injured-foot GRF and knee and ankle moments (inverse dynamics) with the
+    5-95 % and 25-75 % bands of the perturbed re-runs, stacked on the time after IC."""
+    fig, axes = plt.subplots(3, 1, figsize=(8, 9), sharex=True, constrained_layout=True)
+    t = band["time_from_ic_s"].to_numpy()
+    for k, (col, label) in enumerate(
+        (("grf_vertical_N", "vertical"), ("grf_ap_N", "AP"), ("grf_ml_N", "ML (medial +)"))
+    ):
+        _plot_band(axes[0], t, band, col, f"C{k}", label=label)
+    axes[0].set_ylabel("GRF (N)")
+    kind = f"{convention} " if convention else ""
+    where = {"jcs": ", JCS", "distal": ", distal frame"}.get(frame or "", "")
+    for ax, joint in ((axes[1], "knee"), (axes[2], "ankle")):
+        for k, (coord, _) in enumerate(cv.JOINT_HINGES[f"{side}_{joint}"]):
+            _plot_band(ax, t, band, f"{coord}_{tag}_Nm", f"C{k}", label=_axis_title(coord))
+        ax.set_ylabel(f"{joint} {kind}moment (N m{where})", fontsize=8)
+    for ax in axes:
+        ax.axvline(0.0, color="0.3", lw=0.8, ls="--")
+        ax.axhline(0.0, color="0.6", lw=0.5)
+        ax.legend(frameon=False, fontsize=7, loc="upper right")
+    axes[-1].set_xlabel("time after initial contact (s)")
+    fig.suptitle(
+        f"{case_id}: {side} leg, GRF and inverse-dynamics moments with 5-95 % and 25-75 % "
+        "bands of the perturbed re-runs",
+        fontsize=10,
+    )
+    return fig

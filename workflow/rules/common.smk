@@ -280,6 +280,13 @@ def all_outputs(wildcards):
         outputs += per_case(
             "results/figures/{case}/grf_vs_measured.png", MEASURED_CASES
         )
+    outputs += per_case("results/{case}/uncertainty.parquet")
+    outputs += per_case("results/figures/{case}/overview_bands.png")
+    outputs += [
+        "results/tables/peaks_with_intervals.md",
+        "results/tables/uncertainty_coverage.md",
+        "results/figures/fig3_moments_bands.png",
+    ]
     if TRUTH_CASES:
         outputs.append("results/tables/accuracy_cases.md")
         outputs.append("results/tables/accuracy_shipped.md")
@@ -305,3 +312,77 @@ def shipped_draws():
             }
         )
     return out
+
+
+# Uncertainty bands (workflow/rules/uncertainty.smk)
+UNCERTAINTY = config["uncertainty"]
+#: Keys of the uncertainty section that the tables read, not the draws.
+UNCERTAINTY_TABLE_KEYS = ("coverage_window_s", "coverage_target")
+
+
+def case_quality(case):
+    """The input quality of a case: the sheet's ``quality``, else the groundtruth section's
+    for a shipped truth case, else ``lab`` at a sheet frame rate of 100 Hz or more and
+    ``video`` otherwise (also without a rate: the widest bands)."""
+    own = _plain(LOOKUP.loc[case, "quality"])
+    if own:
+        return own
+    spec = {c["case_id"]: c for c in config["groundtruth"]["cases"]}
+    if case in spec:
+        return spec[case]["quality"]
+    rate = _plain(LOOKUP.loc[case, "frame_rate_hz"]) or 0.0
+    return "lab" if rate >= 100 else "video"
+
+
+def quality_params(wildcards):
+    """The pose-error amplitudes of the case's quality (``groundtruth.qualities``)."""
+    quality = case_quality(wildcards.case)
+    return {"name": quality, **config["groundtruth"]["qualities"][quality]}
+
+
+def body_mismatch_params(wildcards):
+    """The de Leva mismatch of the truth bodies, reused as the body-parameter error."""
+    gt = config["groundtruth"]
+    return {k: gt[k] for k in ("mass_mismatch_percent", "length_mismatch_m")}
+
+
+def uncertainty_params(wildcards):
+    """The uncertainty keys a batch of draws reads: the distributions, and the indices of
+    its draws (so a larger draw count adds batches without rerunning the full ones)."""
+    keys = {
+        k: v
+        for k, v in UNCERTAINTY.items()
+        if k not in UNCERTAINTY_TABLE_KEYS + ("draws", "batch_size", "share_draws")
+    }
+    if wildcards.batch == "shares":
+        keys["share_draws"] = UNCERTAINTY["share_draws"]
+    else:
+        batches = uncertainty_batches()
+        keys["indices"] = batches[int(wildcards.batch)]
+    return keys
+
+
+def uncertainty_batches():
+    from aclmoments.uncertainty import batch_indices
+
+    return batch_indices(UNCERTAINTY["draws"], UNCERTAINTY["batch_size"])
+
+
+def uncertainty_batch_files(kind):
+    """Params/input function: the files of every batch of draws of the job's case."""
+    names = [f"{i:03d}" for i in range(len(uncertainty_batches()))]
+    return lambda wildcards: [
+        f"results/{wildcards.case}/uncertainty/{kind}_{b}.parquet" for b in names
+    ]
+
+
+def uncertainty_inputs(wildcards):
+    """The files a batch of draws reads: the pose track and kinematics, and the measured
+    loads (grf.parquet) of a case with a measured force."""
+    files = {
+        "pose": f"results/{wildcards.case}/pose.parquet",
+        "kinematics": f"results/{wildcards.case}/kinematics.parquet",
+    }
+    if wildcards.case in MEASURED_CASES:
+        files["grf"] = f"results/{wildcards.case}/grf.parquet"
+    return files

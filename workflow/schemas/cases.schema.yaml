@@ -96,6 +96,10 @@ properties:
   truth_file:
     type: string
     description: Ground truth of a synthetic case (truth.parquet), relative to the working directory.
+  quality:
+    type: string
+    description: Input quality whose pose error the uncertainty draws use (amplitudes in config groundtruth.qualities); empty - the groundtruth section's quality of a shipped truth case, else lab at a frame_rate_hz of 100 Hz or more, video otherwise.
+    enum: [lab, markerless, video]
   smoothing_cutoff_hz:
     type: number
     description: Butterworth cutoff of this case (Hz), overriding config kinematics.smoothing.butterworth.cutoff_hz (e.g. lower for video-rate input).

@@ -369,6 +369,80 @@ properties:
         description: Smoothing cutoff per quality (Hz); qualities not listed use the kinematics.smoothing settings.
         additionalProperties: {type: number, exclusiveMinimum: 0}
         default: {video: 6.0}
+  uncertainty:
+    type: object
+    description: Uncertainty bands of the knee and ankle moments (aclmoments.uncertainty; config/README.md).
+    additionalProperties: false
+    default: {}
+    properties:
+      draws:
+        type: integer
+        description: Perturbed re-runs per case with every error source.
+        minimum: 2
+        default: 20
+      batch_size:
+        type: integer
+        description: Draws per job.
+        minimum: 1
+        default: 20
+      share_draws:
+        type: integer
+        description: Draws per one-source batch of the variance shares.
+        minimum: 2
+        default: 8
+      body_variants:
+        type: integer
+        description: Body models per case; draw k uses variant k mod body_variants.
+        minimum: 1
+        default: 5
+      seed:
+        type: integer
+        description: Seed of the draws (with the case id, the batch stream and the draw index).
+        minimum: 0
+        default: 20240
+      body_mass_sd_percent:
+        type: number
+        description: Standard deviation of the body mass error (%).
+        minimum: 0
+        maximum: 30
+        default: 5.0
+      ic_frames:
+        type: integer
+        description: Initial contact moved by up to this many pose frames either way.
+        minimum: 0
+        default: 1
+      cop_shift_m:
+        type: number
+        description: COP of the injured foot moved uniformly within +- this antero-posterior and medio-lateral (m).
+        minimum: 0
+        default: 0.02
+      cutoff_factor:
+        type: array
+        description: Range of the factor on the Butterworth cutoff (uniform).
+        items: {type: number, exclusiveMinimum: 0}
+        minItems: 2
+        maxItems: 2
+        default: [0.75, 1.25]
+      window_s:
+        type: array
+        description: Window after IC stored in the draw and band files (s).
+        items: {type: number}
+        minItems: 2
+        maxItems: 2
+        default: [-0.05, 0.3]
+      coverage_window_s:
+        type: array
+        description: Window after the truth's IC over which the coverage is computed (s).
+        items: {type: number}
+        minItems: 2
+        maxItems: 2
+        default: [0.0, 0.15]
+      coverage_target:
+        type: number
+        description: Fraction of the truth's samples that should lie inside the 90 % band.
+        minimum: 0
+        maximum: 1
+        default: 0.8
   groundtruth:
     type: object
     description: The ground-truth generator (snakemake --cores 2 groundtruth).
@@ -405,6 +479,7 @@ properties:
             skeleton_error_m: {type: number, minimum: 0}
         default:
           lab: {rate_hz: 200.0, drift_deg: 1.0, drift_m: 0.003, drift_time_s: 0.2, frame_noise_deg: 0.3, frame_noise_m: 0.001, jitter_s: 0.0, skeleton_error_m: 0.01}
+          markerless: {rate_hz: 60.0, drift_deg: 4.0, drift_m: 0.01, drift_time_s: 0.3, frame_noise_deg: 1.0, frame_noise_m: 0.003, jitter_s: 0.0, skeleton_error_m: 0.02}
           video: {rate_hz: 50.0, drift_deg: 3.0, drift_m: 0.02, drift_time_s: 0.25, frame_noise_deg: 2.0, frame_noise_m: 0.01, jitter_s: 0.004, skeleton_error_m: 0.02}
       cases:
         type: array

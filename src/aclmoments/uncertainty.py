@@ -1,0 +1,870 @@
+"""Uncertainty bands of the knee and ankle moments: perturbed re-runs of the load and
+inverse-dynamics chain of one case.
+
+A real injury video has no truth, so each moment gets an interval from Monte-Carlo draws of
+its known error sources. Every draw runs the chain of the ``kinematics`` and ``dynamics``
+rules with the same functions (smoothing and quintic differentiation, de Leva body model,
+Pinocchio COM kinematics, MuJoCo sole points, :func:`aclmoments.grf.compute_grf`,
+:func:`aclmoments.loads.matched_load_table`,
+:func:`aclmoments.inverse_dynamics.pinocchio_inverse_dynamics`,
+:func:`aclmoments.conventions.publish_moments`) on perturbed inputs. A draw with every
+perturbation off reproduces the deterministic chain (tests/test_uncertainty.py).
+
+Error sources and their distributions (one independent draw of each per Monte-Carlo draw):
+
+``pose``
+    The pose track gets the pose error of the case's input ``quality`` (``lab``,
+    ``markerless``, ``video``), with the noise model and amplitudes with which the synthetic
+    truth cases are degraded (:mod:`aclmoments.groundtruth.degrade`; amplitudes in
+    ``groundtruth.qualities`` of config.yaml): a first-order Gauss-Markov drift of standard
+    deviation ``drift_deg`` / ``drift_m`` and correlation time ``drift_time_s`` plus white
+    frame noise ``frame_noise_deg`` / ``frame_noise_m``, on every coordinate (angles and root
+    translations), sampled at the pose file's frame times. Sources of the amplitudes: Krosshaug
+    and Bahr (2005, J Biomech 38:919) for model-based image matching of video (errors of several
+    degrees, persistent over frames), Leardini et al. (2005, Gait Posture 21:212) for
+    marker-based capture; markerless (OpenCap-like): Uhlrich et al. (2023, PLoS Comput Biol
+    19:e1011462), mean absolute joint-angle errors of about 4 deg against marker-based capture.
+    The draw is centred on the observed track, so the spread of the draws is the spread a
+    capture of that quality has about the true motion.
+``body``
+    The body model: the total body mass off the sheet's by a normal factor of standard
+    deviation ``body_mass_sd_percent`` (limited to 3 SD; a player's match-day mass is known
+    to a few kilograms from squad lists); segment masses each scaled by a factor uniform in
+    ``1 +- mass_mismatch_percent / 100`` and renormalised to the body mass, inertias scaled
+    alike (de Leva's 1996 tables against an individual: errors of 10-20 % per segment,
+    as in :mod:`aclmoments.groundtruth.body`); segment lengths and hip centres off by lengths
+    uniform in ``+- skeleton_error_m`` of the quality when the lengths come from the pose
+    file's skeleton, else ``+- length_mismatch_m`` (de Leva's proportions of the height).
+``ic``
+    Initial contact: the sheet's (or the detected) IC moved by a whole number of pose frames,
+    uniform in ``-ic_frames .. +ic_frames`` (IC is read from video to one frame).
+``cop``
+    The injured foot's centre of pressure moved by a constant shift, uniform in
+    ``+- cop_shift_m`` along the heading frame's anterior and medial axes independently (the
+    COP is assumed, not measured; 2 cm is a quarter of a forefoot's width).
+``cutoff``
+    The Butterworth cutoff of the kinematics (and of the loads, which share the bandwidth)
+    scaled by a factor uniform in ``cutoff_factor`` (default 0.75-1.25: the spread of the
+    cutoffs of Winter's residual analysis on the shipped cases; no effect for other filters).
+
+The body mass enters the N m/kg columns of a draw with the draw's own mass (the per-kilogram
+moment of the player with that mass). A case with a measured force keeps its measured loads in
+every draw (no GRF estimate, so ``ic`` has no effect; the loads keep the deterministic
+filter).
+
+Seeds: draw ``k`` of a case uses ``numpy.random.default_rng([seed, crc32(case_id), stream, k])``
+(``stream`` 0 for the draws, 1 + source index for the one-source batches of the variance
+shares), so the result is deterministic and independent of how draws are batched.
+
+Variance shares: for each source a batch of draws perturbs that source alone; the share of a
+source in the spread of a peak is its variance over the sum of the sources' variances (the
+shares sum to one; ``additivity`` = that sum over the variance of the all-source draws, near
+one when the sources act independently and additively).
+"""
+
+from __future__ import annotations
+
+import math
+import zlib
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+import pinocchio as pin
+
+from . import bodymodel, engines
+from . import conventions as cv
+from .comparison import leg_coordinates, window_mask
+from .groundtruth.body import LENGTH_SEGMENTS, perturbed_geometry
+from .groundtruth.degrade import gauss_markov
+from .grf import GrfSettings, compute_grf, sole_trajectories
+from .inverse_dynamics import pinocchio_inverse_dynamics
+from .kinematics import SmoothingSettings, analysis_grid, compute_kinematics
+from .loads import FootLoads, load_bandwidth, matched_load_table
+from .pose import coordinate_columns
+from .smoothing import butterworth_zero_lag, smooth_and_differentiate
+from .tables import kinematics_summary_row
+
+#: The error sources, in the order of their one-source batches.
+SOURCES = ("pose", "body", "ic", "cop", "cutoff")
+#: Percentiles of the bands.
+PERCENTILES = (5, 25, 50, 75, 95)
+#: Peak windows after IC (s): the paper's 0-100 ms and its "reasonable" 80-150 ms.
+PEAK_WINDOWS = {"0_100ms": (0.0, 0.1), "80_150ms": (0.08, 0.15)}
+#: GRF components of the injured foot (heading frame) that get bands.
+GRF_COLUMNS = ("grf_vertical_N", "grf_ap_N", "grf_ml_N")
+#: Table 1 values (kinematics summary) that get intervals.
+TABLE1_KEYS = (
+    "knee_flexion_min_deg",
+    "knee_flexion_max_deg",
+    "knee_valgus_min_deg",
+    "knee_valgus_max_deg",
+    "knee_int_rotation_min_deg",
+    "knee_int_rotation_max_deg",
+    "max_vertical_grf_N",
+    "max_vertical_grf_BW",
+    "ap_grf_at_max_N",
+    "ml_grf_at_max_N",
+    "contact_duration_s",
+)
+JOINTS = tuple(f"{s}_{j}" for s in cv.SIDES for j in ("knee", "ankle"))
+
+
+@dataclass(frozen=True)
+class UncertaintySettings:
+    """The ``uncertainty`` section of config.yaml (see config/README.md) and the amplitudes
+    of the case's quality (``groundtruth.qualities``) and of the body mismatch
+    (``groundtruth.mass_mismatch_percent``, ``length_mismatch_m``)."""
+
+    draws: int = 20
+    batch_size: int = 20
+    share_draws: int = 8
+    body_variants: int = 5
+    seed: int = 20240
+    body_mass_sd_percent: float = 5.0
+    ic_frames: int = 1
+    cop_shift_m: float = 0.02
+    cutoff_factor: tuple[float, float] = (0.75, 1.25)
+    window_s: tuple[float, float] = (-0.05, 0.3)
+    mass_mismatch_percent: float = 15.0
+    length_mismatch_m: float = 0.015
+    quality: dict = field(default_factory=dict)
+
+    @classmethod
+    def from_config(cls, section: dict, quality: dict, body: dict) -> UncertaintySettings:
+        keys = {k: section[k] for k in section if k in cls.__dataclass_fields__}
+        for k in ("cutoff_factor", "window_s"):
+            if k in keys:
+                keys[k] = tuple(float(x) for x in keys[k])
+        return cls(**keys, **body, quality=dict(quality))
+
+
+def default_quality(rate_hz: float) -> str:
+    """The input quality of a case whose sheet leaves ``quality`` empty: ``lab`` at 100 Hz or
+    more (motion capture), else ``video`` (broadcast video is 25-60 Hz)."""
+    return "lab" if rate_hz >= 100.0 else "video"
+
+
+def draw_seed(seed: int, case_id: str, stream: int, k: int) -> list[int]:
+    return [int(seed), zlib.crc32(case_id.encode()), int(stream), int(k)]
+
+
+# --------------------------------------------------------------------------------------------
+# One draw's perturbation
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Perturbation:
+    """The inputs of one draw that differ from the deterministic chain."""
+
+    index: int
+    pose_error: np.ndarray | None  # (frames, coordinates), added to pose.parquet
+    mass_factor: float
+    segment_mass_factors: np.ndarray | None  # (16,) in anthropometry row order
+    length_change_m: dict | None
+    hip_shift_m: dict | None
+    ic_shift_frames: int
+    cop_shift_m: tuple[float, float]  # (anterior, medial)
+    cutoff_factor: float
+    body_variant: int | None = None  # draws of one variant share one body model
+
+    @property
+    def body_changed(self) -> bool:
+        return self.body_variant is not None
+
+
+def nominal_perturbation(index: int = -1) -> Perturbation:
+    """No perturbation: the deterministic chain."""
+    return Perturbation(index, None, 1.0, None, None, None, 0, (0.0, 0.0), 1.0, None)
+
+
+def draw_perturbation(
+    settings: UncertaintySettings,
+    pose_time_s: np.ndarray,
+    n_segments: int,
+    from_skeleton: bool,
+    rng_seed: list[int],
+    index: int,
+    sources: tuple[str, ...] = SOURCES,
+) -> Perturbation:
+    """One draw of the sources in ``sources`` (the others stay nominal). Every source is
+    drawn from the generator whether active or not, so a draw's values of one source are the
+    same in the all-source and the one-source batches of the same index."""
+    rng = np.random.default_rng(rng_seed)
+    qual = settings.quality
+    n = len(cv.COORDINATES)
+    angles = np.array([c not in cv.ROOT_TRANSLATIONS for c in cv.COORDINATES])
+    tau = float(qual.get("drift_time_s", 0.2))
+    drift = gauss_markov(np.asarray(pose_time_s, float), 1.0, tau, rng, n)
+    noise = rng.standard_normal((len(pose_time_s), n))
+    drift_scale = np.where(angles, np.deg2rad(qual.get("drift_deg", 0.0)), qual.get("drift_m", 0.0))
+    noise_scale = np.where(
+        angles, np.deg2rad(qual.get("frame_noise_deg", 0.0)), qual.get("frame_noise_m", 0.0)
+    )
+    pose_error = drift * drift_scale + noise * noise_scale
+    # The body: one of body_variants models (its own generator), shared by the draws
+    # index, index + body_variants, ...: a model costs more than the rest of a draw.
+    variant = index % max(1, settings.body_variants)
+    body_rng = np.random.default_rng([*rng_seed[:2], 1000, variant])
+    mass_factor = 1.0 + settings.body_mass_sd_percent / 100.0 * float(
+        np.clip(body_rng.standard_normal(), -3.0, 3.0)
+    )
+    pct = settings.mass_mismatch_percent / 100.0
+    seg = 1.0 + body_rng.uniform(-pct, pct, n_segments)
+    amp = float(qual.get("skeleton_error_m", 0.0)) if from_skeleton else settings.length_mismatch_m
+    lengths = {s: float(body_rng.uniform(-amp, amp)) for s in LENGTH_SEGMENTS}
+    hips = {s: float(body_rng.uniform(-amp, amp)) for s in cv.SIDES}
+    ic = int(rng.integers(-settings.ic_frames, settings.ic_frames + 1))
+    cop = tuple(float(x) for x in rng.uniform(-settings.cop_shift_m, settings.cop_shift_m, 2))
+    lo, hi = settings.cutoff_factor
+    cutoff = float(rng.uniform(lo, hi))
+    on = set(sources)
+    return Perturbation(
+        index=index,
+        pose_error=pose_error if "pose" in on else None,
+        mass_factor=mass_factor if "body" in on else 1.0,
+        segment_mass_factors=seg if "body" in on else None,
+        length_change_m=lengths if "body" in on else None,
+        hip_shift_m=hips if "body" in on else None,
+        ic_shift_frames=ic if "ic" in on else 0,
+        cop_shift_m=cop if "cop" in on else (0.0, 0.0),
+        cutoff_factor=cutoff if "cutoff" in on else 1.0,
+        body_variant=variant if "body" in on else None,
+    )
+
+
+# --------------------------------------------------------------------------------------------
+# The chain, vectorised where the stages allow
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class CaseInputs:
+    """What the chain of one case needs (from pose.parquet, kinematics.parquet and the sheet).
+
+    ``measured_loads``: the applied loads of a case with a measured force (grf.parquet of its
+    ``dynamics_measured`` job), None for the Newton's-law estimate.
+    """
+
+    case_id: str
+    pose: pd.DataFrame
+    skeleton: dict
+    smoothing: SmoothingSettings
+    analysis_rate_hz: float
+    window_s: tuple[float, float] | None
+    body_mass_kg: float
+    height_m: float
+    sex: str
+    injured_side: str
+    ic_time_s: float | None
+    contact_end_s: float | None
+    grf_settings: GrfSettings
+    body_model: dict
+    conventions: dict
+    measured_loads: pd.DataFrame | None = None
+    measured_info: dict | None = None
+    #: The deterministic (table, geometry) of ``bodymodel.case_anthropometry``, to reuse.
+    anthropometry: tuple | None = None
+
+    @property
+    def pose_rate_hz(self) -> float:
+        return float(1.0 / np.median(np.diff(self.pose["time_s"].to_numpy(float))))
+
+
+@dataclass(frozen=True, eq=False)
+class Body:
+    mj: object
+    pm: pin.Model
+    cmap: engines.CoordinateMap
+    joints: dict
+    mass_kg: float
+
+
+def build_body(inputs: CaseInputs, p: Perturbation) -> Body:
+    """The de Leva body model of the case (``bodymodel.case_anthropometry`` and
+    ``case_models``, as the dynamics rule builds it) with the draw's body perturbation."""
+    mass = inputs.body_mass_kg * p.mass_factor
+    if inputs.anthropometry is not None:
+        table, geometry = inputs.anthropometry
+    else:
+        table, geometry = bodymodel.case_anthropometry(
+            inputs.skeleton,
+            inputs.body_mass_kg,
+            inputs.height_m,
+            inputs.sex,
+            inputs.body_model["inertia_source"],
+        )
+    if p.length_change_m or p.mass_factor != 1.0:
+        if p.length_change_m:
+            geometry = perturbed_geometry(geometry, p.length_change_m, p.hip_shift_m or {})
+        table = bodymodel.anthropometry_table(mass, inputs.height_m, inputs.sex, geometry)
+        if inputs.body_model["inertia_source"] == "solids":
+            table = bodymodel.with_solid_inertia(table, geometry)
+    if p.segment_mass_factors is not None:
+        m = table["mass_kg"].to_numpy(float)
+        f = p.segment_mass_factors * m.sum() / (m * p.segment_mass_factors).sum()
+        table = table.copy()
+        table["mass_kg"] = m * f
+        for ax in ("xx", "yy", "zz"):
+            table[f"i{ax}_kg_m2"] = table[f"i{ax}_kg_m2"].to_numpy(float) * f
+    model = bodymodel.build_mjcf(
+        table, geometry, model_name=inputs.case_id, timestep_s=inputs.body_model["timestep_s"]
+    )
+    mj, pm, cmap = engines.load_model_text(model)
+    return Body(mj, pm, cmap, engines.pinocchio_body_joints(mj, pm), float(sum(mj.body_mass)))
+
+
+def batch_kinematics(
+    inputs: CaseInputs, perturbations: list[Perturbation]
+) -> list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]]:
+    """(time, q, qdot, qddot, smoothing info) of every draw on the analysis grid.
+
+    With the Butterworth filter (fixed cutoff): each draw's track is filtered at its cutoff
+    (:func:`aclmoments.smoothing.butterworth_zero_lag`), then one quintic interpolating spline
+    through all draws at once gives values and derivatives (the two steps of
+    :func:`aclmoments.smoothing.smooth_and_differentiate`). Other filters run
+    :func:`aclmoments.kinematics.compute_kinematics` draw by draw.
+    """
+    if not perturbations:
+        return []
+    cols = coordinate_columns()
+    t = inputs.pose["time_s"].to_numpy(float)
+    x0 = inputs.pose[cols].to_numpy(float)
+    s = inputs.smoothing
+    if s.method != "butterworth" or s.cutoff_selection != "fixed":
+        out = []
+        for p in perturbations:
+            pose = inputs.pose.copy()
+            if p.pose_error is not None:
+                pose[cols] = x0 + p.pose_error
+            kin, info = compute_kinematics(
+                pose,
+                analysis_rate_hz=inputs.analysis_rate_hz,
+                settings=s,
+                window_s=inputs.window_s,
+            )
+            q = kin[cols].to_numpy(float)
+            v = kin[[f"{c}_s" for c in cols]].to_numpy(float)
+            a = kin[[f"{c}_s2" for c in cols]].to_numpy(float)
+            out.append((kin["time_s"].to_numpy(float), q, v, a, info))
+        return out
+    start, end = inputs.window_s if inputs.window_s else (t[0], t[-1])
+    t_out = analysis_grid(start, end, inputs.analysis_rate_hz)
+    rate = float(1.0 / np.median(np.diff(t)))
+    smoothed, infos = [], []
+    for p in perturbations:
+        x = x0 if p.pose_error is None else x0 + p.pose_error
+        cutoff = s.butterworth_cutoff_hz * p.cutoff_factor
+        smoothed.append(butterworth_zero_lag(x, rate, cutoff, order=s.butterworth_order))
+        infos.append(
+            {
+                "method": "butterworth",
+                "butterworth_cutoff_hz": cutoff,
+                "butterworth_order": s.butterworth_order,
+                "cutoff_selection": "fixed",
+            }
+        )
+    stack = np.concatenate(smoothed, axis=1)
+    sig = smooth_and_differentiate(t, stack, t_out, "none")
+    n = x0.shape[1]
+    return [
+        (
+            t_out,
+            sig.position[:, k * n : (k + 1) * n],
+            sig.velocity[:, k * n : (k + 1) * n],
+            sig.acceleration[:, k * n : (k + 1) * n],
+            infos[k],
+        )
+        for k in range(len(perturbations))
+    ]
+
+
+def com_table(
+    body: Body,
+    time_s: np.ndarray,
+    q: np.ndarray,
+    v: np.ndarray,
+    a: np.ndarray,
+    momentum: bool,
+    data: pin.Data | None = None,
+) -> pd.DataFrame:
+    """The columns of com.parquet that :func:`aclmoments.grf.compute_grf` reads: whole-body
+    COM position, velocity and acceleration by ``pin.centerOfMass`` (the same calls as
+    :func:`aclmoments.com.com_kinematics`), and the rate of angular momentum only when the COP
+    method needs it (``momentum``; NaN otherwise, never read)."""
+    pm, cmap = body.pm, body.cmap
+    data = pm.createData() if data is None else data
+    qp, vp, ap = cmap.to_pinocchio(q), cmap.to_pinocchio(v), cmap.to_pinocchio(a)
+    n = len(time_s)
+    com = np.empty((n, 3, 3))
+    hdot = np.full((n, 3), np.nan)
+    center = pin.centerOfMass
+    for k in range(n):
+        center(pm, data, qp[k], vp[k], ap[k])
+        com[k] = (data.com[0], data.vcom[0], data.acom[0])
+        if momentum:
+            pin.computeCentroidalMomentumTimeVariation(pm, data, qp[k], vp[k], ap[k])
+            hdot[k] = data.dhg.angular
+    out = {"time_s": np.asarray(time_s, float)}
+    for i, suffix in enumerate(("_m", "_m_s", "_m_s2")):
+        for ax in range(3):
+            out[f"com_{'xyz'[ax]}{suffix}"] = com[:, i, ax]
+    for ax in range(3):
+        out[f"angular_momentum_rate_{'xyz'[ax]}_Nm"] = hdot[:, ax]
+    return pd.DataFrame(out)
+
+
+@dataclass
+class DrawResult:
+    """One draw: the published moments and the injured foot's GRF on the analysis grid, the
+    IC of its GRF, the Table 1 values and the draw's body mass."""
+
+    index: int
+    time_s: np.ndarray
+    series: pd.DataFrame  # published moment columns (N m, N m/kg) and GRF_COLUMNS
+    ic_time_s: float | None
+    table1: dict
+    mass_kg: float
+    cache: dict = field(default_factory=dict, repr=False)
+
+
+def run_draws(
+    inputs: CaseInputs,
+    perturbations: list[Perturbation],
+    nominal: DrawResult | None = None,
+) -> list[DrawResult]:
+    """Run the chain for every perturbation. Stages whose inputs equal the deterministic
+    chain's (``nominal``, from a run with :func:`nominal_perturbation`) are taken from it: a
+    COP-only draw reruns the inverse dynamics alone, an IC-only draw the GRF and the inverse
+    dynamics."""
+    need_kin = [
+        p for p in perturbations if nominal is None or p.pose_error is not None
+        or p.cutoff_factor != 1.0
+    ]
+    kin = dict(zip([p.index for p in need_kin], batch_kinematics(inputs, need_kin), strict=True))
+    bodies: dict[int, Body] = {}
+    results = []
+    for p in perturbations:
+        body = None
+        if p.body_changed:
+            if p.body_variant not in bodies:
+                bodies[p.body_variant] = build_body(inputs, p)
+            body = bodies[p.body_variant]
+        results.append(_run_one(inputs, p, kin.get(p.index), nominal, body))
+    return results
+
+
+def _run_one(
+    inputs: CaseInputs, p: Perturbation, kin, nominal: DrawResult | None, body: Body | None
+) -> DrawResult:
+    base = nominal.cache if nominal is not None else {}
+    kin = base["kin"] if kin is None else kin
+    t, q, v, a, info = kin
+    if body is None:
+        body = base["body"] if nominal is not None else build_body(inputs, p)
+    side = inputs.injured_side
+    settings = inputs.grf_settings
+    same_motion = nominal is not None and kin is base["kin"] and body is base["body"]
+    com = sole = None
+    if inputs.measured_loads is not None:
+        grf = applied = _on_grid(inputs.measured_loads, t)
+        ginfo = dict(inputs.measured_info or {})
+    elif same_motion and p.ic_shift_frames == 0:
+        grf, ginfo, applied = base["grf"]
+    else:
+        if same_motion:
+            com, sole = base["com"], base["sole"]
+        else:
+            com = com_table(body, t, q, v, a, settings.cop_method == "angular_momentum")
+            sole, _, _ = sole_trajectories(body.mj, body.cmap, q)
+        ic = inputs.ic_time_s
+        if ic is None and nominal is not None:
+            ic = nominal.ic_time_s
+        if ic is not None and p.ic_shift_frames:
+            ic = ic + p.ic_shift_frames / inputs.pose_rate_hz
+        grf, ginfo = compute_grf(
+            t,
+            com,
+            sole,
+            body.mass_kg,
+            side,
+            settings,
+            ic_time_s=ic,
+            contact_end_s=inputs.contact_end_s,
+        )
+        applied = matched_load_table(grf, load_bandwidth(info), body.mass_kg * 9.81)
+    loads = FootLoads.from_table(applied)
+    if any(p.cop_shift_m):
+        shift = p.cop_shift_m[0] * np.asarray(ginfo["heading_anterior"], float)
+        shift = shift + p.cop_shift_m[1] * np.asarray(ginfo["heading_medial"], float)
+        cop = {s: np.array(loads.cop_m[s], float) for s in cv.SIDES}
+        cop[side] = cop[side] + shift[None, :]
+        loads = FootLoads(loads.time_s, loads.force_N, cop, loads.free_moment_Nm, loads.contact)
+    tau = pinocchio_inverse_dynamics(body.pm, body.cmap, body.joints, q, v, a, loads)
+    moments = pd.DataFrame({f"{c}_Nm": tau[:, k] for k, c in enumerate(body.cmap.names)})
+    angles = pd.DataFrame({f"{c}_rad": q[:, k] for k, c in enumerate(body.cmap.names)})
+    published = cv.publish_moments(
+        moments,
+        JOINTS,
+        convention=inputs.conventions["moment_convention"],
+        frame=inputs.conventions["moment_frame"],
+        angles=angles,
+        body_mass_kg=body.mass_kg,
+        height_m=inputs.height_m,
+    )
+    series = published[[c for c in published if not c.endswith("_pct_BWh")]].copy()
+    for col in GRF_COLUMNS:
+        series[col] = grf[col].to_numpy(float)
+    case = {"case_id": inputs.case_id, "injured_side": side, "body_mass_kg": body.mass_kg}
+    knee = angles[[f"{side}_knee_{ax}_rad" for ax in KNEE_AXES]]
+    row = kinematics_summary_row(case, knee, grf, ginfo)
+    table1 = {k: float(row.get(k, np.nan)) for k in TABLE1_KEYS}
+    result = DrawResult(p.index, t, series, ginfo.get("ic_time_s"), table1, body.mass_kg)
+    if nominal is None:
+        result.cache = {"kin": kin, "body": body, "grf": (grf, ginfo, applied)}
+        result.cache.update(com=com, sole=sole)
+    return result
+
+
+KNEE_AXES = ("flexion", "valgus", "int_rotation")
+
+
+def _on_grid(table: pd.DataFrame, t: np.ndarray) -> pd.DataFrame:
+    if len(table) != len(t) or not np.allclose(table["time_s"].to_numpy(float), t):
+        raise ValueError("the measured loads are not on the kinematics' grid")
+    return table
+
+
+# --------------------------------------------------------------------------------------------
+# Draw tables, bands, peaks, shares, coverage
+# --------------------------------------------------------------------------------------------
+
+
+def draws_table(results: list[DrawResult], ic_time_s: float, window_s) -> pd.DataFrame:
+    """Long table of the draws in ``window_s`` after the nominal IC: ``time_s``,
+    ``time_from_ic_s``, ``draw``, the series columns; sorted by time then draw."""
+    frames = []
+    for r in results:
+        tic = r.time_s - ic_time_s
+        mask = window_mask(tic, *window_s)
+        df = r.series.loc[mask].reset_index(drop=True)
+        df.insert(0, "draw", float(r.index))
+        df.insert(0, "time_from_ic_s", tic[mask])
+        df.insert(0, "time_s", r.time_s[mask])
+        df["body_mass_kg"] = r.mass_kg
+        frames.append(df)
+    out = pd.concat(frames, ignore_index=True)
+    return out.sort_values(["time_s", "draw"], kind="stable").reset_index(drop=True)
+
+
+def summary_table(results: list[DrawResult], source: str) -> pd.DataFrame:
+    """One row per draw: its Table 1 values, IC and body mass."""
+    rows = [
+        {"draw": float(r.index), "source": source, "ic_time_s": r.ic_time_s or np.nan,
+         "body_mass_kg": r.mass_kg, **r.table1}
+        for r in results
+    ]  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def value_columns(draws: pd.DataFrame) -> list[str]:
+    skip = {"time_s", "time_from_ic_s", "draw", "body_mass_kg"}
+    return [c for c in draws.columns if c not in skip]
+
+
+def percentile_column(column: str, pct: int) -> str:
+    """``right_knee_valgus_ext_Nm`` -> ``right_knee_valgus_ext_p05_Nm`` (the unit stays last)."""
+    for unit in ("_Nm_kg", "_Nm", "_N"):
+        if column.endswith(unit):
+            return f"{column.removesuffix(unit)}_p{pct:02d}{unit}"
+    raise ValueError(f"no unit in {column!r}")
+
+
+def bands(draws: pd.DataFrame, nominal: pd.DataFrame | None = None) -> pd.DataFrame:
+    """Percentiles :data:`PERCENTILES` over the draws at every time, per value column:
+    ``{stem}_p05{unit}`` ...; with ``nominal`` (the deterministic chain, same long layout with
+    one draw) also its values under the plain column names."""
+    cols = value_columns(draws)
+    times = np.unique(draws["time_s"].to_numpy())
+    n_draws = draws["draw"].nunique()
+    if len(draws) != len(times) * n_draws:
+        raise ValueError("the draws do not share one time grid")
+    values = draws[cols].to_numpy(float).reshape(len(times), n_draws, len(cols))
+    pct = np.percentile(values, PERCENTILES, axis=1)  # (P, T, C)
+    first = draws.drop_duplicates("time_s")
+    out = {"time_s": times, "time_from_ic_s": first["time_from_ic_s"].to_numpy(float)}
+    for j, col in enumerate(cols):
+        if nominal is not None:
+            out[col] = nominal[col].to_numpy(float)
+        for i, p in enumerate(PERCENTILES):
+            out[percentile_column(col, p)] = pct[i, :, j]
+    return pd.DataFrame(out)
+
+
+def peak_values(
+    draws: pd.DataFrame, column: str, window_s: tuple[float, float], sign: float
+) -> np.ndarray:
+    """Per draw, the peak of ``column`` in ``window_s`` after IC in the direction ``sign``
+    (the sign of the deterministic peak): ``sign * max(sign * x)``."""
+    mask = window_mask(draws["time_from_ic_s"].to_numpy(), *window_s)
+    sub = draws.loc[mask, ["draw", column]]
+    return sign * (sign * sub[column]).groupby(sub["draw"]).max().to_numpy(float)
+
+
+def variance_shares(per_source: dict[str, np.ndarray]) -> dict[str, float]:
+    """Each source's share of the summed variances of its one-source batch (sum 1; NaN
+    when no source varies)."""
+    var = {s: float(np.var(x, ddof=1)) if len(x) > 1 else 0.0 for s, x in per_source.items()}
+    total = sum(var.values())
+    return {s: (v / total if total > 0 else float("nan")) for s, v in var.items()}
+
+
+def peak_rows(
+    case: dict,
+    nominal: pd.DataFrame,
+    draws: pd.DataFrame,
+    shares: pd.DataFrame | None,
+    side: str,
+    tag: str,
+) -> list[dict]:
+    """Peaks of the injured leg's six knee and ankle moments in :data:`PEAK_WINDOWS`: the
+    deterministic value, the median and 90 % interval of the draws (N m and N m/kg), the
+    variance share of each source and the dominant one."""
+    rows = []
+    for coord in leg_coordinates(side):
+        for unit in ("Nm", "Nm_kg"):
+            col = f"{coord}_{tag}_{unit}"
+            for wname, window in PEAK_WINDOWS.items():
+                mask = window_mask(nominal["time_from_ic_s"].to_numpy(), *window)
+                x = nominal.loc[mask, col].to_numpy(float)
+                if not len(x):
+                    continue
+                value = float(x[int(np.argmax(np.abs(x)))])
+                sign = 1.0 if value >= 0 else -1.0
+                peaks = peak_values(draws, col, window, sign)
+                row = {
+                    "case_id": case["case_id"],
+                    "coordinate": coord,
+                    "axis": coord.removeprefix(f"{side}_"),
+                    "unit": unit.replace("Nm_kg", "N m/kg").replace("Nm", "N m"),
+                    "window": wname,
+                    "peak": value,
+                    "p05": float(np.percentile(peaks, 5)),
+                    "p50": float(np.percentile(peaks, 50)),
+                    "p95": float(np.percentile(peaks, 95)),
+                    "draws": len(peaks),
+                }
+                if shares is not None and len(shares):
+                    per = {
+                        s: peak_values(shares[shares["source"] == s], col, window, sign)
+                        for s in SOURCES
+                        if (shares["source"] == s).any()
+                    }
+                    sh = variance_shares(per)
+                    for s in SOURCES:
+                        row[f"share_{s}"] = sh.get(s, float("nan"))
+                    total = sum(np.var(v, ddof=1) for v in per.values() if len(v) > 1)
+                    all_var = float(np.var(peaks, ddof=1)) if len(peaks) > 1 else float("nan")
+                    row["additivity"] = total / all_var if all_var > 0 else float("nan")
+                    known = {s: v for s, v in sh.items() if v == v}
+                    row["dominant_source"] = max(known, key=known.get) if known else ""
+                rows.append(row)
+    return rows
+
+
+def table1_row(case: dict, nominal: dict, summary: pd.DataFrame) -> dict:
+    """The paper's Table 1 values of a case with the 5th and 95th percentiles of the draws."""
+    row = {"case_id": case["case_id"], "draws": len(summary)}
+    for key in TABLE1_KEYS:
+        values = summary[key].to_numpy(float)
+        values = values[np.isfinite(values)]
+        row[key] = nominal.get(key, np.nan)
+        row[f"{key}_p05"] = float(np.percentile(values, 5)) if len(values) else np.nan
+        row[f"{key}_p95"] = float(np.percentile(values, 95)) if len(values) else np.nan
+    return row
+
+
+def coverage_rows(
+    case_id: str,
+    band: pd.DataFrame,
+    truth: pd.DataFrame,
+    truth_ic_s: float,
+    side: str,
+    tag: str,
+    window_s: tuple[float, float] = (0.0, 0.15),
+    target: float = 0.8,
+) -> list[dict]:
+    """Per knee and ankle axis of the injured leg: the fraction of the truth's samples in
+    ``window_s`` after the truth's IC that lie inside the 5-95 % band (band interpolated to
+    the truth's times; N m), the band's mean width, the median's RMS error and whether the
+    coverage reaches ``target``. ``truth`` holds the published ``{coord}_{tag}_Nm``."""
+    t_truth = truth["time_s"].to_numpy(float)
+    mask = window_mask(t_truth - truth_ic_s, *window_s)
+    t = t_truth[mask]
+    tb = band["time_s"].to_numpy(float)
+    inside_band = (t >= tb[0] - 1e-9) & (t <= tb[-1] + 1e-9)
+    rows = []
+    for coord in leg_coordinates(side):
+        col = f"{coord}_{tag}_Nm"
+        y = truth[col].to_numpy(float)[mask][inside_band]
+        tt = t[inside_band]
+        lo = np.interp(tt, tb, band[percentile_column(col, 5)])
+        hi = np.interp(tt, tb, band[percentile_column(col, 95)])
+        med = np.interp(tt, tb, band[percentile_column(col, 50)])
+        covered = float(np.mean((y >= lo) & (y <= hi))) if len(y) else float("nan")
+        rows.append(
+            {
+                "case_id": case_id,
+                "coordinate": col,
+                "axis": coord.removeprefix(f"{side}_"),
+                "samples": int(len(y)),
+                "coverage": covered,
+                "target": target,
+                "meets_target": bool(covered >= target),
+                "mean_band_width_Nm": float(np.mean(hi - lo)) if len(y) else float("nan"),
+                "median_rms_error_Nm": float(np.sqrt(np.mean((med - y) ** 2)))
+                if len(y)
+                else float("nan"),
+                "median_bias_Nm": float(np.mean(med - y)) if len(y) else float("nan"),
+                "truth_rms_Nm": float(np.sqrt(np.mean(y**2))) if len(y) else float("nan"),
+            }
+        )
+    return rows
+
+
+def batch_indices(draws: int, batch_size: int) -> list[list[int]]:
+    """Draw indices of each batch (``batch_size`` draws, the last one shorter)."""
+    size = max(1, int(batch_size))
+    return [list(range(i, min(i + size, draws))) for i in range(0, draws, size)]
+
+
+def batch_names(draws: int, batch_size: int) -> list[str]:
+    return [f"{i:03d}" for i in range(len(batch_indices(draws, batch_size)))]
+
+
+def ic_frames_time(rate_hz: float, frames: int) -> float:
+    return frames / rate_hz if rate_hz > 0 else math.nan
+
+
+def case_smoothing(smoothing: dict, cutoff_hz: float | None) -> SmoothingSettings:
+    """The case's filter as :func:`aclmoments.kinematics.case_kinematics` sets it: the
+    ``kinematics.smoothing`` section with the sheet's own Butterworth cutoff (fixed)."""
+    settings = SmoothingSettings.from_config(smoothing)
+    if cutoff_hz is not None:
+        settings = SmoothingSettings(
+            **{**settings.__dict__, "butterworth_cutoff_hz": cutoff_hz, "cutoff_selection": "fixed"}
+        )
+    return settings
+
+
+def published_truth(truth: pd.DataFrame, side: str, conventions: dict, mass_kg: float, height_m):
+    """The truth's knee and ankle moments of ``side`` in the published convention, with
+    ``time_s``."""
+    published = cv.publish_moments(
+        truth,
+        (f"{side}_knee", f"{side}_ankle"),
+        convention=conventions["moment_convention"],
+        frame=conventions["moment_frame"],
+        angles=truth,
+        body_mass_kg=float(mass_kg),
+        height_m=float(height_m),
+    )
+    return pd.concat([truth[["time_s"]], published], axis=1)
+
+
+def coverage_note(rows: list[dict], target: float) -> str:
+    """What the coverage table says, under-coverage first (never left out)."""
+    low = [r for r in rows if not r["meets_target"]]
+    lines = []
+    if not rows:
+        return "No case with a truth file: no coverage to report."
+    if not low:
+        return (
+            f"Every case and axis reaches the target: the truth lies inside the 90 % band "
+            f"for at least {100 * target:.0f} % of the samples 0-150 ms after IC."
+        )
+    lines.append(
+        f"**Under-coverage:** {len(low)} of {len(rows)} case-axis pairs stay below "
+        f"{100 * target:.0f} %:"
+    )
+    for r in low:
+        lines.append(
+            f"- {r['case_id']} {r['axis']}: {100 * r['coverage']:.0f} % (band width "
+            f"{r['mean_band_width_Nm']:.3g} N m, median off the truth by {r['median_rms_error_Nm']:.3g}"
+            f" N m RMS, mean bias {r['median_bias_Nm']:+.3g} N m)"
+        )
+    lines.append(
+        "\nThe draws are centred on the case's own estimate: where the estimate is biased by "
+        "something no modelled source reproduces (the Newton's-law GRF smoothing the impact "
+        "peak, the foot-point COP path against the truth's, the rigid foot), the band is "
+        "narrower than the error and the truth falls outside it. Such an axis's band is a "
+        "lower bound of its uncertainty."
+    )
+    return "\n".join(lines)
+
+
+#: Captions of the uncertainty tables (first line of their Markdown files).
+CAPTIONS = {
+    "peaks_with_intervals": "The paper's Table 1 (knee angles over the injured foot's first "
+    "contact, peak vertical GRF and the AP/ML GRF at its time) and the peak knee and ankle "
+    "moments of the injured leg (inverse dynamics, published convention: _ext_ external, "
+    "ACL convention) in 0-100 ms and 80-150 ms after IC, each with the 5th and 95th "
+    "percentiles of the perturbed re-runs (a 90 % interval), and for the peaks the variance "
+    "share of each error source (one-source batches; shares sum to 1) and the dominant one.",
+    "uncertainty_coverage": "Coverage of the truth by the 90 % bands (5th-95th percentile of "
+    "the perturbed re-runs) of the knee and ankle moments of the injured leg (inverse "
+    "dynamics, published convention), per truth case and axis, over 0-150 ms after the "
+    "truth's IC: the fraction of the truth's samples inside the band (target 0.8), the band's "
+    "mean width, the RMS error and mean bias of the band's median against the truth.",
+}
+
+
+def _interval(value: float, lo: float, hi: float, digits: int = 3) -> str:
+    if value != value:
+        return ""
+    return f"{value:.{digits}g} [{lo:.{digits}g}, {hi:.{digits}g}]"
+
+
+def peaks_markdown(table1: pd.DataFrame, peaks: pd.DataFrame, caption: str) -> str:
+    """Markdown of peaks_with_intervals: Table 1 with intervals, then the peaks in N m with
+    their intervals and variance shares."""
+    keys = (
+        "knee_flexion_min_deg", "knee_flexion_max_deg", "knee_valgus_min_deg",
+        "knee_valgus_max_deg", "knee_int_rotation_min_deg", "knee_int_rotation_max_deg",
+        "max_vertical_grf_BW", "ap_grf_at_max_N", "ml_grf_at_max_N",
+    )  # fmt: skip
+    t1 = pd.DataFrame(
+        [
+            {"case_id": r["case_id"], "draws": int(r["draws"]),
+             **{k: _interval(r[k], r[f"{k}_p05"], r[f"{k}_p95"]) for k in keys}}
+            for _, r in table1.sort_values("case_id").iterrows()
+        ]
+    )  # fmt: skip
+    rows = []
+    for _, r in peaks[peaks["unit"] == "N m"].sort_values(["case_id", "window"]).iterrows():
+        row = {
+            "case_id": r["case_id"],
+            "window": r["window"].replace("_", "-").replace("ms", " ms"),
+            "axis": r["axis"],
+            "peak N m [5 %, 95 %]": _interval(r["peak"], r["p05"], r["p95"]),
+        }
+        kg = peaks[
+            (peaks["case_id"] == r["case_id"])
+            & (peaks["coordinate"] == r["coordinate"])
+            & (peaks["window"] == r["window"])
+            & (peaks["unit"] == "N m/kg")
+        ]
+        if len(kg):
+            k = kg.iloc[0]
+            row["peak N m/kg [5 %, 95 %]"] = _interval(k["peak"], k["p05"], k["p95"])
+        for s in SOURCES:
+            if f"share_{s}" in r:
+                row[s] = f"{r[f'share_{s}']:.2f}" if r[f"share_{s}"] == r[f"share_{s}"] else ""
+        row["dominant"] = r.get("dominant_source", "")
+        rows.append(row)
+    return (
+        f"{caption}\n\n## Table 1 with 90 % intervals (value [5th, 95th percentile])\n\n"
+        f"{t1.to_markdown(index=False)}\n\n## Peak moments with 90 % intervals and variance "
+        f"shares\n\n{pd.DataFrame(rows).to_markdown(index=False)}\n"
+    )

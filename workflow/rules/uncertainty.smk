@@ -1,0 +1,158 @@
+rule uncertainty_draws:
+    """One batch of perturbed re-runs of a case's load and inverse-dynamics chain (pose
+    error of the case's quality, body mass and segment parameters, IC, COP, smoothing
+    cutoff): batches 000, 001, ... with every source, and the one-source batches of the
+    variance shares (batch "shares"). Batches are separate jobs, so a cluster runs them in
+    parallel."""
+    input:
+        unpack(uncertainty_inputs),
+    output:
+        draws="results/{case}/uncertainty/draws_{batch}.parquet",
+        summary="results/{case}/uncertainty/summary_{batch}.parquet",
+    wildcard_constraints:
+        batch="[0-9]{3}|shares",
+    log:
+        "logs/uncertainty_draws/{case}_{batch}.log",
+    benchmark:
+        "benchmarks/uncertainty_draws/{case}_{batch}.tsv"
+    conda:
+        "../envs/aclmoments.yaml"
+    params:
+        code=code("uncertainty_draws.py"),
+        case=case_params(
+            "body_mass_kg",
+            "height_m",
+            "sex",
+            "injured_side",
+            "ic_time_s",
+            "contact_end_s",
+            "cop_method",
+            "smoothing_cutoff_hz",
+        ),
+        analysis_rate_hz=config["kinematics"]["analysis_rate_hz"],
+        smoothing=smoothing_params,
+        body_model=config["body_model"],
+        grf=grf_params,
+        conventions=config["conventions"],
+        uncertainty=uncertainty_params,
+        quality=quality_params,
+        body_mismatch=body_mismatch_params,
+    script:
+        "../scripts/uncertainty_draws.py"
+
+
+rule uncertainty:
+    """The uncertainty bands of a case: percentiles of the draws of every knee and ankle
+    moment and GRF component against time after IC, the peaks with 90 % intervals and the
+    variance share of each error source, and Table 1 with intervals."""
+    input:
+        draws=uncertainty_batch_files("draws"),
+        summary=uncertainty_batch_files("summary"),
+        shares="results/{case}/uncertainty/draws_shares.parquet",
+    output:
+        bands="results/{case}/uncertainty.parquet",
+        peaks="results/{case}/uncertainty_peaks.parquet",
+        table1="results/{case}/uncertainty_table1.parquet",
+    log:
+        "logs/uncertainty/{case}.log",
+    benchmark:
+        "benchmarks/uncertainty/{case}.tsv"
+    conda:
+        "../envs/aclmoments.yaml"
+    params:
+        code=code("uncertainty.py"),
+        case=case_params("injured_side"),
+    script:
+        "../scripts/uncertainty.py"
+
+
+rule uncertainty_tables:
+    """Table 1 and the peak moments with 90 % intervals and variance shares across cases,
+    and the coverage of the truth by the bands of the truth cases."""
+    input:
+        peaks=per_case("results/{case}/uncertainty_peaks.parquet"),
+        table1=per_case("results/{case}/uncertainty_table1.parquet"),
+        bands=per_case("results/{case}/uncertainty.parquet", TRUTH_CASES),
+        truth=[CASES.loc[c, "truth_file"] for c in TRUTH_CASES],
+    output:
+        **table_set(
+            "peaks_with_intervals",
+            "peaks_with_intervals",
+            "Uncertainty",
+            "Table 1 and peaks with 90 % intervals",
+        ),
+        **table_set(
+            "uncertainty_coverage",
+            "uncertainty_coverage",
+            "Uncertainty",
+            "coverage of the truth",
+        ),
+    log:
+        "logs/uncertainty_tables/all.log",
+    benchmark:
+        "benchmarks/uncertainty_tables/all.tsv"
+    conda:
+        "../envs/aclmoments.yaml"
+    params:
+        code=code("uncertainty_tables.py"),
+        truth_cases=all_case_fields(
+            TRUTH_CASES, "injured_side", "body_mass_kg", "height_m"
+        ),
+        conventions=config["conventions"],
+        coverage_window_s=config["uncertainty"]["coverage_window_s"],
+        coverage_target=config["uncertainty"]["coverage_target"],
+    script:
+        "../scripts/uncertainty_tables.py"
+
+
+rule uncertainty_fig3:
+    """The paper's Fig. 3 with the uncertainty bands of every case (inverse dynamics)."""
+    input:
+        bands=per_case("results/{case}/uncertainty.parquet"),
+    output:
+        nm=report(
+            "results/figures/fig3_moments_bands.png",
+            caption="../report/fig3_bands.rst",
+            category="Uncertainty",
+            labels={"figure": "Fig. 3 with bands (N m)"},
+        ),
+        nm_svg="results/figures/fig3_moments_bands.svg",
+        per_kg=report(
+            "results/figures/fig3_moments_bands_per_kg.png",
+            caption="../report/fig3_bands.rst",
+            category="Uncertainty",
+            labels={"figure": "Fig. 3 with bands (N m/kg)"},
+        ),
+    log:
+        "logs/uncertainty_fig3/all.log",
+    benchmark:
+        "benchmarks/uncertainty_fig3/all.tsv"
+    conda:
+        "../envs/aclmoments.yaml"
+    params:
+        code=code("uncertainty_figures.py"),
+        cases=all_case_fields(CASES.index, "injured_side"),
+    script:
+        "../scripts/uncertainty_figures.py"
+
+
+rule uncertainty_overview:
+    """One case's GRF and knee and ankle moments with their uncertainty bands."""
+    input:
+        bands="results/{case}/uncertainty.parquet",
+    output:
+        png=case_figure(
+            "overview_bands", "overview_bands", "Uncertainty", "overview with bands"
+        ),
+        svg="results/figures/{case}/overview_bands.svg",
+    log:
+        "logs/uncertainty_overview/{case}.log",
+    benchmark:
+        "benchmarks/uncertainty_overview/{case}.tsv"
+    conda:
+        "../envs/aclmoments.yaml"
+    params:
+        code=code("uncertainty_overview.py"),
+        case=case_params("injured_side"),
+    script:
+        "../scripts/uncertainty_overview.py"
