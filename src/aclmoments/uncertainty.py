@@ -75,9 +75,9 @@ import pinocchio as pin
 from . import bodymodel, engines
 from . import conventions as cv
 from .comparison import leg_coordinates, window_mask
+from .grf import GrfSettings, compute_grf, sole_trajectories
 from .groundtruth.body import LENGTH_SEGMENTS, perturbed_geometry
 from .groundtruth.degrade import gauss_markov
-from .grf import GrfSettings, compute_grf, sole_trajectories
 from .inverse_dynamics import pinocchio_inverse_dynamics
 from .kinematics import SmoothingSettings, analysis_grid, compute_kinematics
 from .loads import FootLoads, load_bandwidth, matched_load_table
@@ -439,8 +439,9 @@ def run_draws(
     COP-only draw reruns the inverse dynamics alone, an IC-only draw the GRF and the inverse
     dynamics."""
     need_kin = [
-        p for p in perturbations if nominal is None or p.pose_error is not None
-        or p.cutoff_factor != 1.0
+        p
+        for p in perturbations
+        if nominal is None or p.pose_error is not None or p.cutoff_factor != 1.0
     ]
     kin = dict(zip([p.index for p in need_kin], batch_kinematics(inputs, need_kin), strict=True))
     bodies: dict[int, Body] = {}
@@ -791,8 +792,8 @@ def coverage_note(rows: list[dict], target: float) -> str:
     for r in low:
         lines.append(
             f"- {r['case_id']} {r['axis']}: {100 * r['coverage']:.0f} % (band width "
-            f"{r['mean_band_width_Nm']:.3g} N m, median off the truth by {r['median_rms_error_Nm']:.3g}"
-            f" N m RMS, mean bias {r['median_bias_Nm']:+.3g} N m)"
+            f"{r['mean_band_width_Nm']:.3g} N m, median off the truth by "
+            f"{r['median_rms_error_Nm']:.3g} N m RMS, mean bias {r['median_bias_Nm']:+.3g} N m)"
         )
     lines.append(
         "\nThe draws are centred on the case's own estimate: where the estimate is biased by "

@@ -9,12 +9,12 @@ rule uncertainty_draws:
     output:
         draws="results/{case}/uncertainty/draws_{batch}.parquet",
         summary="results/{case}/uncertainty/summary_{batch}.parquet",
-    wildcard_constraints:
-        batch="[0-9]{3}|shares",
     log:
         "logs/uncertainty_draws/{case}_{batch}.log",
     benchmark:
         "benchmarks/uncertainty_draws/{case}_{batch}.tsv"
+    wildcard_constraints:
+        batch="[0-9]{3}|shares",
     conda:
         "../envs/aclmoments.yaml"
     params:

@@ -21,7 +21,9 @@ measured = measured_info = None
 if sm.input.get("grf"):
     measured, grf_meta = io.read_table(sm.input.grf)
     diagnostics = grf_meta["diagnostics"]
-    measured_info = {k: diagnostics.get(k) for k in ("ic_time_s", "heading_anterior", "heading_medial")}
+    measured_info = {
+        k: diagnostics.get(k) for k in ("ic_time_s", "heading_anterior", "heading_medial")
+    }
     body_mass = float(grf_meta["body_mass_kg"])
 else:
     body_mass = float(case["body_mass_kg"])
@@ -62,9 +64,10 @@ if batch == "shares":
     ]
 else:
     groups = [("all", 0, list(sm.params.uncertainty["indices"]), unc.SOURCES)]
-draw_tables, summaries = [unc.draws_table([nominal], nominal.ic_time_s, settings.window_s)], [
-    unc.summary_table([nominal], "nominal")
-]
+draw_tables, summaries = (
+    [unc.draws_table([nominal], nominal.ic_time_s, settings.window_s)],
+    [unc.summary_table([nominal], "nominal")],
+)
 draw_tables[0]["source"] = "nominal"
 count = 0
 for source, stream, indices, active in groups:

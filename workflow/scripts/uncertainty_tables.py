@@ -33,16 +33,22 @@ for _, r in peaks.iterrows():
         {
             "case_id": r["case_id"],
             "quantity": f"peak {r['axis']} ({r['unit']})",
-            **{k: r[k] for k in peaks.columns if k not in ("case_id", "axis", "unit", "coordinate")},
+            **{
+                k: r[k] for k in peaks.columns if k not in ("case_id", "axis", "unit", "coordinate")
+            },
             "value": r["peak"],
         }
     )
 table = pd.DataFrame(rows).drop(columns="peak")
 caption = unc.CAPTIONS["peaks_with_intervals"]
 io.write_table_set(
-    table, out.peaks.removesuffix(".parquet"), stage="peaks_with_intervals", caption=caption, code=code
+    table,
+    out.peaks_with_intervals.removesuffix(".parquet"),
+    stage="peaks_with_intervals",
+    caption=caption,
+    code=code,
 )
-io.write_text_atomic(unc.peaks_markdown(table1, peaks, caption), out.peaks_md)
+io.write_text_atomic(unc.peaks_markdown(table1, peaks, caption), out.peaks_with_intervals_md)
 
 conventions = sm.params.conventions
 tag = moment_tag(conventions["moment_convention"])
@@ -53,7 +59,9 @@ for case, band_path, truth_path in zip(
     band, _ = io.read_table(band_path)
     truth, _ = io.read_table(truth_path)
     side = case["injured_side"]
-    published = unc.published_truth(truth, side, conventions, case["body_mass_kg"], case["height_m"])
+    published = unc.published_truth(
+        truth, side, conventions, case["body_mass_kg"], case["height_m"]
+    )
     coverage += unc.coverage_rows(
         case["case_id"],
         band,
@@ -65,13 +73,17 @@ for case, band_path, truth_path in zip(
         target=sm.params.coverage_target,
     )
 caption = unc.CAPTIONS["uncertainty_coverage"]
-stem = out.coverage.removesuffix(".parquet")
+stem = out.uncertainty_coverage.removesuffix(".parquet")
 if coverage:
     io.write_table_set(coverage, stem, stage="uncertainty_coverage", caption=caption, code=code)
 else:
     io.write_table_set(
-        pd.DataFrame({"case_id": []}), stem, stage="uncertainty_coverage", caption=caption, code=code
+        pd.DataFrame({"case_id": []}),
+        stem,
+        stage="uncertainty_coverage",
+        caption=caption,
+        code=code,
     )
 md = pd.DataFrame(coverage).to_markdown(index=False, floatfmt=".3g") if coverage else ""
 note = unc.coverage_note(coverage, sm.params.coverage_target)
-io.write_text_atomic(f"{caption}\n\n{md}\n\n{note}\n", out.coverage_md)
+io.write_text_atomic(f"{caption}\n\n{md}\n\n{note}\n", out.uncertainty_coverage_md)
