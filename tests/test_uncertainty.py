@@ -137,9 +137,13 @@ def test_zero_perturbation_reproduces_the_deterministic_chain(case):
         scale = max(1.0, float(np.abs(expected).max()))
         np.testing.assert_allclose(series[col], expected, rtol=0, atol=1e-9 * scale, err_msg=col)
     # The COM columns the GRF reads are com_kinematics' own.
-    mine = unc.com_table(case["nominal"].cache["body"], t, q, v, a, momentum=True)
+    mine, soles = unc.com_table(case["nominal"].cache["body"], t, q, v, a, momentum=True)
     for col in mine:
         np.testing.assert_allclose(mine[col], com[col], rtol=0, atol=1e-10, err_msg=col)
+    # ... and so are the sole points MuJoCo's sites give.
+    for side, points in sole.items():
+        for point, xyz in points.items():
+            np.testing.assert_allclose(soles[side][point], xyz, rtol=0, atol=1e-12)
 
 
 def test_an_all_off_perturbation_is_the_nominal_draw(case):

@@ -4,7 +4,7 @@ inverse-dynamics chain of one case.
 A real injury video has no truth, so each moment gets an interval from Monte-Carlo draws of
 its known error sources. Every draw runs the chain of the ``kinematics`` and ``dynamics``
 rules with the same functions (smoothing and quintic differentiation, de Leva body model,
-Pinocchio COM kinematics, MuJoCo sole points, :func:`aclmoments.grf.compute_grf`,
+Pinocchio COM kinematics and sole points, :func:`aclmoments.grf.compute_grf`,
 :func:`aclmoments.loads.matched_load_table`,
 :func:`aclmoments.inverse_dynamics.pinocchio_inverse_dynamics`,
 :func:`aclmoments.conventions.publish_moments`) on perturbed inputs. A draw with every
@@ -75,7 +75,7 @@ import pinocchio as pin
 from . import bodymodel, engines
 from . import conventions as cv
 from .comparison import leg_coordinates, window_mask
-from .grf import GrfSettings, compute_grf, sole_trajectories
+from .grf import SOLE_POINTS, GrfSettings, compute_grf
 from .groundtruth.body import LENGTH_SEGMENTS, perturbed_geometry
 from .groundtruth.degrade import gauss_markov
 from .inverse_dynamics import pinocchio_inverse_dynamics
@@ -388,21 +388,30 @@ def com_table(
     a: np.ndarray,
     momentum: bool,
     data: pin.Data | None = None,
-) -> pd.DataFrame:
-    """The columns of com.parquet that :func:`aclmoments.grf.compute_grf` reads: whole-body
+) -> tuple[pd.DataFrame, dict]:
+    """The columns of com.parquet that :func:`aclmoments.grf.compute_grf` reads, and the sole
+    points, from one Pinocchio pass per frame.
+
     COM position, velocity and acceleration by ``pin.centerOfMass`` (the same calls as
-    :func:`aclmoments.com.com_kinematics`), and the rate of angular momentum only when the COP
-    method needs it (``momentum``; NaN otherwise, never read)."""
-    pm, cmap = body.pm, body.cmap
+    :func:`aclmoments.com.com_kinematics`); the rate of angular momentum only when the COP
+    method needs it (``momentum``; NaN otherwise, never read). The sole points (side ->
+    point -> (N, 3), as :func:`aclmoments.grf.sole_trajectories` gives them from MuJoCo) are
+    the MJCF sites of the foot placed with the foot joint's placement of the same pass (the
+    foot's hinges sit at its body origin, so the joint frame is the body frame)."""
+    pm, cmap, mj = body.pm, body.cmap, body.mj
     data = pm.createData() if data is None else data
     qp, vp, ap = cmap.to_pinocchio(q), cmap.to_pinocchio(v), cmap.to_pinocchio(a)
     n = len(time_s)
     com = np.empty((n, 3, 3))
     hdot = np.full((n, 3), np.nan)
-    center = pin.centerOfMass
+    feet = {s: body.joints[f"{s}_foot"] for s in cv.SIDES}
+    placement = {s: np.empty((n, 4, 4)) for s in cv.SIDES}
+    center, omi = pin.centerOfMass, data.oMi
     for k in range(n):
         center(pm, data, qp[k], vp[k], ap[k])
         com[k] = (data.com[0], data.vcom[0], data.acom[0])
+        for s, j in feet.items():
+            placement[s][k] = omi[j].homogeneous
         if momentum:
             pin.computeCentroidalMomentumTimeVariation(pm, data, qp[k], vp[k], ap[k])
             hdot[k] = data.dhg.angular
@@ -412,7 +421,18 @@ def com_table(
             out[f"com_{'xyz'[ax]}{suffix}"] = com[:, i, ax]
     for ax in range(3):
         out[f"angular_momentum_rate_{'xyz'[ax]}_Nm"] = hdot[:, ax]
-    return pd.DataFrame(out)
+    sole = {}
+    for s in cv.SIDES:
+        foot = mj.body(f"{s}_foot").id
+        sole[s] = {}
+        for point in SOLE_POINTS:
+            site = mj.site(f"{s}_{point}").id
+            if int(mj.site_bodyid[site]) != foot:
+                raise ValueError(f"site {s}_{point} is not on the {s} foot")
+            local = np.asarray(mj.site_pos[site], float)
+            h = placement[s]
+            sole[s][point] = h[:, :3, 3] + np.einsum("kij,j->ki", h[:, :3, :3], local)
+    return pd.DataFrame(out), sole
 
 
 @dataclass
@@ -433,11 +453,14 @@ def run_draws(
     inputs: CaseInputs,
     perturbations: list[Perturbation],
     nominal: DrawResult | None = None,
+    window_s: tuple[float, float] | None = None,
 ) -> list[DrawResult]:
     """Run the chain for every perturbation. Stages whose inputs equal the deterministic
     chain's (``nominal``, from a run with :func:`nominal_perturbation`) are taken from it: a
     COP-only draw reruns the inverse dynamics alone, an IC-only draw the GRF and the inverse
-    dynamics."""
+    dynamics. With ``window_s`` (and ``nominal``) the inverse dynamics runs only on the
+    frames in that window after the nominal IC (frames are independent in inverse dynamics;
+    the smoothing, COM, contact and GRF always see the whole track)."""
     need_kin = [
         p
         for p in perturbations
@@ -452,12 +475,17 @@ def run_draws(
             if p.body_variant not in bodies:
                 bodies[p.body_variant] = build_body(inputs, p)
             body = bodies[p.body_variant]
-        results.append(_run_one(inputs, p, kin.get(p.index), nominal, body))
+        results.append(_run_one(inputs, p, kin.get(p.index), nominal, body, window_s))
     return results
 
 
 def _run_one(
-    inputs: CaseInputs, p: Perturbation, kin, nominal: DrawResult | None, body: Body | None
+    inputs: CaseInputs,
+    p: Perturbation,
+    kin,
+    nominal: DrawResult | None,
+    body: Body | None,
+    window_s: tuple[float, float] | None = None,
 ) -> DrawResult:
     base = nominal.cache if nominal is not None else {}
     kin = base["kin"] if kin is None else kin
@@ -477,8 +505,7 @@ def _run_one(
         if same_motion:
             com, sole = base["com"], base["sole"]
         else:
-            com = com_table(body, t, q, v, a, settings.cop_method == "angular_momentum")
-            sole, _, _ = sole_trajectories(body.mj, body.cmap, q)
+            com, sole = com_table(body, t, q, v, a, settings.cop_method == "angular_momentum")
         ic = inputs.ic_time_s
         if ic is None and nominal is not None:
             ic = nominal.ic_time_s
@@ -502,9 +529,16 @@ def _run_one(
         cop = {s: np.array(loads.cop_m[s], float) for s in cv.SIDES}
         cop[side] = cop[side] + shift[None, :]
         loads = FootLoads(loads.time_s, loads.force_N, cop, loads.free_moment_Nm, loads.contact)
+    names = body.cmap.names
+    knee = pd.DataFrame({f"{side}_knee_{ax}_rad": q[:, names.index(f"{side}_knee_{ax}")]
+                         for ax in KNEE_AXES})  # fmt: skip
+    frames = np.ones(len(t), bool)
+    if window_s is not None and nominal is not None and nominal.ic_time_s is not None:
+        frames = window_mask(t - nominal.ic_time_s, *window_s)
+        q, v, a, loads = q[frames], v[frames], a[frames], _frames(loads, frames)
     tau = pinocchio_inverse_dynamics(body.pm, body.cmap, body.joints, q, v, a, loads)
-    moments = pd.DataFrame({f"{c}_Nm": tau[:, k] for k, c in enumerate(body.cmap.names)})
-    angles = pd.DataFrame({f"{c}_rad": q[:, k] for k, c in enumerate(body.cmap.names)})
+    moments = pd.DataFrame({f"{c}_Nm": tau[:, k] for k, c in enumerate(names)})
+    angles = pd.DataFrame({f"{c}_rad": q[:, k] for k, c in enumerate(names)})
     published = cv.publish_moments(
         moments,
         JOINTS,
@@ -516,12 +550,11 @@ def _run_one(
     )
     series = published[[c for c in published if not c.endswith("_pct_BWh")]].copy()
     for col in GRF_COLUMNS:
-        series[col] = grf[col].to_numpy(float)
+        series[col] = grf[col].to_numpy(float)[frames]
     case = {"case_id": inputs.case_id, "injured_side": side, "body_mass_kg": body.mass_kg}
-    knee = angles[[f"{side}_knee_{ax}_rad" for ax in KNEE_AXES]]
     row = kinematics_summary_row(case, knee, grf, ginfo)
     table1 = {k: float(row.get(k, np.nan)) for k in TABLE1_KEYS}
-    result = DrawResult(p.index, t, series, ginfo.get("ic_time_s"), table1, body.mass_kg)
+    result = DrawResult(p.index, t[frames], series, ginfo.get("ic_time_s"), table1, body.mass_kg)
     if nominal is None:
         result.cache = {"kin": kin, "body": body, "grf": (grf, ginfo, applied)}
         result.cache.update(com=com, sole=sole)
@@ -529,6 +562,17 @@ def _run_one(
 
 
 KNEE_AXES = ("flexion", "valgus", "int_rotation")
+
+
+def _frames(loads: FootLoads, frames: np.ndarray) -> FootLoads:
+    """The loads at the selected frames."""
+    return FootLoads(
+        loads.time_s[frames],
+        {s: f[frames] for s, f in loads.force_N.items()},
+        {s: c[frames] for s, c in loads.cop_m.items()},
+        {s: m[frames] for s, m in loads.free_moment_Nm.items()},
+        {s: c[frames] for s, c in loads.contact.items()},
+    )
 
 
 def _on_grid(table: pd.DataFrame, t: np.ndarray) -> pd.DataFrame:

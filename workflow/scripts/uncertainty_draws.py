@@ -83,7 +83,7 @@ for source, stream, indices, active in groups:
         )
         for k in indices
     ]
-    results = unc.run_draws(inputs, perturbations, nominal)
+    results = unc.run_draws(inputs, perturbations, nominal, settings.window_s)
     table = unc.draws_table(results, nominal.ic_time_s, settings.window_s)
     table["source"] = source
     draw_tables.append(table)
