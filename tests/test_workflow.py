@@ -61,10 +61,26 @@ def run(args, cwd, check=True):
     return proc
 
 
+#: Fewer uncertainty draws in the test copy (the default is 20 per case, 8 per source).
+TEST_UNCERTAINTY = (
+    ("draws: 20 ", "draws: 4 "),
+    ("batch_size: 20 ", "batch_size: 4 "),
+    ("share_draws: 8 ", "share_draws: 2 "),
+    ("body_variants: 5 ", "body_variants: 2 "),
+)
+
+
 @pytest.fixture(scope="module")
 def built(tmp_path_factory):
-    """A copy of the repository on which the default workflow has run with --cores 2."""
+    """A copy of the repository on which the default workflow has run with --cores 2 (with
+    fewer uncertainty draws)."""
     repo = copy_repo(tmp_path_factory.mktemp("wf") / "repo")
+    config = repo / "config" / "config.yaml"
+    text = config.read_text()
+    for old, new in TEST_UNCERTAINTY:
+        assert old in text, old
+        text = text.replace(old, new, 1)
+    config.write_text(text)
     run([*SNAKEMAKE, "--cores", "2"], repo)
     return repo
 
@@ -159,7 +175,15 @@ def edited(path: Path, old: str, new: str):
         path.write_text(original)
 
 
-FIGURE_RULES = {"case_figures", "fig3", "input_quality", "grf_vs_measured_figure", "all"}
+FIGURE_RULES = {
+    "case_figures",
+    "fig3",
+    "input_quality",
+    "grf_vs_measured_figure",
+    "uncertainty_fig3",
+    "uncertainty_overview",
+    "all",
+}
 
 
 def test_built_workflow_is_up_to_date(built):
@@ -190,6 +214,33 @@ def test_simulation_gain_plans_only_that_stage_and_what_depends_on_it(built):
     downstream = {"case_figures", "tables", "fig3", "qc_case", "qc_table"}
     numeric = {"simulate", "accuracy_table", "accuracy_shipped", "input_quality", "all"}
     assert set(jobs) <= numeric | downstream
+
+
+def test_uncertainty_bands_tables_and_more_draws(built):
+    """Every case has bands with ordered percentiles, Table 1 and the peaks have intervals,
+    the truth cases' coverage is reported; more draws plan only the new batch."""
+    from aclmoments.uncertainty import PERCENTILES, percentile_column
+
+    for case in CASE_IDS:
+        band, meta = read_table(built / "results" / case / "uncertainty.parquet")
+        assert meta["draws"] == 4
+        col = "right_knee_valgus_ext_Nm"  # both legs are in every band file
+        values = band[[percentile_column(col, p) for p in PERCENTILES]].to_numpy()
+        assert np.all(np.diff(values, axis=1) >= -1e-9)
+        assert (built / "results" / "figures" / case / "overview_bands.png").stat().st_size > 1e4
+    peaks, _ = read_table(built / "results" / "tables" / "peaks_with_intervals.parquet")
+    assert set(peaks["case_id"]) == set(CASE_IDS)
+    coverage, _ = read_table(built / "results" / "tables" / "uncertainty_coverage.parquet")
+    truth_cases = {r["case_id"] for r in _sheet_rows() if r.get("truth_file")}
+    assert set(coverage["case_id"]) == truth_cases
+    assert len(coverage) == 6 * len(truth_cases)
+    md = (built / "results" / "tables" / "uncertainty_coverage.md").read_text()
+    if not coverage["meets_target"].all():
+        assert "Under-coverage" in md
+    with edited(built / "config" / "config.yaml", "draws: 4 ", "draws: 8 "):
+        jobs = planned_jobs(built)
+    assert jobs["uncertainty_draws"] == len(CASE_IDS), jobs  # batch 001 only
+    assert not set(jobs) & {"kinematics", "dynamics", "simulate"}, jobs
 
 
 @pytest.mark.parametrize(

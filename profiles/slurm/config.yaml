@@ -74,6 +74,22 @@ set-resources:
   groundtruth:
     mem_mb: 4000
     runtime: 240
+  # One batch of uncertainty draws (uncertainty.batch_size of them, about 0.1-0.2 s each).
+  uncertainty_draws:
+    mem_mb: 1500
+    runtime: 20
+  uncertainty:
+    mem_mb: 1000
+    runtime: 10
+  uncertainty_tables:
+    mem_mb: 1000
+    runtime: 10
+  uncertainty_fig3:
+    mem_mb: 2000
+    runtime: 10
+  uncertainty_overview:
+    mem_mb: 2000
+    runtime: 10
 
 # Every job is single-threaded (NumPy's BLAS is not worth threading at these sizes).
 set-threads:
@@ -82,6 +98,7 @@ set-threads:
   dynamics_measured: 1
   simulate: 1
   case_figures: 1
+  uncertainty_draws: 1
 
 # One case's chain (kinematics -> dynamics -> simulate -> figures) runs as one cluster job:
 # four short jobs cost one queue wait instead of four (a case with a measured force: its
