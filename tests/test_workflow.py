@@ -142,7 +142,11 @@ def test_new_row_builds_only_that_case(built):
     sheet.write_text(original + "\t".join(row) + "\n")
     try:
         out = run([*SNAKEMAKE, "-n", "--cores", "2"], built).stdout
-        cases = {line.split("case=")[1].strip() for line in out.splitlines() if "case=" in line}
+        cases = {
+            line.split("case=")[1].split(",")[0].strip()
+            for line in out.splitlines()
+            if "case=" in line
+        }
         assert cases == {"second_case"}
     finally:
         sheet.write_text(original)

@@ -772,6 +772,13 @@ def coverage_rows(
                 if len(y)
                 else float("nan"),
                 "median_bias_Nm": float(np.mean(med - y)) if len(y) else float("nan"),
+                # Why a band misses the truth: the median's bias beyond the half width
+                # (a systematic error of the estimate), or a band too narrow for the error.
+                "miss_cause": ""
+                if not len(y) or covered >= target
+                else "bias"
+                if abs(float(np.mean(med - y))) > 0.5 * float(np.mean(hi - lo))
+                else "width",
                 "truth_rms_Nm": float(np.sqrt(np.mean(y**2))) if len(y) else float("nan"),
             }
         )
@@ -834,8 +841,12 @@ def coverage_note(rows: list[dict], target: float) -> str:
         f"{100 * target:.0f} %:"
     )
     for r in low:
+        cause = {
+            "bias": "the median's bias exceeds the band's half width",
+            "width": "the band is too narrow for the error about its median",
+        }.get(r.get("miss_cause", ""), "")
         lines.append(
-            f"- {r['case_id']} {r['axis']}: {100 * r['coverage']:.0f} % (band width "
+            f"- {r['case_id']} {r['axis']}: {100 * r['coverage']:.0f} %, {cause} (band width "
             f"{r['mean_band_width_Nm']:.3g} N m, median off the truth by "
             f"{r['median_rms_error_Nm']:.3g} N m RMS, mean bias {r['median_bias_Nm']:+.3g} N m)"
         )
