@@ -268,3 +268,14 @@ def test_batches_cover_every_draw_once():
     assert [len(b) for b in batches] == [20, 20, 5]
     assert sum(batches, []) == list(range(45))
     assert unc.default_quality(200.0) == "lab" and unc.default_quality(50.0) == "video"
+
+
+def test_a_coordinate_the_track_holds_constant_gets_no_pose_error(case):
+    pose = case["inputs"].pose.copy()
+    pose["right_knee_valgus_rad"] = 0.0
+    inputs = replace(case["inputs"], pose=pose)
+    (p,) = _perturbations(case, [0], sources=("pose",))
+    ((_, q, _, _, _),) = unc.batch_kinematics(inputs, [p])
+    k = list(unc.cv.COORDINATES).index("right_knee_valgus")
+    assert np.all(q[:, k] == 0.0)
+    assert np.ptp(q[:, k + 1]) > 0.0

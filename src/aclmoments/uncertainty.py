@@ -25,7 +25,9 @@ Error sources and their distributions (one independent draw of each per Monte-Ca
     marker-based capture; markerless (OpenCap-like): Uhlrich et al. (2023, PLoS Comput Biol
     19:e1011462), mean absolute joint-angle errors of about 4 deg against marker-based capture.
     The draw is centred on the observed track, so the spread of the draws is the spread a
-    capture of that quality has about the true motion.
+    capture of that quality has about the true motion. A coordinate the track holds constant
+    (not measured: e.g. the knee valgus and rotation of an OpenSim model's one-degree-of-
+    freedom knee) gets no error.
 ``body``
     The body model: the total body mass off the sheet's by a normal factor of standard
     deviation ``body_mass_sd_percent`` (limited to 3 SD; a player's match-day mass is known
@@ -332,12 +334,15 @@ def batch_kinematics(
     t = inputs.pose["time_s"].to_numpy(float)
     x0 = inputs.pose[cols].to_numpy(float)
     s = inputs.smoothing
+    # A coordinate the track holds constant is not measured (the model lacks it, e.g. the
+    # one-degree-of-freedom knee of an OpenSim model): it gets no pose error.
+    moving = np.ptp(x0, axis=0) > 0.0
     if s.method != "butterworth" or s.cutoff_selection != "fixed":
         out = []
         for p in perturbations:
             pose = inputs.pose.copy()
             if p.pose_error is not None:
-                pose[cols] = x0 + p.pose_error
+                pose[cols] = x0 + p.pose_error * moving
             kin, info = compute_kinematics(
                 pose,
                 analysis_rate_hz=inputs.analysis_rate_hz,
@@ -354,7 +359,7 @@ def batch_kinematics(
     rate = float(1.0 / np.median(np.diff(t)))
     smoothed, infos = [], []
     for p in perturbations:
-        x = x0 if p.pose_error is None else x0 + p.pose_error
+        x = x0 if p.pose_error is None else x0 + p.pose_error * moving
         cutoff = s.butterworth_cutoff_hz * p.cutoff_factor
         smoothed.append(butterworth_zero_lag(x, rate, cutoff, order=s.butterworth_order))
         infos.append(
