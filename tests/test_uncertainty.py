@@ -12,13 +12,14 @@ import yaml
 
 from aclmoments import bodymodel, engines
 from aclmoments import uncertainty as unc
-from aclmoments.com import com_kinematics, state_arrays
+from aclmoments.com import com_kinematics, com_positions, state_arrays
 from aclmoments.conventions import publish_moments
 from aclmoments.grf import GrfSettings, compute_grf, sole_trajectories
 from aclmoments.inputs import read_case_pose
 from aclmoments.inverse_dynamics import joint_moments_table
 from aclmoments.kinematics import case_kinematics
 from aclmoments.loads import FootLoads, load_bandwidth, matched_load_table
+from aclmoments.pose import coordinate_columns
 
 REPO = Path(__file__).resolve().parents[1]
 CONFIG = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
@@ -98,7 +99,8 @@ def _perturbations(case, indices, stream=0, sources=unc.SOURCES):
 
 
 def test_zero_perturbation_reproduces_the_deterministic_chain(case):
-    """The chain of the dynamics rule, written out here with the same functions: the
+    """The chain of the dynamics rule (workflow/scripts/dynamics.py), written out here with
+    the same functions: the
     unperturbed draw gives the same moments and GRF to round-off."""
     kin, info = case["kin"], case["info"]
     table, geometry = case["anthropometry"]
@@ -116,8 +118,20 @@ def test_zero_perturbation_reproduces_the_deterministic_chain(case):
     com = com_kinematics(pm, cmap, engines.pinocchio_body_joints(mj, pm), t, q, v, a)
     sole, _, _ = sole_trajectories(mj, cmap, q)
     mass = float(sum(mj.body_mass))
+    pose = case["inputs"].pose
+    raw_com = (
+        pose["time_s"].to_numpy(float),
+        com_positions(pm, cmap, pose[coordinate_columns()].to_numpy(float)),
+    )
     grf, _ = compute_grf(
-        t, com, sole, mass, "right", GrfSettings.from_config(CONFIG["grf"]), ic_time_s=0.12
+        t,
+        com,
+        sole,
+        mass,
+        "right",
+        GrfSettings.from_config(CONFIG["grf"]),
+        ic_time_s=0.12,
+        raw_com=raw_com,
     )
     applied = matched_load_table(grf, load_bandwidth(info), mass * 9.81)
     moments, _ = joint_moments_table(mj, pm, cmap, t, q, v, a, FootLoads.from_table(applied))

@@ -76,6 +76,7 @@ import pinocchio as pin
 
 from . import bodymodel, engines
 from . import conventions as cv
+from .com import com_positions
 from .comparison import leg_coordinates, window_mask
 from .grf import SOLE_POINTS, GrfSettings, compute_grf
 from .groundtruth.body import LENGTH_SEGMENTS, perturbed_geometry
@@ -317,6 +318,21 @@ def build_body(inputs: CaseInputs, p: Perturbation) -> Body:
     return Body(mj, pm, cmap, engines.pinocchio_body_joints(mj, pm), float(sum(mj.body_mass)))
 
 
+def moving_coordinates(pose: pd.DataFrame) -> np.ndarray:
+    """Coordinates (bool, model order) that the track does not hold constant. A constant one
+    is not measured (the model lacks it, e.g. the one-degree-of-freedom knee of an OpenSim
+    model): it gets no pose error."""
+    return np.ptp(pose[coordinate_columns()].to_numpy(float), axis=0) > 0.0
+
+
+def raw_pose(inputs: CaseInputs, p: Perturbation) -> np.ndarray:
+    """The draw's pose frames (frames, coordinates): the track plus the draw's pose error."""
+    x0 = inputs.pose[coordinate_columns()].to_numpy(float)
+    if p.pose_error is None:
+        return x0
+    return x0 + p.pose_error * moving_coordinates(inputs.pose)
+
+
 def batch_kinematics(
     inputs: CaseInputs, perturbations: list[Perturbation]
 ) -> list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]]:
@@ -334,9 +350,7 @@ def batch_kinematics(
     t = inputs.pose["time_s"].to_numpy(float)
     x0 = inputs.pose[cols].to_numpy(float)
     s = inputs.smoothing
-    # A coordinate the track holds constant is not measured (the model lacks it, e.g. the
-    # one-degree-of-freedom knee of an OpenSim model): it gets no pose error.
-    moving = np.ptp(x0, axis=0) > 0.0
+    moving = moving_coordinates(inputs.pose)
     if s.method != "butterworth" or s.cutoff_selection != "fixed":
         out = []
         for p in perturbations:
@@ -500,7 +514,7 @@ def _run_one(
     side = inputs.injured_side
     settings = inputs.grf_settings
     same_motion = nominal is not None and kin is base["kin"] and body is base["body"]
-    com = sole = None
+    com = sole = raw_com = None
     if inputs.measured_loads is not None:
         grf = applied = _on_grid(inputs.measured_loads, t)
         ginfo = dict(inputs.measured_info or {})
@@ -511,6 +525,12 @@ def _run_one(
             com, sole = base["com"], base["sole"]
         else:
             com, sole = com_table(body, t, q, v, a, settings.cop_method == "angular_momentum")
+        # The COM of the draw's raw pose frames: what the consistent estimator fits (as in
+        # the dynamics rule).
+        raw_com = base["raw_com"] if same_motion else (
+            inputs.pose["time_s"].to_numpy(float),
+            com_positions(body.pm, body.cmap, raw_pose(inputs, p)),
+        )  # fmt: skip
         ic = inputs.ic_time_s
         if ic is None and nominal is not None:
             ic = nominal.ic_time_s
@@ -525,6 +545,7 @@ def _run_one(
             settings,
             ic_time_s=ic,
             contact_end_s=inputs.contact_end_s,
+            raw_com=raw_com,
         )
         applied = matched_load_table(grf, load_bandwidth(info), body.mass_kg * 9.81)
     loads = FootLoads.from_table(applied)
@@ -562,7 +583,7 @@ def _run_one(
     result = DrawResult(p.index, t[frames], series, ginfo.get("ic_time_s"), table1, body.mass_kg)
     if nominal is None:
         result.cache = {"kin": kin, "body": body, "grf": (grf, ginfo, applied)}
-        result.cache.update(com=com, sole=sole)
+        result.cache.update(com=com, sole=sole, raw_com=raw_com)
     return result
 
 
