@@ -248,3 +248,34 @@ def test_peak_context_reports_impulse_mean_and_near_ic_flag():
     row = kinematics_summary_row(case, kin, grf, {"ic_time_s": 0.1}, ic_peak_window_s=0.02)
     assert row["peak_near_ic"] is True  # a flat force peaks at its first sample: at IC
     assert row["friction_clipped_samples"] == 5
+
+
+def _shares(left, right):
+    from aclmoments.grf import share_forces
+
+    total = np.tile([0.0, 0.0, BW], (len(left), 1))
+    forces, both = share_forces(total, {"left": np.asarray(left), "right": np.asarray(right)})
+    return forces["left"][:, 2] / BW, forces["right"][:, 2] / BW, both
+
+
+def test_double_support_transfers_the_load_without_a_step():
+    n = 100
+    left, right = np.zeros(n, bool), np.zeros(n, bool)
+    right[:60] = True
+    left[40:] = True  # the load goes from the right foot to the left one
+    l_share, r_share, both = _shares(left, right)
+    assert_allclose(l_share + r_share, 1.0)
+    assert both.sum() == 20
+    assert np.all(np.diff(l_share[35:65]) >= 0)
+    assert np.abs(np.diff(r_share)).max() < 0.06  # no step at either end
+
+
+def test_a_brief_touch_of_the_other_foot_takes_a_share_that_rises_and_falls():
+    n = 100
+    left, right = np.zeros(n, bool), np.ones(n, bool)
+    left[40:60] = True  # the left foot touches down and lifts while the right one stays
+    l_share, r_share, _ = _shares(left, right)
+    assert_allclose(l_share + r_share, 1.0)
+    assert l_share.max() == pytest.approx(0.5, abs=0.01)
+    assert l_share[39] == 0.0 and l_share[60] == 0.0
+    assert np.abs(np.diff(r_share)).max() < 0.1  # the right foot's force never steps

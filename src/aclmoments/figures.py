@@ -19,6 +19,7 @@ plt.rcParams.update(
         "axes.spines.top": False,
         "axes.spines.right": False,
         "svg.hashsalt": "aclmoments",  # deterministic SVG ids
+        "svg.fonttype": "none",  # text stays text: editable in a paper, and fast to write
         "savefig.dpi": 150,
     }
 )

@@ -26,7 +26,9 @@ Double support
     When both feet are on the ground the total force is shared by a linear transfer: over each
     double-support interval the share of the foot that was in contact before falls from 1 to 0
     and the other foot's share rises from 0 to 1 (both shares 0.5 if both feet touched down
-    together). Samples are flagged ``double_support``.
+    together); a foot that touches down briefly while the other stays takes a share rising and
+    falling as ``0.5 sin(pi s)`` (:func:`share_forces`). Samples are flagged
+    ``double_support``.
 
 Centre of pressure and free moment (per case)
     The COP lies at the height of the contact's ground: the lowest height the foot's sole
@@ -605,17 +607,33 @@ def friction_clip(force_N: np.ndarray, mu: float) -> tuple[np.ndarray, np.ndarra
 
 
 def share_forces(total_N: np.ndarray, contact: dict[str, np.ndarray]) -> tuple[dict, np.ndarray]:
-    """Per-foot forces and the double-support flag (linear transfer, see module doc)."""
+    """Per-foot forces and the double-support flag.
+
+    Over each double-support interval the left foot's share goes linearly from its share
+    just before the interval to its share just after it (1 if only the left foot is down, 0
+    if only the right one, 0.5 if both or neither): a transfer from one foot to the other.
+    When the same single foot is down before and after (the other foot touches briefly), the
+    visiting foot's share rises and falls as ``0.5 sin(pi s)`` instead, so neither foot's
+    force steps at the ends of the interval.
+    """
     both = contact["left"] & contact["right"]
+    n_all = len(both)
     share = {s: contact[s].astype(float) for s in SIDES}
+
+    def left_share(index: int) -> float:
+        if index < 0 or index >= n_all:
+            return 0.5
+        left, right = bool(contact["left"][index]), bool(contact["right"][index])
+        return 1.0 if left and not right else 0.0 if right and not left else 0.5
+
     for start, stop in intervals(both):
         n = stop - start
-        before = {s: start > 0 and contact[s][start - 1] for s in SIDES}
-        if before["left"] == before["right"]:
-            ramp_left = np.full(n, 0.5)
+        s = np.linspace(0.0, 1.0, n + 2)[1:-1]
+        a, b = left_share(start - 1), left_share(stop)
+        if a == b and a in (0.0, 1.0):
+            ramp_left = a + (0.5 - a) * np.sin(np.pi * s)
         else:
-            falling = np.linspace(1.0, 0.0, n + 2)[1:-1]
-            ramp_left = falling if before["left"] else 1.0 - falling
+            ramp_left = a + (b - a) * s
         share["left"][start:stop] = ramp_left
         share["right"][start:stop] = 1.0 - ramp_left
     forces = {s: total_N * share[s][:, None] for s in SIDES}
