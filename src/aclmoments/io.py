@@ -207,10 +207,7 @@ def save_figure(fig, *paths: str | Path) -> None:
             os.close(fd)
             try:
                 metadata = {"Date": None} if path.suffix == ".svg" else {"Software": None}
-                # A figure laid out by its own layout engine fits its canvas: no second,
-                # "tight" drawing pass to measure it.
-                tight = None if fig.get_layout_engine() is not None else "tight"
-                fig.savefig(tmp, bbox_inches=tight, metadata=metadata)
+                fig.savefig(tmp, bbox_inches="tight", metadata=metadata)
                 os.chmod(tmp, 0o644)
                 os.replace(tmp, path)
             except BaseException:

@@ -151,6 +151,7 @@ rule docs:
     """Copy the main figure and tables into docs/ for the README (snakemake --cores 2 docs)."""
     input:
         fig3="results/figures/fig3_moments.png",
+        fig3_bands="results/figures/fig3_moments_bands.png",
         quality="results/figures/input_quality_lab_cut.png",
         tables=expand(
             "results/tables/{table}.md",
@@ -162,10 +163,13 @@ rule docs:
                 "sim_vs_id",
                 "residuals",
                 "grf_quality",
+                "peaks_with_intervals",
+                "uncertainty_coverage",
             ],
         ),
     output:
         fig3="docs/figures/fig3_moments.png",
+        fig3_bands="docs/figures/fig3_moments_bands.png",
         quality="docs/figures/input_quality_lab_cut.png",
         results="docs/results.md",
     log:
