@@ -405,6 +405,21 @@ INJURED_COORDS = tuple(
 )
 
 
+def _style_moment_axis(ax, coord: str, convention, frame, unit: str) -> None:
+    """IC line, zero line, title and y label of one panel of a Fig. 3 grid."""
+    ax.axvline(0.0, color="0.3", lw=0.8, ls="--")
+    ax.axhline(0.0, color="0.6", lw=0.5)
+    ax.set_title(moment_title(coord, convention, frame), fontsize=8)
+    ax.set_ylabel(f"moment ({unit})")
+
+
+def _label_moment_grid(axes) -> None:
+    """Time labels of the bottom row and the case legend of a Fig. 3 grid."""
+    for ax in axes[-1]:
+        ax.set_xlabel("time after initial contact (s)")
+    axes[0, 0].legend(frameon=False, fontsize=7)
+
+
 def plot_fig3(
     curves: dict[str, tuple[np.ndarray, pd.DataFrame, float]],
     *,
@@ -426,14 +441,9 @@ def plot_fig3(
         for case, (t, table, mass) in curves.items():
             y = table[f"{coord}{suffix}"].to_numpy() / (mass if per_kg else 1.0)
             ax.plot(t, y, color=colours[case], lw=1.3, label=case)
-        ax.axvline(0.0, color="0.3", lw=0.8, ls="--")
-        ax.axhline(0.0, color="0.6", lw=0.5)
-        ax.set_title(moment_title(coord, convention, frame), fontsize=8)
-        ax.set_ylabel(f"moment ({unit})")
+        _style_moment_axis(ax, coord, convention, frame, unit)
         ax.set_xlim(-0.05, 0.3)
-    for ax in axes[-1]:
-        ax.set_xlabel("time after initial contact (s)")
-    axes[0, 0].legend(frameon=False, fontsize=7)
+    _label_moment_grid(axes)
     kind = f"{convention} moments" if convention else "moments"
     fig.suptitle(
         f"Knee (top) and ankle (bottom) {kind} of the injured leg, tracking "
@@ -724,13 +734,8 @@ def plot_fig3_bands(
             column = f"{side}_{coord.removeprefix('injured_')}_{tag}{suffix}"
             t = band["time_from_ic_s"].to_numpy()
             _plot_band(ax, t, band, column, colours[case], label=case)
-        ax.axvline(0.0, color="0.3", lw=0.8, ls="--")
-        ax.axhline(0.0, color="0.6", lw=0.5)
-        ax.set_title(moment_title(coord, convention, frame), fontsize=8)
-        ax.set_ylabel(f"moment ({unit})")
-    for ax in axes[-1]:
-        ax.set_xlabel("time after initial contact (s)")
-    axes[0, 0].legend(frameon=False, fontsize=7)
+        _style_moment_axis(ax, coord, convention, frame, unit)
+    _label_moment_grid(axes)
     kind = f"{convention} moments" if convention else "moments"
     fig.suptitle(
         f"Knee (top) and ankle (bottom) {kind} of the injured leg, inverse dynamics, with "

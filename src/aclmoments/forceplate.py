@@ -114,6 +114,19 @@ def _wrenches(table: pd.DataFrame) -> tuple[dict, dict, dict]:
     return force, moment, height
 
 
+def filtered_wrenches(table: pd.DataFrame, filt) -> tuple[dict, dict, dict]:
+    """Each foot's force and moment about the origin (N, 3) with ``filt`` applied to the six
+    columns together ((N, 6) -> (N, 6)), and the contact height per foot (see
+    :func:`load_table`): filtering the wrench, not the COP, keeps the COP defined where the
+    force is small."""
+    force, moment, height = _wrenches(table)
+    out_f, out_m = {}, {}
+    for side in SIDES:
+        sig = filt(np.concatenate([force[side], moment[side]], axis=1))
+        out_f[side], out_m[side] = sig[:, :3], sig[:, 3:]
+    return out_f, out_m, height
+
+
 # --------------------------------------------------------------------------------------------
 # OpenSim external loads
 # --------------------------------------------------------------------------------------------
@@ -416,19 +429,18 @@ def prepare_measured_loads(
 
     src_t = table["time_s"].to_numpy(float)
     rate = 1.0 / float(np.median(np.diff(src_t)))
-    force, moment, height = _wrenches(table)
     new_t = np.asarray(time_s, float)
-    out_f, out_m = {}, {}
-    for side in SIDES:
-        sig = np.concatenate([force[side], moment[side]], axis=1)
+
+    def filt(sig):
         if cutoff_hz:
             sig = np.stack(
                 [butterworth_zero_lag(sig[:, i], rate, cutoff_hz, order) for i in range(6)], axis=1
             )
-        res = np.stack(
+        return np.stack(
             [np.interp(new_t, src_t, sig[:, i], left=0.0, right=0.0) for i in range(6)], axis=1
         )
-        out_f[side], out_m[side] = res[:, :3], res[:, 3:]
+
+    out_f, out_m, height = filtered_wrenches(table, filt)
     return load_table(new_t, out_f, out_m, height, threshold_N)
 
 

@@ -143,7 +143,7 @@ def matched_load_table(table: pd.DataFrame, bandwidth: dict, body_weight_N: floa
     """
     if bandwidth.get("method", "none") == "none":
         return table.copy()
-    from .forceplate import _wrenches, load_table
+    from .forceplate import filtered_wrenches, load_table
     from .smoothing import (
         butterworth_zero_lag,
         weighted_moving_average,
@@ -152,18 +152,18 @@ def matched_load_table(table: pd.DataFrame, bandwidth: dict, body_weight_N: floa
 
     t = table["time_s"].to_numpy(float)
     rate = 1.0 / float(np.median(np.diff(t)))
-    force, moment, height = _wrenches(table)
-    out_f, out_m = {}, {}
-    for side in SIDES:
-        sig = np.concatenate([force[side], moment[side]], axis=1)
-        if bandwidth["method"] == "butterworth":
-            sig = butterworth_zero_lag(sig, rate, bandwidth["cutoff_hz"], bandwidth["order"])
-        elif bandwidth["method"] == "wma":
-            width = window_samples_from_seconds(bandwidth["window_s"], rate)
-            sig = weighted_moving_average(sig, width, bandwidth["weights"])
-        else:
-            raise ValueError(f"unknown load bandwidth method {bandwidth['method']!r}")
-        out_f[side], out_m[side] = sig[:, :3], sig[:, 3:]
+    if bandwidth["method"] == "butterworth":
+
+        def filt(sig):
+            return butterworth_zero_lag(sig, rate, bandwidth["cutoff_hz"], bandwidth["order"])
+    elif bandwidth["method"] == "wma":
+        width = window_samples_from_seconds(bandwidth["window_s"], rate)
+
+        def filt(sig):
+            return weighted_moving_average(sig, width, bandwidth["weights"])
+    else:
+        raise ValueError(f"unknown load bandwidth method {bandwidth['method']!r}")
+    out_f, out_m, height = filtered_wrenches(table, filt)
     matched = load_table(t, out_f, out_m, height, MATCHED_MIN_FZ_BW * body_weight_N)
     result = table.copy()
     for col in matched.columns:

@@ -86,7 +86,7 @@ from .kinematics import SmoothingSettings, analysis_grid, compute_kinematics
 from .loads import FootLoads, load_bandwidth, matched_load_table
 from .pose import coordinate_columns
 from .smoothing import butterworth_zero_lag, smooth_and_differentiate
-from .tables import kinematics_summary_row
+from .tables import TRUTH_SUMMARY_KEYS, kinematics_summary_row
 
 #: The error sources, in the order of their one-source batches.
 SOURCES = ("pose", "body", "ic", "cop", "cutoff")
@@ -97,19 +97,7 @@ PEAK_WINDOWS = {"0_100ms": (0.0, 0.1), "80_150ms": (0.08, 0.15)}
 #: GRF components of the injured foot (heading frame) that get bands.
 GRF_COLUMNS = ("grf_vertical_N", "grf_ap_N", "grf_ml_N")
 #: Table 1 values (kinematics summary) that get intervals.
-TABLE1_KEYS = (
-    "knee_flexion_min_deg",
-    "knee_flexion_max_deg",
-    "knee_valgus_min_deg",
-    "knee_valgus_max_deg",
-    "knee_int_rotation_min_deg",
-    "knee_int_rotation_max_deg",
-    "max_vertical_grf_N",
-    "max_vertical_grf_BW",
-    "ap_grf_at_max_N",
-    "ml_grf_at_max_N",
-    "contact_duration_s",
-)
+TABLE1_KEYS = (*TRUTH_SUMMARY_KEYS, "contact_duration_s")
 JOINTS = tuple(f"{s}_{j}" for s in cv.SIDES for j in ("knee", "ankle"))
 
 

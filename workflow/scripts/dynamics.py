@@ -29,7 +29,8 @@ frame = kin_meta.get("frame", io.WORLD_FRAME)
 # Body model: de Leva anthropometry on the case's skeleton (or height), MJCF, engine check.
 skeleton = kin_meta.get("skeleton") or {}
 # The sheet's body mass, or an OpenSim case's model mass when the sheet leaves it empty.
-body_mass = body_mass_kg(case["body_mass_kg"], io.read_meta(sm.input.pose)["quality"])
+pose, pose_meta = io.read_table(sm.input.pose)
+body_mass = body_mass_kg(case["body_mass_kg"], pose_meta["quality"])
 table, geometry = bodymodel.case_anthropometry(
     skeleton, body_mass, case["height_m"], case["sex"], body["inertia_source"]
 )
@@ -117,7 +118,6 @@ if measured:
     log.info("case %s: measured force %s, %s stance %s s", cid, force_info, side, stance)
 # ---- end of measured force (1/2) ----------------------------------------------------------
 # The COM of the raw pose frames: what the consistent estimator fits.
-pose, _ = io.read_table(sm.input.pose)
 raw_com = (
     pose["time_s"].to_numpy(float),
     com_positions(pm, cmap, pose[coordinate_columns()].to_numpy(float)),
