@@ -41,19 +41,29 @@ grf:
   min_contact_s: 0.03        # drop shorter contacts (s)
   min_gap_s: 0.02            # fill shorter gaps (s)
   ground_height_m: null      # null: the lowest sole point of the trial
-  cop_method: foot_point     # foot_point | angular_momentum (a case may choose its own)
+  cop_method: angular_momentum # angular_momentum | foot_point | sole_weighted (a case may choose its own)
   cop_start_fraction: 0.0    # foot_point: COP at contact start, heel (0) to toe (1)
   cop_end_fraction: 1.0      # foot_point: COP at contact end
   min_vertical_force_bw: 0.1 # angular_momentum: fall back to foot_point below this force (BW)
+  free_moment_limit_m: 0.01  # angular_momentum: |free moment| <= this x F_z (m); clipped samples are flagged
+  cop_prior_sd_m: 0.1        # angular_momentum: SD of the foot-point COP prior (m); 0: the angular-momentum COP alone
+  double_support: lever      # lever (weights by contact and distance to the COM) | ramp (linear transfer)
+  share_ramp_s: 0.02         # lever: a foot's weight ramps in and out over this long (s)
+  ic_lead_frames: 1.0        # the stance starts this many pose frames before IC (the contact began after the last flight frame)
   estimator: consistent      # consistent (fit of the COM path under the laws of motion) | newton_filtered (the paper's M (a - g))
   consistent_knot_s: 0.005   # consistent: force knot spacing (s)
   consistent_smoothing: 1.0e-2 # consistent: weight of the force roughness penalty (m^2 per BW^2 per fitted pose frame), or gcv (config/README.md)
+  consistent_impact_s: 0.04  # consistent: the roughness penalty is relieved over this long after each contact starts (s) ...
+  consistent_impact_relief: 0.01 # ... by this factor (the impact transient)
+  lean_weight: 1.0e-3        # consistent: weight of the lean prior on the horizontal force (m^2 per BW^2 per fitted pose frame; 0: none)
   takeoff: force             # consistent: stance end by force and height, refined on the fit (force) | where the COM turns ballistic (fit; config/README.md)
   stance_end_force_bw: 0.05  # stance ends where the averaged Newton vertical force stays below this (BW) ...
   stance_force_window_s: 0.1 # ... averaged over this centred window (s) ...
   stance_rise_m: 0.15        # ... or where the foot's lowest sole point rises this far above the ground (m)
   friction_mu: 1.0           # friction cone |F_h| <= mu F_z; clipped samples are flagged
   ic_peak_window_s: 0.02     # tables flag peaks this close to IC (s)
+  by_quality:                # overrides per input quality (cases sheet column quality)
+    video: {lean_weight: 1.0e-2} # noisier pose: more trust in the lean prior (config/README.md)
 
 qc:
   strict: false              # true: stop the run at the first failed quality gate (README, "Quality gates")

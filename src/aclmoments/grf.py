@@ -75,11 +75,18 @@ NEXT_STEP_GAP_S = 0.05
 #: consistent fit of the COM trajectory (:func:`consistent_grf`).
 ESTIMATORS = ("newton_filtered", "consistent")
 COP_METHODS = ("foot_point", "angular_momentum", "sole_weighted")
+#: How double support shares the total force (:func:`share_forces`).
+DOUBLE_SUPPORT_RULES = ("lever", "ramp")
+#: The lever rule's smallest foot-to-COM distance (m): a foot right under the COM.
+LEVER_MIN_DISTANCE_M = 0.01
 
 
 @dataclass(frozen=True)
 class GrfSettings:
-    """Contact detection and COP settings (see the module docstring and config/README.md)."""
+    """Contact detection and COP settings (see the module docstring and config/README.md).
+
+    The defaults here are the plain methods (no prior, no lead, linear transfer, the
+    paper's force); the workflow's defaults are those of ``config.schema.yaml``."""
 
     height_threshold_m: float = 0.06
     speed_threshold_m_s: float = 1.0
@@ -99,6 +106,14 @@ class GrfSettings:
     consistent_smoothing: float | str = 1.0e-2
     ic_peak_window_s: float = 0.02
     takeoff: str = "force"
+    double_support: str = "ramp"
+    share_ramp_s: float = 0.02
+    ic_lead_frames: float = 0.0
+    free_moment_limit_m: float = float("inf")
+    cop_prior_sd_m: float = 0.0
+    lean_weight: float = 0.0
+    consistent_impact_s: float = 0.0
+    consistent_impact_relief: float = 1.0
 
     @classmethod
     def from_config(cls, config_grf: dict, cop_method: str | None = None) -> GrfSettings:
@@ -430,10 +445,16 @@ def gcv_smoothing(design: np.ndarray, d2: np.ndarray, targets: np.ndarray, grid)
 GCV_GRID = np.logspace(-9, 0, 37)
 
 
-def _consistent_design(t, fit_t, loaded, knot_s, bw, mass_kg):
+def _consistent_design(t, fit_t, loaded, knot_s, bw, mass_kg, impact=(0.0, 1.0)):
     """The linear model of :func:`consistent_grf` for one contact mask: the force basis on
     ``t`` (n, F), the design matrix at ``fit_t`` (K, 2 + F) and the second-difference
-    penalty (F - 2, 2 + F); None if nothing is loaded."""
+    penalty (R, 2 + F) and the free knots' times; None if nothing is loaded.
+
+    The penalty runs over every knot of each loaded interval, the zero knots at its ends
+    included (so a force that jumps from zero at contact is as rough as one that jumps
+    inside the stance), and never across two intervals. ``impact`` (duration s, factor):
+    the rows centred within that long after the start of an interval weigh ``factor``
+    (the impact transient of a landing rises and falls within tens of milliseconds)."""
     n = len(t)
     knots, fixed_zero = [], []
     for a, b in intervals(loaded):
@@ -441,26 +462,31 @@ def _consistent_design(t, fit_t, loaded, knot_s, bw, mass_kg):
         if a > 0:
             ta = t[a - 1]  # the last flight sample: force zero there
         m = max(2, int(np.ceil((tb - ta) / knot_s)) + 1)
-        fixed_zero += [a > 0] + [False] * (m - 2) + [b < n]
+        fixed_zero.append(np.array([a > 0] + [False] * (m - 2) + [b < n]))
         knots.append(np.linspace(ta, tb, m))
     if not knots:
         return None
-    free = ~np.asarray(fixed_zero, bool)
-    basis = np.zeros((n, sum(len(k) for k in knots)))
+    free = ~np.concatenate(fixed_zero)
+    n_all = sum(len(k) for k in knots)
+    basis = np.zeros((n, n_all))
+    rows = []
     offset = 0
     for k in knots:
         inside = (t >= k[0]) & (t <= k[-1])
         basis[inside, offset : offset + len(k)] = _hat_basis(t[inside], k)
+        for i in range(len(k) - 2):
+            row = np.zeros(n_all)
+            relief = impact[1] if k[i + 1] - k[0] < impact[0] else 1.0
+            row[offset + i : offset + i + 3] = np.sqrt(relief) * np.array((1.0, -2.0, 1.0))
+            rows.append(row)
         offset += len(k)
     basis = basis[:, free]
     integral = _double_integral(t, basis) * (bw / mass_kg)  # knot values in body weights
     at_fit = np.stack([np.interp(fit_t, t, integral[:, j]) for j in range(integral.shape[1])], 1)
     design = np.hstack([np.ones((len(fit_t), 1)), fit_t[:, None], at_fit])
-    n_f = basis.shape[1]
-    d2 = np.zeros((max(n_f - 2, 0), 2 + n_f))
-    for i in range(n_f - 2):
-        d2[i, 2 + i : 2 + i + 3] = (1.0, -2.0, 1.0)
-    return basis, design, d2
+    d2_knots = np.array(rows).reshape(len(rows), n_all)[:, free]
+    d2 = np.hstack([np.zeros((len(rows), 2)), d2_knots])
+    return basis, design, d2, np.concatenate(knots)[free]
 
 
 def _fit_samples(time_s, com_m, fit_time_s, fit_com_m):
@@ -488,6 +514,9 @@ def consistent_grf(
     smoothing: float | str = "gcv",
     fit_time_s: np.ndarray | None = None,
     fit_com_m: np.ndarray | None = None,
+    support_point_m: np.ndarray | None = None,
+    lean_weight: float = 0.0,
+    impact: tuple[float, float] = (0.0, 1.0),
 ) -> tuple[np.ndarray, dict]:
     """A dynamically consistent total GRF (N, 3) on ``time_s``: a regularised least-squares fit
     of the COM trajectory under the laws of motion.
@@ -508,10 +537,10 @@ def consistent_grf(
     t, fit_t, pos = _fit_samples(time_s, com_m, fit_time_s, fit_com_m)
     n = len(t)
     bw = mass_kg * G_M_S2
-    model = _consistent_design(t, fit_t, loaded, knot_s, bw, mass_kg)
+    model = _consistent_design(t, fit_t, loaded, knot_s, bw, mass_kg, impact)
     if model is None:
         return np.zeros((n, 3)), {"consistent_knots": 0}
-    basis, design, d2 = model
+    basis, design, d2, knot_t = model
     n_f = basis.shape[1]
     targets = _ballistic_targets(fit_t, pos)
     k_fit = len(fit_t)
@@ -521,14 +550,29 @@ def consistent_grf(
     else:
         weight, source = float(smoothing), "configured"
     force = np.zeros((n, 3))
-    rms = []
-    for axis in range(3):
+    rms = [0.0, 0.0, 0.0]
+    lean = support_point_m is not None and lean_weight > 0
+    for axis in (2, 0, 1):
         lower = np.full(2 + n_f, -np.inf)
         if axis == 2:
             lower[2:] = 0.0
-        x = _penalised_solve(design, d2, targets[:, axis], weight * k_fit, lower)
+        a_mat, rhs = design, targets[:, axis]
+        if axis < 2 and lean:
+            # The lean prior: the force points from the support point to the COM (no rate
+            # of angular momentum about the COM), F_h = F_z (G - p)_h / (G - p)_z, at each
+            # knot with the fitted vertical force.
+            g_k = np.stack([np.interp(knot_t, t, com_m[:, k]) for k in range(3)], 1)
+            p_k = np.stack(
+                [np.interp(knot_t, t, np.asarray(support_point_m)[:, k]) for k in range(3)], 1
+            )
+            fz_k = np.interp(knot_t, t, force[:, 2]) / bw
+            prior = fz_k * (g_k[:, axis] - p_k[:, axis]) / np.maximum(g_k[:, 2] - p_k[:, 2], 0.3)
+            rows = np.hstack([np.zeros((n_f, 2)), np.eye(n_f)]) * np.sqrt(lean_weight * k_fit / n_f)
+            a_mat = np.vstack([design, rows])
+            rhs = np.concatenate([rhs, prior * np.sqrt(lean_weight * k_fit / n_f)])
+        x = _penalised_solve(a_mat, d2, rhs, weight * k_fit, lower)
         force[:, axis] = basis @ x[2:] * bw
-        rms.append(float(np.sqrt(np.mean((design @ x - targets[:, axis]) ** 2))))
+        rms[axis] = float(np.sqrt(np.mean((design @ x - targets[:, axis]) ** 2)))
     return force, {
         "consistent_knots": int(n_f),
         "consistent_fit_samples": int(k_fit),
@@ -551,6 +595,7 @@ def consistent_takeoff(
     fit_com_m: np.ndarray | None = None,
     step_s: float = 0.005,
     smoothing: float | str = "gcv",
+    impact: tuple[float, float] = (0.0, 1.0),
 ) -> tuple[int, dict]:
     """The end (exclusive index on ``time_s``) of a stance that starts at ``i0``, chosen where
     the laws of motion say it ends: the COM is ballistic after take-off.
@@ -576,7 +621,7 @@ def consistent_takeoff(
     for end in candidates:
         loaded = np.asarray(other_loaded, bool).copy()
         loaded[i0:end] = True
-        basis, design, d2 = _consistent_design(t, fit_t, loaded, knot_s, bw, mass_kg)
+        basis, design, d2, _ = _consistent_design(t, fit_t, loaded, knot_s, bw, mass_kg, impact)
         grid = GCV_GRID if smoothing == "gcv" else np.array([float(smoothing)])
         _, grid_scores = gcv_smoothing(design, d2, targets, grid * k_fit)
         scores.append(float(np.min(grid_scores)))
@@ -606,19 +651,61 @@ def friction_clip(force_N: np.ndarray, mu: float) -> tuple[np.ndarray, np.ndarra
     return f, clipped
 
 
-def share_forces(total_N: np.ndarray, contact: dict[str, np.ndarray]) -> tuple[dict, np.ndarray]:
+def contact_envelope(contact: np.ndarray, ramp_samples: int) -> np.ndarray:
+    """A foot's contact as a weight (N,) in [0, 1]: 1 inside each contact interval, rising
+    from 0 as ``0.5 (1 - cos)`` over its first ``ramp_samples`` and falling likewise over its
+    last ones (an interval that starts or ends with the trial has no ramp there); 0 outside."""
+    out = np.zeros(len(contact))
+    n_all = len(contact)
+    k = max(1, int(ramp_samples))
+    for a, b in intervals(contact):
+        i = np.arange(a, b, dtype=float)
+        rise = np.ones_like(i) if a == 0 else np.minimum(1.0, (i - a + 1) / k)
+        fall = np.ones_like(i) if b == n_all else np.minimum(1.0, (b - i) / k)
+        out[a:b] = 0.5 * (1.0 - np.cos(np.pi * np.minimum(rise, fall)))
+    return out
+
+
+def share_forces(
+    total_N: np.ndarray,
+    contact: dict[str, np.ndarray],
+    lever_distance_m: dict[str, np.ndarray] | None = None,
+    ramp_samples: int = 1,
+) -> tuple[dict, np.ndarray]:
     """Per-foot forces and the double-support flag.
 
-    Over each double-support interval the left foot's share goes linearly from its share
-    just before the interval to its share just after it (1 if only the left foot is down, 0
-    if only the right one, 0.5 if both or neither): a transfer from one foot to the other.
-    When the same single foot is down before and after (the other foot touches briefly), the
-    visiting foot's share rises and falls as ``0.5 sin(pi s)`` instead, so neither foot's
-    force steps at the ends of the interval.
+    ``lever_distance_m`` given (``double_support: lever``): each foot's weight is its contact
+    envelope (:func:`contact_envelope`, ``ramp_samples`` long ramps) over its horizontal
+    distance to the COM (``lever_distance_m[side]`` (N,), at least ``LEVER_MIN_DISTANCE_M``),
+    and its share is its weight over the sum: the lever rule of a body resting on two
+    supports (the share of each foot is the other's distance over the sum of both), entered
+    and left smoothly. A foot alone in contact carries the whole force; a swing foot that
+    passes near the ground far from the COM takes little.
+
+    Without it (``double_support: ramp``), over each double-support interval the left foot's
+    share goes linearly from its share just before the interval to its share just after it
+    (1 if only the left foot is down, 0 if only the right one, 0.5 if both or neither): a
+    transfer from one foot to the other. When the same single foot is down before and after
+    (the other foot touches briefly), the visiting foot's share rises and falls as
+    ``0.5 sin(pi s)`` instead, so neither foot's force steps at the ends of the interval.
     """
     both = contact["left"] & contact["right"]
     n_all = len(both)
     share = {s: contact[s].astype(float) for s in SIDES}
+    if lever_distance_m is not None:
+        weight = {
+            s: contact_envelope(contact[s], ramp_samples)
+            / np.maximum(np.asarray(lever_distance_m[s], float), LEVER_MIN_DISTANCE_M)
+            for s in SIDES
+        }
+        total = weight["left"] + weight["right"]
+        ok = both & (total > 0)
+        share["left"][ok] = weight["left"][ok] / total[ok]
+        share["right"][ok] = weight["right"][ok] / total[ok]
+        tie = both & ~ok  # both feet at the first sample of their contacts
+        share["left"][tie] = share["right"][tie] = 0.5
+        forces = {s: total_N * share[s][:, None] for s in SIDES}
+        return forces, both
 
     def left_share(index: int) -> float:
         if index < 0 or index >= n_all:
@@ -638,6 +725,31 @@ def share_forces(total_N: np.ndarray, contact: dict[str, np.ndarray]) -> tuple[d
         share["right"][start:stop] = 1.0 - ramp_left
     forces = {s: total_N * share[s][:, None] for s in SIDES}
     return forces, both
+
+
+def support_point(
+    sole: dict[str, dict[str, np.ndarray]],
+    contact: dict[str, np.ndarray],
+    com_m: np.ndarray,
+    ground_m: float,
+) -> np.ndarray:
+    """The point (N, 3) the ground force acts through when no better COP is known: the
+    midpoint of heel and toe of the foot in contact on the ground, in double support the
+    feet's midpoints weighted by the lever rule (each by the inverse of its horizontal
+    distance to the COM); the COM's ground projection where no foot is down."""
+    weights, points = [], []
+    for s in SIDES:
+        mid = 0.5 * (np.asarray(sole[s]["heel"]) + np.asarray(sole[s]["toe"]))
+        dist = np.linalg.norm(mid[:, :2] - com_m[:, :2], axis=1)
+        weights.append(np.asarray(contact[s], float) / np.maximum(dist, LEVER_MIN_DISTANCE_M))
+        points.append(mid)
+    total = weights[0] + weights[1]
+    out = np.column_stack([com_m[:, 0], com_m[:, 1], np.full(len(com_m), ground_m)])
+    on = total > 0
+    out[on, :2] = (
+        weights[0][on, None] * points[0][on, :2] + weights[1][on, None] * points[1][on, :2]
+    ) / total[on, None]
+    return out
 
 
 def contact_ground_heights(contact: np.ndarray, lowest_m: np.ndarray) -> np.ndarray:
@@ -712,6 +824,34 @@ def cop_angular_momentum(
     cop = np.stack([com_m[:, 0] + dx, com_m[:, 1] + dy, dz + com_m[:, 2]], axis=1)
     free = hdot_Nm[:, 2] - (dx * f[:, 1] - dy * f[:, 0])
     return cop, free
+
+
+def fuse_cop(
+    prior_m: np.ndarray, measured_m: np.ndarray, prior_sd_m: float, measured_sd_m: np.ndarray
+) -> np.ndarray:
+    """The precision-weighted mean (N, 3) of a prior COP (SD ``prior_sd_m``) and a measured
+    one (SD ``measured_sd_m`` (N,)): ``prior + w (measured - prior)`` with
+    ``w = prior_sd^2 / (prior_sd^2 + measured_sd^2)``. Both inside a convex support region
+    keeps the mean inside it."""
+    var = np.square(np.asarray(measured_sd_m, float))
+    w = prior_sd_m**2 / (prior_sd_m**2 + var)
+    prior = np.asarray(prior_m, float)
+    return prior + w[:, None] * (np.asarray(measured_m, float) - prior)
+
+
+#: Fewest flight samples for a noise estimate of the rate of angular momentum.
+MIN_FLIGHT_SAMPLES = 20
+
+
+def flight_hdot_noise(hdot_Nm: np.ndarray, flight: np.ndarray) -> float | None:
+    """The noise (N m) of the horizontal rate of angular momentum about the COM: in flight it
+    is exactly zero, so what the kinematics show there is their error (robust SD, 1.4826
+    times the median absolute value, of the x and y components pooled). None with fewer
+    than MIN_FLIGHT_SAMPLES flight samples."""
+    values = np.asarray(hdot_Nm, float)[np.asarray(flight, bool), :2].ravel()
+    if values.size < 2 * MIN_FLIGHT_SAMPLES:
+        return None
+    return float(1.4826 * np.median(np.abs(values)))
 
 
 def _nearest_in_polygon(point: np.ndarray, polygon: np.ndarray) -> tuple[np.ndarray, bool]:
@@ -833,9 +973,30 @@ def compute_grf(
     hdot = com[[f"angular_momentum_rate_{a}_Nm" for a in "xyz"]].to_numpy(float)
     newton = total_grf(mass_kg, acc)
     bw = mass_kg * G_M_S2
+    if settings.double_support not in DOUBLE_SUPPORT_RULES:
+        raise ValueError(
+            f"unknown double-support rule {settings.double_support!r}; use one of "
+            f"{DOUBLE_SUPPORT_RULES}"
+        )
     contact, info = contact_phases(
         time_s, sole, injured_side, settings, ic_time_s, contact_end_s, newton[:, 2], bw
     )
+    dt = float(np.median(np.diff(time_s)))
+    frame_s = float(np.median(np.diff(raw_com[0]))) if raw_com is not None else dt
+    if info.get("stance_indices") and settings.ic_lead_frames > 0:
+        # IC is the first pose frame with the foot down: the contact itself began after the
+        # frame before. The stance (and the fit's loaded interval) starts there, so the fit
+        # is free to place the onset of force inside that frame interval.
+        i0, i1 = info["stance_indices"]
+        lead = int(round(settings.ic_lead_frames * frame_s / dt))
+        earlier = [b for a, b in intervals(contact[injured_side]) if b <= i0 - 1]
+        start = max(0, i0 - lead, earlier[-1] + 1 if earlier else 0)
+        contact[injured_side][start:i0] = True
+        info["stance_indices"] = [int(start), int(i1)]
+        info["stance_lead_s"] = float((i0 - start) * dt)
+        info["contact_intervals_s"][injured_side] = [
+            [float(time_s[a]), float(time_s[b - 1])] for a, b in intervals(contact[injured_side])
+        ]
     if settings.estimator == "consistent":
 
         def fit_loads():
@@ -847,6 +1008,9 @@ def compute_grf(
                 settings.consistent_knot_s,
                 settings.consistent_smoothing,
                 *(raw_com if raw_com is not None else (None, None)),
+                support_point_m=support_point(sole, contact, pos, info["ground_height_m"]),
+                lean_weight=settings.lean_weight,
+                impact=(settings.consistent_impact_s, settings.consistent_impact_relief),
             )
 
         if contact_end_s is None and info.get("stance_rule") and settings.takeoff == "fit":
@@ -873,6 +1037,7 @@ def compute_grf(
                 settings.consistent_knot_s,
                 *(raw_com if raw_com is not None else (None, None)),
                 smoothing=settings.consistent_smoothing,
+                impact=(settings.consistent_impact_s, settings.consistent_impact_relief),
             )
             contact[injured_side][i0:last] = False
             contact[injured_side][i0:i_end] = True
@@ -912,7 +1077,13 @@ def compute_grf(
         info.update(fit)
     else:
         total = newton
-    forces, double = share_forces(total, contact)
+    lever = None
+    if settings.double_support == "lever":
+        lever = {
+            s: np.linalg.norm(0.5 * (sole[s]["heel"] + sole[s]["toe"])[:, :2] - pos[:, :2], axis=1)
+            for s in SIDES
+        }
+    forces, double = share_forces(total, contact, lever, int(round(settings.share_ramp_s / dt)))
     friction = np.zeros(len(time_s), bool)
     for s in SIDES:
         forces[s], clipped = friction_clip(forces[s], settings.friction_mu)
@@ -938,6 +1109,11 @@ def compute_grf(
     free = {s: np.zeros(len(time_s)) for s in SIDES}
     bound = np.zeros(len(time_s), bool)
     fallback = np.zeros(len(time_s), bool)
+    free_clipped = np.zeros(len(time_s), bool)
+    hdot_noise = None
+    if settings.cop_method == "angular_momentum" and settings.cop_prior_sd_m > 0:
+        hdot_noise = flight_hdot_noise(hdot, ~(contact["left"] | contact["right"]))
+        info["flight_hdot_noise_Nm"] = hdot_noise
     if settings.cop_method == "angular_momentum":
         bw = mass_kg * G_M_S2
         for s in SIDES:
@@ -949,11 +1125,20 @@ def compute_grf(
             p, t_free = cop_angular_momentum(forces[s][ok], hdot[ok], pos[ok], floor[s][ok])
             polygons = np.stack([sole[s][name][ok][:, :2] for name in SOLE_POINTS], axis=1)
             p_clamped, active = clamp_to_support(p, polygons, np.ones(len(p), bool))
+            if hdot_noise is not None:
+                # Precision-weighted mean of the foot point (prior SD cop_prior_sd_m) and the
+                # angular-momentum COP (SD: the flight noise of dH/dt over F_z).
+                sd_am = hdot_noise / forces[s][ok, 2]
+                p_clamped = fuse_cop(cop[s][ok], p_clamped, settings.cop_prior_sd_m, sd_am)
             # Free moment with the (possibly moved) COP: the vertical moment balance.
             r = p_clamped - pos[ok]
             t_free = hdot[ok, 2] - (r[:, 0] * forces[s][ok, 1] - r[:, 1] * forces[s][ok, 0])
             cop[s][ok] = p_clamped
-            free[s][ok] = t_free
+            # The rate of vertical angular momentum of pose data is mostly noise; a sole's
+            # torsional friction bounds the free moment to free_moment_limit_m x F_z.
+            limit = settings.free_moment_limit_m * forces[s][ok, 2]
+            free_clipped[np.flatnonzero(ok)[np.abs(t_free) > limit]] = True
+            free[s][ok] = np.clip(t_free, -limit, limit)
             bound[np.flatnonzero(ok)[active]] = True
     for s in SIDES:  # no load without contact
         forces[s][~contact[s]] = 0.0
@@ -985,6 +1170,7 @@ def compute_grf(
     table["flight"] = flight
     table["cop_bound_active"] = bound
     table["cop_fallback"] = fallback
+    table["free_moment_clipped"] = free_clipped
     if info["ic_time_s"] is None:
         table = table.drop(columns="time_from_ic_s")
     # The flight check sees only true flight: no foot in contact and no sole point near the
@@ -1007,6 +1193,8 @@ def compute_grf(
             "double_support_samples": int(double.sum()),
             "cop_bound_active_samples": int(bound.sum()),
             "cop_fallback_samples": int(fallback.sum()),
+            "free_moment_clipped_samples": int(free_clipped.sum()),
+            "double_support_rule": settings.double_support,
             "negative_vertical_in_contact_samples": int(np.sum((total[:, 2] < 0) & ~flight)),
             "friction_clipped_samples": int(friction.sum()),
             "friction_mu": settings.friction_mu,

@@ -161,19 +161,33 @@ def smoothing_params(wildcards):
 
 
 def grf_params(wildcards):
-    """The ``grf`` keys the case's contact detection and COP method read."""
+    """The ``grf`` keys the case's contact detection and COP method read, with the
+    ``grf.by_quality`` overrides of the case's input quality applied."""
+    grf = {k: v for k, v in config["grf"].items() if k != "by_quality"}
+    grf.update(
+        (config["grf"].get("by_quality") or {}).get(case_quality(wildcards.case), {})
+    )
     own = _plain(LOOKUP.loc[wildcards.case, "cop_method"])
-    method = own or config["grf"]["cop_method"]
+    method = own or grf["cop_method"]
     drop = {"cop_method"} if own else set()
     if method != "angular_momentum":
-        drop.add("min_vertical_force_bw")
+        drop |= {"min_vertical_force_bw", "free_moment_limit_m"}
     drop.update(MEASURED_GRF_KEYS)
     if method != "foot_point":
         drop |= {"cop_start_fraction", "cop_end_fraction"}
-    if config["grf"].get("estimator", "consistent") != "consistent":
-        drop |= {"consistent_knot_s", "consistent_smoothing", "takeoff"}
+    if grf.get("estimator", "consistent") != "consistent":
+        drop |= {
+            "consistent_knot_s",
+            "consistent_smoothing",
+            "takeoff",
+            "lean_weight",
+            "consistent_impact_s",
+            "consistent_impact_relief",
+        }
+    if grf.get("double_support", "lever") != "lever":
+        drop.add("share_ramp_s")
     drop.add("ic_peak_window_s")  # read by the tables, not by the dynamics
-    return {k: v for k, v in config["grf"].items() if k not in drop}
+    return {k: v for k, v in grf.items() if k not in drop}
 
 
 def all_grf_params(cases):

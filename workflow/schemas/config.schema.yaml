@@ -150,7 +150,7 @@ properties:
         type: string
         description: Default centre-of-pressure method; a case can choose its own.
         enum: [foot_point, angular_momentum, sole_weighted]
-        default: foot_point
+        default: angular_momentum
       cop_start_fraction:
         type: number
         description: foot_point method, COP at contact start along heel (0) to toe (1).
@@ -184,6 +184,53 @@ properties:
         pattern: "^gcv$"
         minimum: 0
         default: 1.0e-2
+      lean_weight:
+        type: number
+        description: consistent estimator, weight of the lean prior on the horizontal force (m^2 per BW^2 per fitted pose frame; 0 - none). The prior is a force from the support point through the COM (no rate of angular momentum about the COM).
+        minimum: 0
+        default: 1.0e-3
+      consistent_impact_s:
+        type: number
+        description: consistent estimator, the roughness penalty is relieved over this long after the start of each loaded interval (s; the impact transient).
+        minimum: 0
+        default: 0.04
+      consistent_impact_relief:
+        type: number
+        description: consistent estimator, factor on the roughness penalty inside the impact window (1 - no relief).
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.01
+      double_support:
+        type: string
+        description: How double support shares the total force - lever (each foot's contact weight over its horizontal distance to the COM, ramped in and out over share_ramp_s) or ramp (a linear transfer over the double-support interval).
+        enum: [lever, ramp]
+        default: lever
+      share_ramp_s:
+        type: number
+        description: lever rule, a foot's weight rises over this long after its contact starts and falls over this long before it ends (s).
+        exclusiveMinimum: 0
+        default: 0.02
+      ic_lead_frames:
+        type: number
+        description: The injured foot's stance (and the fit's loaded interval) starts this many pose frames before IC - the contact began after the last frame seen in flight.
+        minimum: 0
+        default: 1.0
+      by_quality:
+        type: object
+        description: Overrides of grf keys per input quality (the cases sheet's quality column), e.g. video - {lean_weight - 0.01}.
+        additionalProperties:
+          type: object
+        default: {video: {lean_weight: 1.0e-2}}
+      cop_prior_sd_m:
+        type: number
+        description: angular_momentum method, SD of the foot-point COP as a prior (m); the COP is the precision-weighted mean of the foot point and the angular-momentum COP, whose SD is the flight noise of the rate of angular momentum over F_z (0 - the angular-momentum COP alone).
+        minimum: 0
+        default: 0.1
+      free_moment_limit_m:
+        type: number
+        description: angular_momentum method, the free moment is kept within this many metres times the vertical force (torsional friction of the sole; clipped samples flagged).
+        minimum: 0
+        default: 0.01
       takeoff:
         type: string
         description: consistent estimator, how the injured foot's stance ends - force (the force and height rule, refined on the fitted force) or fit (the candidate end with the best generalised cross-validation score of the fit).

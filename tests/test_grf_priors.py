@@ -1,0 +1,260 @@
+"""Known answers of the load estimator's priors: the lever rule of double support, the lead
+of the stance before a frame-quantised IC, the impact window of the roughness penalty, the
+lean prior of the horizontal force (a linear inverted pendulum), the flight noise of the
+rate of angular momentum, the precision-weighted COP and the bounded free moment."""
+
+import numpy as np
+import pandas as pd
+import pytest
+from numpy.testing import assert_allclose
+
+from aclmoments.grf import (
+    G_M_S2,
+    SOLE_POINTS,
+    GrfSettings,
+    compute_grf,
+    consistent_grf,
+    contact_envelope,
+    flight_hdot_noise,
+    fuse_cop,
+    share_forces,
+    support_point,
+)
+
+MASS = 70.0
+BW = MASS * G_M_S2
+DT = 0.001
+
+
+def _feet(n, left_xy, right_xy, z_left=0.0, z_right=0.0):
+    """Sole points of two flat feet 0.24 m long (heel at x - 0.12), at heights z."""
+    out = {}
+    for side, (x, y), z in (("left", left_xy, z_left), ("right", right_xy, z_right)):
+        zz = np.broadcast_to(np.asarray(z, float), (n,))
+        pts = {
+            "heel": (x - 0.06, y),
+            "toe": (x + 0.18, y),
+            "forefoot_medial": (x + 0.12, y + (0.04 if side == "right" else -0.04)),
+            "forefoot_lateral": (x + 0.12, y - (0.04 if side == "right" else -0.04)),
+        }
+        out[side] = {
+            p: np.column_stack([np.full(n, px), np.full(n, py), zz]) for p, (px, py) in pts.items()
+        }
+    return out
+
+
+def _com_table(t, pos, vel=None, acc=None, hdot=None):
+    n = len(t)
+    pos = np.broadcast_to(np.asarray(pos, float), (n, 3))
+    vel = np.zeros((n, 3)) if vel is None else np.broadcast_to(vel, (n, 3))
+    acc = np.zeros((n, 3)) if acc is None else np.broadcast_to(acc, (n, 3))
+    hdot = np.zeros((n, 3)) if hdot is None else np.broadcast_to(hdot, (n, 3))
+    data = {"time_s": t}
+    for k, a in enumerate("xyz"):
+        data[f"com_{a}_m"] = pos[:, k]
+        data[f"com_{a}_m_s"] = vel[:, k]
+        data[f"com_{a}_m_s2"] = acc[:, k]
+        data[f"angular_momentum_rate_{a}_Nm"] = hdot[:, k]
+    return pd.DataFrame(data)
+
+
+# --------------------------------------------------------------------------------------------
+# Double support: the lever rule
+# --------------------------------------------------------------------------------------------
+
+
+def test_contact_envelope_ramps_in_and_out_and_is_one_at_the_trial_edges():
+    contact = np.zeros(100, bool)
+    contact[20:60] = True
+    env = contact_envelope(contact, 10)
+    assert np.all(env[~contact] == 0.0)
+    assert_allclose(env[29:51], 1.0)
+    assert np.all(np.diff(env[20:30]) > 0) and np.all(np.diff(env[50:60]) < 0)
+    assert 0 < env[20] < 0.05 and 0 < env[59] < 0.05
+    edge = np.ones(50, bool)
+    assert_allclose(contact_envelope(edge, 10), 1.0)  # no ramp at the trial's ends
+
+
+def test_lever_rule_shares_by_the_other_foots_distance():
+    n = 200
+    contact = {"left": np.ones(n, bool), "right": np.ones(n, bool)}
+    total = np.tile([0.0, 0.0, BW], (n, 1))
+    # The COM 0.1 m from the left foot and 0.3 m from the right: 3/4 on the left.
+    dist = {"left": np.full(n, 0.1), "right": np.full(n, 0.3)}
+    forces, both = share_forces(total, contact, dist, ramp_samples=20)
+    assert both.all()
+    assert_allclose(forces["left"][:, 2], 0.75 * BW, rtol=1e-12)
+    assert_allclose(forces["left"] + forces["right"], total, rtol=1e-12)
+
+
+def test_a_swing_foot_near_the_ground_far_from_the_com_takes_little_and_no_step():
+    n = 300
+    right = np.ones(n, bool)
+    left = np.zeros(n, bool)
+    left[100:220] = True  # detected "contact" of a swing foot passing near the ground
+    total = np.tile([0.0, 0.0, 2.0 * BW], (n, 1))
+    dist = {"left": np.full(n, 0.6), "right": np.full(n, 0.1)}
+    forces, _ = share_forces(total, {"left": left, "right": right}, dist, ramp_samples=20)
+    share_left = forces["left"][:, 2] / total[:, 2]
+    assert share_left.max() == pytest.approx(0.1 / 0.7, rel=1e-9)  # (1/0.6) / (1/0.6 + 1/0.1)
+    # ... and it rises and falls over the ramp: no step larger than 2 % of the force.
+    assert np.abs(np.diff(forces["right"][:, 2])).max() < 0.02 * total[0, 2]
+
+
+def test_quiet_standing_with_the_lever_rule_is_symmetric():
+    n = 50
+    t = np.arange(n) * DT
+    sole = _feet(n, (0.0, 0.12), (0.0, -0.12))
+    com = _com_table(t, (0.06, 0.0, 0.95))
+    table, info = compute_grf(t, com, sole, MASS, "right", GrfSettings(double_support="lever"))
+    assert_allclose(table["left_grf_z_N"], 0.5 * BW, rtol=1e-9)
+    assert_allclose(table["right_grf_z_N"], 0.5 * BW, rtol=1e-9)
+    assert info["double_support_rule"] == "lever"
+
+
+def test_support_point_is_the_lever_weighted_foot_midpoint():
+    n = 4
+    sole = _feet(n, (0.0, 0.2), (0.0, -0.2))
+    com = np.tile([0.06, 0.1, 1.0], (n, 1))  # 0.1 m from the left midpoint, 0.3 m from the right
+    contact = {"left": np.ones(n, bool), "right": np.ones(n, bool)}
+    p = support_point(sole, contact, com, ground_m=0.0)
+    assert_allclose(p[:, 1], (0.2 / 0.1 - 0.2 / 0.3) / (1 / 0.1 + 1 / 0.3), rtol=1e-12)
+    assert_allclose(p[:, 0], 0.06, rtol=1e-12)
+    contact["right"][:] = False
+    assert_allclose(support_point(sole, contact, com, 0.0)[:, 1], 0.2)
+
+
+# --------------------------------------------------------------------------------------------
+# Stance lead before a frame-quantised IC
+# --------------------------------------------------------------------------------------------
+
+
+def test_the_stance_starts_one_pose_frame_before_a_given_ic():
+    n = 400
+    t = np.arange(n) * DT
+    ic = 0.2
+    z = np.where(t < ic - 0.03, 0.3, 0.0)  # the foot comes down 30 ms before IC
+    sole = _feet(n, (0.0, 0.12), (0.5, -0.12), z_left=0.5, z_right=z)
+    com = _com_table(t, (0.5, 0.0, 0.95))
+    frames = np.arange(0.0, t[-1] + 1e-9, 0.02)  # 50 Hz pose frames
+    raw = (frames, np.tile([0.5, 0.0, 0.95], (len(frames), 1)))
+    settings = GrfSettings(estimator="consistent", ic_lead_frames=1.0)
+    table, info = compute_grf(
+        t, com, sole, MASS, "right", settings, ic_time_s=ic, contact_end_s=0.35, raw_com=raw
+    )
+    first = t[np.argmax(table["right_contact"].to_numpy())]
+    assert first == pytest.approx(ic - 0.02, abs=1.5 * DT)
+    assert info["stance_lead_s"] == pytest.approx(0.02, abs=1.5 * DT)
+    assert info["ic_time_s"] == ic  # IC itself is the given one
+    assert_allclose(table["time_from_ic_s"], t - ic)
+
+
+# --------------------------------------------------------------------------------------------
+# The consistent fit: impact window and lean prior
+# --------------------------------------------------------------------------------------------
+
+
+def impact_landing(t, t0=0.1, t1=0.35):
+    """A landing with an impact transient: a 3.5 BW peak 20 ms after contact over a 1.5 BW
+    half-sine plateau; exact COM positions by integration."""
+    s = np.clip(t - t0, 0, None)
+    on = (t >= t0) & (t <= t1)
+    plateau = 1.5 * np.sin(np.pi * (t - t0) / (t1 - t0))
+    impact = 2.5 * (s / 0.02) ** 2 * np.exp(2 * (1 - s / 0.02)) * (s < 0.1)
+    fz = np.where(on, (plateau + impact) * BW, 0.0)
+    acc = np.stack([np.zeros_like(t), np.zeros_like(t), fz / MASS - G_M_S2], axis=1)
+    vel = np.array([0.0, 0.0, -2.0]) + np.cumsum(acc, axis=0) * DT
+    pos = np.array([0.0, 0.0, 1.0]) + np.cumsum(vel, axis=0) * DT
+    return pos, fz, on
+
+
+def test_the_impact_window_recovers_a_sharp_impact_peak():
+    t = np.arange(0.0, 0.45, DT)
+    pos, fz, on = impact_landing(t)
+    frames = slice(None, None, 5)  # 200 Hz
+    peak = fz.max()
+    fit = {"fit_time_s": t[frames], "fit_com_m": pos[frames], "smoothing": 1e-3}
+    plain, _ = consistent_grf(t, pos, MASS, on, **fit)
+    relieved, _ = consistent_grf(t, pos, MASS, on, impact=(0.04, 0.01), **fit)
+    err_plain = abs(plain[:, 2].max() / peak - 1)
+    err_relieved = abs(relieved[:, 2].max() / peak - 1)
+    rms_plain = np.sqrt(np.mean((plain[on, 2] - fz[on]) ** 2)) / BW
+    rms_relieved = np.sqrt(np.mean((relieved[on, 2] - fz[on]) ** 2)) / BW
+    # Measured: peak 23 % low and 0.57 BW RMS without the window, 19 % and 0.25 BW with it
+    # (exact positions: the roughness penalty alone smooths the impact).
+    assert err_relieved < err_plain - 0.02
+    assert rms_relieved < 0.5 * rms_plain
+    assert rms_relieved < 0.3
+
+
+def test_the_lean_prior_recovers_a_linear_inverted_pendulum():
+    """x'' = (g / z) x at constant height: the force F = M g (x / z, 0, 1) points from the
+    support point at the origin through the COM, which is what the lean prior says; with
+    exact positions the prior changes nothing and with noisy ones it removes the noise."""
+    z0 = 1.0
+    omega = np.sqrt(G_M_S2 / z0)
+    t = np.arange(0.0, 0.3, DT)
+    x = 0.02 * np.cosh(omega * t) + 0.1 / omega * np.sinh(omega * t)
+    pos = np.column_stack([x, np.zeros_like(t), np.full_like(t, z0)])
+    true_fx = MASS * G_M_S2 * x / z0
+    loaded = np.ones(len(t), bool)
+    support = np.zeros((len(t), 3))
+    frames = slice(None, None, 20)  # 50 Hz
+    rng = np.random.default_rng(3)
+    noisy = pos[frames] + rng.normal(0.0, 0.01, pos[frames].shape)
+
+    def fit(com, weight):
+        f, _ = consistent_grf(
+            t,
+            pos,
+            MASS,
+            loaded,
+            smoothing=1e-2,
+            fit_time_s=t[frames],
+            fit_com_m=com,
+            support_point_m=support,
+            lean_weight=weight,
+        )
+        return np.sqrt(np.mean((f[:, 0] - true_fx) ** 2)) / BW
+
+    assert fit(pos[frames], 1e-2) < 0.01  # exact data: the prior holds, no bias
+    without, with_prior = fit(noisy, 0.0), fit(noisy, 1e-2)
+    assert with_prior < 0.5 * without
+
+
+# --------------------------------------------------------------------------------------------
+# COP: flight noise of dH/dt, precision-weighted COP, bounded free moment
+# --------------------------------------------------------------------------------------------
+
+
+def test_flight_hdot_noise_is_the_robust_sd_of_the_flight_samples():
+    rng = np.random.default_rng(0)
+    hdot = rng.normal(0.0, 50.0, (4000, 3))
+    flight = np.zeros(4000, bool)
+    flight[:2000] = True
+    hdot[~flight] += 5000.0  # stance samples are not looked at
+    assert flight_hdot_noise(hdot, flight) == pytest.approx(50.0, rel=0.05)
+    assert flight_hdot_noise(hdot, np.zeros(4000, bool)) is None
+
+
+def test_fused_cop_weighs_the_two_estimates_by_their_precision():
+    prior = np.array([[0.0, 0.0, 0.0]])
+    am = np.array([[0.1, -0.1, 0.0]])
+    # Equal SDs: the midpoint; a noiseless angular-momentum COP wins; a noisy one loses.
+    assert_allclose(fuse_cop(prior, am, 0.05, np.array([0.05])), [[0.05, -0.05, 0.0]])
+    assert_allclose(fuse_cop(prior, am, 0.05, np.array([0.0])), am)
+    assert_allclose(fuse_cop(prior, am, 0.05, np.array([5.0])), prior, atol=1e-4)
+
+
+def test_the_free_moment_is_bounded_by_the_sole_and_flagged():
+    n = 60
+    t = np.arange(n) * DT
+    sole = _feet(n, (0.0, 0.12), (0.4, -0.12), z_left=0.4)
+    # One foot down under the COM, a large vertical rate of angular momentum (noise).
+    com = _com_table(t, (0.46, -0.12, 0.95), hdot=(0.0, 0.0, 200.0))
+    settings = GrfSettings(cop_method="angular_momentum", free_moment_limit_m=0.01)
+    table, info = compute_grf(t, com, sole, MASS, "right", settings)
+    assert_allclose(np.abs(table["right_free_moment_Nm"]), 0.01 * BW, rtol=1e-9)
+    assert table["free_moment_clipped"].all()
+    assert info["free_moment_clipped_samples"] == n
+    assert set(SOLE_POINTS) <= set(sole["right"])
