@@ -3,9 +3,12 @@
 Total force
     ``estimator: consistent`` (default): :func:`consistent_grf`, a fit of the COM of the raw
     pose frames under the laws of motion (ballistic in flight, ``F_z >= 0``, no step at IC),
-    its roughness weight configured or chosen by generalised cross-validation; the injured
-    foot's stance ends by force and height, refined on the fitted force, or (``takeoff:
-    fit``) where the COM path turns ballistic (:func:`consistent_takeoff`).
+    its roughness weight configured or chosen by generalised cross-validation, relieved over
+    the first ``consistent_impact_s`` of each contact (the impact transient), and the
+    horizontal force drawn toward the lean prior (a force from the support point through the
+    COM) with ``lean_weight``; the injured foot's stance ends by force and height, refined on
+    the fitted force, or (``takeoff: fit``) where the COM path turns ballistic
+    (:func:`consistent_takeoff`).
     ``estimator: newton_filtered`` (the paper's):
     ``F = M (a_G - g)`` with the whole-body COM acceleration ``a_G`` and ``g = (0, 0, -9.81)``
     m/s^2. In flight the same expression is the kinematic error (a perfect flight phase gives
@@ -20,15 +23,22 @@ Contact phases
     ``GROUND_PERCENTILE`` th percentile over the trial of the lowest sole point of both feet.
     For the injured foot, a given initial contact (IC) time starts its first contact and a
     given end time ends it (else the end is detected). IC is the start of the injured foot's
-    first contact.
+    first contact. IC is known to a pose frame (the first frame with the foot down), so the
+    stance starts ``ic_lead_frames`` pose frames before it: the contact began after the last
+    frame seen in flight, and the consistent fit places the onset of force inside that
+    interval. Times after IC stay relative to the given IC.
 
 Double support
-    When both feet are on the ground the total force is shared by a linear transfer: over each
-    double-support interval the share of the foot that was in contact before falls from 1 to 0
-    and the other foot's share rises from 0 to 1 (both shares 0.5 if both feet touched down
-    together); a foot that touches down briefly while the other stays takes a share rising and
-    falling as ``0.5 sin(pi s)`` (:func:`share_forces`). Samples are flagged
-    ``double_support``.
+    ``double_support: lever`` (the workflow's default): each foot's weight is its contact
+    envelope (rising and falling over ``share_ramp_s`` at the ends of its contact) over its
+    horizontal distance to the COM, and its share of the total force is its weight over the
+    sum: the lever rule of a body on two supports, entered and left without a step. A swing
+    foot that passes near the ground far from the COM takes little.
+    ``double_support: ramp``: over each double-support interval the share of the foot that
+    was in contact before falls from 1 to 0 and the other foot's share rises from 0 to 1
+    (both shares 0.5 if both feet touched down together); a foot that touches down briefly
+    while the other stays takes a share rising and falling as ``0.5 sin(pi s)``.
+    Both in :func:`share_forces`; samples are flagged ``double_support``.
 
 Centre of pressure and free moment (per case)
     The COP lies at the height of the contact's ground: the lowest height the foot's sole
@@ -36,13 +46,21 @@ Centre of pressure and free moment (per case)
     ``foot_point``: the COP moves from a point of the heel-to-toe line at
     ``cop_start_fraction`` to one at ``cop_end_fraction`` (0 = heel, 1 = toe), linearly in time
     over each contact interval; no free moment.
-    ``angular_momentum``: in single support the COP on the ground plane and the free moment
-    solve ``dH_G/dt = (r_cop - r_G) x F + T e_z`` (three equations, three unknowns); when the
-    vertical force is below ``min_vertical_force_bw`` body weights the method falls back to
-    ``foot_point`` (flag ``cop_fallback``). The COP is then kept inside the foot's support
-    region (the quadrilateral of its sole points projected on the ground): outside it is moved
-    to the nearest point of the region (flag ``cop_bound_active``) and the free moment is
-    recomputed with the moved COP. Double support uses ``foot_point`` for each foot.
+    ``angular_momentum`` (the workflow's default): in single support the COP on the ground
+    plane and the free moment solve ``dH_G/dt = (r_cop - r_G) x F + T e_z`` (three equations,
+    three unknowns); when the vertical force is below ``min_vertical_force_bw`` body weights
+    the method falls back to ``foot_point`` (flag ``cop_fallback``). The COP is then kept
+    inside the foot's support region (the quadrilateral of its sole points projected on the
+    ground): outside it is moved to the nearest point of the region (flag
+    ``cop_bound_active``). With ``cop_prior_sd_m > 0`` it is then averaged with the
+    ``foot_point`` COP by precision (:func:`fuse_cop`): the foot point has that SD, the
+    angular-momentum COP the noise of ``dH_G/dt`` (measured in flight, where it is zero:
+    :func:`flight_hdot_noise`) over ``F_z``, so a noisy pose leans on the foot point and a
+    clean one on the balance of angular momentum. The free moment is recomputed with that
+    COP and kept within ``free_moment_limit_m F_z`` (the torsional friction of a sole; flag
+    ``free_moment_clipped``). Double support uses ``foot_point`` for each foot.
+    ``sole_weighted``: the mean of the sole points weighted by nearness to the ground and
+    rest (:func:`cop_sole_weighted`); no free moment.
 
 Heading frame
     Vertical is world z; anterior the horizontal COM velocity direction at IC (the mean
