@@ -247,6 +247,16 @@ def test_uncertainty_bands_tables_and_more_draws(built):
     assert not set(jobs) & {"kinematics", "dynamics", "simulate"}, jobs
 
 
+def test_a_grf_override_of_one_quality_plans_only_that_qualitys_cases(built):
+    video = {r["case_id"] for r in _sheet_rows() if r.get("quality") == "video"}
+    assert video and len(video) < len(CASE_IDS)
+    config = built / "config" / "config.yaml"
+    with edited(config, "video: {lean_weight: 1.0e-2}", "video: {lean_weight: 2.0e-2}"):
+        jobs = planned_jobs(built)
+    assert jobs["dynamics"] == len(video), jobs
+    assert "kinematics" not in jobs, jobs
+
+
 @pytest.mark.parametrize(
     "old, new",
     [
