@@ -449,3 +449,14 @@ def test_ic_time_beyond_the_track_is_refused_with_the_sheet(tmp_path):
         load_cases(write_sheet(tmp_path, f"{header}\n{row}9.5\n"), SCHEMA, base_dir=tmp_path)
     cases = load_cases(write_sheet(tmp_path, f"{header}\n{row}0.36\n"), SCHEMA, base_dir=tmp_path)
     assert cases.loc["c1", "ic_time_s"] == 0.36
+
+
+def test_the_cop_bound_gate_warns_on_noisy_dynamics_but_never_fails():
+    # 20 contact samples in grf_table(): 12 and 20 of them moved into the sole.
+    assert (
+        physics({**DIAGNOSTICS, "cop_bound_active_samples": 8})["cop_bound_or_fallback"]["status"]
+        == "pass"
+    )
+    for moved in (12, 20):
+        row = physics({**DIAGNOSTICS, "cop_bound_active_samples": moved})["cop_bound_or_fallback"]
+        assert row["status"] == "warn", row

@@ -738,20 +738,35 @@ def _contact_samples(grf: pd.DataFrame) -> int:
     return int(grf[cols].any(axis=1).sum()) if cols else 0
 
 
-def fraction_gate(cid: str, gate: str, samples, contact: int, what: str) -> dict:
+#: The share of contact samples whose angular-momentum COP lay outside the sole above which
+#: the cop_bound_or_fallback gate warns (it never fails).
+COP_BOUND_WARN = 0.5
+
+
+def fraction_gate(
+    cid: str,
+    gate: str,
+    samples,
+    contact: int,
+    what: str,
+    warn_at: float | None = None,
+    fail_at: float | None = None,
+) -> dict:
     if not (_finite(samples) or isinstance(samples, int)) or isinstance(samples, bool):
         return _na(cid, gate, "fraction", f"the GRF metadata does not report {what}")
     if contact == 0:
         return _na(cid, gate, "fraction", "no contact samples")
     frac = float(samples) / contact
+    warn_at = FRACTION_WARN if warn_at is None else warn_at
+    fail_at = FRACTION_FAIL if fail_at is None else fail_at
     return gate_row(
         cid,
         "physics",
         gate,
-        _grade(frac, FRACTION_WARN, FRACTION_FAIL),
+        _grade(frac, warn_at, fail_at),
         frac,
-        warn_at=FRACTION_WARN,
-        fail_at=FRACTION_FAIL,
+        warn_at=warn_at,
+        fail_at=fail_at,
         unit="fraction",
         message=f"{int(samples)} of {contact} contact samples: {what}",
     )
@@ -787,13 +802,19 @@ def physics_gates(
     bound = diagnostics.get("cop_bound_active_samples")
     fallback = diagnostics.get("cop_fallback_samples")
     either = None if bound is None and fallback is None else (bound or 0) + (fallback or 0)
+    # Informational: the angular-momentum COP outside the sole says how noisy the rate of
+    # angular momentum is; the method then takes the sole's nearest point and leans on the
+    # foot point (grf.cop_prior_sd_m), so it warns but never fails.
     rows.append(
         fraction_gate(
             case_id,
             "cop_bound_or_fallback",
             either,
             contact,
-            "COP moved into the support polygon or fell back to the foot point",
+            "angular-momentum COP outside the sole (moved into it) or fallen back to the foot "
+            "point",
+            warn_at=COP_BOUND_WARN,
+            fail_at=math.inf,
         )
     )
     rows.append(
