@@ -872,33 +872,33 @@ def flight_hdot_noise(hdot_Nm: np.ndarray, flight: np.ndarray) -> float | None:
     return float(1.4826 * np.median(np.abs(values)))
 
 
-def _nearest_in_polygon(point: np.ndarray, polygon: np.ndarray) -> tuple[np.ndarray, bool]:
-    """The point itself if inside the convex polygon (K, 2), else the nearest boundary point."""
-    k = len(polygon)
-    edges = np.roll(polygon, -1, axis=0) - polygon
-    rel = point - polygon
-    cross = edges[:, 0] * rel[:, 1] - edges[:, 1] * rel[:, 0]
-    if np.all(cross >= 0) or np.all(cross <= 0):
-        return point, False
-    best, best_d = point, np.inf
-    for i in range(k):
-        e = edges[i]
-        t = np.clip(np.dot(rel[i], e) / max(np.dot(e, e), 1e-300), 0.0, 1.0)
-        candidate = polygon[i] + t * e
-        d = np.linalg.norm(point - candidate)
-        if d < best_d:
-            best, best_d = candidate, d
-    return best, True
-
-
 def clamp_to_support(
     cop: np.ndarray, polygons: np.ndarray, mask: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Keep the COP (N, 3) inside the support polygons (N, K, 2) where ``mask``; flags (N,)."""
-    out = cop.copy()
-    active = np.zeros(len(cop), bool)
-    for i in np.flatnonzero(mask):
-        out[i, :2], active[i] = _nearest_in_polygon(cop[i, :2], polygons[i])
+    """Keep the COP (N, 3) inside the convex support polygons (N, K, 2) where ``mask``: a COP
+    outside its polygon moves to the polygon's nearest boundary point. Returns the COP and
+    the flags (N,) of the moved samples."""
+    out = np.array(cop, float, copy=True)
+    active = np.zeros(len(out), bool)
+    idx = np.flatnonzero(mask)
+    if idx.size == 0:
+        return out, active
+    poly = np.asarray(polygons, float)[idx]  # (M, K, 2)
+    point = out[idx, :2][:, None, :]  # (M, 1, 2)
+    edges = np.roll(poly, -1, axis=1) - poly
+    rel = point - poly
+    cross = edges[..., 0] * rel[..., 1] - edges[..., 1] * rel[..., 0]
+    inside = np.all(cross >= 0, axis=1) | np.all(cross <= 0, axis=1)
+    # The nearest point of every edge; the nearest of those.
+    t = np.clip(
+        np.sum(rel * edges, axis=2) / np.maximum(np.sum(edges * edges, axis=2), 1e-300), 0.0, 1.0
+    )
+    candidates = poly + t[..., None] * edges  # (M, K, 2)
+    dist = np.linalg.norm(point - candidates, axis=2)
+    nearest = candidates[np.arange(len(idx)), np.argmin(dist, axis=1)]
+    moved = ~inside
+    out[idx[moved], :2] = nearest[moved]
+    active[idx[moved]] = True
     return out, active
 
 

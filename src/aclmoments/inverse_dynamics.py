@@ -184,25 +184,31 @@ def mujoco_inverse_dynamics(
         (int(mj.body(body).id), f, p, t) for body, f, p, t in _foot_wrenches(loads, foot_bodies, n)
     ]
     bodies = sorted({body for body, *_ in feet})
+    # Each foot's wrench about the world origin, once for all frames: force F and moment
+    # p x F + T e_z; about the body's COM c the moment is then (p x F + T e_z) - c x F.
+    per_body = {b: (np.zeros((n, 3)), np.zeros((n, 3))) for b in bodies}
+    for body, force, point, free in feet:
+        per_body[body][0][:] += force
+        per_body[body][1][:] += np.cross(point, force) + np.outer(free, _EZ)
     data = mujoco.MjData(mj)
     external = np.zeros(mj.nv)
     out = np.empty((n, len(cmap.names)))
+    qpos, qvel, qacc = (cmap.to_mujoco(x) for x in (q, v, a))
     for k in range(n):
-        data.qpos[:] = cmap.to_mujoco(q[k])
-        data.qvel[:] = cmap.to_mujoco(v[k])
-        data.qacc[:] = cmap.to_mujoco(a[k])
-        data.xfrc_applied[:] = 0.0
+        data.qpos[:] = qpos[k]
+        data.qvel[:] = qvel[k]
+        data.qacc[:] = qacc[k]
         mujoco.mj_inverse(mj, data)
         external[:] = 0.0
-        for body, force, point, free in feet:
-            torque = np.cross(point[k] - data.xipos[body], force[k]) + free[k] * _EZ
-            data.xfrc_applied[body] += np.concatenate([force[k], torque])
         for body in bodies:
-            wrench = data.xfrc_applied[body].copy()
+            force, moment = per_body[body][0][k], per_body[body][1][k]
             com = data.xipos[body].copy()
-            mujoco.mj_applyFT(mj, data, wrench[:3], wrench[3:], com, body, external)
-        out[k] = cmap.from_mujoco(data.qfrc_inverse - external)
-    return out
+            fx, fy, fz = force
+            cx, cy, cz = com
+            torque = moment - (cy * fz - cz * fy, cz * fx - cx * fz, cx * fy - cy * fx)
+            mujoco.mj_applyFT(mj, data, force, torque, com, body, external)
+        out[k] = data.qfrc_inverse - external
+    return cmap.from_mujoco(out)
 
 
 def compare_id_engines(
