@@ -766,7 +766,12 @@ def plot_overview_bands(
     where = {"jcs": ", JCS", "distal": ", distal frame"}.get(frame or "", "")
     for ax, joint in ((axes[1], "knee"), (axes[2], "ankle")):
         for k, (coord, _) in enumerate(cv.JOINT_HINGES[f"{side}_{joint}"]):
-            _plot_band(ax, t, band, f"{coord}_{tag}_Nm", f"C{k}", label=_axis_title(coord))
+            column = f"{coord}_{tag}_Nm"
+            _plot_band(ax, t, band, column, f"C{k}", label=_axis_title(coord))
+            stem = column.removesuffix("_Nm")
+            if f"{stem}_cal_p05_Nm" in band:  # the calibrated band (aclmoments.calibration)
+                for p in (5, 95):
+                    ax.plot(t, band[f"{stem}_cal_p{p:02d}_Nm"], color=f"C{k}", lw=0.8, ls=":")
         ax.set_ylabel(f"{joint} {kind}moment (N m{where})", fontsize=8)
     for ax in axes:
         ax.axvline(0.0, color="0.3", lw=0.8, ls="--")
@@ -775,7 +780,12 @@ def plot_overview_bands(
     axes[-1].set_xlabel("time after initial contact (s)")
     fig.suptitle(
         f"{case_id}: {side} leg, GRF and inverse-dynamics moments with 5-95 % and 25-75 % "
-        "bands of the perturbed re-runs",
+        "bands of the perturbed re-runs"
+        + (
+            "; dotted: calibrated 5-95 % band (the validation draws' errors)"
+            if any(c.endswith("_cal_p05_Nm") for c in band.columns)
+            else ""
+        ),
         fontsize=10,
     )
     return fig

@@ -794,9 +794,29 @@ def coverage_rows(
                 if abs(float(np.mean(med - y))) > 0.5 * float(np.mean(hi - lo))
                 else "width",
                 "truth_rms_Nm": float(np.sqrt(np.mean(y**2))) if len(y) else float("nan"),
+                **_calibrated_coverage(band, col, tb, tt, y),
             }
         )
     return rows
+
+
+def _calibrated_coverage(band, col, tb, tt, y) -> dict:
+    """Coverage and mean width of the calibrated 5-95 % band (:mod:`aclmoments.calibration`)
+    where the band file has it; NaN where it does not."""
+    from .calibration import calibrated_column
+
+    lo_col, hi_col = calibrated_column(col, 5), calibrated_column(col, 95)
+    if lo_col not in band or not len(y):
+        return {"calibrated_coverage": float("nan"), "calibrated_band_width_Nm": float("nan")}
+    lo = np.interp(tt, tb, band[lo_col])
+    hi = np.interp(tt, tb, band[hi_col])
+    ok = np.isfinite(lo) & np.isfinite(hi)
+    if not ok.any():
+        return {"calibrated_coverage": float("nan"), "calibrated_band_width_Nm": float("nan")}
+    return {
+        "calibrated_coverage": float(np.mean((y[ok] >= lo[ok]) & (y[ok] <= hi[ok]))),
+        "calibrated_band_width_Nm": float(np.mean(hi[ok] - lo[ok])),
+    }
 
 
 def batch_indices(draws: int, batch_size: int) -> list[list[int]]:
@@ -845,11 +865,23 @@ def coverage_note(rows: list[dict], target: float) -> str:
     lines = []
     if not rows:
         return "No case with a truth file: no coverage to report."
+    cal = [r for r in rows if np.isfinite(r.get("calibrated_coverage", float("nan")))]
+    if cal:
+        met = [r for r in cal if r["calibrated_coverage"] >= target]
+        worst = min(cal, key=lambda r: r["calibrated_coverage"])
+        lines.append(
+            f"**Calibrated bands** (the estimate plus the validation draws' error curves of "
+            f"the other designs): {len(met)} of {len(cal)} case-axis pairs reach "
+            f"{100 * target:.0f} % (median coverage "
+            f"{100 * float(np.median([r['calibrated_coverage'] for r in cal])):.0f} %; lowest "
+            f"{worst['case_id']} {worst['axis']}, {100 * worst['calibrated_coverage']:.0f} %).\n"
+        )
     if not low:
-        return (
+        lines.append(
             f"Every case and axis reaches the target: the truth lies inside the 90 % band "
             f"for at least {100 * target:.0f} % of the samples 0-150 ms after IC."
         )
+        return "\n".join(lines)
     lines.append(
         f"**Under-coverage:** {len(low)} of {len(rows)} case-axis pairs stay below "
         f"{100 * target:.0f} %:"
@@ -886,7 +918,10 @@ CAPTIONS = {
     "the perturbed re-runs) of the knee and ankle moments of the injured leg (inverse "
     "dynamics, published convention), per truth case and axis, over 0-150 ms after the "
     "truth's IC: the fraction of the truth's samples inside the band (target 0.8), the band's "
-    "mean width, the RMS error and mean bias of the band's median against the truth.",
+    "mean width, the RMS error and mean bias of the band's median against the truth; and the "
+    "coverage and mean width of the calibrated band (the case's estimate plus the error "
+    "curves of the validation draws of its input quality and of the other designs: "
+    "leave-one-design-out, aclmoments.calibration).",
 }
 
 

@@ -348,6 +348,19 @@ def case_quality(case):
     return "lab" if rate >= 100 else "video"
 
 
+def case_design(case):
+    """The truth design of a case (its truth file's folder), else None."""
+    truth = _plain(LOOKUP.loc[case, "truth_file"])
+    return Path(truth).parent.name if truth else None
+
+
+def calibration_input():
+    """The shipped residual curves of the validation draws (uncertainty.calibration_file),
+    if configured."""
+    path = UNCERTAINTY.get("calibration_file")
+    return {"calibration": path} if path else {}
+
+
 def quality_params(wildcards):
     """The pose-error amplitudes of the case's quality (``groundtruth.qualities``)."""
     quality = case_quality(wildcards.case)

@@ -49,6 +49,7 @@ rule uncertainty:
         draws=uncertainty_batch_files("draws"),
         summary=uncertainty_batch_files("summary"),
         shares="results/{case}/uncertainty/draws_shares.parquet",
+        **calibration_input(),
     output:
         bands="results/{case}/uncertainty.parquet",
         peaks="results/{case}/uncertainty_peaks.parquet",
@@ -61,7 +62,9 @@ rule uncertainty:
         "../envs/aclmoments.yaml"
     params:
         code=code("uncertainty.py"),
-        case=case_params("injured_side"),
+        case=case_params("injured_side", "height_m"),
+        quality=lambda w: case_quality(w.case),
+        design=lambda w: case_design(w.case),
     script:
         "../scripts/uncertainty.py"
 

@@ -10,6 +10,7 @@ rule validation:
     input:
         "results/tables/accuracy.md",
         "results/tables/error_sources.md",
+        "results/tables/estimator_residuals.md",
 
 
 for _design in VALIDATION_DESIGNS:
@@ -93,6 +94,49 @@ rule validation_table:
         ],
     script:
         "../scripts/validation_table.py"
+
+
+rule estimator_residuals:
+    """The estimator's error curves: every validation draw's published knee and ankle
+    moments (inverse dynamics) minus the truth's, in % BW x height against time after the
+    truth's IC, for the calibrated uncertainty bands."""
+    input:
+        newton_euler=per_case(
+            "results/{case}/newton_euler.parquet", VALIDATION_CASES.index
+        ),
+        truth=[
+            f"results/validation/{d}/truth.parquet" for d in VALIDATION_CASES["design"]
+        ],
+    output:
+        residuals="results/tables/estimator_residuals.parquet",
+        md="results/tables/estimator_residuals.md",
+    log:
+        "logs/estimator_residuals/all.log",
+    benchmark:
+        "benchmarks/estimator_residuals/all.tsv"
+    conda:
+        "../envs/aclmoments.yaml"
+    params:
+        code=code("estimator_residuals.py"),
+        draws=[
+            {
+                k: _plain(VALIDATION_CASES.loc[c, k])
+                for k in (
+                    "case_id",
+                    "design",
+                    "quality",
+                    "draw",
+                    "injured_side",
+                    "body_mass_kg",
+                    "height_m",
+                )
+            }
+            for c in VALIDATION_CASES.index
+        ],
+        conventions=config["conventions"],
+        window_s=UNCERTAINTY["window_s"],
+    script:
+        "../scripts/estimator_residuals.py"
 
 
 rule accuracy_shipped:

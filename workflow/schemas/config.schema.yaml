@@ -490,6 +490,10 @@ properties:
         minimum: 0
         maximum: 1
         default: 0.8
+      calibration_file:
+        type: ["string", "null"]
+        description: Residual curves of the validation draws (the estimator's measured error, results/tables/estimator_residuals.parquet of the validation target, copied) that give the calibrated bands; null - no calibrated bands.
+        default: data/calibration/estimator_residuals.parquet
   groundtruth:
     type: object
     description: The ground-truth generator (snakemake --cores 2 groundtruth).

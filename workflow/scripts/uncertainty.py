@@ -4,9 +4,11 @@ every batch against time), the peaks of the injured leg's knee and ankle moments
 
 import pandas as pd
 
+from aclmoments import calibration as cal
 from aclmoments import io, runlog
 from aclmoments import uncertainty as unc
 from aclmoments.conventions import moment_tag
+from aclmoments.grf import G_M_S2
 
 sm = snakemake  # noqa: F821
 log = runlog.configure(sm.log[0])
@@ -24,6 +26,24 @@ summary = summary[summary["source"] == "all"]
 meta = metas[0]
 tag = moment_tag(meta["moment_convention"])
 band = unc.bands(draws.drop(columns="source"), nominal)
+calibration = {"calibration": "none (uncertainty.calibration_file is null)"}
+if sm.input.get("calibration"):
+    # The estimator's own error, measured on the validation draws of the case's quality
+    # (a truth case without its own design's draws).
+    residuals, _ = io.read_table(sm.input.calibration)
+    subset = cal.calibration_subset(residuals, sm.params.quality, sm.params.design)
+    # The deterministic chain's body mass (a case with a model file takes the model's).
+    mass = float(nominal["body_mass_kg"].iloc[0])
+    bw_height = mass * G_M_S2 * float(case["height_m"])
+    band, calibration = cal.add_calibrated_bands(
+        band, subset, case["injured_side"], tag, bw_height, unc.PERCENTILES
+    )
+    calibration |= {
+        "calibration_quality": sm.params.quality,
+        "calibration_left_out_design": sm.params.design,
+        "calibration_file": str(sm.input.calibration),
+    }
+    log.info("case %s: calibrated bands %s", cid, calibration)
 cost = [m["cost"] for m in (*metas, shares_meta)]
 n_draws = int(draws["draw"].nunique())
 log.info("case %s: %d draws, %d share draws, cost %s", cid, n_draws, len(shares["draw"]), cost)
@@ -37,7 +57,9 @@ extra = {
     "moment_frame": meta["moment_frame"],
     "columns": "{coord}_{tag}_{unit}: the deterministic chain (inverse dynamics); "
     "{coord}_{tag}_pNN_{unit}: the NNth percentile of the draws; N m/kg per the draw's own "
-    "body mass",
+    "body mass; {coord}_{tag}_cal_pNN_Nm: the NNth percentile of the deterministic chain "
+    "plus the validation draws' error curves (aclmoments.calibration)",
+    **calibration,
 }
 io.write_table(
     band,
@@ -48,6 +70,7 @@ io.write_table(
     "(heading frame) against time after the deterministic IC",
     params=metas[0]["params"],
     extra=extra,
+    allow_nan=bool(sm.input.get("calibration")),  # calibrated bands: NaN past the draws' span
     code=code,
 )
 peaks = unc.peak_rows(case, nominal, draws, shares, case["injured_side"], tag)

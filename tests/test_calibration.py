@@ -1,0 +1,87 @@
+"""Known answers of the calibrated bands: a draw equal to its truth has zero error curves, a
+constant offset a constant one; the calibrated percentiles are those of the estimate plus
+the scaled curves; a truth case's own design is left out."""
+
+import numpy as np
+import pandas as pd
+import pytest
+from numpy.testing import assert_allclose
+
+from aclmoments import calibration as cal
+from aclmoments.comparison import leg_coordinates
+
+
+def _moments(t, side="right", offset=0.0):
+    data = {"time_s": t}
+    for k, coord in enumerate(leg_coordinates(side)):
+        data[f"{coord}_ext_pct_BWh"] = np.sin(10 * t + k) + offset
+    return pd.DataFrame(data)
+
+
+def test_a_draw_equal_to_its_truth_has_zero_error_and_an_offset_a_constant_one():
+    t = np.arange(0.0, 0.5, 0.001)
+    truth = _moments(t)
+    same = cal.residual_curves(truth, truth, 0.1, "right", "ext", (-0.05, 0.3))
+    assert_allclose(same["residual_pct_BWh"], 0.0, atol=1e-12)
+    assert set(same["axis"]) == {c.removeprefix("right_") for c in leg_coordinates("right")}
+    assert same["time_from_ic_s"].min() == pytest.approx(-0.05)
+    assert same["time_from_ic_s"].max() == pytest.approx(0.3)
+    shifted = cal.residual_curves(_moments(t, offset=1.5), truth, 0.1, "right", "ext", (0, 0.3))
+    assert_allclose(shifted["residual_pct_BWh"], 1.5, atol=1e-12)
+
+
+def test_calibrated_percentiles_are_those_of_the_estimate_plus_the_scaled_curves():
+    grid = np.round(np.arange(0.0, 0.1001, 0.005), 6)
+    rows = []
+    for k, level in enumerate((-1.0, 0.0, 1.0)):  # three curves, constant in % BW x h
+        rows.append(
+            pd.DataFrame(
+                {
+                    "draw_id": f"d{k}",
+                    "axis": "knee_valgus",
+                    "time_from_ic_s": grid,
+                    "residual_pct_BWh": level,
+                }  # fmt: skip
+            )
+        )
+    residuals = pd.concat(rows, ignore_index=True)
+    t = np.array([-0.02, 0.0, 0.05, 0.1, 0.2])
+    values = np.array([0.0, 10.0, 20.0, 30.0, 40.0])
+    pct = cal.calibrated_percentiles(t, values, residuals, "knee_valgus", 1000.0, (5, 50, 95))
+    # 1 % of 1000 N m is 10 N m: the set is {v - 10, v, v + 10} inside the curves' span.
+    assert_allclose(pct[1, 1:4], values[1:4])
+    assert_allclose(pct[0, 1:4], values[1:4] - 9.0)  # numpy's linear 5th percentile of 3
+    assert_allclose(pct[2, 1:4], values[1:4] + 9.0)
+    assert np.isnan(pct[:, [0, 4]]).all()  # outside the span: unknown, never extrapolated
+    assert cal.calibrated_percentiles(t, values, residuals, "ankle_inversion", 1.0, (5,)) is None
+
+
+def test_leave_one_design_out():
+    residuals = pd.DataFrame(
+        {"design": ["L1", "L2", "L2", "L3"], "quality": ["video", "video", "lab", "video"]}
+    )
+    sub = cal.calibration_subset(residuals, "video", "L2")
+    assert list(sub["design"]) == ["L1", "L3"]
+    assert len(cal.calibration_subset(residuals, "video", None)) == 3
+
+
+def test_calibrated_columns_reach_the_coverage_table():
+    from aclmoments import uncertainty as unc
+
+    t = np.arange(-0.05, 0.3001, 0.001)
+    band = pd.DataFrame({"time_s": t + 0.1, "time_from_ic_s": t})
+    truth = pd.DataFrame({"time_s": t + 0.1})
+    for coord in leg_coordinates("right"):
+        col = f"{coord}_ext_Nm"
+        band[col] = 0.0
+        for p in unc.PERCENTILES:  # a Monte-Carlo band that misses the truth at 5 N m
+            band[unc.percentile_column(col, p)] = 0.0
+        band[cal.calibrated_column(col, 5)] = -10.0
+        band[cal.calibrated_column(col, 95)] = 10.0
+        truth[col] = 5.0
+    rows = unc.coverage_rows("c", band, truth, 0.1, "right", "ext")
+    assert all(r["coverage"] == 0.0 for r in rows)
+    assert all(r["calibrated_coverage"] == 1.0 for r in rows)
+    assert all(r["calibrated_band_width_Nm"] == pytest.approx(20.0) for r in rows)
+    note = unc.coverage_note(rows, 0.8)
+    assert "Calibrated bands" in note and "6 of 6" in note
