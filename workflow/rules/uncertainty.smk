@@ -46,10 +46,10 @@ rule uncertainty:
     moment and GRF component against time after IC, the peaks with 90 % intervals and the
     variance share of each error source, and Table 1 with intervals."""
     input:
+        **calibration_input(),
         draws=uncertainty_batch_files("draws"),
         summary=uncertainty_batch_files("summary"),
         shares="results/{case}/uncertainty/draws_shares.parquet",
-        **calibration_input(),
     output:
         bands="results/{case}/uncertainty.parquet",
         peaks="results/{case}/uncertainty_peaks.parquet",
