@@ -173,8 +173,11 @@ def grf_params(wildcards):
     if method != "angular_momentum":
         drop |= {"min_vertical_force_bw", "free_moment_limit_m"}
     drop.update(MEASURED_GRF_KEYS)
-    if method != "foot_point":
-        drop |= {"cop_start_fraction", "cop_end_fraction"}
+    # angular_momentum falls back to the foot point and leans on it (cop_prior_sd_m)
+    if method == "sole_weighted":
+        drop |= {"cop_start_fraction", "cop_end_fraction", "cop_prior_sd_m"}
+    elif method == "foot_point":
+        drop.add("cop_prior_sd_m")
     if grf.get("estimator", "consistent") != "consistent":
         drop |= {
             "consistent_knot_s",
