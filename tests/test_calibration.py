@@ -30,10 +30,10 @@ def test_a_draw_equal_to_its_truth_has_zero_error_and_an_offset_a_constant_one()
     assert_allclose(shifted["residual_pct_BWh"], 1.5, atol=1e-12)
 
 
-def test_calibrated_percentiles_are_those_of_the_estimate_plus_the_scaled_curves():
+def test_calibrated_percentiles_bracket_the_truth_not_the_estimate():
     grid = np.round(np.arange(0.0, 0.1001, 0.005), 6)
     rows = []
-    for k, level in enumerate((-1.0, 0.0, 1.0)):  # three curves, constant in % BW x h
+    for k, level in enumerate((1.0, 2.0, 3.0)):  # the estimator read 1-3 % BW x h too high
         rows.append(
             pd.DataFrame(
                 {
@@ -48,10 +48,10 @@ def test_calibrated_percentiles_are_those_of_the_estimate_plus_the_scaled_curves
     t = np.array([-0.02, 0.0, 0.05, 0.1, 0.2])
     values = np.array([0.0, 10.0, 20.0, 30.0, 40.0])
     pct = cal.calibrated_percentiles(t, values, residuals, "knee_valgus", 1000.0, (5, 50, 95))
-    # 1 % of 1000 N m is 10 N m: the set is {v - 10, v, v + 10} inside the curves' span.
-    assert_allclose(pct[1, 1:4], values[1:4])
-    assert_allclose(pct[0, 1:4], values[1:4] - 9.0)  # numpy's linear 5th percentile of 3
-    assert_allclose(pct[2, 1:4], values[1:4] + 9.0)
+    # 1 % of 1000 N m is 10 N m: the truth is the estimate minus 10, 20 or 30 N m.
+    assert_allclose(pct[1, 1:4], values[1:4] - 20.0)
+    assert_allclose(pct[0, 1:4], values[1:4] - 29.0)  # numpy's linear 5th percentile of 3
+    assert_allclose(pct[2, 1:4], values[1:4] - 11.0)
     assert np.isnan(pct[:, [0, 4]]).all()  # outside the span: unknown, never extrapolated
     assert cal.calibrated_percentiles(t, values, residuals, "ankle_inversion", 1.0, (5,)) is None
 

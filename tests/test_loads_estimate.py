@@ -279,3 +279,36 @@ def test_a_brief_touch_of_the_other_foot_takes_a_share_that_rises_and_falls():
     assert l_share.max() == pytest.approx(0.5, abs=0.01)
     assert l_share[39] == 0.0 and l_share[60] == 0.0
     assert np.abs(np.diff(r_share)).max() < 0.1  # the right foot's force never steps
+
+
+def test_table1_times_are_from_ic_when_the_stance_starts_a_frame_before_it():
+    """The stance may start one pose frame before IC (grf.ic_lead_frames): the peak's time,
+    the contact duration and the angle ranges of Table 1 still count from IC."""
+    from aclmoments.tables import kinematics_summary_row
+
+    t = np.arange(0.0, 0.3, DT)
+    contact = (t >= 0.08) & (t < 0.2)  # IC given at 0.1 s
+    fz = np.where(contact, BW * (1.0 + np.exp(-(((t - 0.13) / 0.01) ** 2))), 0.0)
+    grf = pd.DataFrame(
+        {
+            "time_s": t,
+            "right_contact": contact,
+            "grf_vertical_N": fz,
+            "grf_ap_N": 0.0,
+            "grf_ml_N": 0.0,
+        }  # fmt: skip
+    )
+    flexion = np.where(t < 0.1, 1.0, 0.5)  # rad: only the pre-IC frame is at 1 rad
+    kin = pd.DataFrame(
+        {
+            "right_knee_flexion_rad": flexion,
+            "right_knee_valgus_rad": 0.0,
+            "right_knee_int_rotation_rad": 0.0,
+        }  # fmt: skip
+    )
+    case = {"case_id": "x", "injured_side": "right", "body_mass_kg": MASS}
+    row = kinematics_summary_row(case, kin, grf, {"ic_time_s": 0.1}, ic_peak_window_s=0.02)
+    assert row["time_of_max_from_ic_s"] == pytest.approx(0.03, abs=1.5 * DT)
+    assert row["contact_duration_s"] == pytest.approx(0.099, abs=1.5 * DT)
+    assert row["knee_flexion_max_deg"] == pytest.approx(np.rad2deg(0.5))
+    assert row["peak_near_ic"] is False

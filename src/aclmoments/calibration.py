@@ -9,13 +9,14 @@ draw of every design has a truth.
 Residual curves
     For every validation draw, per knee and ankle axis of the injured leg: the published
     moment of the inverse dynamics minus the truth's, in % of body weight times height (so
-    that one body's error transfers to another), on a common grid of time after the truth's
-    IC (:func:`residual_curves`).
+    that one body's error transfers to another), on a common grid of time after the IC the
+    estimator was given (:func:`residual_curves`), as the bands of a real case are timed.
 
 Calibrated band
-    For a case of input quality Q: the case's own moment plus each residual curve of the
+    For a case of input quality Q: the case's own moment minus each residual curve of the
     quality-Q draws (scaled by the case's body weight times height), and the percentiles of
-    that set at every time (:func:`calibrated_percentiles`). For a truth case, the draws of
+    that set at every time (:func:`calibrated_percentiles`): where the truth lies if the
+    estimator errs on the case as it erred on the draws. For a truth case, the draws of
     its own design are left out (leave-one-design-out), so its coverage is measured on
     designs the calibration has not seen; a real case uses every design.
 """
@@ -27,14 +28,14 @@ import pandas as pd
 
 from .comparison import leg_coordinates
 
-#: Grid of the residual curves: time after the truth's IC (s).
+#: Grid of the residual curves: time after the given IC (s).
 GRID_STEP_S = 0.005
 
 
 def residual_curves(
     moments: pd.DataFrame,
     truth: pd.DataFrame,
-    truth_ic_s: float,
+    ic_s: float,
     side: str,
     tag: str,
     window_s: tuple[float, float],
@@ -43,10 +44,10 @@ def residual_curves(
 
     ``moments``: the draw's newton_euler.parquet (``time_s`` and ``{coord}_{tag}_pct_BWh``);
     ``truth``: the truth's published moments on its own ``time_s`` with the same columns.
-    Both are interpolated on :data:`GRID_STEP_S` steps of ``window_s`` after ``truth_ic_s``
-    (only where both cover the time)."""
+    Both are interpolated on :data:`GRID_STEP_S` steps of ``window_s`` after ``ic_s``, the
+    IC the estimator was given (only where both cover the time)."""
     grid = np.arange(window_s[0], window_s[1] + 1e-9, GRID_STEP_S)
-    times = truth_ic_s + grid
+    times = ic_s + grid
     t_est = moments["time_s"].to_numpy(float)
     t_true = truth["time_s"].to_numpy(float)
     inside = (times >= max(t_est[0], t_true[0]) - 1e-9) & (
@@ -77,10 +78,12 @@ def calibrated_percentiles(
     bw_height_Nm: float,
     percentiles,
 ) -> np.ndarray | None:
-    """Percentiles (P, T) of the case's moment ``values_Nm`` (T,) plus every residual curve
-    of ``axis`` in ``residuals`` (columns draw_id, axis, time_from_ic_s, residual_pct_BWh),
-    each scaled by ``bw_height_Nm / 100`` and interpolated to ``time_from_ic_s``; outside the
-    residuals' time span the percentiles are NaN. None without residual curves of the axis."""
+    """Percentiles (P, T) of the case's moment ``values_Nm`` (T,) minus every residual curve
+    (estimate minus truth) of ``axis`` in ``residuals`` (columns draw_id, axis,
+    time_from_ic_s, residual_pct_BWh), each scaled by ``bw_height_Nm / 100`` and
+    interpolated to ``time_from_ic_s``: where the truth may lie, given the errors the
+    estimator made on the validation draws. Outside the residuals' time span the percentiles
+    are NaN. None without residual curves of the axis."""
     sub = residuals[residuals["axis"] == axis]
     if sub.empty:
         return None
@@ -95,7 +98,8 @@ def calibrated_percentiles(
         ok = np.isfinite(row)
         if ok.sum() >= 2:
             curves[i, inside] = np.interp(t[inside], grid[ok], row[ok], np.nan, np.nan)
-    shifted = np.asarray(values_Nm, float)[None, :] + curves * (bw_height_Nm / 100.0)
+    # The truth is the estimate minus its error: each curve is one plausible error.
+    shifted = np.asarray(values_Nm, float)[None, :] - curves * (bw_height_Nm / 100.0)
     out = np.full((len(percentiles), len(t)), np.nan)
     enough = np.sum(np.isfinite(shifted), axis=0) >= 2
     if enough.any():

@@ -96,6 +96,7 @@ class Case:
     height_m: float
     ic_time_s: float | None = None
     contact_end_s: float | None = None
+    frame_rate_hz: float | None = None
 
     @classmethod
     def from_fields(cls, fields: dict) -> Case:
@@ -110,6 +111,7 @@ class Case:
             height_m=float(fields["height_m"]),
             ic_time_s=opt("ic_time_s"),
             contact_end_s=opt("contact_end_s"),
+            frame_rate_hz=opt("frame_rate_hz"),
         )
 
 
@@ -255,6 +257,8 @@ def estimated_loads(
         settings,
         ic_time_s=case.ic_time_s,
         contact_end_s=case.contact_end_s,
+        # The IC lead of the pipeline: one pose frame of the case, not one analysis sample.
+        pose_frame_s=1.0 / case.frame_rate_hz if case.frame_rate_hz else None,
     )
     return grf
 

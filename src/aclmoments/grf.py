@@ -717,11 +717,9 @@ def share_forces(
             for s in SIDES
         }
         total = weight["left"] + weight["right"]
-        ok = both & (total > 0)
+        ok = both & (total > 0)  # the envelope is positive on every contact sample
         share["left"][ok] = weight["left"][ok] / total[ok]
         share["right"][ok] = weight["right"][ok] / total[ok]
-        tie = both & ~ok  # both feet at the first sample of their contacts
-        share["left"][tie] = share["right"][tie] = 0.5
         forces = {s: total_N * share[s][:, None] for s in SIDES}
         return forces, both
 
@@ -972,11 +970,13 @@ def compute_grf(
     ic_time_s: float | None = None,
     contact_end_s: float | None = None,
     raw_com: tuple[np.ndarray, np.ndarray] | None = None,
+    pose_frame_s: float | None = None,
 ) -> tuple[pd.DataFrame, dict]:
     """The grf.parquet table and a dict of diagnostics.
 
     ``raw_com``: (time (K,), COM (K, 3)) of the raw pose frames, which the consistent
-    estimator fits (default: the smoothed COM of ``com``).
+    estimator fits (default: the smoothed COM of ``com``). ``pose_frame_s``: the pose frame
+    interval (s) of the IC lead (default: that of ``raw_com``, else the sample interval).
 
     ``com``: com.parquet on the same ``time_s``; ``sole[side][point]`` (N, 3) world positions
     of the sole points heel, toe, forefoot_medial, forefoot_lateral.
@@ -1000,7 +1000,10 @@ def compute_grf(
         time_s, sole, injured_side, settings, ic_time_s, contact_end_s, newton[:, 2], bw
     )
     dt = float(np.median(np.diff(time_s)))
-    frame_s = float(np.median(np.diff(raw_com[0]))) if raw_com is not None else dt
+    if pose_frame_s is not None:
+        frame_s = float(pose_frame_s)
+    else:
+        frame_s = float(np.median(np.diff(raw_com[0]))) if raw_com is not None else dt
     if info.get("stance_indices") and settings.ic_lead_frames > 0:
         # IC is the first pose frame with the foot down: the contact itself began after the
         # frame before. The stance (and the fit's loaded interval) starts there, so the fit

@@ -95,6 +95,10 @@ def kinematics_summary_row(
     else:
         a, b = contact
         t = grf["time_s"].to_numpy()
+        # From IC: the stance may start a pose frame before it (grf.ic_lead_frames).
+        ic = diagnostics.get("ic_time_s")
+        if ic is not None:
+            a = min(max(a, int(np.searchsorted(t, float(ic) - 1e-9))), b - 1)
         row["contact_duration_s"] = float(t[b - 1] - t[a])
         for axis in ("flexion", "valgus", "int_rotation"):
             angle = np.rad2deg(kin[f"{side}_knee_{axis}_rad"].to_numpy()[a:b])

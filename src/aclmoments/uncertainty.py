@@ -870,7 +870,7 @@ def coverage_note(rows: list[dict], target: float) -> str:
         met = [r for r in cal if r["calibrated_coverage"] >= target]
         worst = min(cal, key=lambda r: r["calibrated_coverage"])
         lines.append(
-            f"**Calibrated bands** (the estimate plus the validation draws' error curves of "
+            f"**Calibrated bands** (the estimate minus the validation draws' error curves of "
             f"the other designs): {len(met)} of {len(cal)} case-axis pairs reach "
             f"{100 * target:.0f} % (median coverage "
             f"{100 * float(np.median([r['calibrated_coverage'] for r in cal])):.0f} %; lowest "
@@ -919,7 +919,7 @@ CAPTIONS = {
     "dynamics, published convention), per truth case and axis, over 0-150 ms after the "
     "truth's IC: the fraction of the truth's samples inside the band (target 0.8), the band's "
     "mean width, the RMS error and mean bias of the band's median against the truth; and the "
-    "coverage and mean width of the calibrated band (the case's estimate plus the error "
+    "coverage and mean width of the calibrated band (the case's estimate minus the error "
     "curves of the validation draws of its input quality and of the other designs: "
     "leave-one-design-out, aclmoments.calibration).",
 }

@@ -33,6 +33,7 @@ rule error_sources:
             "ic_time_s",
             "contact_end_s",
             "cop_method",
+            "frame_rate_hz",
         ),
         grf=all_grf_params(TRUTH_CASES),
         engine_tolerance=config["newton_euler"]["engine_tolerance"],

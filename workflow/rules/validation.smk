@@ -99,7 +99,7 @@ rule validation_table:
 rule estimator_residuals:
     """The estimator's error curves: every validation draw's published knee and ankle
     moments (inverse dynamics) minus the truth's, in % BW x height against time after the
-    truth's IC, for the calibrated uncertainty bands."""
+    given IC, for the calibrated uncertainty bands."""
     input:
         newton_euler=per_case(
             "results/{case}/newton_euler.parquet", VALIDATION_CASES.index
@@ -129,6 +129,7 @@ rule estimator_residuals:
                     "injured_side",
                     "body_mass_kg",
                     "height_m",
+                    "ic_time_s",
                 )
             }
             for c in VALIDATION_CASES.index

@@ -1,12 +1,11 @@
 """Snakemake script of rule estimator_residuals: every validation draw's published knee and
-ankle moments minus the truth's (% BW x height) against time after the truth's IC."""
+ankle moments minus the truth's (% BW x height) against time after the given IC."""
 
 import pandas as pd
 
 from aclmoments import calibration as cal
 from aclmoments import io, runlog
 from aclmoments import uncertainty as unc
-from aclmoments.accuracy import truth_ic_time_s
 from aclmoments.conventions import moment_tag
 
 sm = snakemake  # noqa: F821
@@ -26,10 +25,11 @@ for draw, ne_path, truth_path in zip(
         published = unc.published_truth(
             truth, side, conventions, draw["body_mass_kg"], draw["height_m"]
         )
-        truths[key] = (published, truth_ic_time_s(truth, side))
-    published, ic = truths[key]
+        truths[key] = published
+    published = truths[key]
     moments, _ = io.read_table(ne_path)
-    curve = cal.residual_curves(moments, published, ic, side, tag, window)
+    # Timed from the IC the estimator was given, as the bands of a real case are.
+    curve = cal.residual_curves(moments, published, float(draw["ic_time_s"]), side, tag, window)
     for k in ("case_id", "design", "quality", "draw"):
         curve[k] = draw[k]
     curves.append(curve)
@@ -37,12 +37,12 @@ table = pd.concat(curves, ignore_index=True).rename(columns={"case_id": "draw_id
 caption = (
     "Error curves of the estimator: every validation draw's published knee and ankle moment "
     f"({conventions['moment_convention']}, inverse dynamics) minus the truth's, in % of body "
-    "weight times height, on 5 ms steps of time after the truth's IC "
+    "weight times height, on 5 ms steps of time after the given IC "
     "(aclmoments.calibration). Copied to uncertainty.calibration_file, they give the "
     "calibrated bands."
 )
 io.write_table(table, sm.output.residuals, case_id=None, stage="estimator_residuals",
-               frame="time after the truth's IC", extra={"caption": caption},
+               frame="time after the given IC", extra={"caption": caption},
                code=sm.params.code)  # fmt: skip
 summary = (
     table.assign(window=pd.cut(table["time_from_ic_s"], [-1, 0, 0.1, 0.15, 10]))

@@ -58,7 +58,7 @@ extra = {
     "columns": "{coord}_{tag}_{unit}: the deterministic chain (inverse dynamics); "
     "{coord}_{tag}_pNN_{unit}: the NNth percentile of the draws; N m/kg per the draw's own "
     "body mass; {coord}_{tag}_cal_pNN_Nm: the NNth percentile of the deterministic chain "
-    "plus the validation draws' error curves (aclmoments.calibration)",
+    "minus the validation draws' error curves (aclmoments.calibration)",
     **calibration,
 }
 io.write_table(
