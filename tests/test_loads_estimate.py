@@ -222,6 +222,20 @@ def test_gcv_fit_of_noisy_lab_samples_recovers_the_peak():
     assert 0.0005 < info["consistent_fit_rms_m"] < 0.0015
 
 
+def _summary_grf(t, contact, fz, **extra):
+    """A grf.parquet-like table of the injured (right) foot for the kinematics summary."""
+    return pd.DataFrame(
+        {
+            "time_s": t,
+            "right_contact": contact,
+            "grf_vertical_N": fz,
+            "grf_ap_N": 0.0,
+            "grf_ml_N": 0.0,
+            **extra,
+        }  # fmt: skip
+    )
+
+
 def test_peak_context_reports_impulse_mean_and_near_ic_flag():
     from aclmoments.tables import kinematics_summary_row, peak_context
 
@@ -231,16 +245,7 @@ def test_peak_context_reports_impulse_mean_and_near_ic_flag():
     assert ctx["vertical_impulse_Ns"] == pytest.approx(2.0 * BW * 0.099, rel=1e-9)
     assert ctx["mean_vertical_grf_50ms_at_max_BW"] == pytest.approx(2.0)
     contact = fz > 0
-    grf = pd.DataFrame(
-        {
-            "time_s": t,
-            "right_contact": contact,
-            "grf_vertical_N": fz,
-            "grf_ap_N": 0.0,
-            "grf_ml_N": 0.0,
-            "friction_clipped": contact & (t < 0.105),
-        }
-    )
+    grf = _summary_grf(t, contact, fz, friction_clipped=contact & (t < 0.105))
     kin = pd.DataFrame(
         {f"right_knee_{a}_rad": np.zeros(len(t)) for a in ("flexion", "valgus", "int_rotation")}
     )
@@ -289,15 +294,7 @@ def test_table1_times_are_from_ic_when_the_stance_starts_a_frame_before_it():
     t = np.arange(0.0, 0.3, DT)
     contact = (t >= 0.08) & (t < 0.2)  # IC given at 0.1 s
     fz = np.where(contact, BW * (1.0 + np.exp(-(((t - 0.13) / 0.01) ** 2))), 0.0)
-    grf = pd.DataFrame(
-        {
-            "time_s": t,
-            "right_contact": contact,
-            "grf_vertical_N": fz,
-            "grf_ap_N": 0.0,
-            "grf_ml_N": 0.0,
-        }  # fmt: skip
-    )
+    grf = _summary_grf(t, contact, fz)
     flexion = np.where(t < 0.1, 1.0, 0.5)  # rad: only the pre-IC frame is at 1 rad
     kin = pd.DataFrame(
         {

@@ -570,24 +570,28 @@ def consistent_grf(
     force = np.zeros((n, 3))
     rms = [0.0, 0.0, 0.0]
     lean = support_point_m is not None and lean_weight > 0
+    if lean:
+        # The lean prior: the force points from the support point to the COM (no rate of
+        # angular momentum about the COM), F_h = F_z (G - p)_h / (G - p)_z, at each knot
+        # with the fitted vertical force (so the vertical axis is solved first).
+        lever_k = np.stack(
+            [
+                np.interp(knot_t, t, com_m[:, k] - np.asarray(support_point_m)[:, k])
+                for k in range(3)
+            ],
+            axis=1,
+        )
+        scale = np.sqrt(lean_weight * k_fit / n_f)
+        lean_rows = np.vstack([design, np.hstack([np.zeros((n_f, 2)), np.eye(n_f)]) * scale])
     for axis in (2, 0, 1):
         lower = np.full(2 + n_f, -np.inf)
         if axis == 2:
             lower[2:] = 0.0
         a_mat, rhs = design, targets[:, axis]
         if axis < 2 and lean:
-            # The lean prior: the force points from the support point to the COM (no rate
-            # of angular momentum about the COM), F_h = F_z (G - p)_h / (G - p)_z, at each
-            # knot with the fitted vertical force.
-            g_k = np.stack([np.interp(knot_t, t, com_m[:, k]) for k in range(3)], 1)
-            p_k = np.stack(
-                [np.interp(knot_t, t, np.asarray(support_point_m)[:, k]) for k in range(3)], 1
-            )
             fz_k = np.interp(knot_t, t, force[:, 2]) / bw
-            prior = fz_k * (g_k[:, axis] - p_k[:, axis]) / np.maximum(g_k[:, 2] - p_k[:, 2], 0.3)
-            rows = np.hstack([np.zeros((n_f, 2)), np.eye(n_f)]) * np.sqrt(lean_weight * k_fit / n_f)
-            a_mat = np.vstack([design, rows])
-            rhs = np.concatenate([rhs, prior * np.sqrt(lean_weight * k_fit / n_f)])
+            prior = fz_k * lever_k[:, axis] / np.maximum(lever_k[:, 2], 0.3)
+            a_mat, rhs = lean_rows, np.concatenate([rhs, prior * scale])
         x = _penalised_solve(a_mat, d2, rhs, weight * k_fit, lower)
         force[:, axis] = basis @ x[2:] * bw
         rms[axis] = float(np.sqrt(np.mean((design @ x - targets[:, axis]) ** 2)))
@@ -743,6 +747,18 @@ def share_forces(
     return forces, both
 
 
+def foot_midpoints(
+    sole: dict[str, dict[str, np.ndarray]], com_m: np.ndarray
+) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Per foot: the midpoint (N, 3) of heel and toe and its horizontal distance (N,) to the
+    COM, the lever arm of the double-support rules."""
+    out = {}
+    for s in SIDES:
+        mid = 0.5 * (np.asarray(sole[s]["heel"]) + np.asarray(sole[s]["toe"]))
+        out[s] = mid, np.linalg.norm(mid[:, :2] - np.asarray(com_m)[:, :2], axis=1)
+    return out
+
+
 def support_point(
     sole: dict[str, dict[str, np.ndarray]],
     contact: dict[str, np.ndarray],
@@ -754,9 +770,7 @@ def support_point(
     feet's midpoints weighted by the lever rule (each by the inverse of its horizontal
     distance to the COM); the COM's ground projection where no foot is down."""
     weights, points = [], []
-    for s in SIDES:
-        mid = 0.5 * (np.asarray(sole[s]["heel"]) + np.asarray(sole[s]["toe"]))
-        dist = np.linalg.norm(mid[:, :2] - com_m[:, :2], axis=1)
+    for s, (mid, dist) in foot_midpoints(sole, com_m).items():
         weights.append(np.asarray(contact[s], float) / np.maximum(dist, LEVER_MIN_DISTANCE_M))
         points.append(mid)
     total = weights[0] + weights[1]
@@ -1100,10 +1114,7 @@ def compute_grf(
         total = newton
     lever = None
     if settings.double_support == "lever":
-        lever = {
-            s: np.linalg.norm(0.5 * (sole[s]["heel"] + sole[s]["toe"])[:, :2] - pos[:, :2], axis=1)
-            for s in SIDES
-        }
+        lever = {s: dist for s, (_, dist) in foot_midpoints(sole, pos).items()}
     forces, double = share_forces(total, contact, lever, int(round(settings.share_ramp_s / dt)))
     friction = np.zeros(len(time_s), bool)
     for s in SIDES:

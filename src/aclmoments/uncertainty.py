@@ -76,6 +76,7 @@ import pinocchio as pin
 
 from . import bodymodel, engines
 from . import conventions as cv
+from .calibration import calibrated_column
 from .com import com_positions
 from .comparison import leg_coordinates, window_mask
 from .grf import SOLE_POINTS, GrfSettings, compute_grf
@@ -803,8 +804,6 @@ def coverage_rows(
 def _calibrated_coverage(band, col, tb, tt, y) -> dict:
     """Coverage and mean width of the calibrated 5-95 % band (:mod:`aclmoments.calibration`)
     where the band file has it; NaN where it does not."""
-    from .calibration import calibrated_column
-
     lo_col, hi_col = calibrated_column(col, 5), calibrated_column(col, 95)
     if lo_col not in band or not len(y):
         return {"calibrated_coverage": float("nan"), "calibrated_band_width_Nm": float("nan")}
