@@ -97,9 +97,15 @@ def test_stance_ends_on_force_not_on_speed():
     fz[120:135] = 0.0  # a 15 ms noise dip: shorter than min_gap_s, averaged away
     height = np.zeros(n)
     end, source = stance_end(100, fz, height, DT, BW, GrfSettings())
-    # The 100 ms centred average falls below 0.05 BW within half a window of the take-off:
-    # the stance is one interval ending within 50 ms of it.
-    assert 250 <= end <= 250 + 50
+    # The 50 ms centred average falls below 0.05 BW within half a window of the take-off:
+    # the stance is one interval ending within 25 ms of it.
+    assert 250 <= end <= 250 + 25
+    assert source.endswith("threshold")
+    # A record that ends 60 ms after take-off (an injury clip's short tail) still ends the
+    # stance at take-off, not at the end of the record.
+    short = np.where(np.arange(n) < n - 60, 2.0 * BW, 0.0)
+    end, source = stance_end(100, short, np.zeros(n), DT, BW, GrfSettings())
+    assert n - 60 <= end <= n - 60 + 25
     assert source.endswith("threshold")
     # A foot that clearly rises ends the stance even if the force estimate stays high.
     height = np.where(np.arange(n) >= 300, 0.2, 0.0)

@@ -117,7 +117,7 @@ class GrfSettings:
     min_vertical_force_bw: float = 0.1
     stance_end_force_bw: float = 0.05
     stance_rise_m: float = 0.15
-    stance_force_window_s: float = 0.1
+    stance_force_window_s: float = 0.05
     friction_mu: float = 1.0
     estimator: str = "newton_filtered"
     consistent_knot_s: float = 0.005

@@ -245,7 +245,7 @@ properties:
         type: number
         description: Width of the centred average of the Newton vertical force for the stance end (s).
         exclusiveMinimum: 0
-        default: 0.1
+        default: 0.05
       stance_rise_m:
         type: number
         description: The stance also ends where the foot's lowest sole point rises this far above the ground (m).
