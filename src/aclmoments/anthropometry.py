@@ -180,6 +180,14 @@ def _table() -> pd.DataFrame:
     return pd.read_csv(TABLE_PATH, comment="#")
 
 
+@lru_cache(maxsize=2)
+def _entries(sex: str) -> dict[tuple[str, str, str], dict]:
+    """The rows of one sex's table keyed by (segment, origin, other landmark)."""
+    table = _table()
+    rows = table[table["sex"] == sex].to_dict("records")
+    return {(r["de_leva_segment"], r["origin_landmark"], r["other_landmark"]): r for r in rows}
+
+
 def load_de_leva_table() -> pd.DataFrame:
     """de Leva's (1996) Table 4 as stored in ``data/de_leva_1996.csv``.
 
@@ -327,17 +335,14 @@ def segment_parameters(
         if not math.isfinite(heel_offset_m) or heel_offset_m < 0.0:
             raise ValueError(f"heel_offset_m must be finite and >= 0, got {heel_offset_m}")
 
-    table = _table()
-    table = table[table["sex"] == sex].set_index(
-        ["de_leva_segment", "origin_landmark", "other_landmark"]
-    )
+    entries = _entries(sex)
     stature_mm = DE_LEVA_STATURE_MM[sex]
 
     rows = []
     for segment in MODEL_SEGMENTS:
         base = _base(segment)
         name, origin, other, direction, anchor = DE_LEVA_ENDPOINTS[base]
-        entry = table.loc[(name, origin, other)]
+        entry = entries[(name, origin, other)]
         if segment in given:
             length_m = given[segment]
             length_source = labels.get(segment, "skeleton")
@@ -376,9 +381,10 @@ def segment_parameters(
             }
         )
 
-    frame = pd.DataFrame(rows)
-    fractions = frame["mass_fraction"].to_numpy()
-    frame["mass_kg"] = mass_kg * fractions / fractions.sum()
-    for axis in "xyz":
-        frame[f"i{axis}{axis}_kg_m2"] = frame["mass_kg"] * frame[f"radius_{axis}_m"] ** 2
-    return frame.loc[:, list(COLUMNS)].reset_index(drop=True)
+    fractions = np.array([r["mass_fraction"] for r in rows])
+    masses = mass_kg * fractions / fractions.sum()
+    for row, mass in zip(rows, masses, strict=True):
+        row["mass_kg"] = float(mass)
+        for axis in "xyz":
+            row[f"i{axis}{axis}_kg_m2"] = float(mass * row[f"radius_{axis}_m"] ** 2)
+    return pd.DataFrame([{c: r[c] for c in COLUMNS} for r in rows], columns=list(COLUMNS))

@@ -178,9 +178,11 @@ def anthropometry_table(
         segment_lengths_m={s: geometry.lengths_m[s] for s in cv.SEGMENTS},
         sources={s: geometry.length_source[s] for s in cv.SEGMENTS},
     )
-    rows = table.set_index("segment")
+    order = {seg: k for k, seg in enumerate(table["segment"])}
+    coms = table[["com_x_m", "com_y_m", "com_z_m"]].to_numpy(float)
+    placed = []
     for seg in cv.SEGMENTS:
-        com = rows.loc[seg, ["com_x_m", "com_y_m", "com_z_m"]].to_numpy(float)
+        com = coms[order[seg]]
         axis = geometry.segment_axes[seg]
         if seg.endswith("_foot"):
             # de Leva's foot COM lies on the heel-toe line at a fraction of HEEL-TTIP.
@@ -190,9 +192,10 @@ def anthropometry_table(
             com = heel + frac * axis
         else:
             com = np.linalg.norm(com) * axis / np.linalg.norm(axis)
-        rows.loc[seg, ["com_x_m", "com_y_m", "com_z_m"]] = com + 0.0
-    out = rows.reset_index()
-    return out.set_index("segment").loc[list(cv.SEGMENTS)].reset_index()
+        placed.append(com + 0.0)
+    out = table.iloc[[order[seg] for seg in cv.SEGMENTS]].reset_index(drop=True)
+    out[["com_x_m", "com_y_m", "com_z_m"]] = np.array(placed)
+    return out
 
 
 # --------------------------------------------------------------------------------------------
@@ -342,7 +345,7 @@ def build_mjcf(
     contact at all; with it, spheres of ``contact_radius_m`` touching the sole at the four foot
     points collide with a floor plane at z = 0.
     """
-    rows = anthropometry.set_index("segment")
+    rows = {r["segment"]: r for r in anthropometry.to_dict("records")}
     root = ET.Element("mujoco", model=model_name)
     ET.SubElement(root, "compiler", angle="radian", inertiafromgeom="false", autolimits="true")
     ET.SubElement(
@@ -394,14 +397,14 @@ def build_mjcf(
             for name, axis in cv.JOINT_HINGES[joint]:
                 ET.SubElement(body, "joint", name=name, type="hinge", axis=_fmt(axis))
             ET.SubElement(body, "site", name=f"{joint}_centre", pos="0 0 0")
-        row = rows.loc[seg]
-        com = row[["com_x_m", "com_y_m", "com_z_m"]].to_numpy(float)
+        row = rows[seg]
+        com = np.array([row["com_x_m"], row["com_y_m"], row["com_z_m"]], float)
         ET.SubElement(
             body,
             "inertial",
             pos=_fmt(com),
             mass=_fmt(row["mass_kg"]),
-            diaginertia=_fmt(row[["ixx_kg_m2", "iyy_kg_m2", "izz_kg_m2"]]),
+            diaginertia=_fmt([row["ixx_kg_m2"], row["iyy_kg_m2"], row["izz_kg_m2"]]),
         )
         ET.SubElement(body, "site", name=f"{seg}_com", pos=_fmt(com))
         if seg == "pelvis":
