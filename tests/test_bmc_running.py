@@ -17,11 +17,12 @@ from aclmoments import conventions as cv
 from aclmoments import inverse_dynamics as idyn
 from aclmoments.com import com_kinematics, state_arrays
 from aclmoments.forceplate import prepare_measured_loads, read_external_loads
-from aclmoments.grf import SOLE_POINTS, GrfSettings, compute_grf
+from aclmoments.grf import GrfSettings, compute_grf
 from aclmoments.kinematics import SmoothingSettings, compute_kinematics
 from aclmoments.loads import FootLoads
 from aclmoments.measured import grf_vs_measured_row, measured_grf_table, measured_stance
 from aclmoments.opensim_io import import_opensim, read_storage_file
+from aclmoments.sole import SOLE_POINTS
 
 REPO = Path(__file__).resolve().parents[1]
 BMC = REPO / "data/raw/bmc_running"

@@ -12,10 +12,11 @@ from aclmoments import conventions as cv
 from aclmoments import error_sources as es
 from aclmoments.com import com_kinematics, state_arrays
 from aclmoments.engines import load_model, pinocchio_body_joints
-from aclmoments.grf import GrfSettings, compute_grf, sole_trajectories
+from aclmoments.grf import GrfSettings, compute_grf
 from aclmoments.inverse_dynamics import joint_moments_table
 from aclmoments.io import read_table
 from aclmoments.loads import FootLoads, load_bandwidth, matched_load_table
+from aclmoments.sole import sole_trajectories
 from aclmoments.validation import draw_metrics
 
 REPO = Path(__file__).resolve().parents[1]

@@ -55,3 +55,13 @@ def test_data_files_named_by_a_module_are_part_of_its_fingerprint():
 def test_unknown_module_is_an_error():
     with pytest.raises(ModuleNotFoundError):
         fp.module_closure("aclmoments.no_such_module")
+
+
+@pytest.mark.parametrize(
+    "script", ["validation_truth.py", "kinematics.py", "simulate.py", "case_figures.py"]
+)
+def test_the_load_estimator_is_outside_the_code_of_the_truth_kinematics_and_figures(script):
+    # A change of the GRF estimator (aclmoments.grf) reruns the dynamics and what reads its
+    # outputs, never the truth generator (whose new pose files would rerun every kinematics
+    # job), the kinematics or the simulation by their code.
+    assert "aclmoments.grf" not in fp.module_closure(*fp.script_modules(SCRIPTS / script))

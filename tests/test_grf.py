@@ -13,8 +13,9 @@ from aclmoments import conventions as cv
 from aclmoments import engines as en
 from aclmoments.bodymodel import anthropometry_table, build_mjcf, geometry_from_height
 from aclmoments.com import com_kinematics, state_arrays
-from aclmoments.grf import GrfSettings, compute_grf, sole_trajectories
+from aclmoments.grf import GrfSettings, compute_grf
 from aclmoments.pose import coordinate_columns
+from aclmoments.sole import sole_trajectories
 
 G = 9.81
 MASS = 70.0

@@ -145,7 +145,7 @@ def test_contact_is_realistic(shipped):
     assert not t[f"{other}_contact"].any()
     # ... and its sole stays at least 5 mm above the floor (z = 0) over the whole record: no
     # load acts on it, so it must not touch or pierce the ground.
-    from aclmoments.grf import SOLE_POINTS, sole_trajectories
+    from aclmoments.sole import SOLE_POINTS, sole_trajectories
 
     sole, _, _ = sole_trajectories(shipped["mj"], shipped["cmap"], shipped["q"])
     assert min(sole[other][p][:, 2].min() for p in SOLE_POINTS) >= 0.005

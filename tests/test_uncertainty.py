@@ -14,12 +14,13 @@ from aclmoments import bodymodel, engines
 from aclmoments import uncertainty as unc
 from aclmoments.com import com_kinematics, com_positions, state_arrays
 from aclmoments.conventions import publish_moments
-from aclmoments.grf import GrfSettings, compute_grf, sole_trajectories
+from aclmoments.grf import GrfSettings, compute_grf
 from aclmoments.inputs import read_case_pose
 from aclmoments.inverse_dynamics import joint_moments_table
 from aclmoments.kinematics import case_kinematics
 from aclmoments.loads import FootLoads, load_bandwidth, matched_load_table
 from aclmoments.pose import coordinate_columns
+from aclmoments.sole import sole_trajectories
 
 REPO = Path(__file__).resolve().parents[1]
 CONFIG = yaml.safe_load((REPO / "config" / "config.yaml").read_text())

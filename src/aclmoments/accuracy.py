@@ -10,6 +10,7 @@ import numpy as np
 import pandas as pd
 
 from .comparison import leg_coordinates, peak, rms_and_correlation
+from .conventions import G_M_S2
 from .grf import clean_mask, intervals
 
 MOMENT_WINDOW_S = (0.0, 0.15)
@@ -105,7 +106,7 @@ def moment_accuracy(
             "correlation": r,
         }
         if height_m:
-            scale = 100.0 / (body_mass_kg * 9.81 * float(height_m))
+            scale = 100.0 / (body_mass_kg * G_M_S2 * float(height_m))
             row[f"rms_error_{unit.removesuffix('Nm')}pct_BWh"] = rms * scale
             row[f"peak_error_{unit.removesuffix('Nm')}pct_BWh"] = (pe - pt) * scale
         rows.append(row)

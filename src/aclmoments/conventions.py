@@ -56,6 +56,9 @@ from __future__ import annotations
 import numpy as np
 
 SIDES = ("left", "right")
+#: Standard gravity (m/s^2): body weight is M G_M_S2, the ground truth's and the
+#: models' gravity is (0, 0, -G_M_S2).
+G_M_S2 = 9.81
 
 #: Model segments in topological order (every parent before its children).
 SEGMENTS = (
@@ -405,7 +408,7 @@ def publish_moments(
     if frame not in MOMENT_FRAMES:
         raise ValueError(f"unknown moment frame {frame!r}; use one of {sorted(MOMENT_FRAMES)}")
     sign = -1.0 if tag == "ext" else 1.0
-    bwh = body_mass_kg * 9.81 * height_m
+    bwh = body_mass_kg * G_M_S2 * height_m
     out = {}
     for joint in joints:
         coords = [c for c, _ in JOINT_HINGES[joint]]

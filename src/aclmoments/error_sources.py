@@ -53,11 +53,12 @@ import pandas as pd
 
 from .com import com_kinematics, state_arrays
 from .engines import pinocchio_body_joints
-from .grf import GrfSettings, compute_grf, sole_trajectories
+from .grf import GrfSettings, compute_grf
 from .groundtruth.plate import truth_foot_loads
 from .inverse_dynamics import joint_moments_table
 from .loads import SIDES, FootLoads, grf_columns, load_bandwidth, matched_load_table
 from .pose import coordinate_columns
+from .sole import sole_trajectories
 from .validation import G_M_S2, analysis_cutoff_hz, draw_metrics, pooled_moment_rms
 
 #: Variant -> what it swaps (caption text).

@@ -170,7 +170,7 @@ def plot_stick_figures(
 
 
 def _shade_contacts(ax, time, grf: pd.DataFrame, injured_side: str) -> None:
-    from .grf import intervals
+    from .loads import intervals
 
     other = "left" if injured_side == "right" else "right"
     for side, colour, label in (
@@ -192,7 +192,7 @@ def plot_grf(
     grf: pd.DataFrame, *, case_id: str, injured_side: str, body_mass_kg: float
 ) -> plt.Figure:
     """Vertical, AP and ML GRF of the injured foot against time after IC, in N and BW."""
-    from .grf import G_M_S2
+    from .conventions import G_M_S2
 
     bw = body_mass_kg * G_M_S2
     has_ic = "time_from_ic_s" in grf
@@ -650,8 +650,8 @@ def plot_grf_vs_measured(
     """Estimated against measured GRF of one foot (world x, y, z, in body weights), and the
     knee and ankle moments computed with each load (external moments, % BW x height), with
     OpenSim's inverse-dynamics result where given; the measured stance is shaded."""
+    from .conventions import G_M_S2
     from .forceplate import KNEE_ANKLE_AXES
-    from .grf import G_M_S2
 
     bw = body_mass_kg * G_M_S2
     scale = bw * height_m / 100.0

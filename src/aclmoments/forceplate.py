@@ -471,7 +471,7 @@ def score_grf(
     """
     if not np.allclose(estimated["time_s"], measured["time_s"], rtol=0, atol=1e-9):
         raise ValueError("estimated and measured loads must share time_s")
-    bw = body_mass_kg * 9.81
+    bw = body_mass_kg * cv.G_M_S2
     stance = measured[f"{side}_contact"].to_numpy(bool)
     fe = estimated[[f"{side}_grf_{a}_N" for a in "xyz"]].to_numpy(float)
     fm = measured[[f"{side}_grf_{a}_N" for a in "xyz"]].to_numpy(float)
@@ -520,7 +520,7 @@ def score_moments(
     if not np.allclose(estimated_load["time_s"], measured_load["time_s"], rtol=0, atol=1e-9):
         raise ValueError("the two moment tables must share time_s")
     keep = np.ones(len(measured_load), bool) if mask is None else np.asarray(mask, bool)
-    scale = body_mass_kg * 9.81 * height_m / 100.0
+    scale = body_mass_kg * cv.G_M_S2 * height_m / 100.0
     out = {"side": side}
     for joint, axes in KNEE_ANKLE_AXES:
         for axis in axes:
@@ -553,7 +553,7 @@ def compare_reference_moments(
     keep = (t >= rt[0]) & (t <= rt[-1])
     if mask_time_s is not None:
         keep &= (t >= mask_time_s[0]) & (t <= mask_time_s[1])
-    scale = body_mass_kg * 9.81 * height_m / 100.0
+    scale = body_mass_kg * cv.G_M_S2 * height_m / 100.0
     out = {}
     for coord, spec in correspondence.items():
         name = f"{spec['coordinate']}_moment"

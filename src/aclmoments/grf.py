@@ -76,11 +76,11 @@ from dataclasses import dataclass, fields
 import numpy as np
 import pandas as pd
 
-from .loads import SIDES, FootLoads
+from .conventions import G_M_S2
+from .loads import SIDES, FootLoads, intervals
+from .sole import SOLE_POINTS
 
-G_M_S2 = 9.81
 GRAVITY = np.array([0.0, 0.0, -G_M_S2])
-SOLE_POINTS = ("heel", "forefoot_medial", "toe", "forefoot_lateral")  # polygon order
 #: Ground height when not configured: this percentile of the lowest sole point of both feet
 #: over the trial (robust to the few samples that filter edges or noise push lower).
 GROUND_PERCENTILE = 5.0
@@ -141,31 +141,9 @@ class GrfSettings:
         return cls(cop_method=method, **{k: v for k, v in config_grf.items() if k in keys})
 
 
-def sole_trajectories(mj, cmap, q: np.ndarray) -> tuple[dict, dict, float]:
-    """Sole points (side -> point -> (N, 3)) and foot frames (side -> (position (N, 3),
-    rotation (N, 3, 3))) of the model ``mj`` (MuJoCo) over the named coordinates ``q``
-    (N, n), world frame, and the model's total mass (kg)."""
-    from .engines import site_and_body_trajectories
-
-    names = tuple(f"{s}_{p}" for s in SIDES for p in SOLE_POINTS)
-    sites, bodies = site_and_body_trajectories(
-        mj, cmap, q, sites=names, bodies=tuple(f"{s}_foot" for s in SIDES)
-    )
-    sole = {s: {p: sites[f"{s}_{p}"] for p in SOLE_POINTS} for s in SIDES}
-    feet = {s: bodies[f"{s}_foot"] for s in SIDES}
-    return sole, feet, float(sum(mj.body_mass))
-
-
 # --------------------------------------------------------------------------------------------
 # Contact phases
 # --------------------------------------------------------------------------------------------
-
-
-def intervals(mask: np.ndarray) -> list[tuple[int, int]]:
-    """Runs of True as (start, stop) index pairs, stop exclusive."""
-    padded = np.concatenate([[False], np.asarray(mask, bool), [False]])
-    edges = np.flatnonzero(np.diff(padded.astype(int)))
-    return list(zip(edges[::2].tolist(), edges[1::2].tolist(), strict=True))
 
 
 def clean_mask(mask: np.ndarray, dt_s: float, min_on_s: float, min_off_s: float) -> np.ndarray:

@@ -18,6 +18,13 @@ import pandas as pd
 SIDES = ("left", "right")
 
 
+def intervals(mask: np.ndarray) -> list[tuple[int, int]]:
+    """Runs of True as (start, stop) index pairs, stop exclusive."""
+    padded = np.concatenate([[False], np.asarray(mask, bool), [False]])
+    edges = np.flatnonzero(np.diff(padded.astype(int)))
+    return list(zip(edges[::2].tolist(), edges[1::2].tolist(), strict=True))
+
+
 def grf_columns(side: str) -> list[str]:
     """The columns of grf.parquet that make one foot's load."""
     return (

@@ -17,9 +17,9 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from .conventions import G_M_S2
 from .forceplate import compare_reference_moments, score_grf, score_moments
-from .grf import G_M_S2, intervals
-from .loads import SIDES, grf_columns
+from .loads import SIDES, grf_columns, intervals
 
 #: Columns of grf.parquet that :func:`measured_grf_table` recomputes from the measured loads.
 _BW_COLUMNS = ("grf_vertical", "grf_ap", "grf_ml", "grf_x", "grf_y", "grf_z")

@@ -64,9 +64,8 @@ import numpy as np
 import pandas as pd
 
 from .bvh import POSITION_CHANNELS, ROTATION_CHANNELS, BvhMotion, forward_kinematics
+from .conventions import G_M_S2
 from .errors import InputError
-
-G_M_S2 = 9.81
 
 STATUSES = ("pass", "warn", "fail", "not available")
 COLUMNS = (

@@ -12,7 +12,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .grf import G_M_S2, intervals
+from .conventions import G_M_S2
+from .loads import intervals
 
 PAPER_TABLE = Path(__file__).with_name("data") / "paper_table1.csv"
 

@@ -79,7 +79,7 @@ from . import conventions as cv
 from .calibration import calibrated_column
 from .com import com_positions
 from .comparison import leg_coordinates, window_mask
-from .grf import SOLE_POINTS, GrfSettings, compute_grf
+from .grf import GrfSettings, compute_grf
 from .groundtruth.body import LENGTH_SEGMENTS, perturbed_geometry
 from .groundtruth.degrade import gauss_markov
 from .inverse_dynamics import pinocchio_inverse_dynamics
@@ -87,6 +87,7 @@ from .kinematics import SmoothingSettings, analysis_grid, compute_kinematics
 from .loads import FootLoads, load_bandwidth, matched_load_table
 from .pose import coordinate_columns
 from .smoothing import butterworth_zero_lag, smooth_and_differentiate
+from .sole import SOLE_POINTS
 from .tables import TRUTH_SUMMARY_KEYS, kinematics_summary_row
 
 #: The error sources, in the order of their one-source batches.
@@ -536,7 +537,7 @@ def _run_one(
             contact_end_s=inputs.contact_end_s,
             raw_com=raw_com,
         )
-        applied = matched_load_table(grf, load_bandwidth(info), body.mass_kg * 9.81)
+        applied = matched_load_table(grf, load_bandwidth(info), body.mass_kg * cv.G_M_S2)
     loads = FootLoads.from_table(applied)
     if any(p.cop_shift_m):
         shift = p.cop_shift_m[0] * np.asarray(ginfo["heading_anterior"], float)

@@ -32,10 +32,10 @@ import numpy as np
 import pandas as pd
 
 from .comparison import leg_coordinates, peak, rms_and_correlation
-from .grf import intervals
+from .conventions import G_M_S2
+from .loads import intervals
 from .smoothing import butterworth_zero_lag
 
-G_M_S2 = 9.81
 MOMENT_WINDOW_S = (0.0, 0.15)
 COP_MIN_FZ_BW = 0.1
 

@@ -7,7 +7,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # offscreen rendering; before MuJoCo 
 from aclmoments import engines, figures, io, render, runlog  # noqa: E402
 from aclmoments.com import state_arrays  # noqa: E402
 from aclmoments.conventions import moment_tag  # noqa: E402
-from aclmoments.grf import sole_trajectories  # noqa: E402
+from aclmoments.sole import sole_trajectories  # noqa: E402
 
 sm = snakemake  # noqa: F821
 log = runlog.configure(sm.log[0])

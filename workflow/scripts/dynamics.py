@@ -6,7 +6,7 @@ from aclmoments import bodymodel, engines, io, runlog
 from aclmoments.com import com_kinematics, com_positions, state_arrays
 from aclmoments.conventions import moment_metadata, publish_moments
 from aclmoments.forceplate import prepare_measured_loads
-from aclmoments.grf import GrfSettings, compute_grf, sole_trajectories
+from aclmoments.grf import GrfSettings, compute_grf
 from aclmoments.inputs import read_case_force
 from aclmoments.inverse_dynamics import (
     cop_band_columns,
@@ -18,6 +18,7 @@ from aclmoments.loads import FootLoads, load_bandwidth, matched_load_table
 from aclmoments.measured import measured_grf_table, measured_stance
 from aclmoments.opensim_io import body_mass_kg
 from aclmoments.pose import coordinate_columns
+from aclmoments.sole import sole_trajectories
 
 sm = snakemake  # noqa: F821
 log = runlog.configure(sm.log[0])
