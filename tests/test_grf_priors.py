@@ -149,6 +149,30 @@ def test_the_stance_starts_one_pose_frame_before_a_given_ic():
     assert_allclose(table["time_from_ic_s"], t - ic)
 
 
+def test_a_take_off_in_a_short_record_tail_ends_the_stance_where_the_com_turns_ballistic():
+    # The record ends 60 ms after take-off and the filtered COM acceleration is biased toward
+    # zero there (the odd reflection of a zero-lag filter near the record's end), so the
+    # averaged Newton force stays near body weight and the foot does not rise far: force and
+    # height leave the stance open. The raw COM samples are ballistic after take-off, and the
+    # stance ends where the fit says so.
+    t = np.arange(0.0, 0.41, DT)
+    pos, fz, on = impact_landing(t, t0=0.1, t1=0.35)
+    acc = np.gradient(np.gradient(pos, DT, axis=0), DT, axis=0)
+    acc[t > 0.35] = 0.0  # the filter's edge bias: Newton force = body weight
+    n = len(t)
+    sole = _feet(n, (0.0, 0.3), (0.0, -0.12), z_left=0.5, z_right=0.0)
+    com = _com_table(t, pos, acc=acc)
+    frames = slice(None, None, 5)  # 200 Hz
+    rng = np.random.default_rng(7)
+    raw = (t[frames], pos[frames] + rng.normal(0.0, 0.001, pos[frames].shape))
+    settings = GrfSettings(estimator="consistent", consistent_smoothing=1e-3)
+    table, info = compute_grf(t, com, sole, MASS, "right", settings, ic_time_s=0.1, raw_com=raw)
+    end = t[np.flatnonzero(table["right_contact"].to_numpy())[-1]]
+    assert "take-off that best explains the COM path" in info["contact_end_source"]
+    assert end == pytest.approx(0.35, abs=0.015)
+    assert "did not end it" in info["stance_rule"]
+
+
 # --------------------------------------------------------------------------------------------
 # The consistent fit: impact window and lean prior
 # --------------------------------------------------------------------------------------------

@@ -7,7 +7,8 @@ Total force
     the first ``consistent_impact_s`` of each contact (the impact transient), and the
     horizontal force drawn toward the lean prior (a force from the support point through the
     COM) with ``lean_weight``; the injured foot's stance ends by force and height, refined on
-    the fitted force, or (``takeoff: fit``) where the COM path turns ballistic
+    the fitted force, or (``takeoff: fit``, and wherever force and height leave the stance
+    open to the end of the record) where the COM path turns ballistic
     (:func:`consistent_takeoff`).
     ``estimator: newton_filtered`` (the paper's):
     ``F = M (a_G - g)`` with the whole-body COM acceleration ``a_G`` and ``g = (0, 0, -9.81)``
@@ -1026,7 +1027,16 @@ def compute_grf(
                 impact=(settings.consistent_impact_s, settings.consistent_impact_relief),
             )
 
-        if contact_end_s is None and info.get("stance_rule") and settings.takeoff == "fit":
+        # With takeoff "force", a stance that the force and height rule runs to the end of
+        # the record (the filtered force is biased toward body weight at the record's end,
+        # so the rule cannot see a take-off in a short tail) ends where the fit does.
+        open_end = info.get("stance_indices") and info["stance_indices"][1] >= len(time_s)
+        searched = (
+            contact_end_s is None
+            and bool(info.get("stance_rule"))
+            and (settings.takeoff == "fit" or bool(open_end))
+        )
+        if searched:
             # The stance end where the laws of motion put it: the COM is ballistic after
             # take-off (the force and height rule above only bounds the search from below).
             i0, i1 = info["stance_indices"]
@@ -1064,6 +1074,7 @@ def compute_grf(
             info["stance_rule"] = (
                 "one interval from IC; ends at the take-off after which the COM path is "
                 "ballistic (consistent fit)"
+                + ("" if settings.takeoff == "fit" else ", where force and height did not end it")
             )
             info.update(takeoff)
             info["contact_intervals_s"][injured_side] = [
@@ -1071,7 +1082,8 @@ def compute_grf(
                 for a, b in intervals(contact[injured_side])
             ]
         total, fit = fit_loads()
-        if contact_end_s is None and info.get("stance_rule") and settings.takeoff == "force":
+        refine = contact_end_s is None and info.get("stance_rule") and not searched
+        if refine and settings.takeoff == "force":
             # The stance end found on the averaged Newton force, refined on the fitted force:
             # with the COM ballistic after it, the fit's own vertical force shows take-off.
             i0, i1 = info["stance_indices"]
