@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from aclmoments.validation import grf_metrics
+from aclmoments.validation import grf_metrics, summarise_draws, summary_markdown
 
 MASS = 70.0
 BW = MASS * 9.81
@@ -41,6 +41,8 @@ def test_stance_timing_peak_and_cop_errors_have_their_signs():
     m = grf_metrics(late.fillna(0.0), truth, "right", MASS)
     assert m["stance_start_error_ms"] == pytest.approx(10.0, abs=1e-6)
     assert m["stance_end_error_ms"] == pytest.approx(30.0, abs=1e-6)
+    # 10 ms late is within the 20 ms tolerance, 30 ms is not.
+    assert (m["stance_start_within_20ms"], m["stance_end_within_20ms"]) == (1.0, 0.0)
     assert m["peak_vertical_grf_error_percent"] == pytest.approx(10.0, rel=1e-3)
     assert m["cop_rms_error_mm"] == pytest.approx(20.0, abs=1e-6)
 
@@ -52,3 +54,21 @@ def test_no_estimated_contact_gives_no_stance_timing():
     none["right_grf_z_N"] = 0.0
     m = grf_metrics(none.fillna(0.0), truth, "right", MASS)
     assert np.isnan(m["stance_start_error_ms"]) and np.isnan(m["stance_end_error_ms"])
+    # A stance the estimate misses counts as outside the tolerance, not as a missing draw.
+    assert (m["stance_start_within_20ms"], m["stance_end_within_20ms"]) == (0.0, 0.0)
+
+
+def test_the_summary_shows_the_fraction_of_draws_within_the_stance_tolerance():
+    draws = pd.DataFrame(
+        {
+            "design": ["L1"] * 4,
+            "quality": ["video"] * 4,
+            "source": ["id"] * 4,
+            "draw": [0, 1, 2, 3],
+            "stance_end_error_ms": [5.0, -15.0, 30.0, -60.0],
+            "stance_end_within_20ms": [1.0, 1.0, 0.0, 0.0],
+        }
+    )
+    summary = summarise_draws(draws, keys=("design", "quality", "source"))
+    text = summary_markdown(summary, metrics=("stance_end_error_ms", "stance_end_within_20ms"))
+    assert text.splitlines()[-1].endswith("| 50 % |")

@@ -15,6 +15,9 @@ contact for the moments):
   and the estimate has a COP;
 * ``stance_start_error_ms``, ``stance_end_error_ms``: (estimated - true) start and end of the
   injured foot's stance (the estimate's contact interval that overlaps the truth's most);
+  ``stance_start_within_20ms``, ``stance_end_within_20ms``: 1 where that error is at most
+  :data:`STANCE_TOLERANCE_MS`, else 0 (also 0 where no estimated contact overlaps the truth's),
+  so that their mean over draws is the fraction of draws within it;
 * per knee and ankle axis: ``{axis}_rms_error_{Nm,Nm_kg,pct_BW_h}`` and
   ``{axis}_peak_error_{Nm,Nm_kg,pct_BW_h}`` (signed, at the largest-magnitude sample of each
   curve) and ``{axis}_peak_timing_error_ms``; ``% BW x height`` is the moment divided by body
@@ -37,6 +40,8 @@ from .loads import intervals
 from .smoothing import butterworth_zero_lag
 
 MOMENT_WINDOW_S = (0.0, 0.15)
+#: The stance timing tolerance of the estimator's target (ms): start and end within it.
+STANCE_TOLERANCE_MS = 20.0
 COP_MIN_FZ_BW = 0.1
 
 
@@ -81,9 +86,14 @@ def grf_metrics(grf: pd.DataFrame, truth: pd.DataFrame, side: str, mass_kg: floa
         if best is not None and best[0] > 0 and t_contact.size
         else (np.nan, np.nan)
     )
+    within = [
+        float(abs(e) <= STANCE_TOLERANCE_MS) if np.isfinite(e) else 0.0 for e in stance_errors
+    ]
     return {
         "stance_start_error_ms": stance_errors[0],
         "stance_end_error_ms": stance_errors[1],
+        "stance_start_within_20ms": within[0],
+        "stance_end_within_20ms": within[1],
         "truth_peak_vertical_grf_N": peak_truth,
         "peak_vertical_grf_N": peak_est,
         "peak_vertical_grf_error_percent": 100.0 * (peak_est - peak_truth) / peak_truth,
@@ -224,6 +234,7 @@ def score_draws(draws: list[dict], tables: dict[str, list], cutoffs: list) -> pd
 #: Metrics shown in the Markdown summary (the full set is in the Parquet and CSV files).
 SUMMARY_METRICS = (
     "stance_end_error_ms",
+    "stance_end_within_20ms",
     "peak_vertical_grf_error_percent",
     "vertical_grf_rms_error_BW",
     "cop_rms_error_mm",
@@ -250,12 +261,16 @@ def summary_markdown(summary: pd.DataFrame, metrics=SUMMARY_METRICS) -> str:
                 cells.append("")
                 continue
             m, s = values.loc[metric, "mean"], values.loc[metric, "sd"]
+            if metric.endswith("_within_20ms"):
+                cells.append(f"{100.0 * m:.0f} %")
+                continue
             scale = 100.0 if metric.startswith("vertical_grf_rms_error_BW") else 1.0
             cells.append(f"{m * scale:.3g} ± {s * scale:.2g}" if np.isfinite(s) else
                          f"{m * scale:.3g}")  # fmt: skip
         lines.append("| " + " | ".join(cells) + " |")
     caption = (
-        "Accuracy over draws (mean ± SD): stance end error (ms, estimated - true), peak vertical "
+        "Accuracy over draws (mean ± SD): stance end error (ms, estimated - true) and the "
+        "draws whose stance end is within 20 ms of the truth's (%), peak vertical "
         "GRF error (%), vertical GRF RMS error "
         "(% BW), COP RMS error (mm, where the truth's Fz > 0.1 BW), knee and ankle moment RMS "
         "error over 0-150 ms after IC pooled over the three axes (% BW x height), against the "
