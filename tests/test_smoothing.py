@@ -15,9 +15,11 @@ from aclmoments.smoothing import (
     SmoothedSignal,
     WinterResult,
     butterworth_design_cutoff_hz,
+    butterworth_sos,
     butterworth_zero_lag,
     gcv_smoothing_spline,
     smooth_and_differentiate,
+    sosfiltfilt_odd,
     weighted_moving_average,
     window_samples_from_seconds,
     winter_residual_analysis,
@@ -260,6 +262,29 @@ def test_butterworth_passes_constant() -> None:
     x = np.full(50, -3.25)
     # 1e-12: unit gain at 0 Hz; only rounding in the recursive filter remains.
     np.testing.assert_allclose(butterworth_zero_lag(x, 100.0, 5.0), x, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("order", [1, 2, 3, 4, 5])
+@pytest.mark.parametrize("fs, fc", [(1000.0, 10.0), (50.0, 6.0), (200.0, 12.0)])
+def test_numpy_butterworth_is_scipys_filter(order: int, fs: float, fc: float) -> None:
+    """The NumPy design and zero-phase filtering are SciPy's ``butter`` and ``sosfiltfilt``
+    (odd padding): the same frequency response (1e-12) and the same output (1e-11 of the
+    signal's range) on random walks of several lengths, widths and pad lengths."""
+    ours = butterworth_sos(order, fc, fs)
+    scipys = signal.butter(order, fc, output="sos", fs=fs)
+    _, h_ours = signal.sosfreqz(ours, worN=128, fs=fs)
+    _, h_scipy = signal.sosfreqz(scipys, worN=128, fs=fs)
+    np.testing.assert_allclose(h_ours, h_scipy, atol=1e-12)
+    assert abs(signal.sosfreqz(ours, worN=[0.0], fs=fs)[1][0]) == pytest.approx(1.0, abs=1e-12)
+    rng = np.random.default_rng(order)
+    for n, m, pad in ((400, 30, 167), (25, 3, 9), (100, 1, 99)):
+        x = np.cumsum(rng.normal(size=(n, m)), axis=0)
+        expected = signal.sosfiltfilt(scipys, x, axis=0, padtype="odd", padlen=pad)
+        got = sosfiltfilt_odd(ours, x, pad)
+        assert np.max(np.abs(got - expected)) < 1e-11 * np.ptp(x)
+        got_1d = sosfiltfilt_odd(ours, x[:, 0], pad)
+        assert got_1d.shape == (n,)
+        assert np.max(np.abs(got_1d - expected[:, 0])) < 1e-11 * np.ptp(x)
 
 
 def test_butterworth_rejects_bad_inputs() -> None:

@@ -307,7 +307,8 @@ def butterworth_design_cutoff_hz(
     Returns
     -------
     float
-        Design cutoff in Hz, to be given to :func:`scipy.signal.butter` with ``fs=fs``.
+        Design cutoff in Hz, to be given to :func:`butterworth_sos` (or
+        :func:`scipy.signal.butter` with ``fs=fs``).
 
     Raises
     ------
@@ -357,8 +358,10 @@ def butterworth_zero_lag(
 
     A Butterworth filter of order ``order`` is designed at the corrected cutoff of
     :func:`butterworth_design_cutoff_hz` (``passes=2``) and applied forward and backward with
-    :func:`scipy.signal.sosfiltfilt`, so that the combined response has zero phase and is
-    exactly -3 dB (amplitude ``1/sqrt(2)``) at ``cutoff_hz``.
+    :func:`sosfiltfilt_odd` (NumPy; the same as ``scipy.signal.sosfiltfilt`` with odd padding,
+    which would cost every job the import of SciPy's signal package, about a second), so
+    that the combined response has zero phase and is exactly -3 dB (amplitude ``1/sqrt(2)``)
+    at ``cutoff_hz``.
 
     ``order`` is the order of the single-pass filter; the zero-lag result has twice that order
     (its magnitude response is the square of the single-pass one).
@@ -405,10 +408,94 @@ def butterworth_zero_lag(
             f"least {_butterworth_min_samples(order)} samples"
         )
     padlen = min(n - 1, max(min_pad, math.ceil(float(sample_rate_hz) / float(cutoff_hz))))
-    from scipy import signal
+    sos = butterworth_sos(order, design_hz, float(sample_rate_hz))
+    return sosfiltfilt_odd(sos, arr, padlen)
 
-    sos = signal.butter(order, design_hz, btype="low", output="sos", fs=float(sample_rate_hz))
-    return signal.sosfiltfilt(sos, arr, axis=0, padtype="odd", padlen=padlen)
+
+def butterworth_sos(order: int, cutoff_hz: float, sample_rate_hz: float) -> NDArray[np.float64]:
+    """Second-order sections (S, 6) of the digital low-pass Butterworth filter of ``order``
+    with its -3 dB point at ``cutoff_hz``: the analog prototype's poles at the pre-warped
+    cutoff, mapped by the bilinear transform, every zero at z = -1, the gain (unit at 0 Hz)
+    in the first section; ``[b0, b1, b2, 1, a1, a2]`` per section, as
+    ``scipy.signal.butter(order, cutoff_hz, output="sos", fs=sample_rate_hz)`` designs it (the
+    same filter; tests/test_smoothing.py)."""
+    fs2 = 2.0 * sample_rate_hz
+    warped = fs2 * math.tan(math.pi * cutoff_hz / sample_rate_hz)
+    k = np.arange(order)
+    analog = warped * np.exp(1j * np.pi * (2 * k + order + 1) / (2 * order))
+    poles = (fs2 + analog) / (fs2 - analog)
+    gain = float(np.real(warped**order / np.prod(fs2 - analog)))
+    sections = []
+    for p in poles[np.imag(poles) > 1e-12 * np.abs(poles)]:  # one of each conjugate pair
+        sections.append([1.0, 2.0, 1.0, 1.0, -2.0 * p.real, abs(p) ** 2])
+    for p in poles[np.abs(np.imag(poles)) <= 1e-12 * np.abs(poles)]:  # the real pole
+        sections.append([1.0, 1.0, 0.0, 1.0, -p.real, 0.0])
+    sos = np.array(sections, float)
+    sos[0, :3] *= gain
+    return sos
+
+
+def _section_responses(section: tuple, n: int) -> NDArray[np.float64]:
+    """The impulse response and the two zero-input responses (unit initial state of each
+    delay) of one second-order section over ``n`` samples: (3, n)."""
+    b0, b1, b2, _, a1, a2 = section
+    out = np.empty((3, n))
+    for row, (x0, z1, z2) in enumerate(((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))):
+        x = x0
+        values = out[row]
+        for i in range(n):  # direct form II transposed
+            y = b0 * x + z1
+            z1, z2 = b1 * x - a1 * y + z2, b2 * x - a2 * y
+            values[i] = y
+            x = 0.0
+    return out
+
+
+_RESPONSES: dict = {}
+
+
+def _responses(section: NDArray[np.float64], n: int) -> NDArray[np.float64]:
+    key = (section.tobytes(), n)
+    if key not in _RESPONSES:
+        if len(_RESPONSES) > 256:
+            _RESPONSES.clear()
+        _RESPONSES[key] = _section_responses(tuple(float(v) for v in section), n)
+    return _RESPONSES[key]
+
+
+def _sosfilt(sos: NDArray[np.float64], x: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The cascade of ``sos`` run along axis 0 of ``x`` (N, M), each section started in its
+    steady state for a constant input equal to ``x[0]`` (``scipy.signal.sosfilt_zi``): the
+    impulse response convolved with the input (FFT) plus the response to the initial state."""
+    n = x.shape[0]
+    size = 1 << (2 * n - 1).bit_length()
+    for section in sos:
+        b0, b1, b2, _, a1, a2 = section
+        dc = (b0 + b1 + b2) / (1.0 + a1 + a2)
+        z2 = (b2 - a2 * dc) * x[0]  # steady state of the delays for the input x[0]
+        z1 = (b1 - a1 * dc) * x[0] + z2
+        h, g1, g2 = _responses(section, n)
+        spectrum = np.fft.rfft(x, size, axis=0) * np.fft.rfft(h, size)[:, None]
+        x = np.fft.irfft(spectrum, size, axis=0)[:n] + g1[:, None] * z1 + g2[:, None] * z2
+    return x
+
+
+def sosfiltfilt_odd(sos: NDArray[np.float64], x: NDArray[np.float64], padlen: int):
+    """Zero-phase filtering of ``x`` (N,) or (N, M) along axis 0 with the sections ``sos``:
+    odd extension by ``padlen`` samples at both ends, forward and backward passes each
+    started in steady state (``scipy.signal.sosfiltfilt(..., padtype="odd")``)."""
+    arr = np.asarray(x, float)
+    flat = arr.ndim == 1
+    cols = arr[:, None] if flat else arr
+    if padlen:
+        start = 2.0 * cols[0] - cols[padlen:0:-1]
+        end = 2.0 * cols[-1] - cols[-2 : -padlen - 2 : -1]
+        cols = np.concatenate([start, cols, end])
+    y = _sosfilt(sos, cols)
+    y = _sosfilt(sos, y[::-1])[::-1]
+    if padlen:
+        y = y[padlen:-padlen]
+    return y[:, 0] if flat else np.ascontiguousarray(y)
 
 
 # --------------------------------------------------------------------------------------------
