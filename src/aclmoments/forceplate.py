@@ -32,7 +32,7 @@ import numpy as np
 import pandas as pd
 
 from . import conventions as cv
-from .loads import SIDES
+from .loads import SIDES, FootLoads
 from .opensim_io import read_storage_file
 
 log = logging.getLogger(__name__)
@@ -76,6 +76,26 @@ def centre_of_pressure(
     return cop, free, on
 
 
+def wrench_loads(
+    time_s: np.ndarray,
+    force: dict[str, np.ndarray],
+    moment0: dict[str, np.ndarray],
+    height: dict[str, np.ndarray],
+    threshold_N: float = CONTACT_THRESHOLD_N,
+) -> FootLoads:
+    """Each foot's load (COP, free moment, contact) from its force and moment about the
+    origin (world frame); below ``threshold_N`` of vertical force the foot is unloaded."""
+    forces, cops, frees, contact = {}, {}, {}, {}
+    for side in SIDES:
+        f = np.asarray(force[side], float).copy()
+        cops[side], frees[side], contact[side] = centre_of_pressure(
+            f, moment0[side], height[side], threshold_N
+        )
+        f[~contact[side]] = 0.0
+        forces[side] = f
+    return FootLoads(np.asarray(time_s, float), forces, cops, frees, contact)
+
+
 def load_table(
     time_s: np.ndarray,
     force: dict[str, np.ndarray],
@@ -83,19 +103,9 @@ def load_table(
     height: dict[str, np.ndarray],
     threshold_N: float = CONTACT_THRESHOLD_N,
 ) -> pd.DataFrame:
-    """A load table from each foot's force and moment about the origin (world frame)."""
-    out = {"time_s": np.asarray(time_s, float)}
-    for side in SIDES:
-        f = np.asarray(force[side], float).copy()
-        cop, free, on = centre_of_pressure(f, moment0[side], height[side], threshold_N)
-        f[~on] = 0.0
-        for k, a in enumerate("xyz"):
-            out[f"{side}_grf_{a}_N"] = f[:, k]
-        for k, a in enumerate("xyz"):
-            out[f"{side}_cop_{a}_m"] = cop[:, k]
-        out[f"{side}_free_moment_Nm"] = free
-        out[f"{side}_contact"] = on
-    table = pd.DataFrame(out)
+    """A load table (:meth:`FootLoads.to_table` and the totals ``grf_{x,y,z}_N``) from each
+    foot's force and moment about the origin (world frame): :func:`wrench_loads`."""
+    table = wrench_loads(time_s, force, moment0, height, threshold_N).to_table()
     for a in "xyz":
         table[f"grf_{a}_N"] = table[f"left_grf_{a}_N"] + table[f"right_grf_{a}_N"]
     return table

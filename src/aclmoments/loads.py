@@ -148,9 +148,25 @@ def matched_load_table(table: pd.DataFrame, bandwidth: dict, body_weight_N: floa
     filtered vertical force is below ``MATCHED_MIN_FZ_BW`` body weights the load is zero and
     the foot is not in contact. The totals ``grf_{x,y,z}_N`` follow; other columns are kept.
     """
+    loads = matched_loads(table, bandwidth, body_weight_N)
+    result = table.copy()
+    if loads is None:
+        return result
+    matched = loads.to_table()
+    for a in "xyz":
+        matched[f"grf_{a}_N"] = matched[f"left_grf_{a}_N"] + matched[f"right_grf_{a}_N"]
+    for col in matched.columns:
+        if col in result.columns and col != "time_s":
+            result[col] = matched[col].to_numpy()
+    return result
+
+
+def matched_loads(table: pd.DataFrame, bandwidth: dict, body_weight_N: float) -> FootLoads | None:
+    """The loads of :func:`matched_load_table` as :class:`FootLoads` (no table built); None
+    when ``bandwidth`` filters nothing."""
     if bandwidth.get("method", "none") == "none":
-        return table.copy()
-    from .forceplate import filtered_wrenches, load_table
+        return None
+    from .forceplate import filtered_wrenches, wrench_loads
     from .smoothing import (
         butterworth_zero_lag,
         weighted_moving_average,
@@ -171,9 +187,4 @@ def matched_load_table(table: pd.DataFrame, bandwidth: dict, body_weight_N: floa
     else:
         raise ValueError(f"unknown load bandwidth method {bandwidth['method']!r}")
     out_f, out_m, height = filtered_wrenches(table, filt)
-    matched = load_table(t, out_f, out_m, height, MATCHED_MIN_FZ_BW * body_weight_N)
-    result = table.copy()
-    for col in matched.columns:
-        if col in result.columns and col != "time_s":
-            result[col] = matched[col].to_numpy()
-    return result
+    return wrench_loads(t, out_f, out_m, height, MATCHED_MIN_FZ_BW * body_weight_N)

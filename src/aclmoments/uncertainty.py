@@ -84,7 +84,7 @@ from .groundtruth.body import LENGTH_SEGMENTS, perturbed_geometry
 from .groundtruth.degrade import gauss_markov
 from .inverse_dynamics import pinocchio_inverse_dynamics
 from .kinematics import SmoothingSettings, analysis_grid, compute_kinematics
-from .loads import FootLoads, load_bandwidth, matched_load_table
+from .loads import FootLoads, load_bandwidth, matched_loads
 from .pose import coordinate_columns
 from .smoothing import butterworth_zero_lag, smooth_and_differentiate
 from .sole import SOLE_POINTS
@@ -506,7 +506,8 @@ def _run_one(
     same_motion = nominal is not None and kin is base["kin"] and body is base["body"]
     com = sole = raw_com = None
     if inputs.measured_loads is not None:
-        grf = applied = _on_grid(inputs.measured_loads, t)
+        grf = _on_grid(inputs.measured_loads, t)
+        applied = FootLoads.from_table(grf)
         ginfo = dict(inputs.measured_info or {})
     elif same_motion and p.ic_shift_frames == 0:
         grf, ginfo, applied = base["grf"]
@@ -537,8 +538,13 @@ def _run_one(
             contact_end_s=inputs.contact_end_s,
             raw_com=raw_com,
         )
-        applied = matched_load_table(grf, load_bandwidth(info), body.mass_kg * cv.G_M_S2)
-    loads = FootLoads.from_table(applied)
+        # The applied loads get the kinematics' bandwidth (as matched_load_table gives them
+        # to the dynamics rule), without building its table.
+        bandwidth = load_bandwidth(info)
+        applied = matched_loads(grf, bandwidth, body.mass_kg * cv.G_M_S2)
+        if applied is None:
+            applied = FootLoads.from_table(grf)
+    loads = applied
     if any(p.cop_shift_m):
         shift = p.cop_shift_m[0] * np.asarray(ginfo["heading_anterior"], float)
         shift = shift + p.cop_shift_m[1] * np.asarray(ginfo["heading_medial"], float)
