@@ -396,9 +396,27 @@ def total_grf(mass_kg: float, com_acc_m_s2: np.ndarray) -> np.ndarray:
 
 
 def _hat_basis(time_s: np.ndarray, knots_s: np.ndarray) -> np.ndarray:
-    """Piecewise-linear (hat) functions of the knots evaluated on ``time_s``: (N, K)."""
-    eye = np.eye(len(knots_s))
-    return np.stack([np.interp(time_s, knots_s, eye[k]) for k in range(len(knots_s))], axis=1)
+    """Piecewise-linear (hat) functions of the (increasing) knots evaluated on ``time_s``
+    inside ``[knots_s[0], knots_s[-1]]``: (N, K)."""
+    knots = np.asarray(knots_s, float)
+    t = np.asarray(time_s, float)
+    basis = np.zeros((len(t), len(knots)))
+    if len(knots) == 1:
+        basis[:, 0] = 1.0
+        return basis
+    i = np.clip(np.searchsorted(knots, t, side="right") - 1, 0, len(knots) - 2)
+    w = (t - knots[i]) / (knots[i + 1] - knots[i])
+    rows = np.arange(len(t))
+    basis[rows, i] = 1.0 - w
+    basis[rows, i + 1] += w
+    return basis
+
+
+def _interp_rows(x_new: np.ndarray, x: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """``np.interp`` of every column of ``values`` (N, K) from ``x`` (N,) to ``x_new``."""
+    i = np.clip(np.searchsorted(x, x_new, side="right") - 1, 0, len(x) - 2)
+    w = np.clip((x_new - x[i]) / (x[i + 1] - x[i]), 0.0, 1.0)[:, None]
+    return values[i] * (1.0 - w) + values[i + 1] * w
 
 
 def _double_integral(time_s: np.ndarray, f: np.ndarray) -> np.ndarray:
@@ -428,12 +446,16 @@ def gcv_smoothing(design: np.ndarray, d2: np.ndarray, targets: np.ndarray, grid)
     ``targets`` (n, 3) (one weight for the three axes: they share the noise of the pose).
     Returns the weight and the scores over ``grid``."""
     n = design.shape[0]
-    xtx, dtd = design.T @ design, d2.T @ d2
+    xtx, dtd, xty = design.T @ design, d2.T @ d2, design.T @ targets
     scores = []
     for lam in grid:
-        inv = np.linalg.pinv(xtx + lam * dtd)
-        hat_trace = float(np.trace(design @ inv @ design.T))
-        resid = targets - design @ (inv @ (design.T @ targets))
+        system = xtx + lam * dtd
+        try:  # (X'X + lam D'D)^-1 [X'X, X'y]; the pseudo-inverse where it is singular
+            solved = np.linalg.solve(system, np.hstack([xtx, xty]))
+        except np.linalg.LinAlgError:
+            solved = np.linalg.pinv(system) @ np.hstack([xtx, xty])
+        hat_trace = float(np.trace(solved[:, : xtx.shape[1]]))  # trace(X inv X') = trace(inv X'X)
+        resid = targets - design @ solved[:, xtx.shape[1] :]
         scores.append(n * float(np.sum(resid**2)) / max(n - hat_trace, 1e-9) ** 2)
     return float(grid[int(np.argmin(scores))]), np.asarray(scores)
 
@@ -466,23 +488,26 @@ def _consistent_design(t, fit_t, loaded, knot_s, bw, mass_kg, impact=(0.0, 1.0))
     free = ~np.concatenate(fixed_zero)
     n_all = sum(len(k) for k in knots)
     basis = np.zeros((n, n_all))
-    rows = []
-    offset = 0
+    n_rows = sum(len(k) - 2 for k in knots)
+    d2_all = np.zeros((n_rows, n_all))
+    offset = row = 0
     for k in knots:
         inside = (t >= k[0]) & (t <= k[-1])
         basis[inside, offset : offset + len(k)] = _hat_basis(t[inside], k)
-        for i in range(len(k) - 2):
-            row = np.zeros(n_all)
-            relief = impact[1] if k[i + 1] - k[0] < impact[0] else 1.0
-            row[offset + i : offset + i + 3] = np.sqrt(relief) * np.array((1.0, -2.0, 1.0))
-            rows.append(row)
+        m = len(k) - 2
+        if m > 0:
+            weight = np.sqrt(np.where(k[1:-1] - k[0] < impact[0], impact[1], 1.0))
+            r = np.arange(row, row + m)
+            first = offset + np.arange(m)
+            for j, c in enumerate((1.0, -2.0, 1.0)):
+                d2_all[r, first + j] = c * weight
         offset += len(k)
+        row += m
     basis = basis[:, free]
     integral = _double_integral(t, basis) * (bw / mass_kg)  # knot values in body weights
-    at_fit = np.stack([np.interp(fit_t, t, integral[:, j]) for j in range(integral.shape[1])], 1)
+    at_fit = _interp_rows(fit_t, t, integral)
     design = np.hstack([np.ones((len(fit_t), 1)), fit_t[:, None], at_fit])
-    d2_knots = np.array(rows).reshape(len(rows), n_all)[:, free]
-    d2 = np.hstack([np.zeros((len(rows), 2)), d2_knots])
+    d2 = np.hstack([np.zeros((n_rows, 2)), d2_all[:, free]])
     return basis, design, d2, np.concatenate(knots)[free]
 
 
