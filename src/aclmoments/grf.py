@@ -429,13 +429,20 @@ def _double_integral(time_s: np.ndarray, f: np.ndarray) -> np.ndarray:
 
 
 def _penalised_solve(design, d2, target, lam, lower):
-    """argmin |design x - target|^2 + lam |d2 x|^2 subject to x >= lower (elementwise)."""
+    """argmin |design x - target|^2 + lam |d2 x|^2 subject to x >= lower (elementwise).
+
+    Without bounds ``target`` may hold several right-hand sides (columns); the normal
+    equations are solved (the penalty makes them regular), by least squares where singular."""
     from scipy.optimize import lsq_linear
 
     a_mat = np.vstack([design, np.sqrt(lam) * d2])
-    rhs = np.concatenate([target, np.zeros(len(d2))])
+    target = np.asarray(target, float)
+    rhs = np.concatenate([target, np.zeros((len(d2),) + target.shape[1:])])
     if np.all(np.isneginf(lower)):
-        return np.linalg.lstsq(a_mat, rhs, rcond=None)[0]
+        try:
+            return np.linalg.solve(a_mat.T @ a_mat, a_mat.T @ rhs)
+        except np.linalg.LinAlgError:
+            return np.linalg.lstsq(a_mat, rhs, rcond=None)[0]
     upper = np.full(len(lower), np.inf)
     return lsq_linear(a_mat, rhs, bounds=(lower, upper), method="bvls").x
 
@@ -587,18 +594,22 @@ def consistent_grf(
         )
         scale = np.sqrt(lean_weight * k_fit / n_f)
         lean_rows = np.vstack([design, np.hstack([np.zeros((n_f, 2)), np.eye(n_f)]) * scale])
-    for axis in (2, 0, 1):
-        lower = np.full(2 + n_f, -np.inf)
-        if axis == 2:
-            lower[2:] = 0.0
-        a_mat, rhs = design, targets[:, axis]
-        if axis < 2 and lean:
-            fz_k = np.interp(knot_t, t, force[:, 2]) / bw
-            prior = fz_k * lever_k[:, axis] / np.maximum(lever_k[:, 2], 0.3)
-            a_mat, rhs = lean_rows, np.concatenate([rhs, prior * scale])
-        x = _penalised_solve(a_mat, d2, rhs, weight * k_fit, lower)
-        force[:, axis] = basis @ x[2:] * bw
-        rms[axis] = float(np.sqrt(np.mean((design @ x - targets[:, axis]) ** 2)))
+    # The vertical axis first (F_z >= 0; the lean prior needs it), then both horizontal axes
+    # in one solve: they share the design, the penalty and the prior's rows.
+    lower = np.full(2 + n_f, -np.inf)
+    lower[2:] = 0.0
+    x = _penalised_solve(design, d2, targets[:, 2], weight * k_fit, lower)
+    force[:, 2] = basis @ x[2:] * bw
+    rms[2] = float(np.sqrt(np.mean((design @ x - targets[:, 2]) ** 2)))
+    a_mat, rhs = design, targets[:, :2]
+    if lean:
+        fz_k = np.interp(knot_t, t, force[:, 2]) / bw
+        prior = fz_k[:, None] * lever_k[:, :2] / np.maximum(lever_k[:, 2:], 0.3)
+        a_mat, rhs = lean_rows, np.concatenate([rhs, prior * scale])
+    x = _penalised_solve(a_mat, d2, rhs, weight * k_fit, np.full(2 + n_f, -np.inf))
+    for axis in (0, 1):
+        force[:, axis] = basis @ x[2:, axis] * bw
+        rms[axis] = float(np.sqrt(np.mean((design @ x[:, axis] - targets[:, axis]) ** 2)))
     return force, {
         "consistent_knots": int(n_f),
         "consistent_fit_samples": int(k_fit),
