@@ -21,6 +21,7 @@ from aclmoments.kinematics import case_kinematics
 from aclmoments.loads import FootLoads, load_bandwidth, matched_load_table
 from aclmoments.pose import coordinate_columns
 from aclmoments.sole import sole_trajectories
+from aclmoments.workflow_config import batch_indices
 
 REPO = Path(__file__).resolve().parents[1]
 CONFIG = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
@@ -279,7 +280,7 @@ def test_peak_rows_on_real_draws(case):
 
 
 def test_batches_cover_every_draw_once():
-    batches = unc.batch_indices(45, 20)
+    batches = batch_indices(45, 20)
     assert [len(b) for b in batches] == [20, 20, 5]
     assert sum(batches, []) == list(range(45))
     assert unc.default_quality(200.0) == "lab" and unc.default_quality(50.0) == "video"

@@ -825,16 +825,6 @@ def _calibrated_coverage(band, col, tb, tt, y) -> dict:
     }
 
 
-def batch_indices(draws: int, batch_size: int) -> list[list[int]]:
-    """Draw indices of each batch (``batch_size`` draws, the last one shorter)."""
-    size = max(1, int(batch_size))
-    return [list(range(i, min(i + size, draws))) for i in range(0, draws, size)]
-
-
-def batch_names(draws: int, batch_size: int) -> list[str]:
-    return [f"{i:03d}" for i in range(len(batch_indices(draws, batch_size)))]
-
-
 def ic_frames_time(rate_hz: float, frames: int) -> float:
     return frames / rate_hz if rate_hz > 0 else math.nan
 

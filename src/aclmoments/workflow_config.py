@@ -259,3 +259,11 @@ def _check_times_in_track(row: dict, where: str, pose: Path) -> None:
                 f"{where}, column {column!r}: {value:g} s lies outside the track, which spans "
                 f"{t0:g} to {t1:g} s ({frames} frames at {1.0 / dt:g} Hz in {str(pose)!r})"
             )
+
+
+def batch_indices(draws: int, batch_size: int) -> list[list[int]]:
+    """Draw indices of each batch of uncertainty draws (``batch_size`` draws, the last one
+    shorter): one job each. Here, not in :mod:`aclmoments.uncertainty`, so that planning the
+    workflow imports none of the numerics."""
+    size = max(1, int(batch_size))
+    return [list(range(i, min(i + size, draws))) for i in range(0, draws, size)]

@@ -393,7 +393,7 @@ def uncertainty_params(wildcards):
 
 
 def uncertainty_batches():
-    from aclmoments.uncertainty import batch_indices
+    from aclmoments.workflow_config import batch_indices
 
     return batch_indices(UNCERTAINTY["draws"], UNCERTAINTY["batch_size"])
 
