@@ -431,18 +431,21 @@ def _double_integral(time_s: np.ndarray, f: np.ndarray) -> np.ndarray:
 def _penalised_solve(design, d2, target, lam, lower):
     """argmin |design x - target|^2 + lam |d2 x|^2 subject to x >= lower (elementwise).
 
-    Without bounds ``target`` may hold several right-hand sides (columns); the normal
-    equations are solved (the penalty makes them regular), by least squares where singular."""
+    Without bounds ``target`` may hold several right-hand sides (columns); with a penalty
+    (``lam > 0``, which makes them regular) the normal equations are solved, else (or where
+    they are singular) the least-squares problem."""
     from scipy.optimize import lsq_linear
 
     a_mat = np.vstack([design, np.sqrt(lam) * d2])
     target = np.asarray(target, float)
     rhs = np.concatenate([target, np.zeros((len(d2),) + target.shape[1:])])
     if np.all(np.isneginf(lower)):
-        try:
-            return np.linalg.solve(a_mat.T @ a_mat, a_mat.T @ rhs)
-        except np.linalg.LinAlgError:
-            return np.linalg.lstsq(a_mat, rhs, rcond=None)[0]
+        if lam > 0:  # without the penalty the model may be rank deficient: least squares
+            try:
+                return np.linalg.solve(a_mat.T @ a_mat, a_mat.T @ rhs)
+            except np.linalg.LinAlgError:
+                pass
+        return np.linalg.lstsq(a_mat, rhs, rcond=None)[0]
     upper = np.full(len(lower), np.inf)
     return lsq_linear(a_mat, rhs, bounds=(lower, upper), method="bvls").x
 
