@@ -114,10 +114,12 @@ def load_table(
 def _wrenches(table: pd.DataFrame) -> tuple[dict, dict, dict]:
     force, moment, height = {}, {}, {}
     for side in SIDES:
-        f = table[[f"{side}_grf_{a}_N" for a in "xyz"]].to_numpy(float)
-        p = table[[f"{side}_cop_{a}_m" for a in "xyz"]].to_numpy(float)
+        # one pandas access per foot: force (3), COP (3), free moment, contact
+        cols = [f"{side}_grf_{a}_N" for a in "xyz"] + [f"{side}_cop_{a}_m" for a in "xyz"]
+        values = table[[*cols, f"{side}_free_moment_Nm"]].to_numpy(float)
+        f, p = values[:, :3], values[:, 3:6]
         t = np.zeros_like(f)
-        t[:, 2] = table[f"{side}_free_moment_Nm"].to_numpy(float)
+        t[:, 2] = values[:, 6]
         force[side], moment[side] = f, moment_about_origin(f, p, t)
         on = table[f"{side}_contact"].to_numpy(bool)
         height[side] = float(np.median(p[on, 2])) if on.any() else 0.0
