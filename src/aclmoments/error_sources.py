@@ -56,7 +56,14 @@ from .engines import pinocchio_body_joints
 from .grf import GrfSettings, compute_grf
 from .groundtruth.plate import truth_foot_loads
 from .inverse_dynamics import joint_moments_table
-from .loads import SIDES, FootLoads, grf_columns, load_bandwidth, matched_load_table
+from .loads import (
+    SIDES,
+    FootLoads,
+    grf_columns,
+    load_bandwidth,
+    matched_load_table,
+    with_totals,
+)
 from .pose import coordinate_columns
 from .sole import sole_trajectories
 from .validation import G_M_S2, analysis_cutoff_hz, draw_metrics, pooled_moment_rms
@@ -116,19 +123,13 @@ class Case:
         )
 
 
-def _with_totals(table: pd.DataFrame) -> pd.DataFrame:
-    for a in "xyz":
-        table[f"grf_{a}_N"] = table[f"left_grf_{a}_N"] + table[f"right_grf_{a}_N"]
-    return table
-
-
 def load_columns(table: pd.DataFrame) -> pd.DataFrame:
     """``time_s``, the per-foot load columns and the totals of a grf.parquet-like table."""
     cols = ["time_s"] + [c for s in SIDES for c in grf_columns(s)]
     out = table[cols].copy()
     for s in SIDES:
         out[f"{s}_contact"] = out[f"{s}_contact"].astype(bool)
-    return _with_totals(out)
+    return with_totals(out)
 
 
 def truth_loads_on(truth: pd.DataFrame, time_s: np.ndarray) -> pd.DataFrame:
@@ -144,7 +145,7 @@ def truth_loads_on(truth: pd.DataFrame, time_s: np.ndarray) -> pd.DataFrame:
         {"time_s": time_s}
         | {c: np.interp(time_s, t, truth[c].to_numpy(float), 0.0, 0.0) for c in columns}
     )
-    return _with_totals(truth_foot_loads(resampled).to_table())
+    return with_totals(truth_foot_loads(resampled).to_table())
 
 
 def truth_kinematics_on(truth: pd.DataFrame, time_s: np.ndarray) -> pd.DataFrame:
@@ -214,7 +215,7 @@ def swapped_loads(
             out[f"{s}_contact"] = est_on | true[f"{s}_contact"].to_numpy(bool)
         else:
             raise ValueError(f"unknown load variant {variant!r}")
-    return _with_totals(out)
+    return with_totals(out)
 
 
 def inverse_dynamics(

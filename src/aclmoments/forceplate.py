@@ -32,7 +32,7 @@ import numpy as np
 import pandas as pd
 
 from . import conventions as cv
-from .loads import SIDES, FootLoads
+from .loads import SIDES, FootLoads, with_totals
 from .opensim_io import read_storage_file
 
 log = logging.getLogger(__name__)
@@ -105,10 +105,7 @@ def load_table(
 ) -> pd.DataFrame:
     """A load table (:meth:`FootLoads.to_table` and the totals ``grf_{x,y,z}_N``) from each
     foot's force and moment about the origin (world frame): :func:`wrench_loads`."""
-    table = wrench_loads(time_s, force, moment0, height, threshold_N).to_table()
-    for a in "xyz":
-        table[f"grf_{a}_N"] = table[f"left_grf_{a}_N"] + table[f"right_grf_{a}_N"]
-    return table
+    return with_totals(wrench_loads(time_s, force, moment0, height, threshold_N).to_table())
 
 
 def _wrenches(table: pd.DataFrame) -> tuple[dict, dict, dict]:

@@ -401,14 +401,11 @@ def _hat_basis(time_s: np.ndarray, knots_s: np.ndarray) -> np.ndarray:
     knots = np.asarray(knots_s, float)
     t = np.asarray(time_s, float)
     basis = np.zeros((len(t), len(knots)))
-    if len(knots) == 1:
-        basis[:, 0] = 1.0
-        return basis
     i = np.clip(np.searchsorted(knots, t, side="right") - 1, 0, len(knots) - 2)
     w = (t - knots[i]) / (knots[i + 1] - knots[i])
     rows = np.arange(len(t))
     basis[rows, i] = 1.0 - w
-    basis[rows, i + 1] += w
+    basis[rows, i + 1] = w
     return basis
 
 
@@ -456,16 +453,18 @@ def gcv_smoothing(design: np.ndarray, d2: np.ndarray, targets: np.ndarray, grid)
     ``targets`` (n, 3) (one weight for the three axes: they share the noise of the pose).
     Returns the weight and the scores over ``grid``."""
     n = design.shape[0]
-    xtx, dtd, xty = design.T @ design, d2.T @ d2, design.T @ targets
+    xtx, dtd = design.T @ design, d2.T @ d2
+    rhs = np.hstack([xtx, design.T @ targets])  # [X'X, X'y]
+    p = xtx.shape[1]
     scores = []
     for lam in grid:
         system = xtx + lam * dtd
         try:  # (X'X + lam D'D)^-1 [X'X, X'y]; the pseudo-inverse where it is singular
-            solved = np.linalg.solve(system, np.hstack([xtx, xty]))
+            solved = np.linalg.solve(system, rhs)
         except np.linalg.LinAlgError:
-            solved = np.linalg.pinv(system) @ np.hstack([xtx, xty])
-        hat_trace = float(np.trace(solved[:, : xtx.shape[1]]))  # trace(X inv X') = trace(inv X'X)
-        resid = targets - design @ solved[:, xtx.shape[1] :]
+            solved = np.linalg.pinv(system) @ rhs
+        hat_trace = float(np.trace(solved[:, :p]))  # trace(X inv X') = trace(inv X'X)
+        resid = targets - design @ solved[:, p:]
         scores.append(n * float(np.sum(resid**2)) / max(n - hat_trace, 1e-9) ** 2)
     return float(grid[int(np.argmin(scores))]), np.asarray(scores)
 
@@ -1069,18 +1068,17 @@ def compute_grf(
         # With takeoff "force", a stance that the force and height rule runs to the end of
         # the record (the filtered force is biased toward body weight at the record's end,
         # so the rule cannot see a take-off in a short tail) ends where the fit does.
-        open_end = info.get("stance_indices") and info["stance_indices"][1] >= len(time_s)
+        open_end = bool(info.get("stance_indices")) and info["stance_indices"][1] >= len(time_s)
         searched = (
             contact_end_s is None
             and bool(info.get("stance_rule"))
-            and (settings.takeoff == "fit" or bool(open_end))
+            and (settings.takeoff == "fit" or open_end)
         )
         if searched:
             # The stance end where the laws of motion put it: the COM is ballistic after
             # take-off (the force and height rule above only bounds the search from below).
             i0, i1 = info["stance_indices"]
             other = "left" if injured_side == "right" else "right"
-            dt = float(np.median(np.diff(time_s)))
             first = i0 + max(1, int(round(settings.min_contact_s / dt)))
             # The search ends where the injured foot's next step begins: a detected contact
             # that starts more than NEXT_STEP_GAP_S after the force-and-height end (a contact

@@ -25,6 +25,13 @@ def intervals(mask: np.ndarray) -> list[tuple[int, int]]:
     return list(zip(edges[::2].tolist(), edges[1::2].tolist(), strict=True))
 
 
+def with_totals(table: pd.DataFrame) -> pd.DataFrame:
+    """``table`` with the totals ``grf_{x,y,z}_N`` of both feet's forces (in place)."""
+    for a in "xyz":
+        table[f"grf_{a}_N"] = table[f"left_grf_{a}_N"] + table[f"right_grf_{a}_N"]
+    return table
+
+
 def grf_columns(side: str) -> list[str]:
     """The columns of grf.parquet that make one foot's load."""
     return (
@@ -152,9 +159,7 @@ def matched_load_table(table: pd.DataFrame, bandwidth: dict, body_weight_N: floa
     result = table.copy()
     if loads is None:
         return result
-    matched = loads.to_table()
-    for a in "xyz":
-        matched[f"grf_{a}_N"] = matched[f"left_grf_{a}_N"] + matched[f"right_grf_{a}_N"]
+    matched = with_totals(loads.to_table())
     for col in matched.columns:
         if col in result.columns and col != "time_s":
             result[col] = matched[col].to_numpy()

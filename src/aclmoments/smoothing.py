@@ -28,6 +28,7 @@ from __future__ import annotations
 import math
 import operator
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -435,9 +436,11 @@ def butterworth_sos(order: int, cutoff_hz: float, sample_rate_hz: float) -> NDAr
     return sos
 
 
-def _section_responses(section: tuple, n: int) -> NDArray[np.float64]:
-    """The impulse response and the two zero-input responses (unit initial state of each
-    delay) of one second-order section over ``n`` samples: (3, n)."""
+@lru_cache(maxsize=256)
+def _section_responses(section: tuple, n: int) -> tuple[NDArray[np.complex128], NDArray, NDArray]:
+    """Of one second-order section over ``n`` samples: the spectrum of its impulse response
+    (zero-padded to the FFT length of :func:`_sosfilt`) and its two zero-input responses
+    (unit initial state of each delay). Cached: a job filters many signals of one length."""
     b0, b1, b2, _, a1, a2 = section
     out = np.empty((3, n))
     for row, (x0, z1, z2) in enumerate(((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))):
@@ -448,19 +451,12 @@ def _section_responses(section: tuple, n: int) -> NDArray[np.float64]:
             z1, z2 = b1 * x - a1 * y + z2, b2 * x - a2 * y
             values[i] = y
             x = 0.0
-    return out
+    return np.fft.rfft(out[0], _fft_size(n)), out[1], out[2]
 
 
-_RESPONSES: dict = {}
-
-
-def _responses(section: NDArray[np.float64], n: int) -> NDArray[np.float64]:
-    key = (section.tobytes(), n)
-    if key not in _RESPONSES:
-        if len(_RESPONSES) > 256:
-            _RESPONSES.clear()
-        _RESPONSES[key] = _section_responses(tuple(float(v) for v in section), n)
-    return _RESPONSES[key]
+def _fft_size(n: int) -> int:
+    """FFT length of a linear convolution of two length-``n`` signals."""
+    return 1 << (2 * n - 1).bit_length()
 
 
 def _sosfilt(sos: NDArray[np.float64], x: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -468,14 +464,14 @@ def _sosfilt(sos: NDArray[np.float64], x: NDArray[np.float64]) -> NDArray[np.flo
     steady state for a constant input equal to ``x[0]`` (``scipy.signal.sosfilt_zi``): the
     impulse response convolved with the input (FFT) plus the response to the initial state."""
     n = x.shape[0]
-    size = 1 << (2 * n - 1).bit_length()
+    size = _fft_size(n)
     for section in sos:
         b0, b1, b2, _, a1, a2 = section
         dc = (b0 + b1 + b2) / (1.0 + a1 + a2)
         z2 = (b2 - a2 * dc) * x[0]  # steady state of the delays for the input x[0]
         z1 = (b1 - a1 * dc) * x[0] + z2
-        h, g1, g2 = _responses(section, n)
-        spectrum = np.fft.rfft(x, size, axis=0) * np.fft.rfft(h, size)[:, None]
+        h_spectrum, g1, g2 = _section_responses(tuple(float(v) for v in section), n)
+        spectrum = np.fft.rfft(x, size, axis=0) * h_spectrum[:, None]
         x = np.fft.irfft(spectrum, size, axis=0)[:n] + g1[:, None] * z1 + g2[:, None] * z2
     return x
 
