@@ -185,7 +185,6 @@ FIGURE_RULES = {
     "input_quality",
     "grf_vs_measured_figure",
     "uncertainty_fig3",
-    "uncertainty_overview",
     "all",
 }
 

@@ -87,9 +87,6 @@ set-resources:
   uncertainty_fig3:
     mem_mb: 2000
     runtime: 10
-  uncertainty_overview:
-    mem_mb: 2000
-    runtime: 10
 
 # Every job is single-threaded (NumPy's BLAS is not worth threading at these sizes).
 set-threads:
@@ -100,9 +97,11 @@ set-threads:
   case_figures: 1
   uncertainty_draws: 1
 
-# One case's chain (kinematics -> dynamics -> simulate -> figures) runs as one cluster job:
-# four short jobs cost one queue wait instead of four (a case with a measured force: its
-# dynamics_measured job and the figure of its estimate against the force plate, too).
+# One case's chain (kinematics -> dynamics -> simulate -> quality gates) runs as one cluster
+# job: four short jobs cost one queue wait instead of four (a case with a measured force: its
+# dynamics_measured job and the figure of its estimate against the force plate, too). The
+# case's figures wait for its uncertainty bands, whose batches of draws run as jobs of their
+# own (in parallel), so the figure job is a job of its own too.
 groups:
   kinematics: case
   dynamics: case
@@ -110,7 +109,6 @@ groups:
   grf_vs_measured_figure: case
   simulate: case
   qc_case: case
-  case_figures: case
 # Cases per cluster job: raise it to pack several cases into one job (e.g. 10 for 1,000 cases).
 group-components:
   case: 1

@@ -1,7 +1,8 @@
 rule case_figures:
     """Every figure of one case: knee and ankle angles, stick figures and COM, GRF and COP,
-    the model rendered at three instants, the paper's Fig. 2, all six knee and ankle axes and
-    the overview."""
+    the model rendered at three instants, the paper's Fig. 2, all six knee and ankle axes, the
+    overview and the overview with uncertainty bands (one job: a figure job costs mostly its
+    start-up)."""
     input:
         pose="results/{case}/pose.parquet",
         kinematics="results/{case}/kinematics.parquet",
@@ -11,6 +12,7 @@ rule case_figures:
         simulation="results/{case}/simulation.parquet",
         newton_euler="results/{case}/newton_euler.parquet",
         qc="results/{case}/qc.parquet",
+        bands="results/{case}/uncertainty.parquet",
     output:
         angles_png=case_figure(
             "knee_ankle_angles",
@@ -46,6 +48,10 @@ rule case_figures:
         six_svg="results/figures/{case}/sim_vs_id_knee_ankle.svg",
         overview_png=case_figure("overview", "overview", "Simulation", "overview"),
         overview_svg="results/figures/{case}/overview.svg",
+        bands_png=case_figure(
+            "overview_bands", "overview_bands", "Uncertainty", "overview with bands"
+        ),
+        bands_svg="results/figures/{case}/overview_bands.svg",
     log:
         "logs/case_figures/{case}.log",
     benchmark:

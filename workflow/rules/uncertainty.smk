@@ -137,25 +137,3 @@ rule uncertainty_fig3:
         cases=all_case_fields(CASES.index, "injured_side"),
     script:
         "../scripts/uncertainty_figures.py"
-
-
-rule uncertainty_overview:
-    """One case's GRF and knee and ankle moments with their uncertainty bands."""
-    input:
-        bands="results/{case}/uncertainty.parquet",
-    output:
-        png=case_figure(
-            "overview_bands", "overview_bands", "Uncertainty", "overview with bands"
-        ),
-        svg="results/figures/{case}/overview_bands.svg",
-    log:
-        "logs/uncertainty_overview/{case}.log",
-    benchmark:
-        "benchmarks/uncertainty_overview/{case}.tsv"
-    conda:
-        "../envs/aclmoments.yaml"
-    params:
-        code=code("uncertainty_overview.py"),
-        case=case_params("injured_side"),
-    script:
-        "../scripts/uncertainty_overview.py"

@@ -57,3 +57,13 @@ save(fig2, out.fig2_png, out.fig2_svg)
 save(six, out.six_png, out.six_svg)
 fig = figures.plot_overview(kin, grf, sim, ne, ic_time_s=ic, side=side, case_id=name, **named)
 save(fig, out.overview_png, out.overview_svg)
+bands, bands_meta = io.read_table(sm.input.bands)
+fig = figures.plot_overview_bands(
+    bands,
+    side=side,
+    case_id=case["case_id"],
+    tag=moment_tag(bands_meta["moment_convention"]),
+    convention=bands_meta["moment_convention"],
+    frame=bands_meta["moment_frame"],
+)
+save(fig, out.bands_png, out.bands_svg)
