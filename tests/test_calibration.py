@@ -56,6 +56,33 @@ def test_calibrated_percentiles_bracket_the_truth_not_the_estimate():
     assert cal.calibrated_percentiles(t, values, residuals, "ankle_inversion", 1.0, (5,)) is None
 
 
+def test_pooled_percentiles_take_in_the_errors_of_neighbouring_times():
+    # One draw errs by +1 % BW x h before 50 ms after IC and by +3 % from then on; a second
+    # draw the other way round: a step 10 ms earlier or later than the first's.
+    grid = np.round(np.arange(0.0, 0.1001, 0.005), 6)
+    curves = {"a": np.where(grid < 0.05, 1.0, 3.0), "b": np.where(grid < 0.04, 3.0, 1.0)}
+    residuals = pd.concat(
+        [
+            pd.DataFrame(
+                {"draw_id": k, "axis": "knee_valgus", "time_from_ic_s": grid, "residual_pct_BWh": v}
+            )
+            for k, v in curves.items()
+        ],
+        ignore_index=True,
+    )
+    t = np.array([0.0, 0.045, 0.1])
+    values = np.zeros(3)
+    instant = cal.calibrated_percentiles(t, values, residuals, "knee_valgus", 100.0, (0, 100))
+    pooled = cal.calibrated_percentiles(t, values, residuals, "knee_valgus", 100.0, (0, 100), 0.01)
+    # At 45 ms both draws err by +1 (a before its step, b after its own): no spread.
+    assert_allclose(instant[:, 1], [-1.0, -1.0])
+    # Within 10 ms of 45 ms the draws also err by +3: the band spans both errors.
+    assert_allclose(pooled[:, 1], [-3.0, -1.0])
+    # Far from the steps pooling changes nothing; the same values as at a single instant.
+    assert_allclose(pooled[:, [0, 2]], instant[:, [0, 2]])
+    assert_allclose(instant[:, 0], [-3.0, -1.0])
+
+
 def test_leave_one_design_out():
     residuals = pd.DataFrame(
         {"design": ["L1", "L2", "L2", "L3"], "quality": ["video", "video", "lab", "video"]}
@@ -85,3 +112,33 @@ def test_calibrated_columns_reach_the_coverage_table():
     assert all(r["calibrated_band_width_Nm"] == pytest.approx(20.0) for r in rows)
     note = unc.coverage_note(rows, 0.8)
     assert "Calibrated bands" in note and "6 of 6" in note
+
+
+def test_leave_one_design_out_coverage_measures_the_band_of_the_other_designs():
+    grid = np.round(np.arange(0.0, 0.1001, 0.005), 6)
+    rng = np.random.default_rng(0)
+    rows = []
+    for design, offset in (("A", 0.0), ("B", 0.0), ("C", 0.0), ("D", 5.0)):
+        for k in range(10):
+            rows.append(
+                pd.DataFrame(
+                    {
+                        "quality": "video",
+                        "axis": "knee_valgus",
+                        "design": design,
+                        "draw_id": f"{design}{k}",
+                        "time_from_ic_s": grid,
+                        "residual_pct_BWh": offset + rng.normal(0.0, 1.0, grid.size),
+                    }
+                )
+            )
+    table = cal.leave_one_design_out_coverage(
+        pd.concat(rows, ignore_index=True), (0.0, 0.1), 0.02, 0.8
+    ).set_index("design")
+    # A, B and C err alike: a 5-95 % band of the others holds about 90 % of their errors
+    # (the others' band includes D's offset errors, so a little more).
+    assert (table.loc[["A", "B", "C"], "mean_coverage"] > 0.8).all()
+    # D errs 5 % BW x h off the others: their band cannot hold its errors.
+    assert table.loc["D", "mean_coverage"] < 0.2
+    assert table.loc["D", "draws_at_target_fraction"] == 0.0
+    assert (table["draws"] == 10).all() and (table["training_draws"] == 30).all()

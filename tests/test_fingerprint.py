@@ -65,3 +65,13 @@ def test_the_load_estimator_is_outside_the_code_of_the_truth_kinematics_and_figu
     # outputs, never the truth generator (whose new pose files would rerun every kinematics
     # job), the kinematics or the simulation by their code.
     assert "aclmoments.grf" not in fp.module_closure(*fp.script_modules(SCRIPTS / script))
+
+
+def test_the_calibration_is_outside_the_code_of_the_uncertainty_draws():
+    # The draws are the expensive part of the bands; the calibrated band and its check are
+    # made from their results and the shipped error curves, so they may change alone.
+    draws = fp.module_closure(*fp.script_modules(SCRIPTS / "uncertainty_draws.py"))
+    assert "aclmoments.calibration" not in draws
+    assert "aclmoments.calibration" in fp.module_closure(
+        *fp.script_modules(SCRIPTS / "calibration_check.py")
+    )

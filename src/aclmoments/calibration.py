@@ -15,8 +15,9 @@ Residual curves
 Calibrated band
     For a case of input quality Q: the case's own moment minus each residual curve of the
     quality-Q draws (scaled by the case's body weight times height), and the percentiles of
-    that set at every time (:func:`calibrated_percentiles`): where the truth lies if the
-    estimator errs on the case as it erred on the draws. For a truth case, the draws of
+    that set at every time, pooled over ``uncertainty.calibration_pool_s`` either side
+    (:func:`calibrated_percentiles`): where the truth lies if the estimator errs on the case
+    as it erred on the draws. For a truth case, the draws of
     its own design are left out (leave-one-design-out), so its coverage is measured on
     designs the calibration has not seen; a real case uses every design.
 """
@@ -27,6 +28,7 @@ import numpy as np
 import pandas as pd
 
 from .comparison import leg_coordinates
+from .uncertainty import calibrated_column  # noqa: F401  (the band columns' names)
 
 #: Grid of the residual curves: time after the given IC (s).
 GRID_STEP_S = 0.005
@@ -77,34 +79,100 @@ def calibrated_percentiles(
     axis: str,
     bw_height_Nm: float,
     percentiles,
+    pool_s: float = 0.0,
 ) -> np.ndarray | None:
-    """Percentiles (P, T) of the case's moment ``values_Nm`` (T,) minus every residual curve
+    """Percentiles (P, T) of the case's moment ``values_Nm`` (T,) minus the residual curves
     (estimate minus truth) of ``axis`` in ``residuals`` (columns draw_id, axis,
-    time_from_ic_s, residual_pct_BWh), each scaled by ``bw_height_Nm / 100`` and
-    interpolated to ``time_from_ic_s``: where the truth may lie, given the errors the
-    estimator made on the validation draws. Outside the residuals' time span the percentiles
-    are NaN. None without residual curves of the axis."""
+    time_from_ic_s, residual_pct_BWh), scaled by ``bw_height_Nm / 100``: where the truth may
+    lie, given the errors the estimator made on the validation draws.
+
+    At each grid time the residual percentiles pool every curve's values within ``pool_s``
+    of it (0: that time only), then are interpolated to ``time_from_ic_s``. Pooling over a
+    few tens of milliseconds matters: the curves of one design are alike, so at one instant
+    the draws show the spread of only a few error shapes, while another design's error runs
+    a little earlier or later. Outside the residuals' time span the percentiles are NaN.
+    None without residual curves of the axis."""
     sub = residuals[residuals["axis"] == axis]
     if sub.empty:
         return None
+    grid, wide = _wide(sub)
+    # The truth is the estimate minus its error: its p-th percentile is the estimate minus
+    # the error's (100 - p)-th.
+    on_grid = pooled_error_percentiles(grid, wide, [100.0 - p for p in percentiles], pool_s)
+    t = np.asarray(time_from_ic_s, float)
+    out = np.full((len(percentiles), len(t)), np.nan)
+    ok = np.isfinite(on_grid[0])
+    if ok.sum() < 2:
+        return out
+    inside = (t >= grid[ok][0] - 1e-9) & (t <= grid[ok][-1] + 1e-9)
+    scale = bw_height_Nm / 100.0
+    for i in range(len(percentiles)):
+        error = np.interp(t[inside], grid[ok], on_grid[i, ok])
+        out[i, inside] = np.asarray(values_Nm, float)[inside] - error * scale
+    return out
+
+
+def _wide(sub: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:
+    """The residual curves of one axis as (grid (G,), curves (D, G)), NaN where missing."""
     grid = np.sort(sub["time_from_ic_s"].unique())
     wide = sub.pivot_table(
         index="draw_id", columns="time_from_ic_s", values="residual_pct_BWh", aggfunc="first"
     ).reindex(columns=grid)
-    t = np.asarray(time_from_ic_s, float)
-    inside = (t >= grid[0] - 1e-9) & (t <= grid[-1] + 1e-9)
-    curves = np.full((len(wide), len(t)), np.nan)
-    for i, row in enumerate(wide.to_numpy(float)):
-        ok = np.isfinite(row)
-        if ok.sum() >= 2:
-            curves[i, inside] = np.interp(t[inside], grid[ok], row[ok], np.nan, np.nan)
-    # The truth is the estimate minus its error: each curve is one plausible error.
-    shifted = np.asarray(values_Nm, float)[None, :] - curves * (bw_height_Nm / 100.0)
-    out = np.full((len(percentiles), len(t)), np.nan)
-    enough = np.sum(np.isfinite(shifted), axis=0) >= 2
-    if enough.any():
-        out[:, enough] = np.nanpercentile(shifted[:, enough], percentiles, axis=0)
+    return grid, wide.to_numpy(float)
+
+
+def pooled_error_percentiles(grid, curves, percentiles, pool_s: float) -> np.ndarray:
+    """Percentiles (P, G) of the error ``curves`` (D, G) at each ``grid`` time, pooling every
+    curve's values within ``pool_s`` of it; NaN where fewer than two values are known."""
+    out = np.full((len(percentiles), len(grid)), np.nan)
+    for j, tj in enumerate(grid):
+        values = curves[:, np.abs(grid - tj) <= pool_s + 1e-9]
+        values = values[np.isfinite(values)]
+        if values.size >= 2:
+            out[:, j] = np.percentile(values, percentiles)
     return out
+
+
+def leave_one_design_out_coverage(
+    residuals: pd.DataFrame,
+    window_s: tuple[float, float],
+    pool_s: float,
+    target: float,
+    band=(5, 95),
+) -> pd.DataFrame:
+    """How well the calibrated band transfers to a design it has not seen, on every
+    validation draw: per input quality, axis and design, the band of the other designs'
+    error curves (:func:`pooled_error_percentiles`) against each draw of the design. A draw's
+    coverage is the fraction of its grid times in ``window_s`` (after IC) whose error lies
+    inside the band, which is where its truth lies inside its calibrated band; the table has
+    the draws' mean coverage and the fraction of draws whose coverage reaches ``target``."""
+    rows = []
+    for (quality, axis), sub in residuals.groupby(["quality", "axis"], sort=True):
+        for design in sorted(sub["design"].unique()):
+            grid, train = _wide(sub[sub["design"] != design])
+            test_grid, test = _wide(sub[sub["design"] == design])
+            if len(train) == 0:
+                continue
+            lo, hi = pooled_error_percentiles(grid, train, band, pool_s)
+            lo, hi = (np.interp(test_grid, grid, v, np.nan, np.nan) for v in (lo, hi))
+            inside = (test_grid >= window_s[0] - 1e-9) & (test_grid <= window_s[1] + 1e-9)
+            known = np.isfinite(test) & np.isfinite(lo) & np.isfinite(hi) & inside
+            covered = (test >= lo) & (test <= hi) & known
+            per_draw = covered.sum(axis=1) / np.maximum(known.sum(axis=1), 1)
+            rows.append(
+                {
+                    "quality": quality,
+                    "axis": axis,
+                    "design": design,
+                    "draws": int(len(test)),
+                    "training_draws": int(len(train)),
+                    "mean_coverage": float(per_draw.mean()),
+                    "min_coverage": float(per_draw.min()),
+                    "draws_at_target_fraction": float(np.mean(per_draw >= target - 1e-12)),
+                    "band_width_pct_BWh": float(np.nanmean((hi - lo)[inside])),
+                }
+            )
+    return pd.DataFrame(rows)
 
 
 def calibration_subset(
@@ -117,13 +185,6 @@ def calibration_subset(
     return residuals[keep]
 
 
-def calibrated_column(column: str, pct: int) -> str:
-    """``right_knee_valgus_ext_Nm`` -> ``right_knee_valgus_ext_cal_p05_Nm``."""
-    if not column.endswith("_Nm"):
-        raise ValueError(f"not a moment column in N m: {column!r}")
-    return f"{column.removesuffix('_Nm')}_cal_p{pct:02d}_Nm"
-
-
 def add_calibrated_bands(
     band: pd.DataFrame,
     residuals: pd.DataFrame,
@@ -131,6 +192,7 @@ def add_calibrated_bands(
     tag: str,
     bw_height_Nm: float,
     percentiles,
+    pool_s: float = 0.0,
 ) -> tuple[pd.DataFrame, dict]:
     """``band`` (uncertainty.parquet: ``time_from_ic_s`` and the deterministic chain's
     ``{coord}_{tag}_Nm``) with the calibrated percentiles of the injured leg's knee and ankle
@@ -142,11 +204,11 @@ def add_calibrated_bands(
         col = f"{coord}_{tag}_Nm"
         axis = coord.removeprefix(f"{side}_")
         pct = calibrated_percentiles(
-            t, out[col].to_numpy(float), residuals, axis, bw_height_Nm, percentiles
+            t, out[col].to_numpy(float), residuals, axis, bw_height_Nm, percentiles, pool_s
         )
         if pct is None:
             continue
         draws[axis] = int(residuals.loc[residuals["axis"] == axis, "draw_id"].nunique())
         for i, p in enumerate(percentiles):
             out[calibrated_column(col, p)] = pct[i]
-    return out, {"calibration_draws": draws}
+    return out, {"calibration_draws": draws, "calibration_pool_s": float(pool_s)}

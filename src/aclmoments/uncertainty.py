@@ -76,7 +76,6 @@ import pinocchio as pin
 
 from . import bodymodel, engines
 from . import conventions as cv
-from .calibration import calibrated_column
 from .com import com_positions
 from .comparison import leg_coordinates, window_mask
 from .grf import GrfSettings, compute_grf
@@ -130,6 +129,13 @@ class UncertaintySettings:
             if k in keys:
                 keys[k] = tuple(float(x) for x in keys[k])
         return cls(**keys, **body, quality=dict(quality))
+
+
+def calibrated_column(column: str, pct: int) -> str:
+    """``right_knee_valgus_ext_Nm`` -> ``right_knee_valgus_ext_cal_p05_Nm``."""
+    if not column.endswith("_Nm"):
+        raise ValueError(f"not a moment column in N m: {column!r}")
+    return f"{column.removesuffix('_Nm')}_cal_p{pct:02d}_Nm"
 
 
 def default_quality(rate_hz: float) -> str:

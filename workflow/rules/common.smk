@@ -304,6 +304,8 @@ def all_outputs(wildcards):
         "results/tables/uncertainty_coverage.md",
         "results/figures/fig3_moments_bands.png",
     ]
+    if UNCERTAINTY.get("calibration_file"):
+        outputs.append("results/tables/calibration_check.md")
     if TRUTH_CASES:
         outputs.append("results/tables/accuracy_cases.md")
         outputs.append("results/tables/accuracy_shipped.md")

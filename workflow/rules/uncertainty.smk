@@ -65,8 +65,36 @@ rule uncertainty:
         case=case_params("injured_side", "height_m"),
         quality=lambda w: case_quality(w.case),
         design=lambda w: case_design(w.case),
+        pool_s=UNCERTAINTY["calibration_pool_s"],
     script:
         "../scripts/uncertainty.py"
+
+
+rule calibration_check:
+    """How the calibrated bands transfer to a design they have not seen: leave-one-design-out
+    coverage on every validation draw of the calibration file."""
+    input:
+        **calibration_input(),
+    output:
+        **table_set(
+            "calibration_check",
+            "calibration_check",
+            "Uncertainty",
+            "calibrated bands, leave-one-design-out",
+        ),
+    log:
+        "logs/calibration_check/all.log",
+    benchmark:
+        "benchmarks/calibration_check/all.tsv"
+    conda:
+        "../envs/aclmoments.yaml"
+    params:
+        code=code("calibration_check.py"),
+        pool_s=UNCERTAINTY["calibration_pool_s"],
+        coverage_window_s=UNCERTAINTY["coverage_window_s"],
+        coverage_target=UNCERTAINTY["coverage_target"],
+    script:
+        "../scripts/calibration_check.py"
 
 
 rule uncertainty_tables:

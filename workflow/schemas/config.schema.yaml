@@ -494,6 +494,11 @@ properties:
         type: ["string", "null"]
         description: Residual curves of the validation draws (the estimator's measured error, results/tables/estimator_residuals.parquet of the validation target, copied) that give the calibrated bands; null - no calibrated bands.
         default: data/calibration/estimator_residuals.parquet
+      calibration_pool_s:
+        type: number
+        description: Calibrated bands - the error percentiles at each time after IC pool the validation draws' errors within this many seconds of it (0 - that time only).
+        minimum: 0
+        default: 0.025
   groundtruth:
     type: object
     description: The ground-truth generator (snakemake --cores 2 groundtruth).

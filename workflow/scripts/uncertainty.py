@@ -36,7 +36,7 @@ if sm.input.get("calibration"):
     mass = float(nominal["body_mass_kg"].iloc[0])
     bw_height = mass * G_M_S2 * float(case["height_m"])
     band, calibration = cal.add_calibrated_bands(
-        band, subset, case["injured_side"], tag, bw_height, unc.PERCENTILES
+        band, subset, case["injured_side"], tag, bw_height, unc.PERCENTILES, sm.params.pool_s
     )
     calibration |= {
         "calibration_quality": sm.params.quality,
