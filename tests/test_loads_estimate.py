@@ -200,7 +200,7 @@ def noisy_samples(t, pos, rate_hz=200.0, noise_m=0.001, seed=3):
 
 
 def test_take_off_is_where_the_com_turns_ballistic():
-    from aclmoments.grf import consistent_takeoff
+    from aclmoments.grf import TAKEOFF_COARSE, consistent_takeoff
 
     t = np.arange(0.0, 0.5, DT)
     pos, _ = landing(t, t0=0.1, t1=0.35)
@@ -211,6 +211,16 @@ def test_take_off_is_where_the_com_turns_ballistic():
     )  # fmt: skip
     assert abs(t[min(end, len(t) - 1)] - 0.35) <= 0.015
     assert info["takeoff_candidates"] > 10
+    # Coarse to fine finds the same end and scores fewer candidates.
+    for seed in (3, 4, 5):
+        fit_t, fit_pos = noisy_samples(t, pos, seed=seed)
+        args = (t, pos, MASS, np.zeros(len(t), bool), 100, 130, len(t))
+        kw = dict(fit_time_s=fit_t, fit_com_m=fit_pos)
+        every, every_info = consistent_takeoff(*args, **kw)
+        fast, fast_info = consistent_takeoff(*args, coarse=TAKEOFF_COARSE, **kw)
+        assert fast == every
+        assert every_info["takeoff_candidates_scored"] == every_info["takeoff_candidates"]
+        assert fast_info["takeoff_candidates_scored"] < every_info["takeoff_candidates"] / 2
 
 
 def test_gcv_fit_of_noisy_lab_samples_recovers_the_peak():

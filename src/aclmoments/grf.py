@@ -469,6 +469,11 @@ def gcv_smoothing(design: np.ndarray, d2: np.ndarray, targets: np.ndarray, grid)
     return float(grid[int(np.argmin(scores))]), np.asarray(scores)
 
 
+#: The take-off search of :func:`compute_grf` scores every this-many-th candidate end first
+#: (:func:`consistent_takeoff`); on the validation draws whose stance the search ends it
+#: picks the same ends as the exhaustive search at a third of its cost.
+TAKEOFF_COARSE = 4
+
 #: Roughness weights the GCV choice searches (m^2 per BW^2 per fitted sample).
 GCV_GRID = np.logspace(-9, 0, 37)
 
@@ -635,6 +640,7 @@ def consistent_takeoff(
     step_s: float = 0.005,
     smoothing: float | str = "gcv",
     impact: tuple[float, float] = (0.0, 1.0),
+    coarse: int = 1,
 ) -> tuple[int, dict]:
     """The end (exclusive index on ``time_s``) of a stance that starts at ``i0``, chosen where
     the laws of motion say it ends: the COM is ballistic after take-off.
@@ -645,8 +651,10 @@ def consistent_takeoff(
     generalised cross-validation score is taken at the roughness weight ``smoothing`` (or its
     minimum over the weights, for ``"gcv"``). The candidate
     with the smallest score wins: an end too early forces a ballistic path on a COM still
-    pushed by the ground; an end too late spends degrees of freedom on fitting noise. Returns
-    the index and diagnostics (the winning score and the runner-up end).
+    pushed by the ground; an end too late spends degrees of freedom on fitting noise.
+    ``coarse`` > 1 scores every ``coarse``-th candidate first and then only the candidates
+    around the best of them (the score falls smoothly toward its minimum). Returns the
+    index and diagnostics (the winning score, the candidates and how many were scored).
     """
     t, fit_t, pos = _fit_samples(time_s, com_m, fit_time_s, fit_com_m)
     n = len(t)
@@ -656,18 +664,28 @@ def consistent_takeoff(
     step = max(1, int(round(step_s / float(np.median(np.diff(t))))))
     last_end = min(last_end, n)
     candidates = list(range(min(first_end, last_end), last_end, step)) + [last_end]
-    scores = []
-    for end in candidates:
-        loaded = np.asarray(other_loaded, bool).copy()
-        loaded[i0:end] = True
-        basis, design, d2, _ = _consistent_design(t, fit_t, loaded, knot_s, bw, mass_kg, impact)
-        grid = GCV_GRID if smoothing == "gcv" else np.array([float(smoothing)])
-        _, grid_scores = gcv_smoothing(design, d2, targets, grid * k_fit)
-        scores.append(float(np.min(grid_scores)))
-    best = int(np.argmin(scores))
+    grid = GCV_GRID if smoothing == "gcv" else np.array([float(smoothing)])
+    scores = {}
+
+    def score(k):
+        if k not in scores:
+            loaded = np.asarray(other_loaded, bool).copy()
+            loaded[i0 : candidates[k]] = True
+            model = _consistent_design(t, fit_t, loaded, knot_s, bw, mass_kg, impact)
+            _, grid_scores = gcv_smoothing(model[1], model[2], targets, grid * k_fit)
+            scores[k] = float(np.min(grid_scores))
+        return scores[k]
+
+    # Coarse to fine: every ``coarse``-th candidate (and the last), then every candidate
+    # within ``coarse`` of the best of those.
+    coarse = max(1, int(coarse))
+    best = min([*range(0, len(candidates), coarse), len(candidates) - 1], key=score)
+    near = range(max(0, best - coarse + 1), min(len(candidates), best + coarse))
+    best = min(near, key=score)
     return candidates[best], {
         "takeoff_gcv_score_m2": scores[best],
         "takeoff_candidates": len(candidates),
+        "takeoff_candidates_scored": len(scores),
         "takeoff_step_s": step * float(np.median(np.diff(t))),
     }
 
@@ -1098,6 +1116,7 @@ def compute_grf(
                 *(raw_com if raw_com is not None else (None, None)),
                 smoothing=settings.consistent_smoothing,
                 impact=(settings.consistent_impact_s, settings.consistent_impact_relief),
+                coarse=TAKEOFF_COARSE,
             )
             contact[injured_side][i0:last] = False
             contact[injured_side][i0:i_end] = True
