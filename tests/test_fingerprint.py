@@ -75,3 +75,20 @@ def test_the_calibration_is_outside_the_code_of_the_uncertainty_draws():
     assert "aclmoments.calibration" in fp.module_closure(
         *fp.script_modules(SCRIPTS / "calibration_check.py")
     )
+
+
+@pytest.mark.parametrize("script", ["kinematics.py", "dynamics.py", "uncertainty_draws.py"])
+def test_the_per_case_jobs_start_without_scipy(script):
+    # SciPy's subpackages cost a job about a second of start-up each; the per-case numeric
+    # jobs import them only inside the functions that need them.
+    import subprocess
+    import sys
+
+    modules = sorted(fp.script_modules(SCRIPTS / script))
+    code = (
+        "import importlib, sys\n"
+        f"for m in {modules!r}: importlib.import_module(m)\n"
+        "print(sorted(m for m in sys.modules if m.startswith('scipy')))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]", out.stdout

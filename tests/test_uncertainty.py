@@ -153,9 +153,14 @@ def test_zero_perturbation_reproduces_the_deterministic_chain(case):
         scale = max(1.0, float(np.abs(expected).max()))
         np.testing.assert_allclose(series[col], expected, rtol=0, atol=1e-9 * scale, err_msg=col)
     # The COM columns the GRF reads are com_kinematics' own.
-    mine, soles = unc.com_table(case["nominal"].cache["body"], t, q, v, a, momentum=True)
+    body = case["nominal"].cache["body"]
+    mine, soles = unc.com_table(body, t, q, v, a, momentum=True)
     for col in mine:
         np.testing.assert_allclose(mine[col], com[col], rtol=0, atol=1e-10, err_msg=col)
+    # Without the momentum (the other COP methods) the COM columns are the same.
+    plain, _ = unc.com_table(body, t, q, v, a, momentum=False)
+    for col in [c for c in plain if c.startswith("com_")]:
+        np.testing.assert_allclose(plain[col], com[col], rtol=0, atol=1e-10, err_msg=col)
     # ... and so are the sole points MuJoCo's sites give.
     for side, points in sole.items():
         for point, xyz in points.items():

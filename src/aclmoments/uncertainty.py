@@ -407,9 +407,9 @@ def com_table(
     """The columns of com.parquet that :func:`aclmoments.grf.compute_grf` reads, and the sole
     points, from one Pinocchio pass per frame.
 
-    COM position, velocity and acceleration by ``pin.centerOfMass`` (the same calls as
-    :func:`aclmoments.com.com_kinematics`); the rate of angular momentum only when the COP
-    method needs it (``momentum``; NaN otherwise, never read). The sole points (side ->
+    COM position, velocity and acceleration as :func:`aclmoments.com.com_kinematics` gives
+    them; the rate of angular momentum only when the COP method needs it (``momentum``; NaN
+    otherwise, never read), and then from the same single Pinocchio pass. The sole points (side ->
     point -> (N, 3), as :func:`aclmoments.grf.sole_trajectories` gives them from MuJoCo) are
     the MJCF sites of the foot placed with the foot joint's placement of the same pass (the
     foot's hinges sit at its body origin, so the joint frame is the body frame)."""
@@ -421,15 +421,24 @@ def com_table(
     hdot = np.full((n, 3), np.nan)
     feet = {s: body.joints[f"{s}_foot"] for s in cv.SIDES}
     placement = {s: np.empty((n, 4, 4)) for s in cv.SIDES}
-    center, omi = pin.centerOfMass, data.oMi
-    for k in range(n):
-        center(pm, data, qp[k], vp[k], ap[k])
-        com[k] = (data.com[0], data.vcom[0], data.acom[0])
-        for s, j in feet.items():
-            placement[s][k] = omi[j].homogeneous
-        if momentum:
+    omi, mass = data.oMi, pin.computeTotalMass(pm)
+    if momentum:
+        # One pass gives the COM and the centroidal momentum and its rate (6-vectors, linear
+        # part first): the COM velocity and acceleration are the linear momentum and its
+        # rate over the mass, what pin.centerOfMass computes, to the last bit.
+        hg, dhg = np.empty((n, 6)), np.empty((n, 6))
+        for k in range(n):
             pin.computeCentroidalMomentumTimeVariation(pm, data, qp[k], vp[k], ap[k])
-            hdot[k] = data.dhg.angular
+            com[k, 0], hg[k], dhg[k] = data.com[0], data.hg.vector, data.dhg.vector
+            for s, j in feet.items():
+                placement[s][k] = omi[j].homogeneous
+        com[:, 1], com[:, 2], hdot = hg[:, :3] / mass, dhg[:, :3] / mass, dhg[:, 3:]
+    else:
+        for k in range(n):
+            pin.centerOfMass(pm, data, qp[k], vp[k], ap[k])
+            com[k] = (data.com[0], data.vcom[0], data.acom[0])
+            for s, j in feet.items():
+                placement[s][k] = omi[j].homogeneous
     out = {"time_s": np.asarray(time_s, float)}
     for i, suffix in enumerate(("_m", "_m_s", "_m_s2")):
         for ax in range(3):

@@ -29,7 +29,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import make_interp_spline
 
 from .. import conventions as cv
 from ..bodymodel import BodyGeometry
@@ -87,6 +86,9 @@ def degrade(
     """The coordinates (N, n) and skeleton a pose file of ``quality`` would hold, from the
     exact coordinates ``q`` (M, n) at ``time_s`` (M,). Returns the frame time step, the noisy
     coordinates, the file's geometry and the draw's record (frame times, skeleton errors)."""
+    from scipy.interpolate import make_interp_spline  # here: the uncertainty draws import
+    # this module for gauss_markov alone, and SciPy's interpolate costs them a second
+
     rng = np.random.default_rng([int(seed), 2718])
     nominal, sample = frame_times(float(time_s[-1]), quality, rng)
     exact = make_interp_spline(time_s, q, k=5)(sample)
