@@ -81,6 +81,15 @@ def case_fields(case, fields):
     return {f: _plain(LOOKUP.loc[case, f]) for f in ("case_id", *fields)}
 
 
+def validation_records(*fields):
+    """The listed columns of every validation case (one dict per case, in the sheet's
+    order), as :func:`case_fields` gives one case's: built column-wise, since a per-cell
+    lookup of 200 cases costs every run of the workflow a noticeable part of its parse.
+    """
+    rows = VALIDATION_CASES[list(fields)].to_dict("records")
+    return [{f: _plain(row[f]) for f in fields} for row in rows]
+
+
 def case_params(*fields):
     """Params function: :func:`case_fields` of the job's case."""
     return lambda wildcards: case_fields(wildcards.case, fields)

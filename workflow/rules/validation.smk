@@ -76,22 +76,16 @@ rule validation_table:
         "../envs/aclmoments.yaml"
     params:
         code=code("validation_table.py"),
-        draws=[
-            {
-                k: _plain(VALIDATION_CASES.loc[c, k])
-                for k in (
-                    "case_id",
-                    "design",
-                    "quality",
-                    "draw",
-                    "seed",
-                    "injured_side",
-                    "body_mass_kg",
-                    "height_m",
-                )
-            }
-            for c in VALIDATION_CASES.index
-        ],
+        draws=validation_records(
+            "case_id",
+            "design",
+            "quality",
+            "draw",
+            "seed",
+            "injured_side",
+            "body_mass_kg",
+            "height_m",
+        ),
     script:
         "../scripts/validation_table.py"
 
@@ -118,22 +112,16 @@ rule estimator_residuals:
         "../envs/aclmoments.yaml"
     params:
         code=code("estimator_residuals.py"),
-        draws=[
-            {
-                k: _plain(VALIDATION_CASES.loc[c, k])
-                for k in (
-                    "case_id",
-                    "design",
-                    "quality",
-                    "draw",
-                    "injured_side",
-                    "body_mass_kg",
-                    "height_m",
-                    "ic_time_s",
-                )
-            }
-            for c in VALIDATION_CASES.index
-        ],
+        draws=validation_records(
+            "case_id",
+            "design",
+            "quality",
+            "draw",
+            "injured_side",
+            "body_mass_kg",
+            "height_m",
+            "ic_time_s",
+        ),
         conventions=config["conventions"],
         window_s=UNCERTAINTY["window_s"],
     script:
