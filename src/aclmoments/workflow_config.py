@@ -119,8 +119,6 @@ def load_cases(
     external-loads and reference-moment files where given, and a window with its start before
     its end.
     """
-    from snakemake.utils import validate
-
     sheet_path = Path(sheet_path)
     schema = _load_schema(schema_path)
     props = schema["properties"]
@@ -186,7 +184,10 @@ def load_cases(
                 f"{sheet_path}: case {case!r}, column "
                 f"{_column_of(errors[0])!r}: {_schema_error_message(errors[0], schema)}"
             )
-        validate(row, str(schema_path), set_default=True)
+        # The schema's defaults of the empty cells (the sheet is flat: one level of columns).
+        row |= {
+            c: prop["default"] for c, prop in props.items() if c not in row and "default" in prop
+        }
         if case in seen:
             raise ConfigError(f"{sheet_path}: case {case!r}, column 'case_id': duplicate id")
         seen.add(case)
