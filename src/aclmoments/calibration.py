@@ -28,7 +28,7 @@ import numpy as np
 import pandas as pd
 
 from .comparison import leg_coordinates
-from .uncertainty import calibrated_column  # noqa: F401  (the band columns' names)
+from .conventions import calibrated_column
 
 #: Grid of the residual curves: time after the given IC (s).
 GRID_STEP_S = 0.005
@@ -149,10 +149,11 @@ def leave_one_design_out_coverage(
     rows = []
     for (quality, axis), sub in residuals.groupby(["quality", "axis"], sort=True):
         for design in sorted(sub["design"].unique()):
-            grid, train = _wide(sub[sub["design"] != design])
-            test_grid, test = _wide(sub[sub["design"] == design])
-            if len(train) == 0:
+            others = sub[sub["design"] != design]
+            if others.empty:
                 continue
+            grid, train = _wide(others)
+            test_grid, test = _wide(sub[sub["design"] == design])
             lo, hi = pooled_error_percentiles(grid, train, band, pool_s)
             lo, hi = (np.interp(test_grid, grid, v, np.nan, np.nan) for v in (lo, hi))
             inside = (test_grid >= window_s[0] - 1e-9) & (test_grid <= window_s[1] + 1e-9)

@@ -351,6 +351,14 @@ def band_columns(column: str) -> tuple[str, str]:
     return f"{stem}_cop_lo{unit}", f"{stem}_cop_hi{unit}"
 
 
+def calibrated_column(column: str, pct: int) -> str:
+    """The calibrated band's percentile ``pct`` of a published moment column in N m:
+    ``right_knee_valgus_ext_Nm`` -> ``right_knee_valgus_ext_cal_p05_Nm``."""
+    if not column.endswith("_Nm"):
+        raise ValueError(f"not a moment column in N m: {column!r}")
+    return f"{column.removesuffix('_Nm')}_cal_p{pct:02d}_Nm"
+
+
 def moment_label(coord: str, convention: str, frame: str, unit: str = "N m") -> str:
     """Axis label of a published moment, e.g. 'external knee abduction (valgus) moment
     (+ valgus loading, JCS), N m'."""

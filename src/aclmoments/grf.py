@@ -470,8 +470,9 @@ def gcv_smoothing(design: np.ndarray, d2: np.ndarray, targets: np.ndarray, grid)
 
 
 #: The take-off search of :func:`compute_grf` scores every this-many-th candidate end first
-#: (:func:`consistent_takeoff`); on the validation draws whose stance the search ends it
-#: picks the same ends as the exhaustive search at a third of its cost.
+#: (:func:`consistent_takeoff`), then the candidates around the best of them: fewer than
+#: half of the candidates are scored, and the end is the exhaustive search's where the score
+#: falls smoothly toward its minimum.
 TAKEOFF_COARSE = 4
 
 #: Roughness weights the GCV choice searches (m^2 per BW^2 per fitted sample).

@@ -131,13 +131,6 @@ class UncertaintySettings:
         return cls(**keys, **body, quality=dict(quality))
 
 
-def calibrated_column(column: str, pct: int) -> str:
-    """``right_knee_valgus_ext_Nm`` -> ``right_knee_valgus_ext_cal_p05_Nm``."""
-    if not column.endswith("_Nm"):
-        raise ValueError(f"not a moment column in N m: {column!r}")
-    return f"{column.removesuffix('_Nm')}_cal_p{pct:02d}_Nm"
-
-
 def default_quality(rate_hz: float) -> str:
     """The input quality of a case whose sheet leaves ``quality`` empty: ``lab`` at 100 Hz or
     more (motion capture), else ``video`` (broadcast video is 25-60 Hz)."""
@@ -422,23 +415,21 @@ def com_table(
     feet = {s: body.joints[f"{s}_foot"] for s in cv.SIDES}
     placement = {s: np.empty((n, 4, 4)) for s in cv.SIDES}
     omi, mass = data.oMi, pin.computeTotalMass(pm)
-    if momentum:
-        # One pass gives the COM and the centroidal momentum and its rate (6-vectors, linear
-        # part first): the COM velocity and acceleration are the linear momentum and its
-        # rate over the mass, what pin.centerOfMass computes, to the last bit.
-        hg, dhg = np.empty((n, 6)), np.empty((n, 6))
-        for k in range(n):
+    hg, dhg = np.empty((n, 6)), np.empty((n, 6))
+    for k in range(n):
+        if momentum:
+            # One pass gives the COM and the centroidal momentum and its rate (6-vectors,
+            # linear part first): the COM velocity and acceleration are the linear momentum
+            # and its rate over the mass, what pin.centerOfMass computes, to the last bit.
             pin.computeCentroidalMomentumTimeVariation(pm, data, qp[k], vp[k], ap[k])
             com[k, 0], hg[k], dhg[k] = data.com[0], data.hg.vector, data.dhg.vector
-            for s, j in feet.items():
-                placement[s][k] = omi[j].homogeneous
-        com[:, 1], com[:, 2], hdot = hg[:, :3] / mass, dhg[:, :3] / mass, dhg[:, 3:]
-    else:
-        for k in range(n):
+        else:
             pin.centerOfMass(pm, data, qp[k], vp[k], ap[k])
             com[k] = (data.com[0], data.vcom[0], data.acom[0])
-            for s, j in feet.items():
-                placement[s][k] = omi[j].homogeneous
+        for s, j in feet.items():
+            placement[s][k] = omi[j].homogeneous
+    if momentum:
+        com[:, 1], com[:, 2], hdot = hg[:, :3] / mass, dhg[:, :3] / mass, dhg[:, 3:]
     out = {"time_s": np.asarray(time_s, float)}
     for i, suffix in enumerate(("_m", "_m_s", "_m_s2")):
         for ax in range(3):
@@ -826,7 +817,7 @@ def coverage_rows(
 def _calibrated_coverage(band, col, tb, tt, y) -> dict:
     """Coverage and mean width of the calibrated 5-95 % band (:mod:`aclmoments.calibration`)
     where the band file has it; NaN where it does not."""
-    lo_col, hi_col = calibrated_column(col, 5), calibrated_column(col, 95)
+    lo_col, hi_col = cv.calibrated_column(col, 5), cv.calibrated_column(col, 95)
     if lo_col not in band or not len(y):
         return {"calibrated_coverage": float("nan"), "calibrated_band_width_Nm": float("nan")}
     lo = np.interp(tt, tb, band[lo_col])
