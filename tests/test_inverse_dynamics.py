@@ -402,6 +402,53 @@ def test_bottom_up_leg_equals_full_body(body):
                 assert_allclose(moment, rot @ data.f[j].angular, atol=1e-8 * scale)
 
 
+def test_load_terms_equal_rnea_with_external_forces(body):
+    """The stage's route (rnea without loads, then -J^T f per loaded foot) against rnea with
+    the wrenches as fext, on frames with both, one and no foot loaded."""
+    rng = np.random.default_rng(12)
+    q, v, a = random_states(rng, 24)
+    loads = random_loads(rng, 24)
+    loads.contact["left"][:8] = False  # right only
+    loads.contact["right"][8:16] = False  # left only
+    loads.contact["left"][20:] = loads.contact["right"][20:] = False  # flight
+    for side in cv.SIDES:
+        off = ~loads.contact[side]
+        loads.force_N[side][off] = loads.cop_m[side][off] = np.nan
+        loads.free_moment_Nm[side][off] = np.nan
+    tau = idyn.pinocchio_inverse_dynamics(body.pm, body.cmap, body.body_joint, q, v, a, loads)
+    data = body.pm.createData()
+    qp, vp, ap = (body.cmap.to_pinocchio(x) for x in (q, v, a))
+    expected = np.empty_like(qp)
+    for k in range(len(q)):
+        fext = pin.StdVec_Force()
+        for _ in range(body.pm.njoints):
+            fext.append(pin.Force.Zero())
+        pin.forwardKinematics(body.pm, data, qp[k])
+        for side in cv.SIDES:
+            if loads.contact[side][k]:
+                force, cop = loads.force_N[side][k], loads.cop_m[side][k]
+                moment = np.cross(cop, force) + [0.0, 0.0, loads.free_moment_Nm[side][k]]
+                foot = body.body_joint[f"{side}_foot"]
+                fext[foot] = data.oMi[foot].actInv(pin.Force(force, moment))
+        expected[k] = pin.rnea(body.pm, data, qp[k], vp[k], ap[k], fext)
+    expected = body.cmap.from_pinocchio(expected)
+    # Loads of ~1e3 N at up to ~1 m: the two routes differ by rounding, ~1e-12 of the largest.
+    assert_allclose(tau, expected, rtol=0, atol=1e-10 * np.abs(expected).max())
+
+
+def test_a_wrong_chain_placement_is_refused(body):
+    rng = np.random.default_rng(13)
+    q, _, _ = random_states(rng, 1)
+    qp = body.cmap.to_pinocchio(q)[0]
+    foot = body.body_joint["left_foot"]
+    data = body.pm.createData()
+    pin.forwardKinematics(body.pm, data, qp)
+    right = data.oMi[foot]
+    idyn._check_chain_placement(body.pm, qp, foot, right.rotation, right.translation)
+    with pytest.raises(RuntimeError, match="iMf"):
+        idyn._check_chain_placement(body.pm, qp, foot, right.rotation, right.translation + 1e-6)
+
+
 def test_cardan_axes_match_mujoco(body):
     """The world hinge axes from a segment's orientation and its joint's coordinates are
     MuJoCo's xaxis of the three hinges."""

@@ -80,6 +80,25 @@ def _foot_wrenches(
 # --------------------------------------------------------------------------------------------
 
 
+def _check_chain_placement(
+    pm: pin.Model, qk: np.ndarray, joint: int, rotation: np.ndarray, origin: np.ndarray
+) -> None:
+    """Raise if a placement taken from ``computeJointJacobian``'s ``data.iMf[0]`` is not the
+    joint's world placement by the forward kinematics (a guard on that Pinocchio behaviour)."""
+    data = pm.createData()
+    pin.forwardKinematics(pm, data, qk)
+    true = data.oMi[joint]
+    if not (
+        np.allclose(rotation, true.rotation, rtol=0.0, atol=1e-9)
+        and np.allclose(origin, true.translation, rtol=0.0, atol=1e-9)
+    ):
+        raise RuntimeError(
+            f"Pinocchio {pin.__version__}: computeJointJacobian no longer leaves the world "
+            f"placement of joint {pm.names[joint]} in data.iMf[0]; the inverse dynamics "
+            "need another source of the foot placements"
+        )
+
+
 def pinocchio_inverse_dynamics(
     pm: pin.Model,
     cmap: CoordinateMap,
@@ -95,60 +114,65 @@ def pinocchio_inverse_dynamics(
 
     ``body_joint`` maps body name -> Pinocchio joint index
     (:func:`aclmoments.engines.pinocchio_body_joints`). A foot's load (force F at the centre of
-    pressure p, free moment T about world z) enters ``rnea`` as an external spatial force on
-    the foot's joint, in the joint's local frame at the joint origin o: the world-axes wrench
-    ``(F, (p - o) x F + T e_z)`` rotated by ``R^T`` (the same as ``oMi.actInv`` of the wrench
-    at the world origin, without the round trip through the possibly distant world origin).
-    External forces act on the bodies, so ``tau = M a + b - sum J^T f_ext``.
+    pressure p, free moment T about world z) acts on the foot's joint as the spatial force
+    ``f = R^T (F, (p - o) x F + T e_z)`` in the joint's local frame at its origin o (rotation R
+    from the world), which is ``oMi.actInv`` of the wrench at the world origin without the
+    round trip through the possibly distant world origin. External forces act on the bodies,
+    so ``tau = M a + b - sum J^T f``, with J the joint's Jacobian in its local frame.
 
-    The frames are processed with one ``pin.Data`` (``data``, made from ``pm`` if not given;
-    pass one to reuse it across calls): the foot placements ``oMi`` of the loaded frames first
-    (forward kinematics), then the local wrenches of all of them at once (array operations),
-    then ``rnea`` frame by frame, with external forces only on the frames where a foot is
-    loaded.
+    Each frame costs one ``rnea`` without external forces and, per loaded foot, one
+    ``computeJointJacobian`` (a pass up the foot's chain that also gives the foot's placement);
+    the load terms ``J^T f`` of all frames are then array operations. This equals ``rnea`` with
+    the wrenches as ``fext`` to round-off (tested) at a fraction of the Python overhead.
+    ``data`` (made from ``pm`` if not given) can be passed to reuse one ``pin.Data``.
     """
     q, v, a = _states(q, v, a, len(cmap.names))
     n = len(q)
     qp, vp, ap = cmap.to_pinocchio(q), cmap.to_pinocchio(v), cmap.to_pinocchio(a)
     feet = [(body_joint[body], f, p, t) for body, f, p, t in _foot_wrenches(loads, foot_bodies, n)]
     data = pm.createData() if data is None else data
-    rnea, kinematics, placements = pin.rnea, pin.forwardKinematics, data.oMi
+    rnea, jacobian = pin.rnea, pin.computeJointJacobian
     joints = sorted({joint for joint, *_ in feet})
-    # The frames where a foot carries a load (elsewhere rnea runs without external forces).
-    loaded = np.zeros(n, bool)
-    for _, force, _, free in feet:
-        loaded |= np.any(force != 0.0, axis=1) | (free != 0.0)
-    frames = np.flatnonzero(loaded)
-    # Placements (homogeneous: rotation, origin) of the foot joints at the loaded frames.
-    pose = {j: np.empty((len(frames), 4, 4)) for j in joints}
-    for i, k in enumerate(frames.tolist()):
-        kinematics(pm, data, qp[k])
-        for j in joints:
-            pose[j][i] = placements[j].homogeneous
-    # Local wrenches (linear, angular) at the joint origins: R^T (F, (p - o) x F + T e_z),
-    # zero where the joint's foot is not loaded.
-    local = {j: np.zeros((len(frames), 6)) for j in joints}
-    for joint, force, point, free in feet:
-        rot_t = np.swapaxes(pose[joint][:, :3, :3], 1, 2)
-        f, moment = force[frames], np.cross(point[frames] - pose[joint][:, :3, 3], force[frames])
-        moment[:, 2] += free[frames]
-        local[joint][:, :3] += np.einsum("kij,kj->ki", rot_t, f)
-        local[joint][:, 3:] += np.einsum("kij,kj->ki", rot_t, moment)
-    fext = pin.StdVec_Force()
-    for _ in range(pm.njoints):
-        fext.append(pin.Force.Zero())
-    # The foot joints' entries of fext, written in place frame by frame.
-    slots = [(fext[j].vector, local[j]) for j in joints]
+    # The frames where each foot joint carries a load.
+    carries = {j: np.zeros(n, bool) for j in joints}
+    for joint, force, _, free in feet:
+        carries[joint] |= np.any(force != 0.0, axis=1) | (free != 0.0)
+    # Per foot joint, at its loaded frames: its Jacobian in its own frame and its world rotation
+    # and origin. computeJointJacobian composes the joint's placement in the world on its way
+    # up the chain (data.iMf[0]); the placement is copied from views of it, checked once per
+    # call against the forward kinematics (_check_chain_placement).
+    count = {j: int(carries[j].sum()) for j in joints}
+    rotation = {j: np.empty((count[j], 3, 3)) for j in joints}
+    origin = {j: np.empty((count[j], 3)) for j in joints}
+    jac = {j: np.empty((count[j], 6, pm.nv)) for j in joints}
+    placement = data.iMf[0]
+    rot, pos = placement.rotation, placement.translation
+    loaded_at = [[] for _ in range(n)]
+    for j in joints:
+        for i, k in enumerate(np.flatnonzero(carries[j]).tolist()):
+            loaded_at[k].append((j, i))
     out = np.empty((n, pm.nv))
-    i = 0
-    for k, (qk, vk, ak, load) in enumerate(zip(qp, vp, ap, loaded.tolist(), strict=True)):
-        if not load:
-            out[k] = rnea(pm, data, qk, vk, ak)
-            continue
-        for slot, wrench in slots:
-            slot[:] = wrench[i]
-        out[k] = rnea(pm, data, qk, vk, ak, fext)
-        i += 1
+    for k, (qk, vk, ak, at) in enumerate(zip(qp, vp, ap, loaded_at, strict=True)):
+        out[k] = rnea(pm, data, qk, vk, ak)
+        for j, i in at:
+            jac[j][i] = jacobian(pm, data, qk, j).reshape(6, pm.nv)  # (6,) when nv == 1
+            rotation[j][i] = rot
+            origin[j][i] = pos
+    for j in joints:
+        if count[j]:
+            k = int(np.flatnonzero(carries[j])[0])
+            _check_chain_placement(pm, qp[k], j, rotation[j][0], origin[j][0])
+    # The loads' share, tau -= J^T f, with f the local wrench at the joint origin,
+    # R^T (F, (p - o) x F + T e_z).
+    for joint, force, point, free in feet:
+        frames = np.flatnonzero(carries[joint])
+        rot_t = np.swapaxes(rotation[joint], 1, 2)
+        f, moment = force[frames], np.cross(point[frames] - origin[joint], force[frames])
+        moment[:, 2] += free[frames]
+        wrench = np.concatenate(
+            [np.einsum("kij,kj->ki", rot_t, f), np.einsum("kij,kj->ki", rot_t, moment)], axis=1
+        )
+        out[frames] -= np.einsum("kin,ki->kn", jac[joint], wrench)
     return cmap.from_pinocchio(out)
 
 
