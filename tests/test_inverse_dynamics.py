@@ -443,10 +443,12 @@ def test_a_wrong_chain_placement_is_refused(body):
     foot = body.body_joint["left_foot"]
     data = body.pm.createData()
     pin.forwardKinematics(body.pm, data, qp)
-    right = data.oMi[foot]
-    idyn._check_chain_placement(body.pm, qp, foot, right.rotation, right.translation)
+    right = data.oMi[foot].copy()
+    idyn._check_chain_placement(body.pm, data, qp, foot, right.rotation, right.translation)
     with pytest.raises(RuntimeError, match="iMf"):
-        idyn._check_chain_placement(body.pm, qp, foot, right.rotation, right.translation + 1e-6)
+        idyn._check_chain_placement(
+            body.pm, data, qp, foot, right.rotation, right.translation + 1e-6
+        )
 
 
 def test_cardan_axes_match_mujoco(body):

@@ -1222,7 +1222,8 @@ def compute_grf(
     for s in SIDES:  # no load without contact
         forces[s][~contact[s]] = 0.0
     loads = FootLoads(np.asarray(time_s, float), forces, cop, free, contact)
-    table = loads.to_table()
+    # One DataFrame from all columns (column by column costs pandas a copy per column).
+    table = loads.columns()
     total_applied = forces["left"] + forces["right"]
     for k, a in enumerate("xyz"):
         table[f"grf_{a}_N"] = total_applied[:, k]
@@ -1240,18 +1241,14 @@ def compute_grf(
     table["newton_grf_z_N"] = newton[:, 2]
     table["friction_clipped"] = friction
     table["free_moment_estimated"] = np.full(len(time_s), settings.cop_method == "angular_momentum")
-    table["time_from_ic_s"] = (
-        (time_s - info["ic_time_s"])
-        if info["ic_time_s"] is not None
-        else np.full(len(time_s), np.nan)
-    )
+    if info["ic_time_s"] is not None:
+        table["time_from_ic_s"] = time_s - info["ic_time_s"]
     table["double_support"] = double
     table["flight"] = flight
     table["cop_bound_active"] = bound
     table["cop_fallback"] = fallback
     table["free_moment_clipped"] = free_clipped
-    if info["ic_time_s"] is None:
-        table = table.drop(columns="time_from_ic_s")
+    table = pd.DataFrame(table)
     # The flight check sees only true flight: no foot in contact and no sole point near the
     # ground.
     near_any = np.zeros(len(time_s), bool)

@@ -81,11 +81,16 @@ def _foot_wrenches(
 
 
 def _check_chain_placement(
-    pm: pin.Model, qk: np.ndarray, joint: int, rotation: np.ndarray, origin: np.ndarray
+    pm: pin.Model,
+    data: pin.Data,
+    qk: np.ndarray,
+    joint: int,
+    rotation: np.ndarray,
+    origin: np.ndarray,
 ) -> None:
     """Raise if a placement taken from ``computeJointJacobian``'s ``data.iMf[0]`` is not the
-    joint's world placement by the forward kinematics (a guard on that Pinocchio behaviour)."""
-    data = pm.createData()
+    joint's world placement by the forward kinematics (a guard on that Pinocchio behaviour).
+    Overwrites ``data.oMi``."""
     pin.forwardKinematics(pm, data, qk)
     true = data.oMi[joint]
     if not (
@@ -161,7 +166,7 @@ def pinocchio_inverse_dynamics(
     for j in joints:
         if count[j]:
             k = int(np.flatnonzero(carries[j])[0])
-            _check_chain_placement(pm, qp[k], j, rotation[j][0], origin[j][0])
+            _check_chain_placement(pm, data, qp[k], j, rotation[j][0], origin[j][0])
     # The loads' share, tau -= J^T f, with f the local wrench at the joint origin,
     # R^T (F, (p - o) x F + T e_z).
     for joint, force, point, free in feet:

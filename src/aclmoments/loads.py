@@ -99,6 +99,10 @@ class FootLoads:
 
     def to_table(self) -> pd.DataFrame:
         """The per-foot columns of grf.parquet (with ``time_s`` first)."""
+        return pd.DataFrame(self.columns())
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """:meth:`to_table`'s columns, in its order, as arrays."""
         out = {"time_s": self.time_s}
         for s in SIDES:
             for k, a in enumerate("xyz"):
@@ -107,7 +111,7 @@ class FootLoads:
                 out[f"{s}_cop_{a}_m"] = self.cop_m[s][:, k]
             out[f"{s}_free_moment_Nm"] = self.free_moment_Nm[s]
             out[f"{s}_contact"] = self.contact[s]
-        return pd.DataFrame(out)
+        return out
 
 
 #: Loads below this vertical force (fraction of body weight) after the bandwidth match carry
