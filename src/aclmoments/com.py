@@ -13,6 +13,7 @@ import pandas as pd
 import pinocchio as pin
 
 from . import conventions as cv
+from .columns import column_stack
 from .engines import CoordinateMap
 from .pose import coordinate_columns
 
@@ -20,9 +21,9 @@ from .pose import coordinate_columns
 def state_arrays(kinematics: pd.DataFrame) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(q, qdot, qddot), each (N, n) in :data:`cv.COORDINATES` order, from kinematics.parquet."""
     cols = coordinate_columns()
-    q = kinematics[cols].to_numpy(float)
-    v = kinematics[[f"{c}_s" for c in cols]].to_numpy(float)
-    a = kinematics[[f"{c}_s2" for c in cols]].to_numpy(float)
+    q = column_stack(kinematics, cols)
+    v = column_stack(kinematics, [f"{c}_s" for c in cols])
+    a = column_stack(kinematics, [f"{c}_s2" for c in cols])
     return q, v, a
 
 

@@ -32,6 +32,7 @@ import numpy as np
 import pandas as pd
 
 from . import conventions as cv
+from .columns import column_stack
 from .loads import SIDES, FootLoads, with_totals
 from .opensim_io import read_storage_file
 
@@ -111,9 +112,9 @@ def load_table(
 def _wrenches(table: pd.DataFrame) -> tuple[dict, dict, dict]:
     force, moment, height = {}, {}, {}
     for side in SIDES:
-        # one pandas access per foot: force (3), COP (3), free moment, contact
+        # force (3), COP (3), free moment, contact
         cols = [f"{side}_grf_{a}_N" for a in "xyz"] + [f"{side}_cop_{a}_m" for a in "xyz"]
-        values = table[[*cols, f"{side}_free_moment_Nm"]].to_numpy(float)
+        values = column_stack(table, [*cols, f"{side}_free_moment_Nm"])
         f, p = values[:, :3], values[:, 3:6]
         t = np.zeros_like(f)
         t[:, 2] = values[:, 6]

@@ -77,6 +77,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 import pandas as pd
 
+from .columns import column_stack
 from .conventions import G_M_S2
 from .loads import SIDES, FootLoads, intervals
 from .sole import SOLE_POINTS
@@ -1035,10 +1036,10 @@ def compute_grf(
         raise ValueError(f"unknown COP method {settings.cop_method!r}")
     if settings.estimator not in ESTIMATORS:
         raise ValueError(f"unknown GRF estimator {settings.estimator!r}; use one of {ESTIMATORS}")
-    acc = com[[f"com_{a}_m_s2" for a in "xyz"]].to_numpy(float)
-    pos = com[[f"com_{a}_m" for a in "xyz"]].to_numpy(float)
-    vel = com[[f"com_{a}_m_s" for a in "xyz"]].to_numpy(float)
-    hdot = com[[f"angular_momentum_rate_{a}_Nm" for a in "xyz"]].to_numpy(float)
+    acc = column_stack(com, [f"com_{a}_m_s2" for a in "xyz"])
+    pos = column_stack(com, [f"com_{a}_m" for a in "xyz"])
+    vel = column_stack(com, [f"com_{a}_m_s" for a in "xyz"])
+    hdot = column_stack(com, [f"angular_momentum_rate_{a}_Nm" for a in "xyz"])
     newton = total_grf(mass_kg, acc)
     bw = mass_kg * G_M_S2
     if settings.double_support not in DOUBLE_SUPPORT_RULES:

@@ -15,6 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from .columns import column_stack
+
 SIDES = ("left", "right")
 
 
@@ -63,8 +65,8 @@ class FootLoads:
             raise ValueError(f"load table lacks columns {missing}")
         return cls(
             time_s=table["time_s"].to_numpy(float),
-            force_N={s: table[[f"{s}_grf_{a}_N" for a in "xyz"]].to_numpy(float) for s in SIDES},
-            cop_m={s: table[[f"{s}_cop_{a}_m" for a in "xyz"]].to_numpy(float) for s in SIDES},
+            force_N={s: column_stack(table, [f"{s}_grf_{a}_N" for a in "xyz"]) for s in SIDES},
+            cop_m={s: column_stack(table, [f"{s}_cop_{a}_m" for a in "xyz"]) for s in SIDES},
             free_moment_Nm={s: table[f"{s}_free_moment_Nm"].to_numpy(float) for s in SIDES},
             contact={s: table[f"{s}_contact"].to_numpy(bool) for s in SIDES},
         )

@@ -76,6 +76,7 @@ import pinocchio as pin
 
 from . import bodymodel, engines
 from . import conventions as cv
+from .columns import column_stack
 from .com import com_positions
 from .comparison import leg_coordinates, window_mask
 from .grf import GrfSettings, compute_grf
@@ -353,8 +354,8 @@ def batch_kinematics(
                 window_s=inputs.window_s,
             )
             q = kin[cols].to_numpy(float)
-            v = kin[[f"{c}_s" for c in cols]].to_numpy(float)
-            a = kin[[f"{c}_s2" for c in cols]].to_numpy(float)
+            v = column_stack(kin, [f"{c}_s" for c in cols])
+            a = column_stack(kin, [f"{c}_s2" for c in cols])
             out.append((kin["time_s"].to_numpy(float), q, v, a, info))
         return out
     start, end = inputs.window_s if inputs.window_s else (t[0], t[-1])
@@ -413,21 +414,29 @@ def com_table(
     com = np.empty((n, 3, 3))
     hdot = np.full((n, 3), np.nan)
     feet = {s: body.joints[f"{s}_foot"] for s in cv.SIDES}
-    placement = {s: np.empty((n, 4, 4)) for s in cv.SIDES}
-    omi, mass = data.oMi, pin.computeTotalMass(pm)
+    rotation = {s: np.empty((n, 3, 3)) for s in cv.SIDES}
+    origin = {s: np.empty((n, 3)) for s in cv.SIDES}
+    mass = pin.computeTotalMass(pm)
     hg, dhg = np.empty((n, 6)), np.empty((n, 6))
+    # Views of the results in ``data``, which every pass updates in place (wrapping them anew
+    # per frame costs more than the pass).
+    c, vc, ac = data.com[0], data.vcom[0], data.acom[0]
+    h, dh = data.hg.vector, data.dhg.vector
+    foot_views = [(rotation[s], origin[s], data.oMi[j]) for s, j in feet.items()]
+    foot_views = [(r, o, m.rotation, m.translation) for r, o, m in foot_views]
     for k in range(n):
         if momentum:
             # One pass gives the COM and the centroidal momentum and its rate (6-vectors,
             # linear part first): the COM velocity and acceleration are the linear momentum
             # and its rate over the mass, what pin.centerOfMass computes, to the last bit.
             pin.computeCentroidalMomentumTimeVariation(pm, data, qp[k], vp[k], ap[k])
-            com[k, 0], hg[k], dhg[k] = data.com[0], data.hg.vector, data.dhg.vector
+            com[k, 0], hg[k], dhg[k] = c, h, dh
         else:
             pin.centerOfMass(pm, data, qp[k], vp[k], ap[k])
-            com[k] = (data.com[0], data.vcom[0], data.acom[0])
-        for s, j in feet.items():
-            placement[s][k] = omi[j].homogeneous
+            com[k, 0], com[k, 1], com[k, 2] = c, vc, ac
+        for rot, pos, rot_view, pos_view in foot_views:
+            rot[k] = rot_view
+            pos[k] = pos_view
     if momentum:
         com[:, 1], com[:, 2], hdot = hg[:, :3] / mass, dhg[:, :3] / mass, dhg[:, 3:]
     out = {"time_s": np.asarray(time_s, float)}
@@ -445,8 +454,7 @@ def com_table(
             if int(mj.site_bodyid[site]) != foot:
                 raise ValueError(f"site {s}_{point} is not on the {s} foot")
             local = np.asarray(mj.site_pos[site], float)
-            h = placement[s]
-            sole[s][point] = h[:, :3, 3] + np.einsum("kij,j->ki", h[:, :3, :3], local)
+            sole[s][point] = origin[s] + np.einsum("kij,j->ki", rotation[s], local)
     return pd.DataFrame(out), sole
 
 
