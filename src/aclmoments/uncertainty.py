@@ -573,8 +573,9 @@ def _run_one(
         frames = window_mask(t - nominal.ic_time_s, *window_s)
         q, v, a, loads = q[frames], v[frames], a[frames], _frames(loads, frames)
     tau = pinocchio_inverse_dynamics(body.pm, body.cmap, body.joints, q, v, a, loads)
-    moments = pd.DataFrame({f"{c}_Nm": tau[:, k] for k, c in enumerate(names)})
-    angles = pd.DataFrame({f"{c}_rad": q[:, k] for k, c in enumerate(names)})
+    # Plain mappings of columns: publish_moments reads them by name (no frames to build).
+    moments = {f"{c}_Nm": tau[:, k] for k, c in enumerate(names)}
+    angles = {f"{c}_rad": q[:, k] for k, c in enumerate(names)}
     published = cv.publish_moments(
         moments,
         JOINTS,
@@ -584,9 +585,9 @@ def _run_one(
         body_mass_kg=body.mass_kg,
         height_m=inputs.height_m,
     )
-    series = published[[c for c in published if not c.endswith("_pct_BWh")]].copy()
-    for col in GRF_COLUMNS:
-        series[col] = grf[col].to_numpy(float)[frames]
+    series = {c: published[c].to_numpy() for c in published if not c.endswith("_pct_BWh")}
+    series.update({col: grf[col].to_numpy(float)[frames] for col in GRF_COLUMNS})
+    series = pd.DataFrame(series)
     case = {"case_id": inputs.case_id, "injured_side": side, "body_mass_kg": body.mass_kg}
     row = kinematics_summary_row(case, knee, grf, ginfo)
     table1 = {k: float(row.get(k, np.nan)) for k in TABLE1_KEYS}
