@@ -655,3 +655,44 @@ def test_real_model_in_flight_has_zero_grf(tmp_path):
         assert abs(info[f"flight_mean_error_{ax}_m_s2"]) < 1e-8
     assert info["flight_core_mean_com_acc_z_m_s2"] == pytest.approx(-G, abs=1e-8)
     assert_allclose(table["newton_grf_z_N"], 0.0, atol=1e-8 * mass)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_bounded_quadratic_minimum_is_the_bounded_least_squares_answer(seed):
+    """The active-set minimum against SciPy's bounded least squares (BVLS) on penalised
+    problems shaped like the consistent fit (two free unknowns, then bounded ones, a target
+    that pushes many of them below their bound), and its KKT conditions."""
+    from scipy.optimize import lsq_linear
+
+    from aclmoments.grf import bounded_quadratic_minimum
+
+    rng = np.random.default_rng(seed)
+    n_rows, n = 40, 30
+    design = rng.normal(size=(n_rows, n))
+    penalty = np.sqrt(0.1) * np.diff(np.eye(n), 2, axis=0)
+    target = design @ rng.normal(size=n) + 0.1 * rng.normal(size=n_rows)  # many x < 0
+    lower = np.full(n, 0.0 if seed % 2 else -0.5)
+    lower[:2] = -np.inf
+    a_mat = np.vstack([design, penalty])
+    rhs = np.concatenate([target, np.zeros(len(penalty))])
+    expected = lsq_linear(a_mat, rhs, bounds=(lower, np.inf), method="bvls", tol=1e-14).x
+    x = bounded_quadratic_minimum(a_mat.T @ a_mat, a_mat.T @ rhs, lower)
+    held = np.isclose(x, lower)
+    assert 3 <= held.sum() <= n - 5  # the bounds matter
+    # Unique minimum of a strictly convex problem: the two agree to rounding (~1e-12).
+    assert_allclose(x, expected, rtol=0, atol=1e-9 * np.abs(expected).max())
+    gradient = a_mat.T @ (a_mat @ x - rhs)
+    assert np.all(x >= lower)
+    assert_allclose(gradient[~held], 0.0, atol=1e-9 * np.abs(a_mat.T @ rhs).max())
+    assert np.all(gradient[held] >= -1e-9 * np.abs(a_mat.T @ rhs).max())
+
+
+def test_bounded_quadratic_minimum_returns_a_feasible_unconstrained_minimum():
+    from aclmoments.grf import bounded_quadratic_minimum
+
+    h = np.array([[2.0, 0.5], [0.5, 1.0]])
+    x0 = np.array([1.0, 2.0])
+    assert_allclose(bounded_quadratic_minimum(h, h @ x0, np.array([0.0, 0.0])), x0)
+    # With the second bound above the unconstrained answer: held there, the first re-solved.
+    x = bounded_quadratic_minimum(h, h @ x0, np.array([-np.inf, 3.0]))
+    assert_allclose(x, [(h @ x0)[0] / 2.0 - 0.25 * 3.0, 3.0])
