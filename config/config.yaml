@@ -89,7 +89,7 @@ simulation:
 benchmark:                       # snakemake --cores 2 benchmark (not part of the default run)
   scale_cases: [10, 50, 200]     # scale runs: this many copies of the sample case
   sample_case: cmu_127_13        # copied in the scale runs; its stages are timed
-  repeats: 5                     # timings of the stages: the fastest of this many
+  repeats: 15                    # timings of the stages: the fastest of this many
 
 uncertainty:                     # bands of the knee and ankle moments (aclmoments.uncertainty)
   draws: 20                      # perturbed re-runs per case with every error source (200 for a paper)

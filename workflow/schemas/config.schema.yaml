@@ -338,7 +338,7 @@ properties:
         type: integer
         description: Repeats of each timing of a stage against its engine (the fastest counts).
         minimum: 1
-        default: 5
+        default: 15
   simulation:
     type: object
     description: MuJoCo tracking simulation with net-muscle-torque motors at knees and ankles.
