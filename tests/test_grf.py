@@ -658,41 +658,32 @@ def test_real_model_in_flight_has_zero_grf(tmp_path):
 
 
 @pytest.mark.parametrize("seed", range(6))
-def test_bounded_quadratic_minimum_is_the_bounded_least_squares_answer(seed):
-    """The active-set minimum against SciPy's bounded least squares (BVLS) on penalised
-    problems shaped like the consistent fit (two free unknowns, then bounded ones, a target
-    that pushes many of them below their bound), and its KKT conditions."""
+def test_the_bounded_fit_is_the_bounded_least_squares_answer(seed):
+    """The bounded solve of the consistent fit against SciPy's BVLS on penalised problems
+    shaped like it (two free unknowns, then bounded ones): where the unconstrained minimum is
+    feasible (it is returned from the normal equations) and where the target pushes many
+    unknowns below their bound (BVLS), and for a penalty too small for the normal
+    equations."""
     from scipy.optimize import lsq_linear
 
-    from aclmoments.grf import bounded_quadratic_minimum
+    from aclmoments.grf import _penalised_solve
 
     rng = np.random.default_rng(seed)
     n_rows, n = 40, 30
     design = rng.normal(size=(n_rows, n))
-    penalty = np.sqrt(0.1) * np.diff(np.eye(n), 2, axis=0)
-    target = design @ rng.normal(size=n) + 0.1 * rng.normal(size=n_rows)  # many x < 0
-    lower = np.full(n, 0.0 if seed % 2 else -0.5)
+    d2 = np.diff(np.eye(n), 2, axis=0)
+    lower = np.full(n, 0.0)
     lower[:2] = -np.inf
-    a_mat = np.vstack([design, penalty])
-    rhs = np.concatenate([target, np.zeros(len(penalty))])
-    expected = lsq_linear(a_mat, rhs, bounds=(lower, np.inf), method="bvls", tol=1e-14).x
-    x = bounded_quadratic_minimum(a_mat.T @ a_mat, a_mat.T @ rhs, lower)
-    held = np.isclose(x, lower)
-    assert 3 <= held.sum() <= n - 5  # the bounds matter
-    # Unique minimum of a strictly convex problem: the two agree to rounding (~1e-12).
-    assert_allclose(x, expected, rtol=0, atol=1e-9 * np.abs(expected).max())
-    gradient = a_mat.T @ (a_mat @ x - rhs)
-    assert np.all(x >= lower)
-    assert_allclose(gradient[~held], 0.0, atol=1e-9 * np.abs(a_mat.T @ rhs).max())
-    assert np.all(gradient[held] >= -1e-9 * np.abs(a_mat.T @ rhs).max())
-
-
-def test_bounded_quadratic_minimum_returns_a_feasible_unconstrained_minimum():
-    from aclmoments.grf import bounded_quadratic_minimum
-
-    h = np.array([[2.0, 0.5], [0.5, 1.0]])
-    x0 = np.array([1.0, 2.0])
-    assert_allclose(bounded_quadratic_minimum(h, h @ x0, np.array([0.0, 0.0])), x0)
-    # With the second bound above the unconstrained answer: held there, the first re-solved.
-    x = bounded_quadratic_minimum(h, h @ x0, np.array([-np.inf, 3.0]))
-    assert_allclose(x, [(h @ x0)[0] / 2.0 - 0.25 * 3.0, 3.0])
+    feasible = design @ np.concatenate([[0.3, -0.2], rng.uniform(1.0, 2.0, n - 2)])
+    pushed = design @ rng.normal(size=n)  # many unknowns < 0
+    for target, lam in ((feasible, 0.1), (pushed, 0.1), (feasible, 1e-9)):
+        a_mat = np.vstack([design, np.sqrt(lam) * d2])
+        rhs = np.concatenate([target, np.zeros(len(d2))])
+        expected = lsq_linear(a_mat, rhs, bounds=(lower, np.inf), method="bvls").x
+        x = _penalised_solve(design, d2, target, lam, lower)
+        if target is pushed:
+            assert np.isclose(expected[2:], 0.0).sum() >= 3  # the bounds matter
+        assert np.all(x >= lower)
+        # Unique minimum of a strictly convex problem: the routes agree to rounding.
+        assert_allclose(x, expected, rtol=0, atol=1e-9 * np.abs(expected).max())
+    assert np.isclose(expected[2:], 0.0).sum() == 0  # the feasible target holds no bound

@@ -426,14 +426,21 @@ def _double_integral(time_s: np.ndarray, f: np.ndarray) -> np.ndarray:
     )
 
 
+#: Below this penalty weight per fitted sample the bounded fit is not solved through its
+#: normal equations (squaring the design's condition number), only by bounded least squares.
+NORMAL_EQUATIONS_MIN_WEIGHT = 1e-6
+
+
 def _penalised_solve(design, d2, target, lam, lower):
     """argmin |design x - target|^2 + lam |d2 x|^2 subject to x >= lower (elementwise).
 
     Without bounds ``target`` may hold several right-hand sides (columns); with a penalty
     (``lam > 0``, which makes them regular) the normal equations are solved, else (or where
-    they are singular) the least-squares problem. With bounds and a penalty the normal
-    equations' bound-constrained minimum is found by :func:`bounded_quadratic_minimum`; without
-    a penalty (or where the normal matrix is singular) by SciPy's bounded least squares."""
+    they are singular) the least-squares problem. With bounds, the unconstrained minimum is
+    the answer where it satisfies them (the problem is convex), the common case of a stance
+    force: it is taken from the normal equations where the penalty is at least
+    :data:`NORMAL_EQUATIONS_MIN_WEIGHT` per fitted sample (well conditioned there); otherwise,
+    and wherever a bound is active, SciPy's bounded least squares (BVLS) solves it."""
     a_mat = np.vstack([design, np.sqrt(lam) * d2])
     target = np.asarray(target, float)
     rhs = np.concatenate([target, np.zeros((len(d2),) + target.shape[1:])])
@@ -444,63 +451,17 @@ def _penalised_solve(design, d2, target, lam, lower):
             except np.linalg.LinAlgError:
                 pass
         return np.linalg.lstsq(a_mat, rhs, rcond=None)[0]
-    if lam > 0:
+    if lam >= NORMAL_EQUATIONS_MIN_WEIGHT * len(design):
         try:
-            return bounded_quadratic_minimum(a_mat.T @ a_mat, a_mat.T @ rhs, lower)
+            x = np.linalg.solve(a_mat.T @ a_mat, a_mat.T @ rhs)
         except np.linalg.LinAlgError:
-            pass
+            x = None
+        if x is not None and np.all(x >= lower):
+            return x
     from scipy.optimize import lsq_linear
 
     upper = np.full(len(lower), np.inf)
     return lsq_linear(a_mat, rhs, bounds=(lower, upper), method="bvls").x
-
-
-def bounded_quadratic_minimum(
-    hessian: np.ndarray, gradient: np.ndarray, lower: np.ndarray, max_iterations: int = 0
-) -> np.ndarray:
-    """argmin 0.5 x' H x - g' x subject to x >= lower, for a positive definite H (entries of
-    ``lower`` may be -inf: unbounded).
-
-    A primal active-set method: from the unconstrained minimum (the answer when it is
-    feasible, the common case of a stance force), clipped to the bounds, it minimises over the
-    variables not held at their bound, steps back to the first bound that minimum crosses and
-    holds that variable there, and releases the held variable whose multiplier has the wrong
-    sign, until none has. Each step lowers the objective, so no active set repeats and the
-    method ends at the exact minimum (the KKT point, unique for a positive definite H).
-    Raises numpy.linalg.LinAlgError where a reduced H is singular, RuntimeError if
-    ``max_iterations`` (default 10 n + 10) pass without convergence."""
-    h = np.asarray(hessian, float)
-    g = np.asarray(gradient, float)
-    lo = np.asarray(lower, float)
-    bounded = np.isfinite(lo)
-    x = np.linalg.solve(h, g)
-    if np.all(x[bounded] >= lo[bounded]):
-        return x
-    x = np.where(bounded, np.maximum(x, lo), x)
-    held = bounded & (x <= lo)
-    tol = 1e-12 * max(1.0, float(np.abs(g).max()), float(np.abs(h).max()))
-    for _ in range(max_iterations or 10 * len(g) + 10):
-        free = ~held
-        z = np.where(held, lo, 0.0)
-        z[free] = np.linalg.solve(h[np.ix_(free, free)], g[free] - h[np.ix_(free, held)] @ z[held])
-        crossing = free & bounded & (z < lo)
-        if crossing.any():
-            # Step from the feasible x toward z, up to the first bound crossed.
-            step = z - x
-            ratio = (lo[crossing] - x[crossing]) / step[crossing]
-            first = np.flatnonzero(crossing)[int(np.argmin(ratio))]
-            x = x + float(np.min(ratio)) * step
-            held[first] = True
-            x[held] = lo[held]
-            continue
-        x = z
-        # Multipliers of the held variables: a held variable whose objective falls as it
-        # rises off its bound (0.5 x'Hx - g'x has a negative gradient there) is released.
-        pull = np.where(held, g - h @ x, -np.inf)
-        if pull.max() <= tol:
-            return x
-        held[int(np.argmax(pull))] = False
-    raise RuntimeError("bounded quadratic minimum: no convergence")
 
 
 def gcv_smoothing(design: np.ndarray, d2: np.ndarray, targets: np.ndarray, grid) -> tuple:
