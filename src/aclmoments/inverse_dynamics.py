@@ -142,19 +142,19 @@ def pinocchio_inverse_dynamics(
     carries = {j: np.zeros(n, bool) for j in joints}
     for joint, force, _, free in feet:
         carries[joint] |= np.any(force != 0.0, axis=1) | (free != 0.0)
+    frames_of = {j: np.flatnonzero(carries[j]) for j in joints}
     # Per foot joint, at its loaded frames: its Jacobian in its own frame and its world rotation
     # and origin. computeJointJacobian composes the joint's placement in the world on its way
     # up the chain (data.iMf[0]); the placement is copied from views of it, checked once per
     # call against the forward kinematics (_check_chain_placement).
-    count = {j: int(carries[j].sum()) for j in joints}
-    rotation = {j: np.empty((count[j], 3, 3)) for j in joints}
-    origin = {j: np.empty((count[j], 3)) for j in joints}
-    jac = {j: np.empty((count[j], 6, pm.nv)) for j in joints}
+    rotation = {j: np.empty((len(frames_of[j]), 3, 3)) for j in joints}
+    origin = {j: np.empty((len(frames_of[j]), 3)) for j in joints}
+    jac = {j: np.empty((len(frames_of[j]), 6, pm.nv)) for j in joints}
     placement = data.iMf[0]
     rot, pos = placement.rotation, placement.translation
     loaded_at = [[] for _ in range(n)]
     for j in joints:
-        for i, k in enumerate(np.flatnonzero(carries[j]).tolist()):
+        for i, k in enumerate(frames_of[j].tolist()):
             loaded_at[k].append((j, i))
     out = np.empty((n, pm.nv))
     for k, (qk, vk, ak, at) in enumerate(zip(qp, vp, ap, loaded_at, strict=True)):
@@ -164,13 +164,13 @@ def pinocchio_inverse_dynamics(
             rotation[j][i] = rot
             origin[j][i] = pos
     for j in joints:
-        if count[j]:
-            k = int(np.flatnonzero(carries[j])[0])
+        if len(frames_of[j]):
+            k = int(frames_of[j][0])
             _check_chain_placement(pm, data, qp[k], j, rotation[j][0], origin[j][0])
     # The loads' share, tau -= J^T f, with f the local wrench at the joint origin,
     # R^T (F, (p - o) x F + T e_z).
     for joint, force, point, free in feet:
-        frames = np.flatnonzero(carries[joint])
+        frames = frames_of[joint]
         rot_t = np.swapaxes(rotation[joint], 1, 2)
         f, moment = force[frames], np.cross(point[frames] - origin[joint], force[frames])
         moment[:, 2] += free[frames]

@@ -76,8 +76,7 @@ import pinocchio as pin
 
 from . import bodymodel, engines
 from . import conventions as cv
-from .columns import column_stack
-from .com import com_positions
+from .com import com_positions, state_arrays
 from .comparison import leg_coordinates, window_mask
 from .grf import GrfSettings, compute_grf
 from .groundtruth.body import LENGTH_SEGMENTS, perturbed_geometry
@@ -353,9 +352,7 @@ def batch_kinematics(
                 settings=s,
                 window_s=inputs.window_s,
             )
-            q = kin[cols].to_numpy(float)
-            v = column_stack(kin, [f"{c}_s" for c in cols])
-            a = column_stack(kin, [f"{c}_s2" for c in cols])
+            q, v, a = state_arrays(kin)
             out.append((kin["time_s"].to_numpy(float), q, v, a, info))
         return out
     start, end = inputs.window_s if inputs.window_s else (t[0], t[-1])
