@@ -200,6 +200,29 @@ def load_cases(
     return cases
 
 
+def complete_case_row(row: dict, schema_path: str | Path) -> dict:
+    """One case's row given as a dict (typed values, as :func:`load_cases` makes them),
+    validated against the sheet's schema and completed with its defaults; columns without a
+    value or a default are None."""
+    schema = _load_schema(schema_path)
+    props = schema["properties"]
+    given = {k: v for k, v in row.items() if v is not None and v != ""}
+    case = given.get("case_id", "<row>")
+    unknown = [c for c in given if c not in props]
+    if unknown:
+        raise ConfigError(f"case {case!r}: unknown columns {unknown}; allowed: {', '.join(props)}")
+    errors = sorted(
+        jsonschema.Draft202012Validator(schema).iter_errors(given), key=lambda e: list(e.path)
+    )
+    if errors:
+        raise ConfigError(
+            f"case {case!r}, column {_column_of(errors[0])!r}: "
+            f"{_schema_error_message(errors[0], schema)}"
+        )
+    given |= {c: p["default"] for c, p in props.items() if c not in given and "default" in p}
+    return {c: given.get(c) for c in props}
+
+
 def _column_of(error: jsonschema.ValidationError) -> str:
     if error.validator == "required":
         return error.message.split("'")[1]

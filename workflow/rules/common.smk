@@ -5,7 +5,7 @@ from types import SimpleNamespace
 import pandas as pd
 from aclmoments.fingerprint import script_fingerprint
 from aclmoments.groundtruth.draws import validation_cases
-from aclmoments.kinematics import used_smoothing_config
+from aclmoments.pipeline import settings as stage_settings
 from aclmoments.pose import AUTO_PRESET, available_presets
 from aclmoments.workflow_config import ConfigError, load_cases, validate_config
 
@@ -33,8 +33,6 @@ VALIDATION_CASES = validation_cases(
 LOOKUP = pd.concat([CASES, VALIDATION_CASES[CASES.columns]])
 
 SIMULATION = config["simulation"]
-#: The simulation keys of one case's run (the gain study's grid is not among them).
-SIMULATION_RUN = {k: v for k, v in SIMULATION.items() if not k.startswith("sweep_")}
 TRUTH_CASES = [c for c in CASES.index if isinstance(CASES.loc[c, "truth_file"], str)]
 #: Cases whose moments use their measured force (grf.method "measured" and a force_file).
 MEASURED_CASES = [
@@ -43,8 +41,6 @@ MEASURED_CASES = [
     if config["grf"]["method"] == "measured"
     and isinstance(CASES.loc[c, "force_file"], str)
 ]
-#: The grf keys that only the measured force reads.
-MEASURED_GRF_KEYS = ("method", "measured_cutoff_hz", "contact_threshold_N")
 
 
 def truth_groups():
@@ -69,11 +65,7 @@ def code(script):
     return script_fingerprint(SCRIPTS / script)
 
 
-def _plain(value):
-    """A cases-sheet cell as a plain Python value (missing as None)."""
-    if isinstance(value, float) and value != value:
-        return None
-    return value.item() if hasattr(value, "item") else value
+_plain = stage_settings.plain
 
 
 def case_fields(case, fields):
@@ -127,79 +119,24 @@ def opensim_files(wildcards):
     return files
 
 
-#: The cases-sheet columns the import of each format reads (and the kinematics of every case).
-IMPORT_FIELDS = {
-    "bvh": (
-        "format",
-        "skeleton_preset",
-        "metres_per_unit",
-        "up_axis",
-        "frame_rate_hz",
-        "drop_first_frame",
-    ),
-    "csv": (
-        "format",
-        "skeleton_preset",
-        "metres_per_unit",
-        "up_axis",
-        "frame_rate_hz",
-        "drop_first_frame",
-    ),
-    "opensim": ("format", "body_map", "height_m", "frame_rate_hz"),
-}
-KINEMATICS_FIELDS = (
-    "smoothing_cutoff_hz",
-    "window_start_s",
-    "window_end_s",
-    "height_m",
-    "ic_time_s",
-    "contact_end_s",
-)
-
-
-def import_params(wildcards):
-    """The case's columns that its import and smoothing read."""
-    fields = IMPORT_FIELDS[LOOKUP.loc[wildcards.case, "format"]]
-    return case_fields(wildcards.case, (*fields, *KINEMATICS_FIELDS))
+def stage_params(job, key):
+    """Params function: the ``key`` parameter of rule ``job`` for the job's case, as
+    :func:`aclmoments.pipeline.settings.rule_params` gives it (and ``run_case`` reads it).
+    """
+    return lambda wildcards: stage_settings.rule_params(
+        config, LOOKUP.loc[wildcards.case]
+    )[job][key]
 
 
 def smoothing_params(wildcards):
     """The smoothing keys the case's filter reads (the selected method's)."""
-    cutoff = _plain(LOOKUP.loc[wildcards.case, "smoothing_cutoff_hz"])
-    return used_smoothing_config(config["kinematics"]["smoothing"], cutoff)
+    return stage_settings.smoothing_params(config, LOOKUP.loc[wildcards.case])
 
 
 def grf_params(wildcards):
     """The ``grf`` keys the case's contact detection and COP method read, with the
     ``grf.by_quality`` overrides of the case's input quality applied."""
-    grf = {k: v for k, v in config["grf"].items() if k != "by_quality"}
-    grf.update(
-        (config["grf"].get("by_quality") or {}).get(case_quality(wildcards.case), {})
-    )
-    own = _plain(LOOKUP.loc[wildcards.case, "cop_method"])
-    method = own or grf["cop_method"]
-    drop = {"cop_method"} if own else set()
-    if method != "angular_momentum":
-        drop |= {"min_vertical_force_bw", "free_moment_limit_m"}
-    drop.update(MEASURED_GRF_KEYS)
-    # angular_momentum falls back to the foot point and leans on it (cop_prior_sd_m)
-    if method == "sole_weighted":
-        drop |= {"cop_start_fraction", "cop_end_fraction", "cop_prior_sd_m"}
-    elif method == "foot_point":
-        drop.add("cop_prior_sd_m")
-    if grf.get("estimator", "consistent") != "consistent":
-        drop |= {
-            "consistent_knot_s",
-            "consistent_smoothing",
-            "takeoff",
-            "lean_weight",
-            "consistent_impact_s",
-            "consistent_impact_relief",
-        }
-    if grf.get("double_support", "lever") != "lever":
-        drop.add("share_ramp_s")
-    drop.add("ic_peak_window_s")  # read by the tables, not by the dynamics
-    return {k: v for k, v in grf.items() if k not in drop}
+    return stage_settings.grf_params(config, LOOKUP.loc[wildcards.case])
 
 
 def all_grf_params(cases):
@@ -208,20 +145,8 @@ def all_grf_params(cases):
 
 
 def measured_params(wildcards):
-    """What the measured force of a case reads: the contact threshold and its low-pass
-    filter (``grf.measured_cutoff_hz``, else the case's Butterworth cutoff; the order of the
-    kinematics' filter)."""
-    butterworth = config["kinematics"]["smoothing"]["butterworth"]
-    out = {
-        "measured_cutoff_hz": config["grf"]["measured_cutoff_hz"],
-        "contact_threshold_N": config["grf"]["contact_threshold_N"],
-        "butterworth_order": butterworth["order"],
-    }
-    if out["measured_cutoff_hz"] is None:
-        own = _plain(CASES.loc[wildcards.case, "smoothing_cutoff_hz"])
-        out["butterworth_cutoff_hz"] = own or butterworth["cutoff_hz"]
-        out["cutoff_selection"] = butterworth["cutoff_selection"]
-    return out
+    """What the measured force of a case reads (its threshold and low-pass filter)."""
+    return stage_settings.measured_params(config, CASES.loc[wildcards.case])
 
 
 def force_files(wildcards):
@@ -349,17 +274,8 @@ UNCERTAINTY_TABLE_KEYS = ("coverage_window_s", "coverage_target")
 
 
 def case_quality(case):
-    """The input quality of a case: the sheet's ``quality``, else the groundtruth section's
-    for a shipped truth case, else ``lab`` at a sheet frame rate of 100 Hz or more and
-    ``video`` otherwise (also without a rate: the widest bands)."""
-    own = _plain(LOOKUP.loc[case, "quality"])
-    if own:
-        return own
-    spec = {c["case_id"]: c for c in config["groundtruth"]["cases"]}
-    if case in spec:
-        return spec[case]["quality"]
-    rate = _plain(LOOKUP.loc[case, "frame_rate_hz"]) or 0.0
-    return "lab" if rate >= 100 else "video"
+    """The input quality of a case (:func:`aclmoments.pipeline.settings.case_quality`)."""
+    return stage_settings.case_quality(config, LOOKUP.loc[case])
 
 
 def case_design(case):

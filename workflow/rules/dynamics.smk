@@ -19,6 +19,7 @@ rule dynamics:
         com="results/{case}/com.parquet",
         grf="results/{case}/grf.parquet",
         newton_euler="results/{case}/newton_euler.parquet",
+        applied_loads="results/{case}/applied_loads.parquet",
     log:
         "logs/dynamics/{case}.log",
     benchmark:
@@ -27,21 +28,13 @@ rule dynamics:
         "../envs/aclmoments.yaml"
     params:
         code=code("dynamics.py"),
-        case=case_params(
-            "body_mass_kg",
-            "height_m",
-            "sex",
-            "injured_side",
-            "ic_time_s",
-            "contact_end_s",
-            "cop_method",
-        ),
-        body_model=config["body_model"],
-        model_tolerance=1e-9,
-        grf=grf_params,
-        engine_tolerance=config["newton_euler"]["engine_tolerance"],
-        cop_shift_m=config["newton_euler"]["cop_shift_m"],
-        conventions=config["conventions"],
+        case=stage_params("dynamics", "case"),
+        body_model=stage_params("dynamics", "body_model"),
+        model_tolerance=stage_params("dynamics", "model_tolerance"),
+        grf=stage_params("dynamics", "grf"),
+        engine_tolerance=stage_params("dynamics", "engine_tolerance"),
+        cop_shift_m=stage_params("dynamics", "cop_shift_m"),
+        conventions=stage_params("dynamics", "conventions"),
     script:
         "../scripts/dynamics.py"
 
@@ -68,24 +61,16 @@ if MEASURED_CASES:
             com="results/{case}/com.parquet",
             grf="results/{case}/grf.parquet",
             newton_euler="results/{case}/newton_euler.parquet",
+            applied_loads="results/{case}/applied_loads.parquet",
             grf_estimated="results/{case}/grf_estimated.parquet",
             newton_euler_estimated="results/{case}/newton_euler_estimated.parquet",
         wildcard_constraints:
             case="|".join(MEASURED_CASES),
         params:
             code=code("dynamics.py"),
-            case=case_params(
-                "body_mass_kg",
-                "height_m",
-                "sex",
-                "injured_side",
-                "ic_time_s",
-                "contact_end_s",
-                "cop_method",
-                "force_plate_feet",
-            ),
-            body_model=config["body_model"],
-            model_tolerance=1e-9,
-            grf=grf_params,
-            measured=measured_params,
-            engine_tolerance=config["newton_euler"]["engine_tolerance"],
+            case=stage_params("dynamics", "case"),
+            body_model=stage_params("dynamics", "body_model"),
+            model_tolerance=stage_params("dynamics", "model_tolerance"),
+            grf=stage_params("dynamics", "grf"),
+            measured=stage_params("dynamics", "measured"),
+            engine_tolerance=stage_params("dynamics", "engine_tolerance"),

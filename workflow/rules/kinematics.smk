@@ -17,10 +17,10 @@ rule kinematics:
         "../envs/aclmoments.yaml"
     params:
         code=code("kinematics.py"),
-        case=import_params,
-        preset_dirs=config["preset_dirs"],
-        fold_warn_m=config["import"]["fold_warn_m"],
-        analysis_rate_hz=config["kinematics"]["analysis_rate_hz"],
-        smoothing=smoothing_params,
+        case=stage_params("kinematics", "case"),
+        preset_dirs=stage_params("kinematics", "preset_dirs"),
+        fold_warn_m=stage_params("kinematics", "fold_warn_m"),
+        analysis_rate_hz=stage_params("kinematics", "analysis_rate_hz"),
+        smoothing=stage_params("kinematics", "smoothing"),
     script:
         "../scripts/kinematics.py"

@@ -23,9 +23,9 @@ rule simulate:
         "../envs/aclmoments.yaml"
     params:
         code=code("simulate.py"),
-        case=case_params("injured_side", "body_mass_kg", "height_m"),
-        simulation=SIMULATION_RUN,
-        conventions=config["conventions"],
+        case=stage_params("simulate", "case"),
+        simulation=stage_params("simulate", "simulation"),
+        conventions=stage_params("simulate", "conventions"),
     script:
         "../scripts/simulate.py"
 

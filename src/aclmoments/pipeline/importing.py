@@ -1,0 +1,73 @@
+"""Stages 1-2 of a case: the pose import and the kinematics (smoothed, differentiated, on the
+analysis grid)."""
+
+from __future__ import annotations
+
+import logging
+
+from .. import io
+from .settings import ImportSettings, KinematicsSettings
+from .tables import StageTable
+
+log = logging.getLogger(__name__)
+
+
+def import_pose(
+    case: dict, files: dict, settings: ImportSettings, *, base_dir: str = "."
+) -> StageTable:
+    """The case's pose file (BVH through a skeleton preset, CSV, or an OpenSim model and its
+    motion) in model coordinates, with the import gates run (a failed one raises before any
+    output). ``case``: the import's columns of the row (:func:`~aclmoments.pipeline.settings.
+    import_params`); ``files``: ``pose_file`` (and ``model_file`` of an OpenSim case)."""
+    from ..bvh import read_bvh
+    from ..inputs import read_case_pose
+    from ..qc import check_bvh_values, check_import
+    from .settings import KINEMATICS_FIELDS
+
+    source = str(files["pose_file"])
+    gates = []
+    if case["format"] == "bvh":
+        gates = check_bvh_values(case, read_bvh(source), source=source)
+    track = read_case_pose(
+        {**case, **files},
+        base_dir=base_dir,
+        preset_dirs=settings.preset_dirs,
+        fold_warn_m=settings.fold_warn_m,
+    )
+    track.quality["gates"] = check_import(case, track, source=source, before=gates)
+    import_fields = [k for k in case if k not in ("case_id", *KINEMATICS_FIELDS)]
+    return StageTable(
+        track.data,
+        "import",
+        io.WORLD_FRAME,
+        params={**{k: case[k] for k in import_fields}, "fold_warn_m": settings.fold_warn_m},
+        extra={"skeleton": track.skeleton, "quality": track.quality},
+    )
+
+
+def kinematics(pose: StageTable, case: dict, settings: KinematicsSettings) -> StageTable:
+    """Smoothed coordinates with their first and second derivatives on the analysis grid
+    (:func:`aclmoments.kinematics.case_kinematics`), over the case's window."""
+    from ..kinematics import case_kinematics
+
+    kin, info, window = case_kinematics(
+        pose.data,
+        analysis_rate_hz=settings.analysis_rate_hz,
+        smoothing=settings.smoothing,
+        cutoff_hz=case["smoothing_cutoff_hz"],
+        window_start_s=case["window_start_s"],
+        window_end_s=case["window_end_s"],
+    )
+    log.info("case %s: %s", case["case_id"], info)
+    return StageTable(
+        kin,
+        "kinematics",
+        io.WORLD_FRAME,
+        params={
+            "analysis_rate_hz": settings.analysis_rate_hz,
+            "smoothing": settings.smoothing,
+            "case_cutoff_hz": case["smoothing_cutoff_hz"],
+            "window_s": list(window) if window else None,
+        },
+        extra={"smoothing_info": info, "skeleton": pose.extra["skeleton"]},
+    )

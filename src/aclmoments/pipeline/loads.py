@@ -1,0 +1,222 @@
+"""Stage 5 of a case: the loads. The Newton's-law estimate of the ground reaction force with
+contact phases and centre of pressure, or a measured force with the estimate kept beside it;
+and the loads the inverse dynamics applies (at the kinematics' bandwidth)."""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+
+from .. import conventions as cv
+from .. import engines, io
+from ..loads import FootLoads, load_bandwidth, matched_load_table, matched_loads
+from .body import Body, raw_com
+from .dynamics import moments_table, state
+from .settings import DynamicsSettings, LoadSettings
+from .tables import StageTable
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True, eq=False)
+class MeasuredForce:
+    """A case's force-plate loads as read (:func:`aclmoments.inputs.read_case_force`), its
+    info, and the plate loads filtered onto the analysis grid."""
+
+    loads: object
+    info: dict
+    plate: pd.DataFrame
+
+
+def read_force(
+    case: dict,
+    files: dict,
+    body: Body,
+    kin: StageTable,
+    settings: LoadSettings,
+    *,
+    base_dir: str = ".",
+) -> MeasuredForce:
+    """Read the case's measured force (``files``: ``force_file``, and ``external_loads_file``
+    of an OpenSim .mot) and filter it onto the analysis grid at the kinematics' cutoff (or
+    ``grf.measured_cutoff_hz``). A C3D without ``force_plate_feet`` gives each platform to
+    the nearer ankle."""
+    from ..com import state_arrays
+    from ..forceplate import prepare_measured_loads
+    from ..inputs import read_case_force
+
+    measured = settings.measured
+    time_s = kin.data["time_s"].to_numpy()
+    ankles = None
+    if str(files["force_file"]).lower().endswith(".c3d") and not case["force_plate_feet"]:
+        q, _, _ = state_arrays(kin.data)
+        sites, _ = engines.site_and_body_trajectories(
+            body.mj, body.cmap, q, sites=tuple(f"{s}_ankle_centre" for s in cv.SIDES), bodies=()
+        )
+        ankles = {s: (time_s, sites[f"{s}_ankle_centre"]) for s in cv.SIDES}
+    loads, info = read_case_force(
+        {**case, **files},
+        base_dir=base_dir,
+        threshold_N=measured["contact_threshold_N"],
+        foot_points=ankles,
+    )
+    smoothing_info = kin.meta.get("smoothing_info") or {}
+    cutoff = measured["measured_cutoff_hz"] or smoothing_info.get(
+        "butterworth_cutoff_hz", measured.get("butterworth_cutoff_hz")
+    )
+    plate = prepare_measured_loads(
+        loads,
+        time_s,
+        cutoff_hz=cutoff,
+        order=measured["butterworth_order"],
+        threshold_N=measured["contact_threshold_N"],
+    )
+    info["cutoff_hz"] = cutoff
+    return MeasuredForce(loads, info, plate)
+
+
+def estimate_loads(
+    time_s: np.ndarray,
+    com_table: pd.DataFrame,
+    sole: dict,
+    mass_kg: float,
+    injured_side: str,
+    grf_settings,
+    *,
+    ic_time_s: float | None,
+    contact_end_s: float | None,
+    raw_com: tuple | None,
+    smoothing_info: dict,
+    pose_frame_s: float | None = None,
+) -> tuple[pd.DataFrame, dict, FootLoads]:
+    """The Newton's-law estimate of the loads (:func:`aclmoments.grf.compute_grf`) and the
+    loads the inverse dynamics applies: the estimate at the kinematics' bandwidth
+    (:func:`aclmoments.loads.matched_loads`; as estimated when the kinematics' filter has no
+    load equivalent). Returns (grf table, diagnostics, applied loads)."""
+    from ..grf import compute_grf
+
+    grf, info = compute_grf(
+        time_s,
+        com_table,
+        sole,
+        mass_kg,
+        injured_side,
+        grf_settings,
+        ic_time_s=ic_time_s,
+        contact_end_s=contact_end_s,
+        raw_com=raw_com,
+        pose_frame_s=pose_frame_s,
+    )
+    applied = matched_loads(grf, load_bandwidth(smoothing_info), mass_kg * cv.G_M_S2)
+    return grf, info, FootLoads.from_table(grf) if applied is None else applied
+
+
+@dataclass(frozen=True, eq=False)
+class Loads:
+    """The loads stage's result: ``grf`` (the loads of the moments: the estimate, or the
+    measured force), the applied loads (``grf`` at the kinematics' bandwidth) and, for a case
+    with a measured force, the estimate and its moments (``estimated``: name -> table)."""
+
+    grf: StageTable
+    applied: FootLoads
+    applied_table: pd.DataFrame
+    bandwidth: dict
+    estimated: dict = field(default_factory=dict)
+
+    @property
+    def diagnostics(self) -> dict:
+        return self.grf.extra["diagnostics"]
+
+
+def loads(
+    case: dict,
+    body: Body,
+    kin: StageTable,
+    com_table: StageTable,
+    pose: StageTable,
+    settings: LoadSettings,
+    dynamics: DynamicsSettings,
+    *,
+    measured: MeasuredForce | None = None,
+) -> Loads:
+    """Ground reaction force, contact phases and centre of pressure.
+
+    Without a measured force: the Newton's-law estimate (:func:`estimate_loads`). With one
+    (``measured``, from :func:`read_force`): the measured force is the load of the moments
+    (its first contact of the injured foot is the IC unless the sheet gives one); the
+    estimate is kept beside it with its own moments (``grf_estimated``,
+    ``newton_euler_estimated``) to be scored against it.
+    """
+    from ..measured import measured_grf_table, measured_stance
+    from ..sole import sole_trajectories
+
+    cid, side = case["case_id"], case["injured_side"]
+    grf_settings = settings.estimator(case["cop_method"])
+    frame = kin.meta.get("frame", io.WORLD_FRAME)
+    time_s = kin.data["time_s"].to_numpy()
+    q = state(kin)[0]
+    sole, _, _ = sole_trajectories(body.mj, body.cmap, q)
+    ic, stance = case["ic_time_s"], None
+    if measured is not None:
+        stance = measured_stance(measured.plate, side)
+        if ic is None and stance is not None:
+            ic = stance[0]
+        log.info("case %s: measured force %s, %s stance %s s", cid, measured.info, side, stance)
+    smoothing_info = kin.meta.get("smoothing_info") or {}
+    grf, info, _ = estimate_loads(
+        time_s,
+        com_table.data,
+        sole,
+        body.mass_kg,
+        side,
+        grf_settings,
+        ic_time_s=ic,
+        contact_end_s=case["contact_end_s"],
+        raw_com=raw_com(body, pose.data),
+        smoothing_info=smoothing_info,
+    )
+    log.info("case %s: GRF diagnostics %s", cid, info)
+    # The loads of inverse dynamics and simulation get the kinematics' bandwidth (a measured
+    # force was filtered at the kinematics' cutoff when it was read).
+    bandwidth = load_bandwidth(
+        smoothing_info,
+        already_matched="the measured force was filtered when read" if measured else None,
+    )
+    log.info("case %s: loads of inverse dynamics and simulation: %s", cid, bandwidth)
+    params = {"settings": grf_settings.__dict__, "case": case}
+    estimated = {}
+    if measured is not None:
+        if case["ic_time_s"] is None and stance is not None:
+            info["ic_source"] = "measured force (first measured contact of the injured foot)"
+        estimate_bandwidth = load_bandwidth(smoothing_info)
+        matched = matched_load_table(grf, estimate_bandwidth, body.weight_N)
+        moments, agreement = moments_table(body, kin, FootLoads.from_table(matched), dynamics)
+        note = "; the Newton's-law estimate of the GRF (not the measured force)"
+        estimated = {
+            "grf_estimated": StageTable(
+                grf, "grf_estimated", frame + note, params,
+                {"diagnostics": info, "body_mass_kg": body.mass_kg,
+                 "load_bandwidth": estimate_bandwidth},
+            ),
+            "newton_euler_estimated": StageTable(
+                moments, "newton_euler_estimated", frame + note, params,
+                {"engine_agreement": agreement},
+            ),
+        }  # fmt: skip
+        grf, info = measured_grf_table(
+            grf, info, measured.plate, mass_kg=body.mass_kg, injured_side=side
+        )
+        info["measured_force"] = measured.info
+        log.info("case %s: grf.parquet from the measured force", cid)
+    table = StageTable(
+        grf,
+        "grf",
+        frame,
+        params,
+        {"diagnostics": info, "body_mass_kg": body.mass_kg, "load_bandwidth": bandwidth},
+    )
+    applied_table = matched_load_table(grf, bandwidth, body.weight_N)
+    return Loads(table, FootLoads.from_table(applied_table), applied_table, bandwidth, estimated)
