@@ -552,3 +552,8 @@ properties:
             paper_reference: {type: string, enum: [L1, L2, L3]}
         default:
           - {case_id: lab_cut_lab, design: lab_cut, quality: lab, draw: 0}
+          - {case_id: lab_cut_video, design: lab_cut, quality: video, draw: 0}
+          - {case_id: L1, design: L1, quality: video, draw: 0, paper_reference: L1}
+          - {case_id: L2, design: L2, quality: video, draw: 0, paper_reference: L2}
+          - {case_id: L3, design: L3, quality: video, draw: 0, paper_reference: L3}
+          - {case_id: drop_landing_lab, design: drop_landing, quality: lab, draw: 0}
