@@ -10,16 +10,10 @@ import pandas as pd
 import pytest
 import yaml
 
-from aclmoments import bodymodel, engines
 from aclmoments import uncertainty as unc
-from aclmoments.com import com_kinematics, com_positions, state_arrays
-from aclmoments.conventions import publish_moments
-from aclmoments.grf import GrfSettings, compute_grf
-from aclmoments.inputs import read_case_pose
-from aclmoments.inverse_dynamics import joint_moments_table
-from aclmoments.kinematics import case_kinematics
-from aclmoments.loads import FootLoads, load_bandwidth, matched_load_table
-from aclmoments.pose import coordinate_columns
+from aclmoments.com import state_arrays
+from aclmoments.pipeline.body import com_and_sole
+from aclmoments.pipeline.case import run_case
 from aclmoments.sole import sole_trajectories
 from aclmoments.workflow_config import batch_indices
 
@@ -45,33 +39,21 @@ L1 = {
 
 @pytest.fixture(scope="module")
 def case():
-    track = read_case_pose(L1, base_dir=REPO)
-    kin, info, window = case_kinematics(
-        track.data,
-        analysis_rate_hz=1000.0,
-        smoothing=CONFIG["kinematics"]["smoothing"],
-        cutoff_hz=L1["smoothing_cutoff_hz"],
-    )
-    anthropometry = bodymodel.case_anthropometry(
-        track.skeleton, L1["body_mass_kg"], L1["height_m"], L1["sex"]
-    )
-    inputs = unc.CaseInputs(
-        case_id="L1",
-        pose=track.data,
-        skeleton=track.skeleton,
-        smoothing=unc.case_smoothing(CONFIG["kinematics"]["smoothing"], 6.0),
-        analysis_rate_hz=1000.0,
-        window_s=None,
-        body_mass_kg=L1["body_mass_kg"],
-        height_m=L1["height_m"],
-        sex="male",
-        injured_side="right",
-        ic_time_s=0.12,
-        contact_end_s=None,
-        grf_settings=GrfSettings.from_config(CONFIG["grf"]),
-        body_model=CONFIG["body_model"],
-        conventions=CONFIG["conventions"],
-        anthropometry=anthropometry,
+    """The shipped case L1 through run_case (the workflow's chain in memory) and its draws'
+    inputs from the same stage parameters."""
+    result = run_case("L1", config=REPO / "config" / "config.yaml", simulate=False)
+    kp, dp = result.params["kinematics"], result.params["dynamics"]
+    pose, kin = result.stage_tables["pose"], result.stage_tables["kinematics"]
+    inputs = unc.case_inputs(
+        {**kp["case"], **dp["case"]},
+        pose.data,
+        kin.meta,
+        smoothing=kp["smoothing"],
+        analysis_rate_hz=kp["analysis_rate_hz"],
+        grf=dp["grf"],
+        body_model=dp["body_model"],
+        conventions=dp["conventions"],
+        body_mass_kg=dp["case"]["body_mass_kg"],
     )
     quality = CONFIG["groundtruth"]["qualities"]["video"]
     settings = unc.UncertaintySettings.from_config(
@@ -80,14 +62,7 @@ def case():
         {"mass_mismatch_percent": 15.0, "length_mismatch_m": 0.015},
     )
     nominal = unc.run_draws(inputs, [unc.nominal_perturbation()])[0]
-    return {
-        "inputs": inputs,
-        "settings": settings,
-        "nominal": nominal,
-        "kin": kin,
-        "info": info,
-        "anthropometry": anthropometry,
-    }
+    return {"inputs": inputs, "settings": settings, "nominal": nominal, "result": result}
 
 
 def _perturbations(case, indices, stream=0, sources=unc.SOURCES):
@@ -101,70 +76,47 @@ def _perturbations(case, indices, stream=0, sources=unc.SOURCES):
 
 
 def test_zero_perturbation_reproduces_the_deterministic_chain(case):
-    """The chain of the dynamics rule (workflow/scripts/dynamics.py), written out here with
-    the same functions: the
-    unperturbed draw gives the same moments and GRF to round-off."""
-    kin, info = case["kin"], case["info"]
-    table, geometry = case["anthropometry"]
-    model, _ = bodymodel.case_models(
-        table,
-        geometry,
-        model_name="L1",
-        timestep_s=0.001,
-        contact_friction=1.0,
-        contact_radius_m=0.02,
-    )
-    mj, pm, cmap = engines.load_model_text(model)
-    t = kin["time_s"].to_numpy()
-    q, v, a = state_arrays(kin)
-    com = com_kinematics(pm, cmap, engines.pinocchio_body_joints(mj, pm), t, q, v, a)
-    sole, _, _ = sole_trajectories(mj, cmap, q)
-    mass = float(sum(mj.body_mass))
-    pose = case["inputs"].pose
-    raw_com = (
-        pose["time_s"].to_numpy(float),
-        com_positions(pm, cmap, pose[coordinate_columns()].to_numpy(float)),
-    )
-    grf, _ = compute_grf(
-        t,
-        com,
-        sole,
-        mass,
-        "right",
-        GrfSettings.from_config(CONFIG["grf"]),
-        ic_time_s=0.12,
-        raw_com=raw_com,
-    )
-    applied = matched_load_table(grf, load_bandwidth(info), mass * 9.81)
-    moments, _ = joint_moments_table(mj, pm, cmap, t, q, v, a, FootLoads.from_table(applied))
-    published = publish_moments(
-        moments,
-        unc.JOINTS,
-        convention="external",
-        frame="jcs",
-        angles=kin,
-        body_mass_kg=mass,
-        height_m=1.85,
-    )
+    """A draw with every perturbation off equals the case's own outputs (run_case, which
+    equals the workflow's files: tests/test_pipeline.py): its published knee and ankle
+    moments those of newton_euler, its GRF columns those of grf, to round-off."""
+    tables = case["result"].tables
+    ne, grf = tables["newton_euler"], tables["grf"]
     series = case["nominal"].series
-    np.testing.assert_allclose(case["nominal"].time_s, t, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(case["nominal"].time_s, ne["time_s"], rtol=0, atol=1e-12)
+    assert case["nominal"].ic_time_s == pytest.approx(
+        case["result"].stage_tables["grf"].meta["diagnostics"]["ic_time_s"], abs=1e-12
+    )
+    published = [c for c in series if c.endswith(("_Nm", "_Nm_kg")) and c in ne]
+    assert len(published) >= 24, published
     for col in series:
-        expected = published[col] if col in published else grf[col]
+        expected = ne[col] if col in ne else grf[col]
         scale = max(1.0, float(np.abs(expected).max()))
         np.testing.assert_allclose(series[col], expected, rtol=0, atol=1e-9 * scale, err_msg=col)
-    # The COM columns the GRF reads are com_kinematics' own.
-    body = case["nominal"].cache["body"]
-    mine, soles = unc.com_table(body, t, q, v, a, momentum=True)
-    for col in mine:
-        np.testing.assert_allclose(mine[col], com[col], rtol=0, atol=1e-10, err_msg=col)
-    # Without the momentum (the other COP methods) the COM columns are the same.
-    plain, _ = unc.com_table(body, t, q, v, a, momentum=False)
+
+
+def test_the_com_pass_without_momentum_gives_the_same_com():
+    """The draws' COM pass of a COP method without the angular momentum (pin.centerOfMass)
+    gives the COM columns of the full pass (centroidal momentum over the mass) and the same
+    sole points, the angular columns NaN."""
+    result = run_case("L1", config=REPO / "config" / "config.yaml", simulate=False)
+    kin = result.stage_tables["kinematics"].data
+    t = kin["time_s"].to_numpy()
+    q, v, a = state_arrays(kin)
+    body = result.body
+    full, sole = com_and_sole(body, t, q, v, a)
+    plain, plain_sole = com_and_sole(body, t, q, v, a, momentum=False, segments=False)
     for col in [c for c in plain if c.startswith("com_")]:
-        np.testing.assert_allclose(plain[col], com[col], rtol=0, atol=1e-10, err_msg=col)
-    # ... and so are the sole points MuJoCo's sites give.
+        np.testing.assert_allclose(plain[col], full[col], rtol=0, atol=1e-10, err_msg=col)
+    assert plain["angular_momentum_rate_x_Nm"].isna().all()
+    assert not any(c.endswith("_com_x_m") for c in plain)
     for side, points in sole.items():
         for point, xyz in points.items():
-            np.testing.assert_allclose(soles[side][point], xyz, rtol=0, atol=1e-12)
+            np.testing.assert_array_equal(plain_sole[side][point], xyz)
+    # The sole points of the pass are MuJoCo's sites of the same model.
+    mj_sole, _, _ = sole_trajectories(body.mj, body.cmap, q)
+    for side, points in mj_sole.items():
+        for point, xyz in points.items():
+            np.testing.assert_allclose(sole[side][point], xyz, rtol=0, atol=1e-12)
 
 
 def test_an_all_off_perturbation_is_the_nominal_draw(case):

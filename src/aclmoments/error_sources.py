@@ -51,11 +51,9 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from .com import com_kinematics, state_arrays
-from .engines import pinocchio_body_joints
-from .grf import GrfSettings, compute_grf
+from .com import state_arrays
+from .grf import GrfSettings
 from .groundtruth.plate import truth_foot_loads
-from .inverse_dynamics import joint_moments_table
 from .loads import (
     SIDES,
     FootLoads,
@@ -64,8 +62,10 @@ from .loads import (
     matched_load_table,
     with_totals,
 )
+from .pipeline.body import Body, com_and_sole
+from .pipeline.dynamics import hinge_moments
+from .pipeline.loads import estimate_loads
 from .pose import coordinate_columns
-from .sole import sole_trajectories
 from .validation import G_M_S2, analysis_cutoff_hz, draw_metrics, pooled_moment_rms
 
 #: Variant -> what it swaps (caption text).
@@ -227,38 +227,36 @@ def inverse_dynamics(
     tolerance: float = 1e-6,
 ) -> pd.DataFrame:
     """The joint moments (newton_euler.parquet's ``{coordinate}_Nm`` and residuals) of
-    ``kinematics`` with ``loads`` brought to ``bandwidth`` first, as the dynamics rule does.
-    ``model``: (MuJoCo model, Pinocchio model, coordinate map) of
-    :func:`aclmoments.engines.load_model`."""
-    mj, pm, cmap = model
-    q, v, a = state_arrays(kinematics)
+    ``kinematics`` with ``loads`` brought to ``bandwidth`` first, as the dynamics stage does
+    (:func:`aclmoments.pipeline.dynamics.hinge_moments`). ``model``: (MuJoCo model, Pinocchio
+    model, coordinate map) of :func:`aclmoments.engines.load_model`."""
     applied = FootLoads.from_table(matched_load_table(loads, bandwidth, body_weight_N))
-    moments, _ = joint_moments_table(
-        mj, pm, cmap, kinematics["time_s"].to_numpy(float), q, v, a, applied, tolerance=tolerance
-    )
-    return moments
+    return hinge_moments(Body.of_model(*model), kinematics, applied, tolerance)[0]
 
 
 def estimated_loads(
     model, kinematics: pd.DataFrame, case: Case, settings: GrfSettings
 ) -> pd.DataFrame:
-    """The loads the project's estimator finds from ``kinematics`` through ``model``
-    (COM kinematics, sole points and :func:`aclmoments.grf.compute_grf` as in the dynamics
-    rule, with the case's IC and contact end)."""
-    mj, pm, cmap = model
+    """The loads the project's estimator finds from ``kinematics`` through ``model``: the
+    COM pass and sole points of the COM stage and the estimate of the loads stage
+    (:func:`aclmoments.pipeline.body.com_and_sole`, :func:`aclmoments.pipeline.loads.
+    estimate_loads`), with the case's IC and contact end, fitting the COM of ``kinematics``
+    itself (no raw pose frames)."""
+    body = Body.of_model(*model)
     time_s = kinematics["time_s"].to_numpy(float)
     q, v, a = state_arrays(kinematics)
-    com = com_kinematics(pm, cmap, pinocchio_body_joints(mj, pm), time_s, q, v, a)
-    sole, _, _ = sole_trajectories(mj, cmap, q)
-    grf, _ = compute_grf(
+    com, sole = com_and_sole(body, time_s, q, v, a)
+    grf, _, _ = estimate_loads(
         time_s,
         com,
         sole,
-        float(sum(mj.body_mass)),
+        body.mass_kg,
         case.injured_side,
         settings,
         ic_time_s=case.ic_time_s,
         contact_end_s=case.contact_end_s,
+        raw_com=None,
+        smoothing_info={},
         # The IC lead of the pipeline: one pose frame of the case, not one analysis sample.
         pose_frame_s=1.0 / case.frame_rate_hz if case.frame_rate_hz else None,
     )

@@ -29,3 +29,21 @@ def sole_trajectories(mj, cmap, q: np.ndarray) -> tuple[dict, dict, float]:
     sole = {s: {p: sites[f"{s}_{p}"] for p in SOLE_POINTS} for s in SIDES}
     feet = {s: bodies[f"{s}_foot"] for s in SIDES}
     return sole, feet, float(sum(mj.body_mass))
+
+
+def sole_points(mj, placements: dict[str, tuple[np.ndarray, np.ndarray]]) -> dict:
+    """Sole points (side -> point -> (N, 3), world frame) on the feet placed at
+    ``placements`` (side -> (rotation (N, 3, 3), origin (N, 3)) of the foot body, e.g. from
+    :func:`aclmoments.com.com_pass`): the MJCF sites of the foot in its body frame."""
+    sole = {}
+    for s in SIDES:
+        foot = mj.body(f"{s}_foot").id
+        rotation, origin = placements[s]
+        sole[s] = {}
+        for point in SOLE_POINTS:
+            site = mj.site(f"{s}_{point}").id
+            if int(mj.site_bodyid[site]) != foot:
+                raise ValueError(f"site {s}_{point} is not on the {s} foot")
+            local = np.asarray(mj.site_pos[site], float)
+            sole[s][point] = origin + np.einsum("kij,j->ki", rotation, local)
+    return sole

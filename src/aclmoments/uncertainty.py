@@ -3,11 +3,11 @@ inverse-dynamics chain of one case.
 
 A real injury video has no truth, so each moment gets an interval from Monte-Carlo draws of
 its known error sources. Every draw runs the chain of the ``kinematics`` and ``dynamics``
-rules with the same functions (smoothing and quintic differentiation, de Leva body model,
-Pinocchio COM kinematics and sole points, :func:`aclmoments.grf.compute_grf`,
-:func:`aclmoments.loads.matched_load_table`,
-:func:`aclmoments.inverse_dynamics.pinocchio_inverse_dynamics`,
-:func:`aclmoments.conventions.publish_moments`) on perturbed inputs. A draw with every
+rules with the stage functions of :mod:`aclmoments.pipeline` (smoothing and quintic
+differentiation; the body model of :func:`aclmoments.pipeline.body.body_model`; the COM pass
+of :func:`aclmoments.pipeline.body.com_and_sole`; the loads of
+:func:`aclmoments.pipeline.loads.estimate_loads`; the inverse dynamics and published moments of
+:func:`aclmoments.pipeline.dynamics.joint_moments`) on perturbed inputs. A draw with every
 perturbation off reproduces the deterministic chain (tests/test_uncertainty.py).
 
 Error sources and their distributions (one independent draw of each per Monte-Carlo draw):
@@ -72,21 +72,23 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
-import pinocchio as pin
 
-from . import bodymodel, engines
+from . import bodymodel
 from . import conventions as cv
-from .com import com_positions, state_arrays
+from .com import state_arrays
 from .comparison import leg_coordinates, window_mask
-from .grf import GrfSettings, compute_grf
+from .grf import GrfSettings
 from .groundtruth.body import LENGTH_SEGMENTS, perturbed_geometry
 from .groundtruth.degrade import gauss_markov
-from .inverse_dynamics import pinocchio_inverse_dynamics
 from .kinematics import SmoothingSettings, analysis_grid, compute_kinematics
-from .loads import FootLoads, load_bandwidth, matched_loads
+from .loads import FootLoads
+from .pipeline.body import Body, body_model, com_and_sole
+from .pipeline.body import raw_com as raw_com_of
+from .pipeline.dynamics import joint_moments
+from .pipeline.loads import estimate_loads
+from .pipeline.settings import MODEL_TOLERANCE, BodySettings, LoadSettings
 from .pose import coordinate_columns
 from .smoothing import butterworth_zero_lag, smooth_and_differentiate
-from .sole import SOLE_POINTS
 from .tables import TRUTH_SUMMARY_KEYS, kinematics_summary_row
 
 #: The error sources, in the order of their one-source batches.
@@ -252,7 +254,7 @@ class CaseInputs:
     ic_time_s: float | None
     contact_end_s: float | None
     grf_settings: GrfSettings
-    body_model: dict
+    body_model: BodySettings
     conventions: dict
     measured_loads: pd.DataFrame | None = None
     measured_info: dict | None = None
@@ -264,18 +266,55 @@ class CaseInputs:
         return float(1.0 / np.median(np.diff(self.pose["time_s"].to_numpy(float))))
 
 
-@dataclass(frozen=True, eq=False)
-class Body:
-    mj: object
-    pm: pin.Model
-    cmap: engines.CoordinateMap
-    joints: dict
-    mass_kg: float
+def case_inputs(
+    case: dict,
+    pose: pd.DataFrame,
+    kinematics_meta: dict,
+    *,
+    smoothing: dict,
+    analysis_rate_hz: float,
+    grf: dict,
+    body_model: dict,
+    conventions: dict,
+    body_mass_kg: float,
+    measured_loads: pd.DataFrame | None = None,
+    measured_info: dict | None = None,
+) -> CaseInputs:
+    """The inputs of a case's draws from what its stages read: the sheet's columns
+    (``case``), pose.parquet's table, kinematics.parquet's metadata, and the parameters of
+    the ``kinematics`` and ``dynamics`` rules (:func:`aclmoments.pipeline.settings.
+    rule_params`: ``smoothing``, ``analysis_rate_hz``, ``grf``, ``body_model``,
+    ``conventions``)."""
+    window = kinematics_meta["params"].get("window_s")
+    skeleton = kinematics_meta.get("skeleton") or {}
+    body = BodySettings.from_params({"body_model": body_model, "model_tolerance": MODEL_TOLERANCE})
+    return CaseInputs(
+        case_id=case["case_id"],
+        pose=pose,
+        skeleton=skeleton,
+        smoothing=case_smoothing(smoothing, case["smoothing_cutoff_hz"]),
+        analysis_rate_hz=float(analysis_rate_hz),
+        window_s=tuple(window) if window else None,
+        body_mass_kg=float(body_mass_kg),
+        height_m=float(case["height_m"]),
+        sex=case["sex"],
+        injured_side=case["injured_side"],
+        ic_time_s=case["ic_time_s"],
+        contact_end_s=case["contact_end_s"],
+        grf_settings=LoadSettings(grf, None).estimator(case["cop_method"]),
+        body_model=body,
+        conventions=conventions,
+        measured_loads=measured_loads,
+        measured_info=measured_info,
+        anthropometry=bodymodel.case_anthropometry(
+            skeleton, body_mass_kg, case["height_m"], case["sex"], body.inertia_source
+        ),
+    )
 
 
 def build_body(inputs: CaseInputs, p: Perturbation) -> Body:
-    """The de Leva body model of the case (``bodymodel.case_anthropometry`` and
-    ``case_models``, as the dynamics rule builds it) with the draw's body perturbation."""
+    """The case's body model (:func:`aclmoments.pipeline.body.body_model`, as the dynamics
+    rule builds it) with the draw's body perturbation."""
     mass = inputs.body_mass_kg * p.mass_factor
     if inputs.anthropometry is not None:
         table, geometry = inputs.anthropometry
@@ -285,13 +324,13 @@ def build_body(inputs: CaseInputs, p: Perturbation) -> Body:
             inputs.body_mass_kg,
             inputs.height_m,
             inputs.sex,
-            inputs.body_model["inertia_source"],
+            inputs.body_model.inertia_source,
         )
     if p.length_change_m or p.mass_factor != 1.0:
         if p.length_change_m:
             geometry = perturbed_geometry(geometry, p.length_change_m, p.hip_shift_m or {})
         table = bodymodel.anthropometry_table(mass, inputs.height_m, inputs.sex, geometry)
-        if inputs.body_model["inertia_source"] == "solids":
+        if inputs.body_model.inertia_source == "solids":
             table = bodymodel.with_solid_inertia(table, geometry)
     if p.segment_mass_factors is not None:
         m = table["mass_kg"].to_numpy(float)
@@ -300,11 +339,10 @@ def build_body(inputs: CaseInputs, p: Perturbation) -> Body:
         table["mass_kg"] = m * f
         for ax in ("xx", "yy", "zz"):
             table[f"i{ax}_kg_m2"] = table[f"i{ax}_kg_m2"].to_numpy(float) * f
-    model = bodymodel.build_mjcf(
-        table, geometry, model_name=inputs.case_id, timestep_s=inputs.body_model["timestep_s"]
+    case = {"case_id": inputs.case_id, "height_m": inputs.height_m, "sex": inputs.sex}
+    return body_model(
+        case, inputs.skeleton, mass, inputs.body_model, anthropometry=(table, geometry)
     )
-    mj, pm, cmap = engines.load_model_text(model)
-    return Body(mj, pm, cmap, engines.pinocchio_body_joints(mj, pm), float(sum(mj.body_mass)))
 
 
 def moving_coordinates(pose: pd.DataFrame) -> np.ndarray:
@@ -386,75 +424,6 @@ def batch_kinematics(
     ]
 
 
-def com_table(
-    body: Body,
-    time_s: np.ndarray,
-    q: np.ndarray,
-    v: np.ndarray,
-    a: np.ndarray,
-    momentum: bool,
-    data: pin.Data | None = None,
-) -> tuple[pd.DataFrame, dict]:
-    """The columns of com.parquet that :func:`aclmoments.grf.compute_grf` reads, and the sole
-    points, from one Pinocchio pass per frame.
-
-    COM position, velocity and acceleration as :func:`aclmoments.com.com_kinematics` gives
-    them; the rate of angular momentum only when the COP method needs it (``momentum``; NaN
-    otherwise, never read), and then from the same single Pinocchio pass. The sole points (side ->
-    point -> (N, 3), as :func:`aclmoments.grf.sole_trajectories` gives them from MuJoCo) are
-    the MJCF sites of the foot placed with the foot joint's placement of the same pass (the
-    foot's hinges sit at its body origin, so the joint frame is the body frame)."""
-    pm, cmap, mj = body.pm, body.cmap, body.mj
-    data = pm.createData() if data is None else data
-    qp, vp, ap = cmap.to_pinocchio(q), cmap.to_pinocchio(v), cmap.to_pinocchio(a)
-    n = len(time_s)
-    com = np.empty((n, 3, 3))
-    hdot = np.full((n, 3), np.nan)
-    feet = {s: body.joints[f"{s}_foot"] for s in cv.SIDES}
-    rotation = {s: np.empty((n, 3, 3)) for s in cv.SIDES}
-    origin = {s: np.empty((n, 3)) for s in cv.SIDES}
-    mass = pin.computeTotalMass(pm)
-    hg, dhg = np.empty((n, 6)), np.empty((n, 6))
-    # Views of the results in ``data``, which every pass updates in place (wrapping them anew
-    # per frame costs more than the pass).
-    c, vc, ac = data.com[0], data.vcom[0], data.acom[0]
-    h, dh = data.hg.vector, data.dhg.vector
-    foot_views = [(rotation[s], origin[s], data.oMi[j]) for s, j in feet.items()]
-    foot_views = [(r, o, m.rotation, m.translation) for r, o, m in foot_views]
-    for k in range(n):
-        if momentum:
-            # One pass gives the COM and the centroidal momentum and its rate (6-vectors,
-            # linear part first): the COM velocity and acceleration are the linear momentum
-            # and its rate over the mass, what pin.centerOfMass computes, to the last bit.
-            pin.computeCentroidalMomentumTimeVariation(pm, data, qp[k], vp[k], ap[k])
-            com[k, 0], hg[k], dhg[k] = c, h, dh
-        else:
-            pin.centerOfMass(pm, data, qp[k], vp[k], ap[k])
-            com[k, 0], com[k, 1], com[k, 2] = c, vc, ac
-        for rot, pos, rot_view, pos_view in foot_views:
-            rot[k] = rot_view
-            pos[k] = pos_view
-    if momentum:
-        com[:, 1], com[:, 2], hdot = hg[:, :3] / mass, dhg[:, :3] / mass, dhg[:, 3:]
-    out = {"time_s": np.asarray(time_s, float)}
-    for i, suffix in enumerate(("_m", "_m_s", "_m_s2")):
-        for ax in range(3):
-            out[f"com_{'xyz'[ax]}{suffix}"] = com[:, i, ax]
-    for ax in range(3):
-        out[f"angular_momentum_rate_{'xyz'[ax]}_Nm"] = hdot[:, ax]
-    sole = {}
-    for s in cv.SIDES:
-        foot = mj.body(f"{s}_foot").id
-        sole[s] = {}
-        for point in SOLE_POINTS:
-            site = mj.site(f"{s}_{point}").id
-            if int(mj.site_bodyid[site]) != foot:
-                raise ValueError(f"site {s}_{point} is not on the {s} foot")
-            local = np.asarray(mj.site_pos[site], float)
-            sole[s][point] = origin[s] + np.einsum("kij,j->ki", rotation[s], local)
-    return pd.DataFrame(out), sole
-
-
 @dataclass
 class DrawResult:
     """One draw: the published moments and the injured foot's GRF on the analysis grid, the
@@ -526,35 +495,24 @@ def _run_one(
         if same_motion:
             com, sole = base["com"], base["sole"]
         else:
-            com, sole = com_table(body, t, q, v, a, settings.cop_method == "angular_momentum")
-        # The COM of the draw's raw pose frames: what the consistent estimator fits (as in
-        # the dynamics rule).
-        raw_com = base["raw_com"] if same_motion else (
-            inputs.pose["time_s"].to_numpy(float),
-            com_positions(body.pm, body.cmap, raw_pose(inputs, p)),
-        )  # fmt: skip
+            # The COM stage's pass (angular momentum only where the COP method reads it).
+            momentum = settings.cop_method == "angular_momentum"
+            com, sole = com_and_sole(body, t, q, v, a, momentum=momentum, segments=False)
+        # The COM of the draw's raw pose frames: what the consistent estimator fits.
+        if same_motion:
+            raw = base["raw_com"]
+        else:
+            raw = raw_com_of(body, inputs.pose, raw_pose(inputs, p))
         ic = inputs.ic_time_s
         if ic is None and nominal is not None:
             ic = nominal.ic_time_s
         if ic is not None and p.ic_shift_frames:
             ic = ic + p.ic_shift_frames / inputs.pose_rate_hz
-        grf, ginfo = compute_grf(
-            t,
-            com,
-            sole,
-            body.mass_kg,
-            side,
-            settings,
-            ic_time_s=ic,
-            contact_end_s=inputs.contact_end_s,
-            raw_com=raw_com,
-        )
-        # The applied loads get the kinematics' bandwidth (as matched_load_table gives them
-        # to the dynamics rule), without building its table.
-        bandwidth = load_bandwidth(info)
-        applied = matched_loads(grf, bandwidth, body.mass_kg * cv.G_M_S2)
-        if applied is None:
-            applied = FootLoads.from_table(grf)
+        grf, ginfo, applied = estimate_loads(
+            t, com, sole, body.mass_kg, side, settings, ic_time_s=ic,
+            contact_end_s=inputs.contact_end_s, raw_com=raw, smoothing_info=info,
+        )  # fmt: skip
+        raw_com = raw
     loads = applied
     if any(p.cop_shift_m):
         shift = p.cop_shift_m[0] * np.asarray(ginfo["heading_anterior"], float)
@@ -569,19 +527,7 @@ def _run_one(
     if window_s is not None and nominal is not None and nominal.ic_time_s is not None:
         frames = window_mask(t - nominal.ic_time_s, *window_s)
         q, v, a, loads = q[frames], v[frames], a[frames], _frames(loads, frames)
-    tau = pinocchio_inverse_dynamics(body.pm, body.cmap, body.joints, q, v, a, loads)
-    # Plain mappings of columns: publish_moments reads them by name (no frames to build).
-    moments = {f"{c}_Nm": tau[:, k] for k, c in enumerate(names)}
-    angles = {f"{c}_rad": q[:, k] for k, c in enumerate(names)}
-    published = cv.publish_moments(
-        moments,
-        JOINTS,
-        convention=inputs.conventions["moment_convention"],
-        frame=inputs.conventions["moment_frame"],
-        angles=angles,
-        body_mass_kg=body.mass_kg,
-        height_m=inputs.height_m,
-    )
+    _, published = joint_moments(body, q, v, a, loads, inputs.conventions, inputs.height_m)
     series = {c: published[c].to_numpy() for c in published if not c.endswith("_pct_BWh")}
     series.update({col: grf[col].to_numpy(float)[frames] for col in GRF_COLUMNS})
     series = pd.DataFrame(series)

@@ -5,9 +5,8 @@ draw -1."""
 
 import time
 
-from aclmoments import bodymodel, io, runlog
+from aclmoments import io, runlog
 from aclmoments import uncertainty as unc
-from aclmoments.grf import GrfSettings
 
 sm = snakemake  # noqa: F821
 log = runlog.configure(sm.log[0])
@@ -15,7 +14,6 @@ case, code, batch = sm.params.case, sm.params.code, sm.wildcards.batch
 cid = case["case_id"]
 pose, _ = io.read_table(sm.input.pose)
 _, kin_meta = io.read_table(sm.input.kinematics)
-window = kin_meta["params"].get("window_s")
 skeleton = kin_meta.get("skeleton") or {}
 measured = measured_info = None
 if sm.input.get("grf"):
@@ -27,27 +25,18 @@ if sm.input.get("grf"):
     body_mass = float(grf_meta["body_mass_kg"])
 else:
     body_mass = float(case["body_mass_kg"])
-inputs = unc.CaseInputs(
-    case_id=cid,
-    pose=pose,
-    skeleton=skeleton,
-    smoothing=unc.case_smoothing(sm.params.smoothing, case["smoothing_cutoff_hz"]),
-    analysis_rate_hz=float(sm.params.analysis_rate_hz),
-    window_s=tuple(window) if window else None,
-    body_mass_kg=body_mass,
-    height_m=float(case["height_m"]),
-    sex=case["sex"],
-    injured_side=case["injured_side"],
-    ic_time_s=case["ic_time_s"],
-    contact_end_s=case["contact_end_s"],
-    grf_settings=GrfSettings.from_config(sm.params.grf, case["cop_method"]),
+inputs = unc.case_inputs(
+    case,
+    pose,
+    kin_meta,
+    smoothing=sm.params.smoothing,
+    analysis_rate_hz=sm.params.analysis_rate_hz,
+    grf=sm.params.grf,
     body_model=sm.params.body_model,
     conventions=sm.params.conventions,
+    body_mass_kg=body_mass,
     measured_loads=measured,
     measured_info=measured_info,
-    anthropometry=bodymodel.case_anthropometry(
-        skeleton, body_mass, case["height_m"], case["sex"], sm.params.body_model["inertia_source"]
-    ),
 )
 settings = unc.UncertaintySettings.from_config(
     sm.params.uncertainty, sm.params.quality, sm.params.body_mismatch

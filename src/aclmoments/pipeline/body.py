@@ -38,6 +38,13 @@ class Body:
     def weight_N(self) -> float:
         return self.mass_kg * cv.G_M_S2
 
+    @classmethod
+    def of_model(cls, mj, pm, cmap: engines.CoordinateMap) -> Body:
+        """The body of an existing model (e.g. a case's model.xml through
+        :func:`aclmoments.engines.load_model`), without its anthropometry or MJCF texts."""
+        joints = engines.pinocchio_body_joints(mj, pm)
+        return cls(None, None, "", "", mj, pm, cmap, joints, float(sum(mj.body_mass)))
+
 
 def case_body_mass_kg(case: dict, pose: StageTable) -> float:
     """The sheet's body mass, or an OpenSim case's model mass when the sheet leaves it empty."""
@@ -95,15 +102,47 @@ def body_model(
                 float(sum(mj.body_mass)), worst)  # fmt: skip
 
 
-def com(body: Body, kin: StageTable) -> StageTable:
-    """Whole-body and segment COM kinematics and the angular momentum about the COM."""
-    from ..com import com_kinematics, state_arrays
+@dataclass(frozen=True, eq=False)
+class Com:
+    """The COM stage's result: ``table`` (com.parquet) and the sole points of both feet
+    (side -> point -> (N, 3), world frame) from the same pass, which the loads read."""
+
+    table: StageTable
+    sole: dict
+
+
+def com_and_sole(
+    body: Body,
+    time_s: np.ndarray,
+    q: np.ndarray,
+    v: np.ndarray,
+    a: np.ndarray,
+    *,
+    momentum: bool = True,
+    segments: bool = True,
+) -> tuple[pd.DataFrame, dict]:
+    """The COM kinematics (:func:`aclmoments.com.com_pass`) and the sole points of one
+    pass over the frames: the table of com.parquet (angular columns NaN without
+    ``momentum``, no segment columns without ``segments``) and side -> point -> (N, 3)."""
+    from ..com import com_pass
+    from ..sole import sole_points
+
+    table, placements = com_pass(
+        body.pm, body.cmap, body.joints, time_s, q, v, a, momentum=momentum, segments=segments
+    )
+    return table, sole_points(body.mj, placements)
+
+
+def com(body: Body, kin: StageTable) -> Com:
+    """Whole-body and segment COM kinematics, the angular momentum about the COM and its
+    rate, and the sole points."""
+    from ..com import state_arrays
 
     time_s = kin.data["time_s"].to_numpy()
     q, v, a = state_arrays(kin.data)
-    table = com_kinematics(body.pm, body.cmap, body.joints, time_s, q, v, a)
+    table, sole = com_and_sole(body, time_s, q, v, a)
     frame = kin.meta.get("frame", io.WORLD_FRAME)
-    return StageTable(table, "com", frame, extra={"total_mass_kg": body.mass_kg})
+    return Com(StageTable(table, "com", frame, extra={"total_mass_kg": body.mass_kg}), sole)
 
 
 def raw_com(body: Body, pose: pd.DataFrame, coordinates: np.ndarray | None = None) -> tuple:

@@ -138,8 +138,8 @@ def run_case(
         force = {"force_file": row["force_file"], "external_loads_file": row["external_loads_file"]}
         measured = read_force(case, force, body, kin, load_settings, base_dir=str(base))
     loads = loads_stage(case, body, kin, com, pose, load_settings, dynamics, measured=measured)
-    tables = {"pose": pose, "kinematics": kin, "anthropometry": body.anthropometry, "com": com,
-              "grf": loads.grf, **loads.estimated}  # fmt: skip
+    tables = {"pose": pose, "kinematics": kin, "anthropometry": body.anthropometry,
+              "com": com.table, "grf": loads.grf, **loads.estimated}  # fmt: skip
     tables.update(inverse_dynamics(case, body, kin, com, loads, dynamics, mass))
     opensim = {}
     if simulate:

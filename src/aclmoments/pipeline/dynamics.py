@@ -17,7 +17,7 @@ from .settings import DynamicsSettings
 from .tables import StageTable
 
 if TYPE_CHECKING:
-    from .body import Body
+    from .body import Body, Com
     from .loads import Loads
 
 log = logging.getLogger(__name__)
@@ -32,14 +32,25 @@ def state(kin: StageTable):
     return state_arrays(kin.data)
 
 
-def moments_table(body: Body, kin: StageTable, applied: FootLoads, dynamics: DynamicsSettings):
+def hinge_moments(
+    body: Body, kinematics: pd.DataFrame, applied: FootLoads, tolerance: float
+) -> tuple[pd.DataFrame, dict]:
+    """The hinges' generalised forces of ``kinematics`` (a kinematics.parquet table) under
+    ``applied`` with the root residuals (:func:`aclmoments.inverse_dynamics.
+    joint_moments_table`: Pinocchio, checked against MuJoCo within ``tolerance``)."""
+    from ..com import state_arrays
     from ..inverse_dynamics import joint_moments_table
 
-    q, v, a = state(kin)
-    time_s = kin.data["time_s"].to_numpy()
+    q, v, a = state_arrays(kinematics)
+    time_s = kinematics["time_s"].to_numpy()
     return joint_moments_table(
-        body.mj, body.pm, body.cmap, time_s, q, v, a, applied, tolerance=dynamics.engine_tolerance
+        body.mj, body.pm, body.cmap, time_s, q, v, a, applied, tolerance=tolerance
     )
+
+
+def moments_table(body: Body, kin: StageTable, applied: FootLoads, dynamics: DynamicsSettings):
+    """:func:`hinge_moments` of a kinematics stage table."""
+    return hinge_moments(body, kin.data, applied, dynamics.engine_tolerance)
 
 
 def joint_moments(
@@ -76,7 +87,7 @@ def inverse_dynamics(
     case: dict,
     body: Body,
     kin: StageTable,
-    com_table: StageTable,
+    com: Com,
     loads_result: Loads,
     settings: DynamicsSettings,
     body_mass_kg: float,
@@ -92,7 +103,7 @@ def inverse_dynamics(
     applied, applied_table = loads_result.applied, loads_result.applied_table
     moments, agreement = moments_table(body, kin, applied, settings)
     log.info("case %s: Pinocchio vs MuJoCo inverse dynamics: %s", cid, agreement)
-    residuals = residual_summary(moments, applied_table, float(com_table.data["com_z_m"].mean()))
+    residuals = residual_summary(moments, applied_table, float(com.table.data["com_z_m"].mean()))
     conv = settings.conventions
     publish = dict(
         joints=PUBLISHED_JOINTS,

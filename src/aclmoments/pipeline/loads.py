@@ -13,8 +13,8 @@ import pandas as pd
 from .. import conventions as cv
 from .. import engines, io
 from ..loads import FootLoads, load_bandwidth, matched_load_table, matched_loads
-from .body import Body, raw_com
-from .dynamics import moments_table, state
+from .body import Body, Com, raw_com
+from .dynamics import moments_table
 from .settings import DynamicsSettings, LoadSettings
 from .tables import StageTable
 
@@ -135,7 +135,7 @@ def loads(
     case: dict,
     body: Body,
     kin: StageTable,
-    com_table: StageTable,
+    com: Com,
     pose: StageTable,
     settings: LoadSettings,
     dynamics: DynamicsSettings,
@@ -151,14 +151,11 @@ def loads(
     ``newton_euler_estimated``) to be scored against it.
     """
     from ..measured import measured_grf_table, measured_stance
-    from ..sole import sole_trajectories
 
     cid, side = case["case_id"], case["injured_side"]
     grf_settings = settings.estimator(case["cop_method"])
     frame = kin.meta.get("frame", io.WORLD_FRAME)
     time_s = kin.data["time_s"].to_numpy()
-    q = state(kin)[0]
-    sole, _, _ = sole_trajectories(body.mj, body.cmap, q)
     ic, stance = case["ic_time_s"], None
     if measured is not None:
         stance = measured_stance(measured.plate, side)
@@ -168,8 +165,8 @@ def loads(
     smoothing_info = kin.meta.get("smoothing_info") or {}
     grf, info, _ = estimate_loads(
         time_s,
-        com_table.data,
-        sole,
+        com.table.data,
+        com.sole,
         body.mass_kg,
         side,
         grf_settings,
