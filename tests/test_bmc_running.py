@@ -11,14 +11,15 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from settings_presets import plain_grf, smoothing
 
 from aclmoments import bodymodel, engines
 from aclmoments import conventions as cv
 from aclmoments import inverse_dynamics as idyn
 from aclmoments.com import com_kinematics, state_arrays
 from aclmoments.forceplate import prepare_measured_loads, read_external_loads
-from aclmoments.grf import GrfSettings, compute_grf
-from aclmoments.kinematics import SmoothingSettings, compute_kinematics
+from aclmoments.grf import compute_grf
+from aclmoments.kinematics import compute_kinematics
 from aclmoments.loads import FootLoads
 from aclmoments.measured import grf_vs_measured_row, measured_grf_table, measured_stance
 from aclmoments.opensim_io import import_opensim, read_storage_file
@@ -34,7 +35,7 @@ CUTOFF_HZ = 10.0
 def trial(tmp_path_factory):
     track = import_opensim(BMC / "Rajagopal2015_scaled.osim", BMC / "ik_output_run.mot")
     mass = track.quality["model_mass_kg"]
-    settings = SmoothingSettings(butterworth_cutoff_hz=CUTOFF_HZ)
+    settings = smoothing(butterworth_cutoff_hz=CUTOFF_HZ)
     kin, _ = compute_kinematics(track.data, analysis_rate_hz=1000.0, settings=settings)
     geometry = bodymodel.geometry_from_skeleton(track.skeleton, HEIGHT_M)
     table = bodymodel.anthropometry_table(mass, HEIGHT_M, "male", geometry)
@@ -51,7 +52,7 @@ def trial(tmp_path_factory):
     raw, _ = read_external_loads(BMC / "grf_setup.xml")
     measured = prepare_measured_loads(raw, t, cutoff_hz=CUTOFF_HZ)
     ic, _ = measured_stance(measured, "right")
-    estimated, info = compute_grf(t, com, sole, mass, "right", GrfSettings(), ic_time_s=ic)
+    estimated, info = compute_grf(t, com, sole, mass, "right", plain_grf(), ic_time_s=ic)
     measured_grf, measured_info = measured_grf_table(
         estimated, info, measured, mass_kg=mass, injured_side="right"
     )

@@ -7,6 +7,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from settings_presets import plain_grf
 
 from aclmoments import conventions as cv
 from aclmoments import error_sources as es
@@ -111,7 +112,7 @@ def test_exact_kinematics_truth_body_and_true_loads_give_no_error(shipped):
         est,
         shipped["truth"],
         shipped["case"],
-        GrfSettings(),
+        plain_grf(),
         variants=("true_loads", "exact_kinematics_true_loads"),
     )
     for row in rows:
@@ -132,7 +133,7 @@ def test_true_loads_have_no_load_error_through_the_load_filter(shipped):
     est = perturbed(shipped["loads"], shipped["case"].injured_side)
     rows, _ = es.case_variants(
         shipped["model"], shipped["kinematics"], BUTTERWORTH, est, shipped["truth"],
-        shipped["case"], GrfSettings(), variants=("true_loads", "estimate"),
+        shipped["case"], plain_grf(), variants=("true_loads", "estimate"),
     )  # fmt: skip
     true_row, estimate_row = rows
     for metric in LOAD_METRICS:
@@ -151,7 +152,7 @@ def test_swapping_nothing_reproduces_the_estimate(shipped):
     loads = es.swapped_loads(est, shipped["loads"], "estimate", shipped["weight"])
     pd.testing.assert_frame_equal(loads, es.load_columns(est))
     rows, moments = es.case_variants(
-        shipped["model"], shipped["kinematics"], BUTTERWORTH, est, truth, case, GrfSettings(),
+        shipped["model"], shipped["kinematics"], BUTTERWORTH, est, truth, case, plain_grf(),
         variants=("estimate",),
     )  # fmt: skip
     mj, pm, cmap = shipped["model"]
@@ -231,7 +232,7 @@ def test_markdown_has_the_caption_and_a_row_per_variant(shipped):
     est = perturbed(shipped["loads"], shipped["case"].injured_side)
     rows, _ = es.case_variants(
         shipped["model"], shipped["kinematics"], NO_FILTER, est, shipped["truth"],
-        shipped["case"], GrfSettings(), variants=("estimate", "true_loads", "true_cop"),
+        shipped["case"], plain_grf(), variants=("estimate", "true_loads", "true_cop"),
     )  # fmt: skip
     text = es.markdown(pd.DataFrame(rows))
     caption, table = text.split("\n\n")

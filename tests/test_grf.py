@@ -8,12 +8,13 @@ import numpy as np
 import pandas as pd
 import pytest
 from numpy.testing import assert_allclose
+from settings_presets import plain_grf
 
 from aclmoments import conventions as cv
 from aclmoments import engines as en
 from aclmoments.bodymodel import anthropometry_table, build_mjcf, geometry_from_height
 from aclmoments.com import com_kinematics, state_arrays
-from aclmoments.grf import GrfSettings, compute_grf
+from aclmoments.grf import compute_grf
 from aclmoments.pose import coordinate_columns
 from aclmoments.sole import sole_trajectories
 
@@ -26,7 +27,7 @@ DT = 0.005  # 200 Hz, a usual analysis rate
 #: in m and N m for positions and moments) is far above that and far below any error a wrong
 #: sign, axis, share or lever arm would cause (of order the quantities themselves).
 EXACT = 1e-9
-AM_SETTINGS = GrfSettings(cop_method="angular_momentum")
+AM_SETTINGS = plain_grf(cop_method="angular_momentum")
 
 #: Sole points in the foot frame (x forward, y left): heel behind the ankle, toe in front, the
 #: forefoot points either side of the toe base. The medial point lies toward the midline: +y
@@ -112,7 +113,7 @@ def test_quiet_standing_double_support_carries_body_weight():
     t = times(n)
     sole = {"left": flat_foot("left", n, (0.0, 0.12)), "right": flat_foot("right", n, (0.0, -0.12))}
     com = com_table(t, pos=(0.05, 0.0, 0.95))
-    table, info = compute_grf(t, com, sole, MASS, "right", GrfSettings())
+    table, info = compute_grf(t, com, sole, MASS, "right", plain_grf())
 
     # Relative 1e-9: M (0 - g) is one product, each share an exact 0.5 (see EXACT).
     assert_allclose(table["grf_z_N"], BW, rtol=EXACT, atol=0)
@@ -170,7 +171,7 @@ def test_foot_point_cop_runs_heel_to_toe_on_each_foot_s_own_ground():
         "left": flat_foot("left", n, (0.1, 0.12), yaw=0.2, z=0.03),
         "right": flat_foot("right", n, (0.0, -0.12)),
     }
-    settings = GrfSettings(cop_start_fraction=0.2, cop_end_fraction=0.8)
+    settings = plain_grf(cop_start_fraction=0.2, cop_end_fraction=0.8)
     table, info = compute_grf(t, com_table(t, (0.05, 0.0, 0.95)), sole, MASS, "left", settings)
     assert info["ground_height_m"] == pytest.approx(0.0, abs=1e-12)
     frac = 0.2 + 0.6 * (t - t[0]) / (t[-1] - t[0])
@@ -203,7 +204,7 @@ def test_ballistic_parabola_is_flight_with_zero_force():
         s: foot_track(s, pos + np.array([0.0, 0.1 if s == "left" else -0.1, -0.9]), n)
         for s in ("left", "right")
     }
-    table, info = compute_grf(t, com_table(t, pos, vel, acc), sole, MASS, "left", GrfSettings())
+    table, info = compute_grf(t, com_table(t, pos, vel, acc), sole, MASS, "left", plain_grf())
 
     assert table["flight"].all()
     assert not table["left_contact"].any() and not table["right_contact"].any()
@@ -250,7 +251,7 @@ def stance_case(direction: float, acc_along: float, acc_left: float, injured: st
 def test_constant_deceleration_gives_posterior_force():
     d = 6.5
     t, com, sole, _, _ = stance_case(0.0, -d, 0.0, "right")
-    table, info = compute_grf(t, com, sole, MASS, "right", GrfSettings())
+    table, info = compute_grf(t, com, sole, MASS, "right", plain_grf())
 
     assert table["right_contact"].all() and not table["left_contact"].any()
     assert_allclose(info["heading_anterior"], [1.0, 0.0, 0.0], atol=EXACT)
@@ -270,7 +271,7 @@ def test_medial_lateral_signs_follow_the_injured_side_and_the_heading(direction_
     c, d = 2.5, 3.0
     direction = np.radians(direction_deg)
     t, com, sole, u, left = stance_case(direction, -d, c, injured)
-    table, info = compute_grf(t, com, sole, MASS, injured, GrfSettings())
+    table, info = compute_grf(t, com, sole, MASS, injured, plain_grf())
 
     assert table[f"{injured}_contact"].all()
     # 1e-9: unit vectors from cos and sin, forces from one product each (see EXACT).
@@ -289,7 +290,7 @@ def test_travel_along_y_makes_y_anterior():
     t, com, sole, _, _ = stance_case(np.pi / 2, 0.0, 0.0, "right")
     com["com_y_m_s2"] = 1.7  # forward acceleration along +y
     com["com_x_m_s2"] = -0.8  # toward the left of a runner heading +y
-    table, info = compute_grf(t, com, sole, MASS, "right", GrfSettings())
+    table, info = compute_grf(t, com, sole, MASS, "right", plain_grf())
     assert_allclose(info["heading_anterior"], [0.0, 1.0, 0.0], atol=EXACT)
     assert_allclose(info["heading_medial"], [-1.0, 0.0, 0.0], atol=EXACT)
     assert_allclose(table["grf_ap_N"], MASS * 1.7, rtol=EXACT)
@@ -310,13 +311,13 @@ def test_heading_is_the_velocity_at_ic_not_the_mean():
     vel[:, 0] = 3.0
     vel[:, 1] = np.where(np.arange(n) < k_ic + 2, 0.0, 6.0)  # turns left after IC
     com = com_table(t, pos=(0.0, 0.0, 0.95), vel=vel)
-    table, info = compute_grf(t, com, sole, MASS, "left", GrfSettings())
+    table, info = compute_grf(t, com, sole, MASS, "left", plain_grf())
     k0 = intervals_of(table["left_contact"])[0][0]
     assert abs(k0 - k_ic) <= 1
     assert_allclose(info["heading_anterior"], [1.0, 0.0, 0.0], atol=EXACT)
 
     # Without IC (the injured foot never touches) the mean horizontal velocity decides.
-    table, info = compute_grf(t, com, sole, MASS, "right", GrfSettings())
+    table, info = compute_grf(t, com, sole, MASS, "right", plain_grf())
     assert info["ic_time_s"] is None
     mean = vel[:, :2].mean(axis=0)
     assert_allclose(info["heading_anterior"][:2], mean / np.linalg.norm(mean), atol=EXACT)
@@ -435,7 +436,7 @@ def test_unknown_cop_method_is_rejected():
     t = times(n)
     sole = {s: flat_foot(s, n) for s in ("left", "right")}
     with pytest.raises(ValueError, match="COP method"):
-        compute_grf(t, com_table(t, (0, 0, 1)), sole, MASS, "left", GrfSettings(cop_method="x"))
+        compute_grf(t, com_table(t, (0, 0, 1)), sole, MASS, "left", plain_grf(cop_method="x"))
 
 
 # --------------------------------------------------------------------------------------------
@@ -464,7 +465,7 @@ def step_com(t):
 def test_one_step_gives_one_contact_interval():
     t = times(N_STEP)
     sole = {"right": step_foot("right", t, T_DOWN, T_UP), "left": swing_foot("left", t)}
-    table, info = compute_grf(t, step_com(t), sole, MASS, "right", GrfSettings())
+    table, info = compute_grf(t, step_com(t), sole, MASS, "right", plain_grf())
     runs = contact_runs(table, "right")
     assert len(runs) == 1
     # Within one sample: at the touch-down sample the central difference gives half the
@@ -492,13 +493,13 @@ def test_contact_shorter_than_min_contact_is_dropped():
     t = times(N_STEP)
     # Standing still for 0.01 s only (at most 3 samples = 0.015 s < min_contact_s = 0.03 s).
     sole = {"right": step_foot("right", t, 0.2, 0.21), "left": swing_foot("left", t)}
-    table, info = compute_grf(t, step_com(t), sole, MASS, "right", GrfSettings())
+    table, info = compute_grf(t, step_com(t), sole, MASS, "right", plain_grf())
     assert not table["right_contact"].any()
     assert table["flight"].all()
     assert info["ic_time_s"] is None
 
     # The same touch with a lower min_contact_s is kept: the drop is the duration rule.
-    settings = GrfSettings(min_contact_s=0.004)
+    settings = plain_grf(min_contact_s=0.004)
     table, _ = compute_grf(t, step_com(t), sole, MASS, "right", settings)
     assert table["right_contact"].any()
 
@@ -516,13 +517,13 @@ def test_gap_shorter_than_min_gap_is_filled():
     sole = {"right": sliding_foot(t, 0.2, 0.21), "left": swing_foot("left", t)}
     raw_slow = np.linalg.norm(np.gradient(sole["right"]["heel"], DT, axis=0), axis=1) < 1.0
     assert len(intervals_of(raw_slow)) == 2  # the slide does interrupt the raw detection
-    table, _ = compute_grf(t, step_com(t), sole, MASS, "right", GrfSettings())
+    table, _ = compute_grf(t, step_com(t), sole, MASS, "right", plain_grf())
     assert table["right_contact"].all()
 
     # A slide of 0.1 s interrupts the speed criterion, but once IC is known the stance is one
     # interval that ends on force or height only (the COM force stays one body weight here).
     sole = {"right": sliding_foot(t, 0.2, 0.3), "left": swing_foot("left", t)}
-    table, _ = compute_grf(t, step_com(t), sole, MASS, "right", GrfSettings())
+    table, _ = compute_grf(t, step_com(t), sole, MASS, "right", plain_grf())
     runs = contact_runs(table, "right")
     assert len(runs) == 1
 
@@ -531,9 +532,9 @@ def test_gap_shorter_than_min_gap_is_filled():
 def test_given_ic_overrides_the_detected_start(ic):
     t = times(N_STEP)
     sole = {"right": step_foot("right", t, T_DOWN, T_UP), "left": swing_foot("left", t)}
-    _, detected = compute_grf(t, step_com(t), sole, MASS, "right", GrfSettings())
+    _, detected = compute_grf(t, step_com(t), sole, MASS, "right", plain_grf())
     detected_end = detected["contact_intervals_s"]["right"][0][1]
-    table, info = compute_grf(t, step_com(t), sole, MASS, "right", GrfSettings(), ic_time_s=ic)
+    table, info = compute_grf(t, step_com(t), sole, MASS, "right", plain_grf(), ic_time_s=ic)
     runs = contact_runs(table, "right")
     assert len(runs) == 1
     assert runs[0][0] == pytest.approx(ic, abs=1e-12)
@@ -553,7 +554,7 @@ def test_given_contact_end_ends_the_injured_contact():
     t = times(N_STEP)
     sole = {"right": step_foot("right", t, T_DOWN, T_UP), "left": swing_foot("left", t)}
     table, info = compute_grf(
-        t, step_com(t), sole, MASS, "right", GrfSettings(), ic_time_s=0.2, contact_end_s=0.3
+        t, step_com(t), sole, MASS, "right", plain_grf(), ic_time_s=0.2, contact_end_s=0.3
     )
     assert info["contact_end_source"] == "cases sheet"
     runs = contact_runs(table, "right")
@@ -582,7 +583,7 @@ def test_double_support_transfers_the_load_linearly(trailing):
         leading: foot_track(leading, centre_lead, n),
     }
     com = com_table(t, pos=(0.3, 0.0, 0.95), vel=(1.5, 0.0, 0.0))
-    table, info = compute_grf(t, com, sole, MASS, leading, GrfSettings())
+    table, info = compute_grf(t, com, sole, MASS, leading, plain_grf())
 
     both = table["left_contact"].to_numpy() & table["right_contact"].to_numpy()
     assert (table["double_support"].to_numpy() == both).all()
@@ -641,7 +642,7 @@ def test_real_model_in_flight_has_zero_grf(tmp_path):
     com = com_kinematics(pm, cmap, en.pinocchio_body_joints(mj, pm), t, *state_arrays(kin))
     sole, _, mass = sole_trajectories(mj, cmap, state_arrays(kin)[0])
     assert mass == pytest.approx(70.0, rel=1e-9)
-    table, info = compute_grf(t, com, sole, mass, "right", GrfSettings())
+    table, info = compute_grf(t, com, sole, mass, "right", plain_grf())
 
     assert table["flight"].all()
     for s in ("left", "right"):

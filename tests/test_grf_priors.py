@@ -7,11 +7,11 @@ import numpy as np
 import pandas as pd
 import pytest
 from numpy.testing import assert_allclose
+from settings_presets import plain_grf
 
 from aclmoments.grf import (
     G_M_S2,
     SOLE_POINTS,
-    GrfSettings,
     compute_grf,
     consistent_grf,
     contact_envelope,
@@ -106,7 +106,7 @@ def test_quiet_standing_with_the_lever_rule_is_symmetric():
     t = np.arange(n) * DT
     sole = _feet(n, (0.0, 0.12), (0.0, -0.12))
     com = _com_table(t, (0.06, 0.0, 0.95))
-    table, info = compute_grf(t, com, sole, MASS, "right", GrfSettings(double_support="lever"))
+    table, info = compute_grf(t, com, sole, MASS, "right", plain_grf(double_support="lever"))
     assert_allclose(table["left_grf_z_N"], 0.5 * BW, rtol=1e-9)
     assert_allclose(table["right_grf_z_N"], 0.5 * BW, rtol=1e-9)
     assert info["double_support_rule"] == "lever"
@@ -138,7 +138,7 @@ def test_the_stance_starts_one_pose_frame_before_a_given_ic():
     com = _com_table(t, (0.5, 0.0, 0.95))
     frames = np.arange(0.0, t[-1] + 1e-9, 0.02)  # 50 Hz pose frames
     raw = (frames, np.tile([0.5, 0.0, 0.95], (len(frames), 1)))
-    settings = GrfSettings(estimator="consistent", ic_lead_frames=1.0)
+    settings = plain_grf(estimator="consistent", ic_lead_frames=1.0)
     table, info = compute_grf(
         t, com, sole, MASS, "right", settings, ic_time_s=ic, contact_end_s=0.35, raw_com=raw
     )
@@ -165,7 +165,7 @@ def test_a_take_off_in_a_short_record_tail_ends_the_stance_where_the_com_turns_b
     frames = slice(None, None, 5)  # 200 Hz
     rng = np.random.default_rng(7)
     raw = (t[frames], pos[frames] + rng.normal(0.0, 0.001, pos[frames].shape))
-    settings = GrfSettings(estimator="consistent", consistent_smoothing=1e-3)
+    settings = plain_grf(estimator="consistent", consistent_smoothing=1e-3)
     table, info = compute_grf(t, com, sole, MASS, "right", settings, ic_time_s=0.1, raw_com=raw)
     end = t[np.flatnonzero(table["right_contact"].to_numpy())[-1]]
     assert "take-off that best explains the COM path" in info["contact_end_source"]
@@ -276,7 +276,7 @@ def test_the_free_moment_is_bounded_by_the_sole_and_flagged():
     sole = _feet(n, (0.0, 0.12), (0.4, -0.12), z_left=0.4)
     # One foot down under the COM, a large vertical rate of angular momentum (noise).
     com = _com_table(t, (0.46, -0.12, 0.95), hdot=(0.0, 0.0, 200.0))
-    settings = GrfSettings(cop_method="angular_momentum", free_moment_limit_m=0.01)
+    settings = plain_grf(cop_method="angular_momentum", free_moment_limit_m=0.01)
     table, info = compute_grf(t, com, sole, MASS, "right", settings)
     assert_allclose(np.abs(table["right_free_moment_Nm"]), 0.01 * BW, rtol=1e-9)
     assert table["free_moment_clipped"].all()

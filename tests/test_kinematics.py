@@ -4,8 +4,9 @@ import numpy as np
 import pandas as pd
 import pytest
 from numpy.testing import assert_allclose
+from settings_presets import smoothing
 
-from aclmoments.kinematics import SmoothingSettings, compute_kinematics, kinematics_columns
+from aclmoments.kinematics import compute_kinematics, kinematics_columns
 from aclmoments.pose import coordinate_columns
 
 
@@ -24,7 +25,7 @@ def test_columns_grid_and_known_derivatives(method):
     kin, info = compute_kinematics(
         pose,
         analysis_rate_hz=1000.0,
-        settings=SmoothingSettings(method=method, butterworth_cutoff_hz=12.0),
+        settings=smoothing(method=method, butterworth_cutoff_hz=12.0),
     )
     assert list(kin.columns) == kinematics_columns()
     assert not kin.isna().any().any()
@@ -48,9 +49,9 @@ def test_columns_grid_and_known_derivatives(method):
 
 def test_window_crops_after_smoothing():
     pose, _ = synthetic_pose()
-    full, _ = compute_kinematics(pose, analysis_rate_hz=500.0, settings=SmoothingSettings())
+    full, _ = compute_kinematics(pose, analysis_rate_hz=500.0, settings=smoothing())
     part, _ = compute_kinematics(
-        pose, analysis_rate_hz=500.0, settings=SmoothingSettings(), window_s=(0.5, 1.0)
+        pose, analysis_rate_hz=500.0, settings=smoothing(), window_s=(0.5, 1.0)
     )
     assert part["time_s"].iloc[0] == pytest.approx(0.5)
     assert part["time_s"].iloc[-1] == pytest.approx(1.0)
@@ -61,9 +62,7 @@ def test_window_crops_after_smoothing():
         merged["left_knee_flexion_rad"], merged["left_knee_flexion_rad_part"], atol=1e-12
     )
     with pytest.raises(ValueError, match="outside the pose track"):
-        compute_kinematics(
-            pose, analysis_rate_hz=500.0, settings=SmoothingSettings(), window_s=(0.5, 9.0)
-        )
+        compute_kinematics(pose, analysis_rate_hz=500.0, settings=smoothing(), window_s=(0.5, 9.0))
 
 
 def test_winter_cutoff_is_chosen_and_recorded():
@@ -72,7 +71,7 @@ def test_winter_cutoff_is_chosen_and_recorded():
     cols = coordinate_columns()
     pose[cols] += rng.normal(0, 0.005, size=(len(pose), len(cols)))
     _, info = compute_kinematics(
-        pose, analysis_rate_hz=500.0, settings=SmoothingSettings(cutoff_selection="winter")
+        pose, analysis_rate_hz=500.0, settings=smoothing(cutoff_selection="winter")
     )
     assert 1.0 <= info["butterworth_cutoff_hz"] <= 20.0
     assert info["winter_signals"] == len(cols)

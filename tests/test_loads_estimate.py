@@ -7,6 +7,7 @@ import numpy as np
 import pandas as pd
 import pytest
 from numpy.testing import assert_allclose
+from settings_presets import plain_grf
 
 from aclmoments import conventions as cv
 from aclmoments import inverse_dynamics as idyn
@@ -14,7 +15,6 @@ from aclmoments.bodymodel import anthropometry_table, build_mjcf, geometry_from_
 from aclmoments.engines import coordinate_map, load_mujoco, load_pinocchio, pinocchio_body_joints
 from aclmoments.grf import (
     G_M_S2,
-    GrfSettings,
     consistent_grf,
     friction_clip,
     stance_end,
@@ -96,7 +96,7 @@ def test_stance_ends_on_force_not_on_speed():
     fz[250:] = 0.0  # take-off at sample 250
     fz[120:135] = 0.0  # a 15 ms noise dip: shorter than min_gap_s, averaged away
     height = np.zeros(n)
-    end, source = stance_end(100, fz, height, DT, BW, GrfSettings())
+    end, source = stance_end(100, fz, height, DT, BW, plain_grf())
     # The 50 ms centred average falls below 0.05 BW within half a window of the take-off:
     # the stance is one interval ending within 25 ms of it.
     assert 250 <= end <= 250 + 25
@@ -104,12 +104,12 @@ def test_stance_ends_on_force_not_on_speed():
     # A record that ends 60 ms after take-off (an injury clip's short tail) still ends the
     # stance at take-off, not at the end of the record.
     short = np.where(np.arange(n) < n - 60, 2.0 * BW, 0.0)
-    end, source = stance_end(100, short, np.zeros(n), DT, BW, GrfSettings())
+    end, source = stance_end(100, short, np.zeros(n), DT, BW, plain_grf())
     assert n - 60 <= end <= n - 60 + 25
     assert source.endswith("threshold")
     # A foot that clearly rises ends the stance even if the force estimate stays high.
     height = np.where(np.arange(n) >= 300, 0.2, 0.0)
-    end, source = stance_end(100, np.full(n, BW), height, DT, BW, GrfSettings())
+    end, source = stance_end(100, np.full(n, BW), height, DT, BW, plain_grf())
     assert end == 300 and source.endswith("rises")
 
 

@@ -349,7 +349,11 @@ def build_mjcf(
     root = ET.Element("mujoco", model=model_name)
     ET.SubElement(root, "compiler", angle="radian", inertiafromgeom="false", autolimits="true")
     ET.SubElement(
-        root, "option", timestep=_fmt(timestep_s), gravity="0 0 -9.81", integrator="implicitfast"
+        root,
+        "option",
+        timestep=_fmt(timestep_s),
+        gravity=_fmt(cv.GRAVITY_M_S2),
+        integrator="implicitfast",
     )
     visual = ET.SubElement(root, "visual")
     ET.SubElement(

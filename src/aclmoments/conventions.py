@@ -59,6 +59,8 @@ SIDES = ("left", "right")
 #: Standard gravity (m/s^2): body weight is M G_M_S2, the ground truth's and the
 #: models' gravity is (0, 0, -G_M_S2).
 G_M_S2 = 9.81
+#: The gravity vector (m/s^2, world frame, z up).
+GRAVITY_M_S2 = np.array([0.0, 0.0, -G_M_S2])
 
 #: Model segments in topological order (every parent before its children).
 SEGMENTS = (

@@ -77,12 +77,13 @@ from dataclasses import dataclass, fields
 import numpy as np
 import pandas as pd
 
+from . import conventions as cv
 from .columns import column_stack
 from .conventions import G_M_S2
 from .loads import SIDES, FootLoads, intervals
 from .sole import SOLE_POINTS
 
-GRAVITY = np.array([0.0, 0.0, -G_M_S2])
+GRAVITY = cv.GRAVITY_M_S2
 #: Ground height when not configured: this percentile of the lowest sole point of both feet
 #: over the trial (robust to the few samples that filter edges or noise push lower).
 GROUND_PERCENTILE = 5.0
@@ -103,44 +104,47 @@ LEVER_MIN_DISTANCE_M = 0.01
 
 @dataclass(frozen=True)
 class GrfSettings:
-    """Contact detection and COP settings (see the module docstring and config/README.md).
+    """Contact detection, COP and estimator settings (see the module docstring and
+    config/README.md). Built from the ``grf`` keys a case reads (:func:`from_config`); the
+    defaults are the config schema's alone (``aclmoments.pipeline.settings.
+    schema_defaults``). A key the case does not read (a setting of another method) is None,
+    so that reading it fails instead of taking a value nobody configured."""
 
-    The defaults here are the plain methods (no prior, no lead, linear transfer, the
-    paper's force); the workflow's defaults are those of ``config.schema.yaml``."""
-
-    height_threshold_m: float = 0.06
-    speed_threshold_m_s: float = 1.0
-    min_contact_s: float = 0.03
-    min_gap_s: float = 0.02
-    ground_height_m: float | None = None
-    cop_method: str = "foot_point"
-    cop_start_fraction: float = 0.0
-    cop_end_fraction: float = 1.0
-    min_vertical_force_bw: float = 0.1
-    stance_end_force_bw: float = 0.05
-    stance_rise_m: float = 0.15
-    stance_force_window_s: float = 0.05
-    friction_mu: float = 1.0
-    estimator: str = "newton_filtered"
-    consistent_knot_s: float = 0.005
-    consistent_smoothing: float | str = 1.0e-2
-    ic_peak_window_s: float = 0.02
-    takeoff: str = "force"
-    double_support: str = "ramp"
-    share_ramp_s: float = 0.02
-    ic_lead_frames: float = 0.0
-    free_moment_limit_m: float = float("inf")
-    cop_prior_sd_m: float = 0.0
-    lean_weight: float = 0.0
-    consistent_impact_s: float = 0.0
-    consistent_impact_relief: float = 1.0
+    height_threshold_m: float | None
+    speed_threshold_m_s: float | None
+    min_contact_s: float | None
+    min_gap_s: float | None
+    ground_height_m: float | None
+    cop_method: str | None
+    cop_start_fraction: float | None
+    cop_end_fraction: float | None
+    min_vertical_force_bw: float | None
+    stance_end_force_bw: float | None
+    stance_rise_m: float | None
+    stance_force_window_s: float | None
+    friction_mu: float | None
+    estimator: str | None
+    consistent_knot_s: float | None
+    consistent_smoothing: float | str | None
+    ic_peak_window_s: float | None
+    takeoff: str | None
+    double_support: str | None
+    share_ramp_s: float | None
+    ic_lead_frames: float | None
+    free_moment_limit_m: float | None
+    cop_prior_sd_m: float | None
+    lean_weight: float | None
+    consistent_impact_s: float | None
+    consistent_impact_relief: float | None
 
     @classmethod
     def from_config(cls, config_grf: dict, cop_method: str | None = None) -> GrfSettings:
-        """From the ``grf`` section of config.yaml; a case's own ``cop_method`` wins."""
-        keys = {f.name for f in fields(cls)} - {"cop_method"}
-        method = cop_method or config_grf.get("cop_method", cls.cop_method)
-        return cls(cop_method=method, **{k: v for k, v in config_grf.items() if k in keys})
+        """From the ``grf`` keys of a case (a case's own ``cop_method`` wins); keys that are
+        not settings of the estimator (``by_quality``, the measured force's) are ignored."""
+        names = [f.name for f in fields(cls)]
+        values = {k: config_grf.get(k) for k in names}
+        values["cop_method"] = cop_method or config_grf.get("cop_method")
+        return cls(**values)
 
 
 # --------------------------------------------------------------------------------------------

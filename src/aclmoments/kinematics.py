@@ -22,34 +22,41 @@ log = logging.getLogger(__name__)
 
 @dataclass(frozen=True)
 class SmoothingSettings:
-    """How a case's signals are smoothed (see config/README.md for every field)."""
+    """How a case's signals are smoothed (see config/README.md for every field): from the
+    used part of ``kinematics.smoothing`` (:func:`used_smoothing_config`); the settings of
+    a method the case does not use are None."""
 
-    method: str = "butterworth"
-    butterworth_order: int = 2
-    butterworth_cutoff_hz: float = 10.0
-    cutoff_selection: str = "fixed"  # "fixed" or "winter"
-    winter_min_cutoff_hz: float = 1.0
-    winter_max_cutoff_hz: float = 20.0
-    winter_step_hz: float = 0.5
-    wma_window_s: float = 0.05
-    wma_weights: str = "triangular"
+    method: str
+    butterworth_order: int | None
+    butterworth_cutoff_hz: float | None
+    cutoff_selection: str | None  # "fixed" or "winter"
+    winter_min_cutoff_hz: float | None
+    winter_max_cutoff_hz: float | None
+    winter_step_hz: float | None
+    wma_window_s: float | None
+    wma_weights: str | None
 
     @classmethod
     def from_config(cls, smoothing: dict) -> SmoothingSettings:
-        """Build from the ``kinematics.smoothing`` section of config.yaml."""
+        """Build from the ``kinematics.smoothing`` section (or its used part)."""
         bw = smoothing.get("butterworth", {})
         wi = smoothing.get("winter", {})
         wm = smoothing.get("wma", {})
+
+        def number(section, key, kind=float):
+            value = section.get(key)
+            return None if value is None else kind(value)
+
         return cls(
-            method=smoothing.get("method", cls.method),
-            butterworth_order=int(bw.get("order", cls.butterworth_order)),
-            butterworth_cutoff_hz=float(bw.get("cutoff_hz", cls.butterworth_cutoff_hz)),
-            cutoff_selection=bw.get("cutoff_selection", cls.cutoff_selection),
-            winter_min_cutoff_hz=float(wi.get("min_cutoff_hz", cls.winter_min_cutoff_hz)),
-            winter_max_cutoff_hz=float(wi.get("max_cutoff_hz", cls.winter_max_cutoff_hz)),
-            winter_step_hz=float(wi.get("step_hz", cls.winter_step_hz)),
-            wma_window_s=float(wm.get("window_s", cls.wma_window_s)),
-            wma_weights=wm.get("weights", cls.wma_weights),
+            method=smoothing["method"],
+            butterworth_order=number(bw, "order", int),
+            butterworth_cutoff_hz=number(bw, "cutoff_hz"),
+            cutoff_selection=bw.get("cutoff_selection"),
+            winter_min_cutoff_hz=number(wi, "min_cutoff_hz"),
+            winter_max_cutoff_hz=number(wi, "max_cutoff_hz"),
+            winter_step_hz=number(wi, "step_hz"),
+            wma_window_s=number(wm, "window_s"),
+            wma_weights=wm.get("weights"),
         )
 
 
@@ -172,7 +179,7 @@ def used_smoothing_config(smoothing: dict, case_cutoff_hz: float | None = None) 
     Only the selected method's keys (and Winter's grid when it picks the cutoff) change the
     result; a case's own Butterworth cutoff replaces the cutoff and its selection.
     """
-    method = smoothing.get("method", SmoothingSettings.method)
+    method = smoothing["method"]
     used: dict = {"method": method}
     if method == "butterworth":
         bw = dict(smoothing.get("butterworth", {}))

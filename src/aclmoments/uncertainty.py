@@ -68,7 +68,7 @@ from __future__ import annotations
 
 import math
 import zlib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 import pandas as pd
@@ -86,7 +86,7 @@ from .pipeline.body import Body, body_model, com_and_sole
 from .pipeline.body import raw_com as raw_com_of
 from .pipeline.dynamics import joint_moments
 from .pipeline.loads import estimate_loads
-from .pipeline.settings import MODEL_TOLERANCE, BodySettings, LoadSettings
+from .pipeline.settings import MODEL_TOLERANCE, BodySettings
 from .pose import coordinate_columns
 from .smoothing import butterworth_zero_lag, smooth_and_differentiate
 from .tables import TRUTH_SUMMARY_KEYS, kinematics_summary_row
@@ -108,28 +108,30 @@ JOINTS = tuple(f"{s}_{j}" for s in cv.SIDES for j in ("knee", "ankle"))
 class UncertaintySettings:
     """The ``uncertainty`` section of config.yaml (see config/README.md) and the amplitudes
     of the case's quality (``groundtruth.qualities``) and of the body mismatch
-    (``groundtruth.mass_mismatch_percent``, ``length_mismatch_m``)."""
+    (``groundtruth.mass_mismatch_percent``, ``length_mismatch_m``). The values are the
+    config's (the schema's defaults); a key a batch is not given (``draws``,
+    ``batch_size``, and ``share_draws`` outside the variance-share batch) is None."""
 
-    draws: int = 20
-    batch_size: int = 20
-    share_draws: int = 8
-    body_variants: int = 5
-    seed: int = 20240
-    body_mass_sd_percent: float = 5.0
-    ic_frames: int = 1
-    cop_shift_m: float = 0.02
-    cutoff_factor: tuple[float, float] = (0.75, 1.25)
-    window_s: tuple[float, float] = (-0.05, 0.3)
-    mass_mismatch_percent: float = 15.0
-    length_mismatch_m: float = 0.015
+    draws: int | None
+    batch_size: int | None
+    share_draws: int | None
+    body_variants: int
+    seed: int
+    body_mass_sd_percent: float
+    ic_frames: int
+    cop_shift_m: float
+    cutoff_factor: tuple[float, float]
+    window_s: tuple[float, float]
+    mass_mismatch_percent: float
+    length_mismatch_m: float
     quality: dict = field(default_factory=dict)
 
     @classmethod
     def from_config(cls, section: dict, quality: dict, body: dict) -> UncertaintySettings:
-        keys = {k: section[k] for k in section if k in cls.__dataclass_fields__}
+        names = {f.name for f in fields(cls)} - {"quality", *body}
+        keys = {k: section.get(k) for k in names}
         for k in ("cutoff_factor", "window_s"):
-            if k in keys:
-                keys[k] = tuple(float(x) for x in keys[k])
+            keys[k] = tuple(float(x) for x in keys[k])
         return cls(**keys, **body, quality=dict(quality))
 
 
@@ -301,7 +303,7 @@ def case_inputs(
         injured_side=case["injured_side"],
         ic_time_s=case["ic_time_s"],
         contact_end_s=case["contact_end_s"],
-        grf_settings=LoadSettings(grf, None).estimator(case["cop_method"]),
+        grf_settings=GrfSettings.from_config(grf, case["cop_method"]),
         body_model=body,
         conventions=conventions,
         measured_loads=measured_loads,
@@ -792,9 +794,7 @@ def case_smoothing(smoothing: dict, cutoff_hz: float | None) -> SmoothingSetting
     ``kinematics.smoothing`` section with the sheet's own Butterworth cutoff (fixed)."""
     settings = SmoothingSettings.from_config(smoothing)
     if cutoff_hz is not None:
-        settings = SmoothingSettings(
-            **{**settings.__dict__, "butterworth_cutoff_hz": cutoff_hz, "cutoff_selection": "fixed"}
-        )
+        settings = replace(settings, butterworth_cutoff_hz=cutoff_hz, cutoff_selection="fixed")
     return settings
 
 

@@ -59,7 +59,7 @@ from .body import TruthBody
 from .design import Design
 from .profiles import Profile, Quintic, smooth_step
 
-G = np.array([0.0, 0.0, -9.81])
+G = cv.GRAVITY_M_S2
 #: Integration step (s); output samples every :data:`OUTPUT_STEP_S`.
 STEP_S = 0.00025
 OUTPUT_STEP_S = 0.001

@@ -31,7 +31,7 @@ from ..loads import FootLoads
 from .body import TruthBody
 from .motion import Motion
 
-G = np.array([0.0, 0.0, -9.81])
+G = cv.GRAVITY_M_S2
 #: The COP is reported where the vertical force exceeds this many body weights.
 COP_MIN_FZ_BW = 0.05
 #: A foot is in contact where its vertical force exceeds this (N).

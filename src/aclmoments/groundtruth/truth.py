@@ -19,7 +19,7 @@ from .design import Design
 from .motion import Motion, solve_motion
 from .plate import COP_MIN_FZ_BW, TruthLoads, truth_loads
 
-G_M_S2 = 9.81
+G_M_S2 = cv.G_M_S2
 
 #: Limits of a truth's loads, with their sources. Peaks are over 0-150 ms after IC, moments
 #: external (the load on the joint; ``-`` the generalised force), per body mass.

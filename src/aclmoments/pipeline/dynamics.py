@@ -14,11 +14,10 @@ from .. import conventions as cv
 from .. import io
 from ..loads import FootLoads
 from .settings import DynamicsSettings
-from .tables import StageTable
+from .tables import Loads, StageTable
 
 if TYPE_CHECKING:
     from .body import Body, Com
-    from .loads import Loads
 
 log = logging.getLogger(__name__)
 

@@ -5,18 +5,19 @@ and the loads the inverse dynamics applies (at the kinematics' bandwidth)."""
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 
 from .. import conventions as cv
 from .. import engines, io
+from ..grf import GrfSettings
 from ..loads import FootLoads, load_bandwidth, matched_load_table, matched_loads
 from .body import Body, Com, raw_com
 from .dynamics import moments_table
 from .settings import DynamicsSettings, LoadSettings
-from .tables import StageTable
+from .tables import Loads, StageTable
 
 log = logging.getLogger(__name__)
 
@@ -114,23 +115,6 @@ def estimate_loads(
     return grf, info, FootLoads.from_table(grf) if applied is None else applied
 
 
-@dataclass(frozen=True, eq=False)
-class Loads:
-    """The loads stage's result: ``grf`` (the loads of the moments: the estimate, or the
-    measured force), the applied loads (``grf`` at the kinematics' bandwidth) and, for a case
-    with a measured force, the estimate and its moments (``estimated``: name -> table)."""
-
-    grf: StageTable
-    applied: FootLoads
-    applied_table: pd.DataFrame
-    bandwidth: dict
-    estimated: dict = field(default_factory=dict)
-
-    @property
-    def diagnostics(self) -> dict:
-        return self.grf.extra["diagnostics"]
-
-
 def loads(
     case: dict,
     body: Body,
@@ -153,7 +137,7 @@ def loads(
     from ..measured import measured_grf_table, measured_stance
 
     cid, side = case["case_id"], case["injured_side"]
-    grf_settings = settings.estimator(case["cop_method"])
+    grf_settings = GrfSettings.from_config(settings.grf, case["cop_method"])
     frame = kin.meta.get("frame", io.WORLD_FRAME)
     time_s = kin.data["time_s"].to_numpy()
     ic, stance = case["ic_time_s"], None

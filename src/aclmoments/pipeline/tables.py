@@ -12,11 +12,15 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import pandas as pd
 
 from .. import conventions as cv
 from .. import io
+
+if TYPE_CHECKING:
+    from ..loads import FootLoads
 
 
 @dataclass(frozen=True, eq=False)
@@ -83,3 +87,20 @@ def applied_loads(grf: StageTable) -> pd.DataFrame:
 
     meta = grf.meta
     return matched_load_table(grf.data, meta["load_bandwidth"], meta["body_mass_kg"] * cv.G_M_S2)
+
+
+@dataclass(frozen=True, eq=False)
+class Loads:
+    """The loads stage's result: ``grf`` (the loads of the moments: the estimate, or the
+    measured force), the applied loads (``grf`` at the kinematics' bandwidth) and, for a case
+    with a measured force, the estimate and its moments (``estimated``: name -> table)."""
+
+    grf: StageTable
+    applied: FootLoads
+    applied_table: pd.DataFrame
+    bandwidth: dict
+    estimated: dict = field(default_factory=dict)
+
+    @property
+    def diagnostics(self) -> dict:
+        return self.grf.extra["diagnostics"]
