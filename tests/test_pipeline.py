@@ -257,3 +257,23 @@ def test_config_file_and_schema_defaults_cannot_drift():
     for key, value, sub in _leaves(config, schema):
         assert "default" in sub, f"{key}: the schema gives no default"
         assert sub["default"] == value, f"{key}: config.yaml {value!r}, schema {sub['default']!r}"
+
+
+def test_a_row_given_as_a_dict_runs_as_the_sheet_row():
+    """run_case of the sheet's row of a case, given as a dict, equals run_case of its id; a
+    row naming a missing file is refused with the column and the path."""
+    from aclmoments.pipeline.case import run_case
+    from aclmoments.workflow_config import ConfigError
+
+    row = {"case_id": "copy", "pose_file": "data/raw/L2/L2.bvh", "format": "bvh",
+           "skeleton_preset": "aclmoments", "metres_per_unit": 0.01, "up_axis": "+y",
+           "frame_rate_hz": 50.0, "body_mass_kg": 67.0, "height_m": 1.75, "sex": "male",
+           "injured_side": "right", "ic_time_s": 0.12, "quality": "video",
+           "smoothing_cutoff_hz": 6.0}  # fmt: skip
+    config = REPO / "config" / "config.yaml"
+    mine = run_case(row, config=config, base_dir=REPO, simulate=False)
+    sheet = run_case("L2", config=config, base_dir=REPO, simulate=False)
+    for name in ("kinematics", "grf", "newton_euler"):
+        pd.testing.assert_frame_equal(mine.tables[name], sheet.tables[name], check_exact=True)
+    with pytest.raises(ConfigError, match="column 'pose_file': no such file"):
+        run_case({**row, "pose_file": "data/raw/none.bvh"}, config=config, base_dir=REPO)

@@ -200,10 +200,17 @@ def load_cases(
     return cases
 
 
-def complete_case_row(row: dict, schema_path: str | Path) -> dict:
+def complete_case_row(
+    row: dict,
+    schema_path: str | Path,
+    *,
+    base_dir: str | Path = ".",
+    preset_dirs: tuple[str | Path, ...] = (),
+) -> dict:
     """One case's row given as a dict (typed values, as :func:`load_cases` makes them),
-    validated against the sheet's schema and completed with its defaults; columns without a
-    value or a default are None."""
+    validated against the sheet's schema and completed with its defaults, with the checks
+    of :func:`load_cases` (files, preset, times in the track); columns without a value or a
+    default are None."""
     schema = _load_schema(schema_path)
     props = schema["properties"]
     given = {k: v for k, v in row.items() if v is not None and v != ""}
@@ -220,6 +227,7 @@ def complete_case_row(row: dict, schema_path: str | Path) -> dict:
             f"{_schema_error_message(errors[0], schema)}"
         )
     given |= {c: p["default"] for c, p in props.items() if c not in given and "default" in p}
+    _check_case(given, Path("<row>"), Path(base_dir), available_presets(tuple(preset_dirs)))
     return {c: given.get(c) for c in props}
 
 

@@ -77,14 +77,10 @@ def case_row(case: str | dict, config: dict, base_dir: Path) -> dict:
     from ..workflow_config import complete_case_row, load_cases
 
     schema = base_dir / "workflow" / "schemas" / "cases.schema.yaml"
+    presets = tuple(str(base_dir / d) for d in config["preset_dirs"])
     if isinstance(case, dict):
-        return complete_case_row(case, schema)
-    cases = load_cases(
-        base_dir / config["cases"],
-        schema,
-        base_dir=base_dir,
-        preset_dirs=tuple(str(base_dir / d) for d in config["preset_dirs"]),
-    )
+        return complete_case_row(case, schema, base_dir=base_dir, preset_dirs=presets)
+    cases = load_cases(base_dir / config["cases"], schema, base_dir=base_dir, preset_dirs=presets)
     if case not in cases.index:
         raise KeyError(f"case {case!r} is not in {config['cases']}; cases: {list(cases.index)}")
     return {k: st.plain(v) for k, v in cases.loc[case].items()}
