@@ -177,7 +177,6 @@ def matched_loads(table: pd.DataFrame, bandwidth: dict, body_weight_N: float) ->
     when ``bandwidth`` filters nothing."""
     if bandwidth.get("method", "none") == "none":
         return None
-    from .forceplate import filtered_wrenches, wrench_loads
     from .smoothing import (
         butterworth_zero_lag,
         weighted_moving_average,
@@ -199,3 +198,98 @@ def matched_loads(table: pd.DataFrame, bandwidth: dict, body_weight_N: float) ->
         raise ValueError(f"unknown load bandwidth method {bandwidth['method']!r}")
     out_f, out_m, height = filtered_wrenches(table, filt)
     return wrench_loads(t, out_f, out_m, height, MATCHED_MIN_FZ_BW * body_weight_N)
+
+
+#: Below this vertical force (N) a foot is not in contact and its load is set to zero.
+CONTACT_THRESHOLD_N = 20.0
+
+
+# --------------------------------------------------------------------------------------------
+# Wrench <-> centre of pressure
+# --------------------------------------------------------------------------------------------
+
+
+def moment_about_origin(force: np.ndarray, point: np.ndarray, torque: np.ndarray) -> np.ndarray:
+    """``M0 = p x F + T`` (N, 3)."""
+    return np.cross(point, force) + torque
+
+
+def centre_of_pressure(
+    force: np.ndarray, moment0: np.ndarray, height_m: np.ndarray | float, threshold_N: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """COP (N, 3) on the plane z = height and free moment (N,) of the wrench (F, M0 about the
+    origin); and the contact mask (Fz > threshold). Both are zero without contact."""
+    force = np.asarray(force, float)
+    m = np.asarray(moment0, float)
+    h = np.broadcast_to(np.asarray(height_m, float), force.shape[:1])
+    on = force[:, 2] > threshold_N
+    cop = np.zeros_like(force)
+    free = np.zeros(len(force))
+    fz = np.where(on, force[:, 2], 1.0)
+    cop[:, 0] = (h * force[:, 0] - m[:, 1]) / fz
+    cop[:, 1] = (m[:, 0] + h * force[:, 1]) / fz
+    cop[:, 2] = h
+    free = m[:, 2] - (cop[:, 0] * force[:, 1] - cop[:, 1] * force[:, 0])
+    cop[~on] = 0.0
+    free[~on] = 0.0
+    return cop, free, on
+
+
+def wrench_loads(
+    time_s: np.ndarray,
+    force: dict[str, np.ndarray],
+    moment0: dict[str, np.ndarray],
+    height: dict[str, np.ndarray],
+    threshold_N: float = CONTACT_THRESHOLD_N,
+) -> FootLoads:
+    """Each foot's load (COP, free moment, contact) from its force and moment about the
+    origin (world frame); below ``threshold_N`` of vertical force the foot is unloaded."""
+    forces, cops, frees, contact = {}, {}, {}, {}
+    for side in SIDES:
+        f = np.asarray(force[side], float).copy()
+        cops[side], frees[side], contact[side] = centre_of_pressure(
+            f, moment0[side], height[side], threshold_N
+        )
+        f[~contact[side]] = 0.0
+        forces[side] = f
+    return FootLoads(np.asarray(time_s, float), forces, cops, frees, contact)
+
+
+def load_table(
+    time_s: np.ndarray,
+    force: dict[str, np.ndarray],
+    moment0: dict[str, np.ndarray],
+    height: dict[str, np.ndarray],
+    threshold_N: float = CONTACT_THRESHOLD_N,
+) -> pd.DataFrame:
+    """A load table (:meth:`FootLoads.to_table` and the totals ``grf_{x,y,z}_N``) from each
+    foot's force and moment about the origin (world frame): :func:`wrench_loads`."""
+    return with_totals(wrench_loads(time_s, force, moment0, height, threshold_N).to_table())
+
+
+def _wrenches(table: pd.DataFrame) -> tuple[dict, dict, dict]:
+    force, moment, height = {}, {}, {}
+    for side in SIDES:
+        # force (3), COP (3), free moment, contact
+        cols = [f"{side}_grf_{a}_N" for a in "xyz"] + [f"{side}_cop_{a}_m" for a in "xyz"]
+        values = column_stack(table, [*cols, f"{side}_free_moment_Nm"])
+        f, p = values[:, :3], values[:, 3:6]
+        t = np.zeros_like(f)
+        t[:, 2] = values[:, 6]
+        force[side], moment[side] = f, moment_about_origin(f, p, t)
+        on = table[f"{side}_contact"].to_numpy(bool)
+        height[side] = float(np.median(p[on, 2])) if on.any() else 0.0
+    return force, moment, height
+
+
+def filtered_wrenches(table: pd.DataFrame, filt) -> tuple[dict, dict, dict]:
+    """Each foot's force and moment about the origin (N, 3) with ``filt`` applied to the six
+    columns together ((N, 6) -> (N, 6)), and the contact height per foot (see
+    :func:`load_table`): filtering the wrench, not the COP, keeps the COP defined where the
+    force is small."""
+    force, moment, height = _wrenches(table)
+    out_f, out_m = {}, {}
+    for side in SIDES:
+        sig = filt(np.concatenate([force[side], moment[side]], axis=1))
+        out_f[side], out_m[side] = sig[:, :3], sig[:, 3:]
+    return out_f, out_m, height
