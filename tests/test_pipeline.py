@@ -277,3 +277,53 @@ def test_a_row_given_as_a_dict_runs_as_the_sheet_row():
         pd.testing.assert_frame_equal(mine.tables[name], sheet.tables[name], check_exact=True)
     with pytest.raises(ConfigError, match="column 'pose_file': no such file"):
         run_case({**row, "pose_file": "data/raw/none.bvh"}, config=config, base_dir=REPO)
+
+
+def _documented_defaults() -> dict[str, str]:
+    """config/README.md's config table: key -> the default column's text."""
+    text = (REPO / "config" / "README.md").read_text()
+    section = text.split("## `config/config.yaml`", 1)[1].split("\n## ", 1)[0]
+    out = {}
+    for line in section.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) >= 4 and cells[0].startswith("`") and cells[0].endswith("`"):
+            keys = [k.strip().strip("`") for k in cells[0].split(",")]
+            # A row of several keys states their defaults together: only the keys are checked.
+            for key in keys:
+                out[key] = cells[2] if len(keys) == 1 else ""
+    return out
+
+
+def _schema_default(schema: dict, key: str):
+    node = schema
+    for part in key.split("."):
+        node = node["properties"][part]
+    return node.get("default", "<none>")
+
+
+def test_config_readme_documents_the_schema_defaults():
+    """Every key config/README.md documents exists in the schema, and a default it states
+    (a number, a word or a list; prose is left alone) is the schema's."""
+    schema = yaml.safe_load((REPO / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    documented = _documented_defaults()
+    assert len(documented) > 40
+    checked = 0
+    for key, text in documented.items():
+        default = _schema_default(schema, key)
+        assert default != "<none>" or text in ("", "required"), f"{key}: no schema default"
+        if not text:
+            continue
+        try:
+            value = yaml.safe_load(text.replace("`", ""))
+        except yaml.YAMLError:
+            continue
+        if isinstance(value, (int, float, bool, list)) or value is None:
+            if isinstance(value, (int, float)) and isinstance(default, (int, float)):
+                assert float(value) == pytest.approx(float(default)), key
+            else:
+                assert value == default, f"{key}: README {value!r}, schema {default!r}"
+            checked += 1
+        elif isinstance(value, str) and " " not in value and isinstance(default, str):
+            assert value == default, f"{key}: README {value!r}, schema {default!r}"
+            checked += 1
+    assert checked > 30, checked
