@@ -94,6 +94,7 @@ def test_leave_one_design_out():
 
 def test_calibrated_columns_reach_the_coverage_table():
     from aclmoments import uncertainty as unc
+    from aclmoments import uncertainty_bands as ub
 
     t = np.arange(-0.05, 0.3001, 0.001)
     band = pd.DataFrame({"time_s": t + 0.1, "time_from_ic_s": t})
@@ -106,11 +107,11 @@ def test_calibrated_columns_reach_the_coverage_table():
         band[cal.calibrated_column(col, 5)] = -10.0
         band[cal.calibrated_column(col, 95)] = 10.0
         truth[col] = 5.0
-    rows = unc.coverage_rows("c", band, truth, 0.1, "right", "ext")
+    rows = ub.coverage_rows("c", band, truth, 0.1, "right", "ext")
     assert all(r["coverage"] == 0.0 for r in rows)
     assert all(r["calibrated_coverage"] == 1.0 for r in rows)
     assert all(r["calibrated_band_width_Nm"] == pytest.approx(20.0) for r in rows)
-    note = unc.coverage_note(rows, 0.8)
+    note = ub.coverage_note(rows, 0.8)
     assert "Calibrated bands" in note and "6 of 6" in note
 
 

@@ -11,6 +11,7 @@ import pytest
 import yaml
 
 from aclmoments import uncertainty as unc
+from aclmoments import uncertainty_bands as ub
 from aclmoments.com import state_arrays
 from aclmoments.pipeline.body import com_and_sole
 from aclmoments.pipeline.case import run_case
@@ -176,7 +177,7 @@ def test_percentiles_are_ordered_and_right():
     rng = np.random.default_rng(0)
     times = np.linspace(0.0, 0.2, 21)
     values = rng.standard_normal((200, len(times))) * (1.0 + times)
-    band = unc.bands(_long(values, times))
+    band = ub.bands(_long(values, times))
     cols = [unc.percentile_column("x_ext_Nm", p) for p in unc.PERCENTILES]
     assert cols[0] == "x_ext_p05_Nm"
     arr = band[cols].to_numpy()
@@ -188,7 +189,7 @@ def test_percentiles_are_ordered_and_right():
 def test_coverage_of_a_known_case():
     """Band [-1, 1]; the truth a ramp from -2 to 2 over the window: half its samples inside."""
     times = np.linspace(-0.05, 0.3, 351)
-    coords = unc.leg_coordinates("right")
+    coords = ub.leg_coordinates("right")
     band = {"time_s": times, "time_from_ic_s": times}
     truth = {"time_s": times}
     for c in coords:
@@ -197,7 +198,7 @@ def test_coverage_of_a_known_case():
         band[unc.percentile_column(col, 50)] = np.zeros_like(times)
         band[unc.percentile_column(col, 95)] = np.ones_like(times)
         truth[col] = np.interp(times, [0.0, 0.15], [-2.0, 2.0])
-    rows = unc.coverage_rows(
+    rows = ub.coverage_rows(
         "k", pd.DataFrame(band), pd.DataFrame(truth), 0.0, "right", "ext", (0.0, 0.15), 0.8
     )
     assert len(rows) == 6
@@ -206,17 +207,17 @@ def test_coverage_of_a_known_case():
         assert row["coverage"] == pytest.approx(0.5, abs=0.01)
         assert not row["meets_target"]
         assert row["mean_band_width_Nm"] == pytest.approx(2.0)
-    note = unc.coverage_note(rows, 0.8)
+    note = ub.coverage_note(rows, 0.8)
     assert "Under-coverage" in note and "6 of 6" in note
 
 
 def test_variance_shares_sum_to_one():
     rng = np.random.default_rng(1)
     per = {s: rng.standard_normal(10) * 3.0**k for k, s in enumerate(unc.SOURCES)}
-    shares = unc.variance_shares(per)
+    shares = ub.variance_shares(per)
     assert sum(shares.values()) == pytest.approx(1.0)
     assert max(shares, key=shares.get) == unc.SOURCES[-1]
-    assert all(np.isnan(v) for v in unc.variance_shares({"a": np.ones(4)}).values())
+    assert all(np.isnan(v) for v in ub.variance_shares({"a": np.ones(4)}).values())
 
 
 def test_peak_rows_on_real_draws(case):
@@ -228,7 +229,7 @@ def test_peak_rows_on_real_draws(case):
     for i, s in enumerate(unc.SOURCES):
         r = unc.run_draws(case["inputs"], _perturbations(case, range(3), 1 + i, (s,)), nominal)
         shares.append(unc.draws_table(r, nominal.ic_time_s, (-0.05, 0.3)).assign(source=s))
-    rows = unc.peak_rows({"case_id": "L1"}, nom, draws, pd.concat(shares), "right", "ext")
+    rows = ub.peak_rows({"case_id": "L1"}, nom, draws, pd.concat(shares), "right", "ext")
     assert len(rows) == 6 * 2 * 2
     for row in rows:
         assert row["p05"] <= row["p50"] <= row["p95"]
@@ -252,3 +253,88 @@ def test_a_coordinate_the_track_holds_constant_gets_no_pose_error(case):
     k = list(unc.cv.COORDINATES).index("right_knee_valgus")
     assert np.all(q[:, k] == 0.0)
     assert np.ptp(q[:, k + 1]) > 0.0
+
+
+@pytest.fixture(scope="module")
+def batches(case):
+    """A batch of two all-source draws and a shares batch of two draws per source, as the
+    uncertainty_draws rule runs them."""
+    settings = replace(case["settings"], share_draws=2)
+    return (
+        settings,
+        unc.run_batch(case["inputs"], settings, "000", [0, 1], {"rule": "params"}),
+        unc.run_batch(case["inputs"], settings, "shares", [], {"rule": "params"}),
+    )
+
+
+def test_a_batch_is_the_nominal_draw_and_its_seeded_draws(case, batches):
+    settings, batch, shares = batches
+    draws = batch["draws"].data
+    assert set(draws["source"]) == {"nominal", "all"}
+    t = case["inputs"].pose["time_s"].to_numpy()
+    perturbations = [
+        unc.draw_perturbation(
+            settings, t, 16, True, unc.draw_seed(settings.seed, "L1", 0, k), k, unc.SOURCES
+        )
+        for k in (0, 1)
+    ]
+    results = unc.run_draws(case["inputs"], perturbations, case["nominal"], settings.window_s)
+    expected = unc.draws_table(results, case["nominal"].ic_time_s, settings.window_s)
+    got = draws[draws["source"] == "all"].drop(columns="source").reset_index(drop=True)
+    pd.testing.assert_frame_equal(got, expected)
+    assert batch["draws"].meta["params"] == {"rule": "params"}
+    assert batch["draws"].meta["cost"]["draws"] == 2
+    assert list(batch["summary"].data["source"]) == ["nominal", "all", "all"]
+    per_source = shares["summary"].data["source"].value_counts()
+    assert per_source["nominal"] == 1 and all(per_source[s] == 2 for s in unc.SOURCES)
+
+
+def test_case_bands_peaks_and_table1_from_the_batches(batches):
+    _, batch, shares = batches
+    case = {"case_id": "L1", "injured_side": "right", "height_m": 1.85}
+    draws, summary = batch["draws"], batch["summary"]
+    tables = ub.case_bands(
+        case,
+        [(draws.data, draws.meta)],
+        [summary.data],
+        (shares["draws"].data, shares["draws"].meta),
+    )
+    band = tables["bands"].data
+    assert len(band) == draws.data["time_s"].nunique()
+    col = "right_knee_valgus_ext_Nm"
+    nominal = draws.data[draws.data["source"] == "nominal"]
+    np.testing.assert_array_equal(band[col], nominal[col])
+    assert tables["bands"].meta["draws"] == 2
+    peaks, table1 = tables["peaks"].data, tables["table1"].data
+    assert len(peaks) == 6 * 2 * 2 and (peaks["draws"] == 2).all()
+    assert table1["draws"].tolist() == [2]
+    long = ub.peaks_with_intervals(table1, peaks)
+    assert len(long) == len(unc.TABLE1_KEYS) + len(peaks)
+    assert "peak" not in long and long["value"].notna().any()
+    # Error curves of 1 % BW x height on the valgus axis: the calibrated median is the
+    # deterministic chain less that error.
+    residuals = pd.DataFrame(
+        {
+            "quality": "video",
+            "design": "other",
+            "axis": "knee_valgus",
+            "draw_id": np.repeat(["a", "b"], 3),
+            "time_from_ic_s": np.tile([-0.05, 0.1, 0.3], 2),
+            "residual_pct_BWh": 1.0,
+        }
+    )
+    calibrated = ub.case_bands(
+        case, [(draws.data, draws.meta)], [summary.data], (shares["draws"].data, {"cost": {}}),
+        residuals, quality="video", design="L1", pool_s=0.0, calibration_file="errors.parquet",
+    )  # fmt: skip
+    band = calibrated["bands"].data
+    mass = float(nominal["body_mass_kg"].iloc[0])
+    expected = band[col] - 0.01 * mass * unc.cv.G_M_S2 * 1.85
+    np.testing.assert_allclose(band[unc.cv.calibrated_column(col, 50)], expected, atol=1e-9)
+    assert calibrated["bands"].meta["calibration_file"] == "errors.parquet"
+
+
+def test_coverage_table_without_truth_cases_is_empty():
+    table = ub.coverage_table([], [], [], {"moment_convention": "external"}, (0.0, 0.15), 0.8)
+    assert list(table.columns) == ["case_id"] and table.empty
+    assert "No case with a truth file" in ub.coverage_markdown(table, "Caption", 0.8)

@@ -62,11 +62,16 @@ Variance shares: for each source a batch of draws perturbs that source alone; th
 source in the spread of a peak is its variance over the sum of the sources' variances (the
 shares sum to one; ``additivity`` = that sum over the variance of the all-source draws, near
 one when the sources act independently and additively).
+
+This module runs the draws (:func:`run_batch`, one job's batch); the bands, peaks, intervals
+and coverage made of them are in :mod:`aclmoments.uncertainty_bands`.
 """
 
 from __future__ import annotations
 
+import logging
 import math
+import time
 import zlib
 from dataclasses import dataclass, field
 
@@ -76,7 +81,7 @@ import pandas as pd
 from . import bodymodel
 from . import conventions as cv
 from .com import state_arrays
-from .comparison import leg_coordinates, window_mask
+from .comparison import window_mask
 from .grf import GrfSettings
 from .groundtruth.body import LENGTH_SEGMENTS, perturbed_geometry
 from .groundtruth.degrade import gauss_markov
@@ -87,6 +92,7 @@ from .pipeline.body import raw_com as raw_com_of
 from .pipeline.dynamics import joint_moments
 from .pipeline.loads import estimate_loads
 from .pipeline.settings import MODEL_TOLERANCE, BodySettings, LoadSettings
+from .pipeline.tables import StageTable
 from .pose import coordinate_columns
 from .smoothing import butterworth_zero_lag, smooth_and_differentiate
 from .tables import TRUTH_SUMMARY_KEYS, kinematics_summary_row
@@ -102,6 +108,8 @@ GRF_COLUMNS = ("grf_vertical_N", "grf_ap_N", "grf_ml_N")
 #: Table 1 values (kinematics summary) that get intervals.
 TABLE1_KEYS = (*TRUTH_SUMMARY_KEYS, "contact_duration_s")
 JOINTS = tuple(f"{s}_{j}" for s in cv.SIDES for j in ("knee", "ankle"))
+
+log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -562,7 +570,7 @@ def _on_grid(table: pd.DataFrame, t: np.ndarray) -> pd.DataFrame:
 
 
 # --------------------------------------------------------------------------------------------
-# Draw tables, bands, peaks, shares, coverage
+# A batch of draws and its tables (bands, peaks and coverage: aclmoments.uncertainty_bands)
 # --------------------------------------------------------------------------------------------
 
 
@@ -593,194 +601,12 @@ def summary_table(results: list[DrawResult], source: str) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def value_columns(draws: pd.DataFrame) -> list[str]:
-    skip = {"time_s", "time_from_ic_s", "draw", "body_mass_kg"}
-    return [c for c in draws.columns if c not in skip]
-
-
 def percentile_column(column: str, pct: int) -> str:
     """``right_knee_valgus_ext_Nm`` -> ``right_knee_valgus_ext_p05_Nm`` (the unit stays last)."""
     for unit in ("_Nm_kg", "_Nm", "_N"):
         if column.endswith(unit):
             return f"{column.removesuffix(unit)}_p{pct:02d}{unit}"
     raise ValueError(f"no unit in {column!r}")
-
-
-def bands(draws: pd.DataFrame, nominal: pd.DataFrame | None = None) -> pd.DataFrame:
-    """Percentiles :data:`PERCENTILES` over the draws at every time, per value column:
-    ``{stem}_p05{unit}`` ...; with ``nominal`` (the deterministic chain, same long layout with
-    one draw) also its values under the plain column names."""
-    cols = value_columns(draws)
-    times = np.unique(draws["time_s"].to_numpy())
-    n_draws = draws["draw"].nunique()
-    if len(draws) != len(times) * n_draws:
-        raise ValueError("the draws do not share one time grid")
-    values = draws[cols].to_numpy(float).reshape(len(times), n_draws, len(cols))
-    pct = np.percentile(values, PERCENTILES, axis=1)  # (P, T, C)
-    first = draws.drop_duplicates("time_s")
-    out = {"time_s": times, "time_from_ic_s": first["time_from_ic_s"].to_numpy(float)}
-    for j, col in enumerate(cols):
-        if nominal is not None:
-            out[col] = nominal[col].to_numpy(float)
-        for i, p in enumerate(PERCENTILES):
-            out[percentile_column(col, p)] = pct[i, :, j]
-    return pd.DataFrame(out)
-
-
-def peak_values(
-    draws: pd.DataFrame, column: str, window_s: tuple[float, float], sign: float
-) -> np.ndarray:
-    """Per draw, the peak of ``column`` in ``window_s`` after IC in the direction ``sign``
-    (the sign of the deterministic peak): ``sign * max(sign * x)``."""
-    mask = window_mask(draws["time_from_ic_s"].to_numpy(), *window_s)
-    sub = draws.loc[mask, ["draw", column]]
-    return sign * (sign * sub[column]).groupby(sub["draw"]).max().to_numpy(float)
-
-
-def variance_shares(per_source: dict[str, np.ndarray]) -> dict[str, float]:
-    """Each source's share of the summed variances of its one-source batch (sum 1; NaN
-    when no source varies)."""
-    var = {s: float(np.var(x, ddof=1)) if len(x) > 1 else 0.0 for s, x in per_source.items()}
-    total = sum(var.values())
-    return {s: (v / total if total > 0 else float("nan")) for s, v in var.items()}
-
-
-def peak_rows(
-    case: dict,
-    nominal: pd.DataFrame,
-    draws: pd.DataFrame,
-    shares: pd.DataFrame | None,
-    side: str,
-    tag: str,
-) -> list[dict]:
-    """Peaks of the injured leg's six knee and ankle moments in :data:`PEAK_WINDOWS`: the
-    deterministic value, the median and 90 % interval of the draws (N m and N m/kg), the
-    variance share of each source and the dominant one."""
-    rows = []
-    for coord in leg_coordinates(side):
-        for unit in ("Nm", "Nm_kg"):
-            col = f"{coord}_{tag}_{unit}"
-            for wname, window in PEAK_WINDOWS.items():
-                mask = window_mask(nominal["time_from_ic_s"].to_numpy(), *window)
-                x = nominal.loc[mask, col].to_numpy(float)
-                if not len(x):
-                    continue
-                value = float(x[int(np.argmax(np.abs(x)))])
-                sign = 1.0 if value >= 0 else -1.0
-                peaks = peak_values(draws, col, window, sign)
-                row = {
-                    "case_id": case["case_id"],
-                    "coordinate": coord,
-                    "axis": coord.removeprefix(f"{side}_"),
-                    "unit": unit.replace("Nm_kg", "N m/kg").replace("Nm", "N m"),
-                    "window": wname,
-                    "peak": value,
-                    "p05": float(np.percentile(peaks, 5)),
-                    "p50": float(np.percentile(peaks, 50)),
-                    "p95": float(np.percentile(peaks, 95)),
-                    "draws": len(peaks),
-                }
-                if shares is not None and len(shares):
-                    per = {
-                        s: peak_values(shares[shares["source"] == s], col, window, sign)
-                        for s in SOURCES
-                        if (shares["source"] == s).any()
-                    }
-                    sh = variance_shares(per)
-                    for s in SOURCES:
-                        row[f"share_{s}"] = sh.get(s, float("nan"))
-                    total = sum(np.var(v, ddof=1) for v in per.values() if len(v) > 1)
-                    all_var = float(np.var(peaks, ddof=1)) if len(peaks) > 1 else float("nan")
-                    row["additivity"] = total / all_var if all_var > 0 else float("nan")
-                    known = {s: v for s, v in sh.items() if v == v}
-                    row["dominant_source"] = max(known, key=known.get) if known else ""
-                rows.append(row)
-    return rows
-
-
-def table1_row(case: dict, nominal: dict, summary: pd.DataFrame) -> dict:
-    """The paper's Table 1 values of a case with the 5th and 95th percentiles of the draws."""
-    row = {"case_id": case["case_id"], "draws": len(summary)}
-    for key in TABLE1_KEYS:
-        values = summary[key].to_numpy(float)
-        values = values[np.isfinite(values)]
-        row[key] = nominal.get(key, np.nan)
-        row[f"{key}_p05"] = float(np.percentile(values, 5)) if len(values) else np.nan
-        row[f"{key}_p95"] = float(np.percentile(values, 95)) if len(values) else np.nan
-    return row
-
-
-def coverage_rows(
-    case_id: str,
-    band: pd.DataFrame,
-    truth: pd.DataFrame,
-    truth_ic_s: float,
-    side: str,
-    tag: str,
-    window_s: tuple[float, float] = (0.0, 0.15),
-    target: float = 0.8,
-) -> list[dict]:
-    """Per knee and ankle axis of the injured leg: the fraction of the truth's samples in
-    ``window_s`` after the truth's IC that lie inside the 5-95 % band (band interpolated to
-    the truth's times; N m), the band's mean width, the median's RMS error and whether the
-    coverage reaches ``target``. ``truth`` holds the published ``{coord}_{tag}_Nm``."""
-    t_truth = truth["time_s"].to_numpy(float)
-    mask = window_mask(t_truth - truth_ic_s, *window_s)
-    t = t_truth[mask]
-    tb = band["time_s"].to_numpy(float)
-    inside_band = (t >= tb[0] - 1e-9) & (t <= tb[-1] + 1e-9)
-    rows = []
-    for coord in leg_coordinates(side):
-        col = f"{coord}_{tag}_Nm"
-        y = truth[col].to_numpy(float)[mask][inside_band]
-        tt = t[inside_band]
-        lo = np.interp(tt, tb, band[percentile_column(col, 5)])
-        hi = np.interp(tt, tb, band[percentile_column(col, 95)])
-        med = np.interp(tt, tb, band[percentile_column(col, 50)])
-        covered = float(np.mean((y >= lo) & (y <= hi))) if len(y) else float("nan")
-        rows.append(
-            {
-                "case_id": case_id,
-                "coordinate": col,
-                "axis": coord.removeprefix(f"{side}_"),
-                "samples": int(len(y)),
-                "coverage": covered,
-                "target": target,
-                "meets_target": bool(covered >= target),
-                "mean_band_width_Nm": float(np.mean(hi - lo)) if len(y) else float("nan"),
-                "median_rms_error_Nm": float(np.sqrt(np.mean((med - y) ** 2)))
-                if len(y)
-                else float("nan"),
-                "median_bias_Nm": float(np.mean(med - y)) if len(y) else float("nan"),
-                # Why a band misses the truth: the median's bias beyond the half width
-                # (a systematic error of the estimate), or a band too narrow for the error.
-                "miss_cause": ""
-                if not len(y) or covered >= target
-                else "bias"
-                if abs(float(np.mean(med - y))) > 0.5 * float(np.mean(hi - lo))
-                else "width",
-                "truth_rms_Nm": float(np.sqrt(np.mean(y**2))) if len(y) else float("nan"),
-                **_calibrated_coverage(band, col, tb, tt, y),
-            }
-        )
-    return rows
-
-
-def _calibrated_coverage(band, col, tb, tt, y) -> dict:
-    """Coverage and mean width of the calibrated 5-95 % band (:mod:`aclmoments.calibration`)
-    where the band file has it; NaN where it does not."""
-    lo_col, hi_col = cv.calibrated_column(col, 5), cv.calibrated_column(col, 95)
-    if lo_col not in band or not len(y):
-        return {"calibrated_coverage": float("nan"), "calibrated_band_width_Nm": float("nan")}
-    lo = np.interp(tt, tb, band[lo_col])
-    hi = np.interp(tt, tb, band[hi_col])
-    ok = np.isfinite(lo) & np.isfinite(hi)
-    if not ok.any():
-        return {"calibrated_coverage": float("nan"), "calibrated_band_width_Nm": float("nan")}
-    return {
-        "calibrated_coverage": float(np.mean((y[ok] >= lo[ok]) & (y[ok] <= hi[ok]))),
-        "calibrated_band_width_Nm": float(np.mean(hi[ok] - lo[ok])),
-    }
 
 
 def ic_frames_time(rate_hz: float, frames: int) -> float:
@@ -798,132 +624,108 @@ def case_smoothing(smoothing: dict, cutoff_hz: float | None) -> SmoothingSetting
     return settings
 
 
-def published_truth(truth: pd.DataFrame, side: str, conventions: dict, mass_kg: float, height_m):
-    """The truth's knee and ankle moments of ``side`` in the published convention, with
-    ``time_s``."""
-    published = cv.publish_moments(
-        truth,
-        (f"{side}_knee", f"{side}_ankle"),
-        convention=conventions["moment_convention"],
-        frame=conventions["moment_frame"],
-        angles=truth,
-        body_mass_kg=float(mass_kg),
-        height_m=float(height_m),
-    )
-    return pd.concat([truth[["time_s"]], published], axis=1)
+def measured_loads_info(case: dict, grf_meta: dict | None) -> tuple[float, dict | None]:
+    """The body mass of a case's draws and what its draws take of a measured force: with
+    ``grf_meta`` (the metadata of the case's measured grf.parquet) the mass it was written
+    with and its IC and heading; without, the sheet's mass and None."""
+    if grf_meta is None:
+        return float(case["body_mass_kg"]), None
+    diagnostics = grf_meta["diagnostics"]
+    info = {k: diagnostics.get(k) for k in ("ic_time_s", "heading_anterior", "heading_medial")}
+    return float(grf_meta["body_mass_kg"]), info
 
 
-def coverage_note(rows: list[dict], target: float) -> str:
-    """What the coverage table says, under-coverage first (never left out)."""
-    low = [r for r in rows if not r["meets_target"]]
-    lines = []
-    if not rows:
-        return "No case with a truth file: no coverage to report."
-    cal = [r for r in rows if np.isfinite(r.get("calibrated_coverage", float("nan")))]
-    if cal:
-        met = [r for r in cal if r["calibrated_coverage"] >= target]
-        worst = min(cal, key=lambda r: r["calibrated_coverage"])
-        lines.append(
-            f"**Calibrated bands** (the estimate minus the validation draws' error curves of "
-            f"the other designs): {len(met)} of {len(cal)} case-axis pairs reach "
-            f"{100 * target:.0f} % (median coverage "
-            f"{100 * float(np.median([r['calibrated_coverage'] for r in cal])):.0f} %; lowest "
-            f"{worst['case_id']} {worst['axis']}, {100 * worst['calibrated_coverage']:.0f} %).\n"
-        )
-    if not low:
-        lines.append(
-            f"Every case and axis reaches the target: the truth lies inside the 90 % band "
-            f"for at least {100 * target:.0f} % of the samples 0-150 ms after IC."
-        )
-        return "\n".join(lines)
-    lines.append(
-        f"**Under-coverage:** {len(low)} of {len(rows)} case-axis pairs stay below "
-        f"{100 * target:.0f} %:"
-    )
-    for r in low:
-        cause = {
-            "bias": "the median's bias exceeds the band's half width",
-            "width": "the band is too narrow for the error about its median",
-        }.get(r.get("miss_cause", ""), "")
-        lines.append(
-            f"- {r['case_id']} {r['axis']}: {100 * r['coverage']:.0f} %, {cause} (band width "
-            f"{r['mean_band_width_Nm']:.3g} N m, median off the truth by "
-            f"{r['median_rms_error_Nm']:.3g} N m RMS, mean bias {r['median_bias_Nm']:+.3g} N m)"
-        )
-    lines.append(
-        "\nThe draws are centred on the case's own estimate: where the estimate is biased by "
-        "something no modelled source reproduces (the Newton's-law GRF smoothing the impact "
-        "peak, the foot-point COP path against the truth's, the rigid foot), the band is "
-        "narrower than the error and the truth falls outside it. Such an axis's band is a "
-        "lower bound of its uncertainty."
-    )
-    return "\n".join(lines)
-
-
-#: Captions of the uncertainty tables (first line of their Markdown files).
-CAPTIONS = {
-    "peaks_with_intervals": "The paper's Table 1 (knee angles over the injured foot's first "
-    "contact, peak vertical GRF and the AP/ML GRF at its time) and the peak knee and ankle "
-    "moments of the injured leg (inverse dynamics, published convention: _ext_ external, "
-    "ACL convention) in 0-100 ms and 80-150 ms after IC, each with the 5th and 95th "
-    "percentiles of the perturbed re-runs (a 90 % interval), and for the peaks the variance "
-    "share of each error source (one-source batches; shares sum to 1) and the dominant one.",
-    "uncertainty_coverage": "Coverage of the truth by the 90 % bands (5th-95th percentile of "
-    "the perturbed re-runs) of the knee and ankle moments of the injured leg (inverse "
-    "dynamics, published convention), per truth case and axis, over 0-150 ms after the "
-    "truth's IC: the fraction of the truth's samples inside the band (target 0.8), the band's "
-    "mean width, the RMS error and mean bias of the band's median against the truth; and the "
-    "coverage and mean width of the calibrated band (the case's estimate minus the error "
-    "curves of the validation draws of its input quality and of the other designs: "
-    "leave-one-design-out, aclmoments.calibration).",
-}
-
-
-def _interval(value: float, lo: float, hi: float, digits: int = 3) -> str:
-    if value != value:
-        return ""
-    return f"{value:.{digits}g} [{lo:.{digits}g}, {hi:.{digits}g}]"
-
-
-def peaks_markdown(table1: pd.DataFrame, peaks: pd.DataFrame, caption: str) -> str:
-    """Markdown of peaks_with_intervals: Table 1 with intervals, then the peaks in N m with
-    their intervals and variance shares."""
-    keys = (
-        "knee_flexion_min_deg", "knee_flexion_max_deg", "knee_valgus_min_deg",
-        "knee_valgus_max_deg", "knee_int_rotation_min_deg", "knee_int_rotation_max_deg",
-        "max_vertical_grf_BW", "ap_grf_at_max_N", "ml_grf_at_max_N",
-    )  # fmt: skip
-    t1 = pd.DataFrame(
-        [
-            {"case_id": r["case_id"], "draws": int(r["draws"]),
-             **{k: _interval(r[k], r[f"{k}_p05"], r[f"{k}_p95"]) for k in keys}}
-            for _, r in table1.sort_values("case_id").iterrows()
+def batch_groups(
+    settings: UncertaintySettings, batch: str, indices: list[int]
+) -> list[tuple[str, int, list[int], tuple[str, ...]]]:
+    """The draws of batch ``batch`` as (source label, seed stream, draw indices, active
+    sources): batch ``shares`` runs :attr:`UncertaintySettings.share_draws` draws of every
+    source alone (stream 1 + the source's index), any other batch the draws ``indices`` with
+    every source (stream 0)."""
+    if batch == "shares":
+        return [
+            (source, 1 + i, list(range(settings.share_draws)), (source,))
+            for i, source in enumerate(SOURCES)
         ]
-    )  # fmt: skip
-    rows = []
-    for _, r in peaks[peaks["unit"] == "N m"].sort_values(["case_id", "window"]).iterrows():
-        row = {
-            "case_id": r["case_id"],
-            "window": r["window"].replace("_", "-").replace("ms", " ms"),
-            "axis": r["axis"],
-            "peak N m [5 %, 95 %]": _interval(r["peak"], r["p05"], r["p95"]),
-        }
-        kg = peaks[
-            (peaks["case_id"] == r["case_id"])
-            & (peaks["coordinate"] == r["coordinate"])
-            & (peaks["window"] == r["window"])
-            & (peaks["unit"] == "N m/kg")
+    return [("all", 0, list(indices), SOURCES)]
+
+
+#: How the draws' generators are seeded (metadata of the draws tables).
+SEEDS_NOTE = (
+    "numpy default_rng([seed, crc32(case_id), stream, draw]); stream 0: all sources, "
+    f"1-{len(SOURCES)}: {', '.join(SOURCES)} alone; body models from "
+    "default_rng([seed, crc32(case_id), 1000, draw % body_variants])"
+)
+
+
+def run_batch(
+    inputs: CaseInputs,
+    settings: UncertaintySettings,
+    batch: str,
+    indices: list[int],
+    params: dict | None = None,
+) -> dict[str, StageTable]:
+    """One batch of a case's draws (:func:`batch_groups`) after the deterministic chain
+    (draw -1, source ``nominal``): the long table of every draw in ``settings.window_s``
+    after the nominal IC (``draws``, sorted by time, source and draw) and the Table 1 values
+    of each draw (``summary``). ``params`` (the rule's parameters) goes into both tables'
+    metadata, with the batch, its cost (CPU and wall seconds), the nominal IC and the
+    seeds."""
+    start_cpu, start_wall = time.process_time(), time.perf_counter()
+    nominal = run_draws(inputs, [nominal_perturbation()])[0]
+    nominal_cpu = time.process_time() - start_cpu
+    pose_t = inputs.pose["time_s"].to_numpy(float)
+    n_segments = len(inputs.anthropometry[0])
+    draw_tables = [draws_table([nominal], nominal.ic_time_s, settings.window_s)]
+    draw_tables[0]["source"] = "nominal"
+    summaries = [summary_table([nominal], "nominal")]
+    count = 0
+    for source, stream, draw_indices, active in batch_groups(settings, batch, indices):
+        perturbations = [
+            draw_perturbation(
+                settings,
+                pose_t,
+                n_segments,
+                bool(inputs.skeleton),
+                draw_seed(settings.seed, inputs.case_id, stream, k),
+                k,
+                active,
+            )
+            for k in draw_indices
         ]
-        if len(kg):
-            k = kg.iloc[0]
-            row["peak N m/kg [5 %, 95 %]"] = _interval(k["peak"], k["p05"], k["p95"])
-        for s in SOURCES:
-            if f"share_{s}" in r:
-                row[s] = f"{r[f'share_{s}']:.2f}" if r[f"share_{s}"] == r[f"share_{s}"] else ""
-        row["dominant"] = r.get("dominant_source", "")
-        rows.append(row)
-    return (
-        f"{caption}\n\n## Table 1 with 90 % intervals (value [5th, 95th percentile])\n\n"
-        f"{t1.to_markdown(index=False)}\n\n## Peak moments with 90 % intervals and variance "
-        f"shares\n\n{pd.DataFrame(rows).to_markdown(index=False)}\n"
+        results = run_draws(inputs, perturbations, nominal, settings.window_s)
+        table = draws_table(results, nominal.ic_time_s, settings.window_s)
+        table["source"] = source
+        draw_tables.append(table)
+        summaries.append(summary_table(results, source))
+        count += len(results)
+    cpu = time.process_time() - start_cpu - nominal_cpu
+    cost = {
+        "draws": count,
+        "cpu_s_per_draw": cpu / max(count, 1),
+        "cpu_s_nominal": nominal_cpu,
+        "wall_s": time.perf_counter() - start_wall,
+    }
+    log.info("case %s batch %s: %d draws, %s", inputs.case_id, batch, count, cost)
+    draws = pd.concat(draw_tables, ignore_index=True).sort_values(
+        ["time_s", "source", "draw"], kind="stable"
     )
+    extra = {
+        "batch": batch,
+        "cost": cost,
+        "nominal_ic_time_s": nominal.ic_time_s,
+        "seeds": SEEDS_NOTE,
+        "moment_convention": inputs.conventions["moment_convention"],
+        "moment_frame": inputs.conventions["moment_frame"],
+    }
+    frame = (
+        "published knee and ankle moments (see moment_convention, moment_frame) and the "
+        "injured foot's GRF in the heading frame; time_from_ic_s after the deterministic IC"
+    )
+    return {
+        "draws": StageTable(draws.reset_index(drop=True), "uncertainty_draws", frame,
+                            params or {}, extra),
+        "summary": StageTable(pd.concat(summaries, ignore_index=True), "uncertainty_summary",
+                              "Table 1 values of each draw (deg, N, BW, s)", params or {}, extra,
+                              allow_nan=True),
+    }  # fmt: skip
