@@ -21,3 +21,46 @@ def test_fastest_keeps_the_best_round_of_each():
     best = fastest({"a": lambda: calls.append("a"), "b": lambda: calls.append("b")}, repeats=3)
     assert calls == ["a", "b"] * 3
     assert set(best) == {"a", "b"} and all(0.0 <= t < 1.0 for t in best.values())
+
+
+def test_cases_sheets_of_the_scale_runs():
+    from aclmoments.benchmark import n_cases, scaled_sheet
+
+    sheet = "case_id\tpose_file\n# a comment\na\tx.bvh\nb\ty.bvh\n\n"
+    assert n_cases(sheet) == 2
+    scaled = scaled_sheet(sheet, "b", 3)
+    assert scaled.splitlines() == [
+        "case_id\tpose_file",
+        "b_copy0000\ty.bvh",
+        "b_copy0001\ty.bvh",
+        "b_copy0002\ty.bvh",
+    ]
+    assert n_cases(scaled) == 3
+
+
+def test_job_records_and_the_report(tmp_path):
+    import pandas as pd
+
+    from aclmoments.benchmark import Timings, job_records, per_rule_table, report
+
+    for rule, k, s in (("dynamics", "a", 2.0), ("dynamics", "b", 4.0), ("qc", "a", 1.0)):
+        (tmp_path / "benchmarks" / rule).mkdir(parents=True, exist_ok=True)
+        (tmp_path / "benchmarks" / rule / f"{k}.tsv").write_text(f"s\tmax_rss\n{s}\t100.0\n")
+    jobs = job_records(tmp_path)
+    assert sorted(jobs["rule"]) == ["dynamics", "dynamics", "qc"]
+    per_rule = per_rule_table(jobs)
+    assert per_rule["rule"].tolist() == ["dynamics", "qc"]
+    assert per_rule["job_s"].tolist() == [6.0, 1.0] and per_rule["mean_s"].tolist() == [3.0, 1.0]
+    scale = pd.DataFrame({"cases": [1, 2, 4], "jobs": [8, 16, 32], "wall_s": [3.0, 5.0, 9.0],
+                          "job_s": [2.0, 4.0, 8.0]})  # fmt: skip
+    sim = {"steps": 10, "simulation_steps_per_s": 900.0, "mj_step_steps_per_s": 1000.0,
+           "ratio": 0.9}  # fmt: skip
+    idyn = {"frames": 5, "inverse_dynamics_frames_per_s": 400.0, "rnea_frames_per_s": 1000.0,
+            "ratio": 0.4, "mujoco_check_frames_per_s": 300.0}  # fmt: skip
+    timings = Timings(30.0, 1.0, jobs, 2, sim, idyn, scale)
+    limits = {"rebuild_s": 40, "per_case_s": 6, "noop_s": 2, "ratio": 0.5}
+    md = report(timings, limits, cores=2, sample="c", repeats=3)
+    assert "Default run: 2 cases, 3 jobs." in md
+    assert "Total 7.0 job seconds, 3.50 s per case." in md
+    assert "| inverse dynamics / bare pin.rnea" in md and "NOT met" in md
+    assert "+ 2.00 N (R^2 1.0000" in md and "wall = 1.0 + 2.00 N s" in md
