@@ -143,3 +143,51 @@ def test_leave_one_design_out_coverage_measures_the_band_of_the_other_designs():
     assert table.loc["D", "mean_coverage"] < 0.2
     assert table.loc["D", "draws_at_target_fraction"] == 0.0
     assert (table["draws"] == 10).all() and (table["training_draws"] == 30).all()
+
+
+def test_error_curves_of_the_validation_draws_from_their_moments_and_truth():
+    """A draw whose moments are its truth's plus 1 % BW x h errs by 1 everywhere; the two
+    draws sharing the truth publish it once."""
+    from pathlib import Path
+
+    from aclmoments import io
+    from aclmoments.accuracy import published_truth
+
+    truth, _ = io.read_table(Path(__file__).resolve().parents[1] / "data/raw/L1/truth.parquet")
+    conventions = {"moment_convention": "external", "moment_frame": "jcs"}
+    published = published_truth(truth, "right", conventions, 91.0, 1.85)
+    moments = published.copy()
+    for col in [c for c in moments if c.endswith("_pct_BWh")]:
+        moments[col] += 1.0
+    draws = [
+        {"case_id": f"d{k}", "design": "L1", "quality": "video", "draw": k,
+         "injured_side": "right", "body_mass_kg": 91.0, "height_m": 1.85, "ic_time_s": 0.12}
+        for k in range(2)
+    ]  # fmt: skip
+    table = cal.estimator_residuals(
+        draws, [moments, moments], [truth, truth], conventions, (-0.05, 0.1)
+    )
+    assert sorted(table["draw_id"].unique()) == ["d0", "d1"]
+    assert set(table["axis"]) == {c.removeprefix("right_") for c in leg_coordinates("right")}
+    np.testing.assert_allclose(table["residual_pct_BWh"], 1.0, atol=1e-9)
+    md = cal.residuals_markdown(table, cal.residuals_caption(conventions))
+    assert md.startswith("Error curves of the estimator") and "knee_valgus" in md
+
+
+def test_calibration_check_names_the_triples_below_the_target():
+    grid = np.round(np.arange(0.0, 0.1001, 0.005), 6)
+    rng = np.random.default_rng(0)
+    residuals = pd.concat(
+        [
+            pd.DataFrame({"quality": "video", "axis": "knee_valgus", "design": design,
+                          "draw_id": f"{design}{k}", "time_from_ic_s": grid,
+                          "residual_pct_BWh": offset + rng.normal(0.0, 1.0, grid.size)})
+            for design, offset in (("A", 0.0), ("B", 0.0), ("C", 0.0), ("D", 5.0))
+            for k in range(10)
+        ],
+        ignore_index=True,
+    )  # fmt: skip
+    table, caption, md = cal.calibration_check(residuals, "errors.parquet", (0.0, 0.1), 0.02, 0.8)
+    assert len(table) == 4 and "validation draw of errors.parquet" in caption
+    assert "**3 of 4**" in md and "- video knee_valgus, D:" in md
+    assert md.startswith(caption)

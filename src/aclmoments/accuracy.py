@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from . import conventions as cv
 from .comparison import leg_coordinates, peak, rms_and_correlation
 from .conventions import G_M_S2
 from .grf import clean_mask, intervals
@@ -35,6 +36,21 @@ def truth_ic_time_s(truth: pd.DataFrame, side: str) -> float:
     if not runs:
         raise ValueError(f"the truth has no contact of the {side} foot")
     return float(truth["time_s"].iloc[runs[0][0]])
+
+
+def published_truth(truth: pd.DataFrame, side: str, conventions: dict, mass_kg: float, height_m):
+    """The truth's knee and ankle moments of ``side`` in the published convention, with
+    ``time_s``."""
+    published = cv.publish_moments(
+        truth,
+        (f"{side}_knee", f"{side}_ankle"),
+        convention=conventions["moment_convention"],
+        frame=conventions["moment_frame"],
+        angles=truth,
+        body_mass_kg=float(mass_kg),
+        height_m=float(height_m),
+    )
+    return pd.concat([truth[["time_s"]], published], axis=1)
 
 
 def grf_accuracy(grf: pd.DataFrame, truth: pd.DataFrame, side: str) -> dict:

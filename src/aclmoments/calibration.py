@@ -24,11 +24,17 @@ Calibrated band
 
 from __future__ import annotations
 
+import logging
+from collections.abc import Iterable
+
 import numpy as np
 import pandas as pd
 
+from .accuracy import published_truth
 from .comparison import leg_coordinates
-from .conventions import calibrated_column
+from .conventions import calibrated_column, moment_tag
+
+log = logging.getLogger(__name__)
 
 #: Grid of the residual curves: time after the given IC (s).
 GRID_STEP_S = 0.005
@@ -213,3 +219,106 @@ def add_calibrated_bands(
         for i, p in enumerate(percentiles):
             out[calibrated_column(col, p)] = pct[i]
     return out, {"calibration_draws": draws, "calibration_pool_s": float(pool_s)}
+
+
+# --------------------------------------------------------------------------------------------
+# The error curves of the validation draws (rule estimator_residuals) and their check (rule
+# calibration_check)
+# --------------------------------------------------------------------------------------------
+
+
+def estimator_residuals(
+    draws: list[dict],
+    moments: Iterable[pd.DataFrame],
+    truths: Iterable[pd.DataFrame],
+    conventions: dict,
+    window_s: tuple[float, float],
+) -> pd.DataFrame:
+    """The error curves (:func:`residual_curves`) of every validation draw, one long table
+    with the draw's ``draw_id``, ``design``, ``quality`` and ``draw``.
+
+    ``draws``: per draw its ``case_id``, ``design``, ``quality``, ``draw``, ``injured_side``,
+    ``body_mass_kg``, ``height_m`` and ``ic_time_s`` (the IC the estimator was given, from
+    which the curves are timed, as the bands of a real case are); ``moments``: each draw's
+    newton_euler.parquet table; ``truths``: each draw's truth table. A truth table that draws
+    share (the same object) is published once (``conventions``), with the mass and height of
+    its first draw."""
+    tag = moment_tag(conventions["moment_convention"])
+    published: dict[tuple[int, str], pd.DataFrame] = {}
+    curves = []
+    for draw, table, truth in zip(draws, moments, truths, strict=True):
+        side = draw["injured_side"]
+        key = (id(truth), side)
+        if key not in published:
+            published[key] = published_truth(
+                truth, side, conventions, draw["body_mass_kg"], draw["height_m"]
+            )
+        curve = residual_curves(
+            table, published[key], float(draw["ic_time_s"]), side, tag, tuple(window_s)
+        )
+        for k in ("case_id", "design", "quality", "draw"):
+            curve[k] = draw[k]
+        curves.append(curve)
+    return pd.concat(curves, ignore_index=True).rename(columns={"case_id": "draw_id"})
+
+
+def residuals_caption(conventions: dict) -> str:
+    """The caption of estimator_residuals (its metadata and Markdown)."""
+    return (
+        "Error curves of the estimator: every validation draw's published knee and ankle moment "
+        f"({conventions['moment_convention']}, inverse dynamics) minus the truth's, in % of body "
+        "weight times height, on 5 ms steps of time after the given IC "
+        "(aclmoments.calibration). Copied to uncertainty.calibration_file, they give the "
+        "calibrated bands."
+    )
+
+
+def residuals_markdown(table: pd.DataFrame, caption: str) -> str:
+    """estimator_residuals.md: the caption and the mean, SD, 5th and 95th percentile of the
+    residuals per quality, axis and window after IC (before IC, 0-100, 100-150 ms, later)."""
+    summary = (
+        table.assign(window=pd.cut(table["time_from_ic_s"], [-1, 0, 0.1, 0.15, 10]))
+        .groupby(["quality", "axis", "window"], observed=True)["residual_pct_BWh"]
+        .agg(mean="mean", sd="std", p05=lambda s: s.quantile(0.05), p95=lambda s: s.quantile(0.95))
+        .reset_index()
+    )
+    log.info("%d draws, %d residual samples", table["draw_id"].nunique(), len(table))
+    return f"{caption}\n\n{summary.to_markdown(index=False, floatfmt='.3g')}\n"
+
+
+def calibration_check(
+    residuals: pd.DataFrame,
+    source: str,
+    coverage_window_s: tuple[float, float],
+    pool_s: float,
+    target: float,
+) -> tuple[pd.DataFrame, str, str]:
+    """The leave-one-design-out check (:func:`leave_one_design_out_coverage`) of the error
+    curves ``residuals`` (read from ``source``, named in the caption): the table, its caption
+    and its Markdown (caption, table, how many triples reach ``target``, those below)."""
+    table = leave_one_design_out_coverage(residuals, tuple(coverage_window_s), pool_s, target)
+    w0, w1 = (1000 * t for t in coverage_window_s)
+    caption = (
+        "Leave-one-design-out check of the calibrated bands (aclmoments.calibration) on every "
+        f"validation draw of {source}: per input quality, knee or ankle axis and "
+        "design, the 90 % band made of the other designs' error curves (percentiles pooled over "
+        f"+-{1000 * pool_s:g} ms, uncertainty.calibration_pool_s) against each draw of the "
+        f"design; a draw's coverage is the fraction of its samples {w0:g}-{w1:g} ms after IC "
+        "whose error lies inside the band. Columns: the draws' mean and lowest coverage, the "
+        f"fraction of draws with coverage >= {target:g}, the mean band width "
+        "(% body weight x height)."
+    )
+    meets = table["mean_coverage"] >= target
+    summary = (
+        f"**{int(meets.sum())} of {len(table)}** quality-axis-design triples reach a mean "
+        f"coverage of {target:g} (median {table['mean_coverage'].median():.0%}; "
+        f"mean band width {table['band_width_pct_BWh'].mean():.2f} % BW x h)."
+    )
+    log.info("calibration check: %s", summary)
+    short = table[~meets].sort_values("mean_coverage")
+    lines = [
+        f"- {r.quality} {r.axis}, {r.design}: {r.mean_coverage:.0%}" for r in short.itertuples()
+    ]
+    md = table.to_markdown(index=False, floatfmt=".3g")
+    below = "\n".join(["**Below the target:**", *lines]) if lines else "Every triple meets it."
+    return table, caption, f"{caption}\n\n{md}\n\n{summary}\n\n{below}\n"

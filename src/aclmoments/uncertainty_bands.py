@@ -18,7 +18,7 @@ import pandas as pd
 
 from . import calibration as cal
 from . import conventions as cv
-from .accuracy import truth_ic_time_s
+from .accuracy import published_truth, truth_ic_time_s
 from .comparison import leg_coordinates, window_mask
 from .pipeline.tables import StageTable
 from .uncertainty import PEAK_WINDOWS, PERCENTILES, SOURCES, TABLE1_KEYS, percentile_column
@@ -206,21 +206,6 @@ def _calibrated_coverage(band, col, tb, tt, y) -> dict:
         "calibrated_coverage": float(np.mean((y[ok] >= lo[ok]) & (y[ok] <= hi[ok]))),
         "calibrated_band_width_Nm": float(np.mean(hi[ok] - lo[ok])),
     }
-
-
-def published_truth(truth: pd.DataFrame, side: str, conventions: dict, mass_kg: float, height_m):
-    """The truth's knee and ankle moments of ``side`` in the published convention, with
-    ``time_s``."""
-    published = cv.publish_moments(
-        truth,
-        (f"{side}_knee", f"{side}_ankle"),
-        convention=conventions["moment_convention"],
-        frame=conventions["moment_frame"],
-        angles=truth,
-        body_mass_kg=float(mass_kg),
-        height_m=float(height_m),
-    )
-    return pd.concat([truth[["time_s"]], published], axis=1)
 
 
 def coverage_note(rows: list[dict], target: float) -> str:
