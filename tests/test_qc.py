@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from aclmoments import figures, qc, runlog
+from aclmoments import figures, qc, qc_physics, runlog
 from aclmoments.bvh import BvhFormatError, parse_bvh, read_bvh
 from aclmoments.errors import InputError, NoContactError
 from aclmoments.pose import PoseImportError, import_bvh, load_preset
@@ -211,7 +211,7 @@ TRACKING = [{"coordinate": "right_knee_flexion", "rms_contact_deg": 0.15, "rms_r
 
 
 def physics(diagnostics=DIAGNOSTICS, grf=None, residuals=RESIDUALS, tracking=TRACKING):
-    rows = qc.physics_gates(
+    rows = qc_physics.physics_gates(
         "c",
         grf_table() if grf is None else grf,
         {"diagnostics": diagnostics},
@@ -460,3 +460,20 @@ def test_the_cop_bound_gate_warns_on_noisy_dynamics_but_never_fails():
     for moved in (12, 20):
         row = physics({**DIAGNOSTICS, "cop_bound_active_samples": moved})["cop_bound_or_fallback"]
         assert row["status"] == "warn", row
+
+
+def test_case_table_of_the_qc_rule():
+    """A pose file without import gates gets a 'not available' row; a failed gate stops the
+    run with qc.strict only."""
+    metas = ({"diagnostics": {**DIAGNOSTICS, "flight_core_mean_com_acc_z_m_s2": -2.16}},
+             {"residuals": RESIDUALS}, {"tracking_rms": TRACKING})  # fmt: skip
+    table = qc_physics.case_table("c", {}, grf_table(), *metas)
+    assert list(table.columns) == list(qc.COLUMNS)
+    first = table.iloc[0]
+    assert (first["gate"], first["status"]) == ("import_gates", "not available")
+    assert "fail" in set(table["status"])
+    gates = [qc.gate_row("c", "import", "frame_rate", "pass", 1.0)]
+    table = qc_physics.case_table("c", {"quality": {"gates": gates}}, grf_table(), *metas)
+    assert table.iloc[0]["gate"] == "frame_rate"
+    with pytest.raises(qc.QcGateFailed, match="flight_com_acceleration"):
+        qc_physics.case_table("c", {}, grf_table(), *metas, strict=True)
