@@ -246,3 +246,27 @@ def test_markdown_has_the_caption_and_a_row_per_variant(shipped):
 def test_unknown_variant_is_refused(shipped):
     with pytest.raises(ValueError, match="unknown"):
         es.swapped_loads(shipped["loads"], shipped["loads"], "true_mass", shipped["weight"])
+
+
+def test_the_table_of_the_cases_records_how_the_estimate_reproduces(shipped):
+    """error_sources_table: every variant of each case, and the estimate against the
+    pipeline's own moments (here the estimate itself: no difference)."""
+    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    case = shipped["case"]
+    est = perturbed(shipped["loads"], case.injured_side)
+    _, moments = es.case_variants(
+        shipped["model"], shipped["kinematics"], NO_FILTER, est, shipped["truth"], case,
+        GrfSettings.from_config(config["grf"]), variants=("estimate",),
+    )  # fmt: skip
+    fields = {**case.__dict__, "cop_method": None}
+    tables = {
+        "model": shipped["model"],
+        "kinematics": (shipped["kinematics"], NO_FILTER),
+        "grf": est,
+        "truth": shipped["truth"],
+        "newton_euler": moments["estimate"],
+    }
+    table = es.error_sources_table([fields], [config["grf"]], [tables])
+    assert table.data["variant"].tolist() == list(es.VARIANTS)
+    assert table.meta["estimate_vs_newton_euler_max_abs_Nm"] == {case.case_id: 0.0}
+    assert table.meta["params"]["cases"][0]["case_id"] == case.case_id

@@ -46,6 +46,8 @@ truth's own COP column is empty (below 0.05 BW).
 
 from __future__ import annotations
 
+import logging
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
@@ -65,8 +67,11 @@ from .loads import (
 from .pipeline.body import Body, com_and_sole
 from .pipeline.dynamics import hinge_moments
 from .pipeline.loads import estimate_loads
+from .pipeline.tables import StageTable
 from .pose import coordinate_columns
 from .validation import G_M_S2, analysis_cutoff_hz, draw_metrics, pooled_moment_rms
+
+log = logging.getLogger(__name__)
 
 #: Variant -> what it swaps (caption text).
 VARIANTS = {
@@ -366,3 +371,39 @@ def markdown(rows: pd.DataFrame) -> str:
             cells.append(f"{value:.3g}" if np.isfinite(value) else "")
         lines.append("| " + " | ".join(cells) + " |")
     return caption() + "\n\n" + "\n".join(lines) + "\n"
+
+
+def error_sources_table(
+    cases: list[dict],
+    grf_params: list[dict],
+    per_case: Iterable[dict],
+    *,
+    tolerance: float = 1e-6,
+) -> StageTable:
+    """error_sources.parquet: the variants (:func:`case_variants`) of every truth case.
+
+    ``cases``: each case's sheet fields (:meth:`Case.from_fields`, and ``cop_method``);
+    ``grf_params``: each case's ``grf`` rule parameters; ``per_case``: each case's ``model``
+    (:func:`aclmoments.engines.load_model`), ``kinematics`` (table, metadata), ``grf``,
+    ``truth`` and ``newton_euler`` tables. The metadata records, per case, the largest
+    difference of the recomputed estimate from the pipeline's own inverse dynamics
+    (newton_euler.parquet; zero when they are one chain)."""
+    rows, reproduction = [], {}
+    for fields, grf_config, tables in zip(cases, grf_params, per_case, strict=True):
+        case = Case.from_fields(fields)
+        kin, kin_meta = tables["kinematics"]
+        settings = GrfSettings.from_config(grf_config, fields["cop_method"])
+        case_rows, moments = case_variants(
+            tables["model"], kin, kin_meta, tables["grf"], tables["truth"], case, settings,
+            tolerance=tolerance,
+        )  # fmt: skip
+        rows += case_rows
+        published = tables["newton_euler"]
+        cols = [c for c in moments["estimate"] if c.endswith("_Nm") and c in published]
+        diff = np.abs(moments["estimate"][cols].to_numpy() - published[cols].to_numpy())
+        reproduction[case.case_id] = float(diff.max())
+        log.info("case %s: %d variants; estimate vs newton_euler.parquet: max |diff| %.3g N m",
+                 case.case_id, len(case_rows), reproduction[case.case_id])  # fmt: skip
+    extra = {"caption": caption(), "estimate_vs_newton_euler_max_abs_Nm": reproduction}
+    params = {"cases": cases, "grf": grf_params}
+    return StageTable(pd.DataFrame(rows), "error_sources", "", params, extra, allow_nan=True)
