@@ -8,6 +8,7 @@ ankle moments against the truth over 0-150 ms after IC.
 from __future__ import annotations
 
 import logging
+from collections.abc import Iterable
 
 import numpy as np
 import pandas as pd
@@ -63,3 +64,31 @@ def gain_sweep(
                 )
             rows.append(row)
     return rows
+
+
+def gain_study(cases: list[dict], per_case: Iterable[dict], simulation: dict) -> pd.DataFrame:
+    """The sweep (:func:`gain_sweep`) of every case: ``cases`` the sheet's ``case_id`` and
+    ``injured_side``; ``per_case`` each case's ``model`` (:func:`aclmoments.engines.load_model`),
+    ``kinematics`` and ``grf`` tables (the GRF's metadata gives the IC), and its ``truth``
+    table or None; ``simulation`` the sweep's gains, damping and time step
+    (``sweep_kp_per_s``, ``sweep_kv_Nm_s_per_rad``, ``damping_Nm_s_per_rad``, ``timestep_s``
+    of config.yaml's ``simulation``)."""
+    rows = []
+    for case, tables in zip(cases, per_case, strict=True):
+        mj, _, cmap = tables["model"]
+        grf, grf_meta = tables["grf"]
+        rows += gain_sweep(
+            mj,
+            cmap,
+            case["case_id"],
+            case["injured_side"],
+            tables["kinematics"],
+            grf,
+            grf_meta["diagnostics"].get("ic_time_s"),
+            kp_per_s=simulation["sweep_kp_per_s"],
+            kv_Nm_s_per_rad=simulation["sweep_kv_Nm_s_per_rad"],
+            damping_Nm_s_per_rad=simulation["damping_Nm_s_per_rad"],
+            timestep_s=simulation["timestep_s"],
+            truth=tables["truth"],
+        )
+    return pd.DataFrame(rows)
