@@ -6,11 +6,13 @@ the truth's initial contact (the start of the injured foot's first truth contact
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 import numpy as np
 import pandas as pd
 
 from . import conventions as cv
-from .comparison import leg_coordinates, peak, rms_and_correlation
+from .comparison import input_quality_rows, leg_coordinates, peak, rms_and_correlation
 from .conventions import G_M_S2
 from .grf import clean_mask, intervals
 
@@ -201,3 +203,32 @@ def case_accuracy(
         **summarise_moments(rows),
     }
     return summary, rows
+
+
+def input_quality(
+    cases: list[dict], simulations: Iterable[tuple[pd.DataFrame, dict]], truth: pd.DataFrame
+) -> tuple[list[dict], dict, dict]:
+    """One movement at several input qualities against its truth (rule ``input_quality``).
+
+    ``cases``: the sheet's ``case_id``, ``injured_side``, ``body_mass_kg``, ``height_m`` of
+    the cases of one truth; ``simulations``: each case's simulation.parquet (table,
+    metadata); ``truth``: their truth table. Returns the rows of
+    :func:`aclmoments.comparison.input_quality_rows` of every case, the curves of
+    :func:`aclmoments.figures.plot_input_quality` (``truth`` first; time after the truth's
+    IC) and its ``side``, ``suffix``, ``convention`` and ``frame``, the truth's moments
+    published in each case's convention with the case's body."""
+    side = cases[0]["injured_side"]
+    ic = truth_ic_time_s(truth, side)
+    rows, curves = [], {}
+    for case, (sim, meta) in zip(cases, simulations, strict=True):
+        conventions = {k: meta[k] for k in ("moment_convention", "moment_frame")}
+        curves[case["case_id"]] = (sim["time_s"].to_numpy() - ic, sim)
+        truth_published = published_truth(
+            truth, side, conventions, case["body_mass_kg"], case["height_m"]
+        )
+        suffix = f"_{cv.moment_tag(conventions['moment_convention'])}_Nm"
+        rows += input_quality_rows(case["case_id"], sim, truth_published, ic, side, suffix=suffix)
+    curves = {"truth": (truth["time_s"].to_numpy() - ic, truth_published), **curves}
+    style = {"side": side, "suffix": suffix, "convention": conventions["moment_convention"],
+             "frame": conventions["moment_frame"]}  # fmt: skip
+    return rows, curves, style

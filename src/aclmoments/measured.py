@@ -14,12 +14,17 @@ inverse-dynamics result (:func:`aclmoments.forceplate.compare_reference_moments`
 
 from __future__ import annotations
 
+import logging
+from collections.abc import Iterable
+
 import numpy as np
 import pandas as pd
 
 from .conventions import G_M_S2
 from .forceplate import compare_reference_moments, score_grf, score_moments
 from .loads import SIDES, grf_columns, intervals
+
+log = logging.getLogger(__name__)
 
 #: Columns of grf.parquet that :func:`measured_grf_table` recomputes from the measured loads.
 _BW_COLUMNS = ("grf_vertical", "grf_ap", "grf_ml", "grf_x", "grf_y", "grf_z")
@@ -169,3 +174,33 @@ def knee_ankle_moments(table: pd.DataFrame) -> pd.DataFrame:
         for axis in axes
     ]
     return table[["time_s", *columns]]
+
+
+def grf_vs_measured_rows(cases: list[dict], per_case: Iterable[dict]) -> list[dict]:
+    """The rows of ``grf_vs_measured`` (:func:`grf_vs_measured_row`), one per case with a
+    measured force: ``cases`` the sheet's ``case_id``, ``injured_side``, ``body_mass_kg``
+    (empty: an OpenSim model's mass) and ``height_m``; ``per_case`` each case's ``quality``
+    (pose.parquet's metadata), its measured ``grf`` and ``grf_estimated`` tables, its
+    ``newton_euler`` and ``newton_euler_estimated`` tables, and its OpenSim ``reference``
+    moments or None."""
+    from .opensim_io import body_mass_kg
+
+    rows = []
+    for case, tables in zip(cases, per_case, strict=True):
+        quality = tables["quality"]
+        row = grf_vs_measured_row(
+            case["case_id"],
+            tables["grf_estimated"],
+            tables["grf"],
+            knee_ankle_moments(tables["newton_euler_estimated"]),
+            knee_ankle_moments(tables["newton_euler"]),
+            body_mass_kg=body_mass_kg(case["body_mass_kg"], quality),
+            height_m=case["height_m"],
+            side=case["injured_side"],
+            reference=tables["reference"],
+            correspondence=quality.get("opensim_coordinates"),
+        )
+        row = {"case_id": row.pop("case"), **row}
+        log.info("case %s: %s", case["case_id"], row)
+        rows.append(row)
+    return rows

@@ -6,6 +6,7 @@ The workflow writes each table as Parquet, CSV and Markdown (:func:`aclmoments.i
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from functools import lru_cache
 from pathlib import Path
 
@@ -184,6 +185,54 @@ def with_paper_tracking_rms(row: dict) -> dict:
         "paper_injuries_max_deg": inj[1],
         "within_0_5_deg": bool(row["rms_run_deg"] <= 0.5),
     }
+
+
+#: The tables of rule ``tables``, in the order they are written.
+CASE_TABLES = (
+    "kinematics_summary",
+    "grf_quality",
+    "residuals",
+    "inertia_comparison",
+    "tracking_rms",
+    "sim_vs_id",
+)
+
+
+def case_tables(
+    cases: list[dict], per_case: Iterable[dict], *, ic_peak_window_s: float
+) -> dict[str, list[dict]]:
+    """The rows of every table of :data:`CASE_TABLES` across cases.
+
+    ``cases``: the sheet's ``case_id``, ``injured_side``, ``body_mass_kg``, ``height_m``,
+    ``sex``, ``paper_reference``; ``per_case``: each case's ``quality`` (pose.parquet's
+    metadata), ``kinematics`` table, ``grf`` (table, metadata), the metadata of
+    ``newton_euler``, ``anthropometry`` and ``simulation``, the ``sim_vs_id`` table and the
+    ``truth`` summary (truth.parquet's metadata) or None. An OpenSim case whose sheet leaves
+    the body mass empty takes its model's."""
+    from .bodymodel import geometry_from_json, inertia_comparison
+    from .opensim_io import body_mass_kg
+
+    out: dict[str, list[dict]] = {name: [] for name in CASE_TABLES}
+    for case, tables in zip(cases, per_case, strict=True):
+        mass = body_mass_kg(case["body_mass_kg"], tables["quality"])
+        case = {**case, "body_mass_kg": mass}
+        grf, grf_meta = tables["grf"]
+        diagnostics = grf_meta["diagnostics"]
+        out["kinematics_summary"].append(
+            kinematics_summary_row(case, tables["kinematics"], grf, diagnostics, tables["truth"],
+                                   ic_peak_window_s=ic_peak_window_s)
+        )  # fmt: skip
+        out["grf_quality"].append(grf_quality_row(case, diagnostics))
+        ne_meta = tables["newton_euler"]
+        agreement = {f"engines_{key}": v for key, v in ne_meta["engine_agreement"].items()}
+        out["residuals"].append({"case_id": case["case_id"], **ne_meta["residuals"], **agreement})
+        geometry = geometry_from_json(tables["anthropometry"]["geometry"])
+        inertia = inertia_comparison(geometry, mass, case["height_m"], case["sex"])
+        inertia.insert(0, "case_id", case["case_id"])
+        out["inertia_comparison"] += inertia.to_dict("records")
+        out["tracking_rms"] += map(with_paper_tracking_rms, tables["simulation"]["tracking_rms"])
+        out["sim_vs_id"] += tables["sim_vs_id"].to_dict("records")
+    return out
 
 
 #: Captions of the tables across cases (first line of their Markdown files).
