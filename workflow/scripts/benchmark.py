@@ -1,7 +1,6 @@
 """Snakemake script of rule benchmark: how long the workflow takes, in temporary copies of the
 repository, and how fast its two dynamics stages run against their engines' bare calls
-(aclmoments.benchmark.run_benchmark); prints the report and writes results/tables/benchmark.md.
-"""
+(aclmoments.benchmark.run_benchmark); prints the report, writes results/tables/benchmark.md."""
 
 from pathlib import Path
 

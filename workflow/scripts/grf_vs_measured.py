@@ -1,7 +1,6 @@
-"""Snakemake script of rule grf_vs_measured: for every case with a measured force, the
-Newton's-law estimate of the GRF and the knee and ankle moments computed with it, scored
-against the measured force and the moments computed with that (and against an OpenSim
-inverse-dynamics result where the case names one; aclmoments.measured.grf_vs_measured_rows)."""
+"""Snakemake script of rule grf_vs_measured: per case with a measured force, the Newton's-law
+GRF and the moments computed with it against the measured force and its moments (and OpenSim's
+inverse dynamics where the case names it; aclmoments.measured.grf_vs_measured_rows)."""
 
 from pathlib import Path
 
