@@ -78,12 +78,18 @@ from dataclasses import dataclass, field, fields
 import mujoco
 import numpy as np
 import pandas as pd
-from scipy.linalg import lapack
 
 from . import conventions as cv
 from .engines import CoordinateMap
 from .loads import SIDES, FootLoads
 from .smoothing import weighted_moving_average
+from .tracking_integration import (  # noqa: F401 (FOOT_BODIES, importable from here)
+    FOOT_BODIES,
+    free_block_gather,
+    grid_loads,
+    integrate_steps,
+    step_grid,
+)
 
 __all__ = [
     "FREE_COORDINATES",
@@ -109,9 +115,6 @@ MIN_LEAD_S = 0.08
 #: Length of the start-up transient to discard from the results (s); ample for the default
 #: gains (time constants 1 / Kp = 0.5 ms and I / Kv < 0.1 ms).
 TRANSIENT_S = 0.02
-
-#: Body that carries each foot's load.
-FOOT_BODIES = {side: f"{side}_foot" for side in SIDES}
 
 # Relative tolerance on the input's sample step for it to count as uniform, and on time
 # comparisons (in units of the sample step).
@@ -309,30 +312,6 @@ def tracking_rms_deg(result: SimulationResult, mask: np.ndarray | None = None) -
 # --------------------------------------------------------------------------------------------
 
 
-def _hermite_grid(x: np.ndarray, dx: np.ndarray, step_s: float, sub: int) -> np.ndarray:
-    """Cubic Hermite interpolant of samples ``x`` with slopes ``dx`` (N, n) at ``sub`` equal
-    sub-steps per interval: ((N - 1) sub + 1, n); exact on the samples."""
-    if sub == 1:
-        return x.copy()
-    s = (np.arange(sub) / sub)[None, :, None]
-    h00 = 2 * s**3 - 3 * s**2 + 1
-    h10 = s**3 - 2 * s**2 + s
-    h01 = -2 * s**3 + 3 * s**2
-    h11 = s**3 - s**2
-    x0, x1 = x[:-1, None, :], x[1:, None, :]
-    d0, d1 = dx[:-1, None, :] * step_s, dx[1:, None, :] * step_s
-    inner = h00 * x0 + h10 * d0 + h01 * x1 + h11 * d1
-    return np.concatenate([inner.reshape(-1, x.shape[1]), x[-1:]], axis=0)
-
-
-def _linear_grid(x: np.ndarray, sub: int) -> np.ndarray:
-    if sub == 1:
-        return x.copy()
-    s = (np.arange(sub) / sub)[None, :, None]
-    inner = (1 - s) * x[:-1, None, :] + s * x[1:, None, :]
-    return np.concatenate([inner.reshape(-1, x.shape[1]), x[-1:]], axis=0)
-
-
 def _sample_step(time_s: np.ndarray) -> float:
     if time_s.ndim != 1 or time_s.shape[0] < 2:
         raise ValueError(f"time_s must have shape (N,) with N >= 2; got {time_s.shape}")
@@ -385,19 +364,89 @@ def _check_start(
         )
 
 
-def _sparse_block_index(mj: mujoco.MjModel, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
-    """Index into ``MjData.M`` (sparse, nM) of every entry of the dense block M[rows, cols],
-    -1 where the block is structurally zero."""
-    scratch = mujoco.MjData(mj)
-    scratch.M[:] = np.arange(1, mj.nM + 1, dtype=float)
-    dense = np.zeros((mj.nv, mj.nv))
-    mujoco.mj_fullM(mj, scratch, dense)
-    return dense[np.ix_(rows, cols)].astype(np.int64) - 1
-
-
 # --------------------------------------------------------------------------------------------
 # Simulation
 # --------------------------------------------------------------------------------------------
+
+
+def _free_coordinates(
+    mj: mujoco.MjModel,
+    cmap: CoordinateMap,
+    gains: TrackingGains,
+    free_coordinates: Sequence[str] | None,
+) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """The model's coordinate names (``cmap.names``, which must cover every degree of freedom
+    once) and the motor-driven ones (``free_coordinates``, default those of
+    :data:`FREE_COORDINATES` in the model), checked against the gains' overrides."""
+    names = tuple(cmap.names)
+    n = len(names)
+    if mj.nq != mj.nv or mj.nv != n or sorted(int(i) for i in cmap.mujoco) != list(range(n)):
+        raise ValueError(
+            f"the coordinate map ({n} names) must cover every degree of freedom of the model "
+            f"(nq={mj.nq}, nv={mj.nv}) once"
+        )
+    if free_coordinates is None:
+        free = tuple(c for c in FREE_COORDINATES if c in names)
+    else:
+        free = tuple(free_coordinates)
+    if not free:
+        raise ValueError("no motor-driven coordinates: none of FREE_COORDINATES is in the model")
+    missing = [c for c in free if c not in names]
+    if missing or len(set(free)) != len(free):
+        raise ValueError(f"free coordinates must be distinct model coordinates; bad: {missing}")
+    not_simulated = sorted(set(gains.overrides) - set(free))
+    if not_simulated:
+        raise ValueError(f"gain overrides for coordinates that are not free: {not_simulated}")
+    return names, free
+
+
+def _checked_states(
+    time_s: np.ndarray, q: np.ndarray, v: np.ndarray, a: np.ndarray, n: int
+) -> tuple[np.ndarray, float, dict[str, np.ndarray]]:
+    """The input's sample times (N,), s, their uniform step (s) and the desired positions,
+    velocities and accelerations ``{"q", "v", "a"}``, each (N, n) and finite."""
+    time_s = np.asarray(time_s, float)
+    step = _sample_step(time_s)
+    arrays = {}
+    for label, x in (("q", q), ("v", v), ("a", a)):
+        x = np.asarray(x, float)
+        if x.shape != (time_s.shape[0], n):
+            raise ValueError(f"{label} must have shape ({time_s.shape[0]}, {n}); got {x.shape}")
+        if not np.all(np.isfinite(x)):
+            raise ValueError(f"{label} contains NaN or infinite values")
+        arrays[label] = x
+    return time_s, step, arrays
+
+
+def _run_loads(
+    loads: FootLoads | None, t_win: np.ndarray, step: float
+) -> tuple[FootLoads, np.ndarray]:
+    """The foot loads of a run over the sample times ``t_win`` (K,), s (none: zero loads on
+    them), and their sample times (L,), s, which must cover the run (to a fraction of the
+    input's sample ``step``)."""
+    loads = FootLoads.zero(t_win) if loads is None else loads
+    lt = np.asarray(loads.time_s, float)
+    if lt[0] > t_win[0] + _TIME_RTOL * step or lt[-1] < t_win[-1] - _TIME_RTOL * step:
+        raise ValueError(
+            f"the loads ({lt[0]!r} to {lt[-1]!r} s) do not cover the run ({t_win[0]!r} to "
+            f"{t_win[-1]!r} s)"
+        )
+    return loads, lt
+
+
+def _check_free_joints(mj: mujoco.MjModel, fi: np.ndarray) -> None:
+    """Refuse a model with joint damping, friction loss or stiffness on the free coordinates
+    (MuJoCo indices ``fi``): the implicit step would ignore them."""
+    for label, values in (
+        ("damping", mj.dof_damping),
+        ("frictionloss", mj.dof_frictionloss),
+        ("stiffness", mj.jnt_stiffness[mj.dof_jntid]),
+    ):
+        if np.any(values[fi] != 0):
+            raise ValueError(
+                f"the model has joint {label} on free coordinates; it would be ignored "
+                "(put it in the gains instead)"
+            )
 
 
 def simulate_tracking(
@@ -452,81 +501,22 @@ def simulate_tracking(
     SimulationResult
     """
     gains = TrackingGains() if gains is None else gains
-    names = tuple(cmap.names)
-    n = len(names)
-    if mj.nq != mj.nv or mj.nv != n or sorted(int(i) for i in cmap.mujoco) != list(range(n)):
-        raise ValueError(
-            f"the coordinate map ({n} names) must cover every degree of freedom of the model "
-            f"(nq={mj.nq}, nv={mj.nv}) once"
-        )
-    if free_coordinates is None:
-        free = tuple(c for c in FREE_COORDINATES if c in names)
-    else:
-        free = tuple(free_coordinates)
-    if not free:
-        raise ValueError("no motor-driven coordinates: none of FREE_COORDINATES is in the model")
-    missing = [c for c in free if c not in names]
-    if missing or len(set(free)) != len(free):
-        raise ValueError(f"free coordinates must be distinct model coordinates; bad: {missing}")
-    not_simulated = sorted(set(gains.overrides) - set(free))
-    if not_simulated:
-        raise ValueError(f"gain overrides for coordinates that are not free: {not_simulated}")
-
-    time_s = np.asarray(time_s, float)
-    step = _sample_step(time_s)
-    arrays = {}
-    for label, x in (("q", q), ("v", v), ("a", a)):
-        x = np.asarray(x, float)
-        if x.shape != (time_s.shape[0], n):
-            raise ValueError(f"{label} must have shape ({time_s.shape[0]}, {n}); got {x.shape}")
-        if not np.all(np.isfinite(x)):
-            raise ValueError(f"{label} contains NaN or infinite values")
-        arrays[label] = x
+    names, free = _free_coordinates(mj, cmap, gains, free_coordinates)
+    time_s, step, arrays = _checked_states(time_s, q, v, a, len(names))
     timestep_s = float(timestep_s)
     if not math.isfinite(timestep_s) or timestep_s <= 0:
         raise ValueError(f"timestep_s must be positive; got {timestep_s!r}")
     i0, i1 = _window(time_s, step, start_s, end_s)
     t_win = time_s[i0 : i1 + 1]
-    loads = FootLoads.zero(t_win) if loads is None else loads
-    lt = np.asarray(loads.time_s, float)
-    if lt[0] > t_win[0] + _TIME_RTOL * step or lt[-1] < t_win[-1] - _TIME_RTOL * step:
-        raise ValueError(
-            f"the loads ({lt[0]!r} to {lt[-1]!r} s) do not cover the run ({t_win[0]!r} to "
-            f"{t_win[-1]!r} s)"
-        )
+    loads, lt = _run_loads(loads, t_win, step)
     _check_start(loads, float(t_win[0]), ic_s, min_lead_s)
 
     fi = cmap.mujoco[[names.index(c) for c in free]].astype(np.int64)  # MuJoCo indices
-    nf = len(free)
-    for label, values in (
-        ("damping", mj.dof_damping),
-        ("frictionloss", mj.dof_frictionloss),
-        ("stiffness", mj.jnt_stiffness[mj.dof_jntid]),
-    ):
-        if np.any(values[fi] != 0):
-            raise ValueError(
-                f"the model has joint {label} on free coordinates; it would be ignored "
-                "(put it in the gains instead)"
-            )
+    _check_free_joints(mj, fi)
 
     # ---- input on the step grid (MuJoCo order) ------------------------------------------
-    sub = max(1, math.ceil(step / timestep_s - 1e-9))
-    h = step / sub
-    qm = cmap.to_mujoco(arrays["q"][i0 : i1 + 1])
-    vm = cmap.to_mujoco(arrays["v"][i0 : i1 + 1])
-    am = cmap.to_mujoco(arrays["a"][i0 : i1 + 1])
-    q_grid = _hermite_grid(qm, vm, step, sub)
-    v_grid = _hermite_grid(vm, am, step, sub)
-    a_grid = _linear_grid(am, sub)
-    a_grid[:, fi] = 0.0  # free accelerations are unknowns: mj_rne gives c + M_:p qdd_p
-    n_steps = q_grid.shape[0] - 1
-    # Desired free angles on the grid plus one step past the end (Taylor extrapolation): the
-    # step that starts at the last sample gives that sample's torque.
-    qdes = np.empty((n_steps + 2, len(fi)))
-    qdes[:-1] = q_grid[:, fi]
-    qdes[-1] = qm[-1, fi] + h * vm[-1, fi] + 0.5 * h * h * am[-1, fi]
-    t_grid = t_win[0] + h * np.arange(n_steps + 1)
-    t_grid[::sub] = t_win  # exactly on the samples
+    grid = step_grid(cmap, arrays, i0, i1, fi, step, timestep_s, t_win)
+    sub, h, qdes = grid.sub, grid.h, grid.qdes
 
     kp, kv, c = gains.arrays(free)
     k_pos = kv * kp
@@ -536,101 +526,24 @@ def simulate_tracking(
     coef_v = h * k_pos + kv + c
     diag_add = h * (kv + c) + h * h * k_pos
 
-    # Foot loads on the step grid.
-    active_sides = []
-    for side in SIDES:
-        force = np.column_stack(
-            [np.interp(t_grid, lt, loads.force_N[side][:, k]) for k in range(3)]
-        )
-        moment = np.zeros_like(force)
-        moment[:, 2] = np.interp(t_grid, lt, loads.free_moment_Nm[side])
-        cop = np.column_stack([np.interp(t_grid, lt, loads.cop_m[side][:, k]) for k in range(3)])
-        on = np.any(force != 0.0, axis=1) | (moment[:, 2] != 0.0)
-        if on.any():
-            body = mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_BODY, FOOT_BODIES[side])
-            if body < 0:
-                raise ValueError(
-                    f"the {side} foot is loaded but the model has no body {FOOT_BODIES[side]!r}"
-                )
-            active_sides.append((body, force, moment, cop, on))
-    any_load = np.zeros(n_steps + 1, bool)
-    for *_, on in active_sides:
-        any_load |= on
-
-    # ---- mass-matrix block of the free coordinates, gathered from sparse M ----------------
-    block = _sparse_block_index(mj, fi, fi)
-    if np.any(np.diag(block) < 0):
-        raise RuntimeError("internal: the free block of M lacks its diagonal")
-    block = block.ravel()
-    dest = np.flatnonzero(block >= 0)
-    src = block[dest]
-    base = np.diag(diag_add).ravel()[dest]
-    mat = np.zeros((nf, nf))
-    mat_flat = mat.reshape(-1)  # a view: writing mat_flat fills mat
-
-    # ---- the loop ---------------------------------------------------------------------------
-    d = mujoco.MjData(mj)
-    qpos, qvel, qacc, sparse_m = d.qpos, d.qvel, d.qacc, d.M
-    bias = np.zeros(mj.nv)
-    qext = np.zeros(mj.nv)
-    state = np.empty(2 * nf)
-    state[:nf] = qm[0, fi]
-    state[nf:] = vm[0, fi]
-    qf, vf = state[:nf], state[nf:]  # views
-    # rec_state[k] is the state at grid point k, rec_acc[k] the acceleration of step k (from k
-    # to k + 1); the extra last entries belong to the step after the last sample.
-    rec_state = np.empty((n_steps + 2, 2 * nf))
-    rec_acc = np.empty((n_steps + 1, nf))
-    rec_qpos = np.empty((t_win.shape[0], mj.nv))
-    rec_qvel = np.empty((t_win.shape[0], mj.nv))
-    rec_state[0] = state
-    kinematics, com_pos, make_m, com_vel, rne = (
-        mujoco.mj_kinematics,
-        mujoco.mj_comPos,
-        mujoco.mj_makeM,
-        mujoco.mj_comVel,
-        mujoco.mj_rne,
+    # Foot loads on the step grid; the mass-matrix block of the free coordinates, gathered
+    # from sparse M.
+    loaded = grid_loads(mj, loads, lt, grid.t_grid, grid.n_steps)
+    gather = free_block_gather(mj, fi, diag_add)
+    rec_state, rec_acc, rec_qpos, rec_qvel = integrate_steps(
+        mj, grid, fi, t_win.shape[0], drive, coef_q, coef_v, loaded, gather
     )
-    apply_ft = mujoco.mj_applyFT
-    dposv = lapack.dposv
-    for k in range(n_steps + 1):
-        qpos[:] = q_grid[k]
-        qpos[fi] = qf
-        qvel[:] = v_grid[k]
-        qvel[fi] = vf
-        qacc[:] = a_grid[k]
-        if k % sub == 0:
-            rec_qpos[k // sub] = qpos
-            rec_qvel[k // sub] = qvel
-        kinematics(mj, d)
-        com_pos(mj, d)
-        make_m(mj, d)
-        com_vel(mj, d)
-        rne(mj, d, 1, bias)
-        rhs = drive[k + 1] - coef_q * qf - coef_v * vf - bias[fi]
-        if any_load[k]:
-            qext[:] = 0.0
-            for body, force, moment, cop, on in active_sides:
-                if on[k]:
-                    apply_ft(mj, d, force[k], moment[k], cop[k], body, qext)
-            rhs += qext[fi]
-        mat_flat[dest] = sparse_m[src] + base
-        _, acc, info = dposv(mat, rhs)
-        if info != 0:
-            raise RuntimeError(f"step {k}: the implicit matrix is not positive definite")
-        vf += h * acc
-        qf += h * vf
-        rec_state[k + 1] = state
-        rec_acc[k] = acc
 
     # ---- output on the samples --------------------------------------------------------------
+    nf = len(free)
+    n_steps = grid.n_steps
     rows = np.arange(0, n_steps + 1, sub)
     end = rows + 1  # end of the step that starts at each row
     q_end, v_end = rec_state[end, :nf], rec_state[end, nf:]
     motor = kv * (kp * (qdes[end] - q_end) - v_end)
     damping = -c * v_end
     acc = rec_acc[rows]
-    a_full_m = am.copy()
+    a_full_m = grid.am.copy()
     a_full_m[:, fi] = acc
     return SimulationResult(
         time_s=t_win.copy(),
