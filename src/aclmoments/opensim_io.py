@@ -56,6 +56,7 @@ from .pose import (
     coordinate_columns,
     de_leva_male_mm,
     estimate_landmark,
+    segment_origin,
     stature_from_legs,
 )
 
@@ -449,20 +450,12 @@ def import_opensim(
     )
 
 
-def _track_from_poses(
-    time: np.ndarray,
-    poses: _Poses,
-    rest_poses: _Poses,
-    bmap: BodyMap,
-    *,
-    source: str,
-    height_m: float | None,
-    fold_warn_m: float,
-    extra_quality: dict,
-) -> PoseTrack:
-    n = len(time)
-    seg_body = bmap.segments
-    # Joint centres over time and in the default pose (world, project axes).
+def _joint_points(
+    poses: _Poses, rest_poses: _Poses, bmap: BodyMap, source: str
+) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+    """The joint centres and landmarks the map names, over time (F, 3) and in the default
+    pose (3,), m, world frame (project axes), with the pelvis origin (the mid-point of the
+    hip centres); every hip, knee and ankle centre must be named."""
     points = {j: poses.centre[b] for j, b in bmap.joint_centres.items()}
     rest = {j: rest_poses.centre[b][0] for j, b in bmap.joint_centres.items()}
     for lm, b in bmap.landmarks.items():
@@ -474,9 +467,16 @@ def _track_from_poses(
                 raise PoseImportError(f"{source}: the map gives no {side} {j} centre")
     rest["pelvis_origin"] = 0.5 * (rest["left_hip"] + rest["right_hip"])
     points["pelvis_origin"] = 0.5 * (points["left_hip"] + points["right_hip"])
-    stature = float(height_m) if height_m else stature_from_legs(rest)
+    return points, rest
 
-    # Segment rotations: the body's, aligned with the world in the default pose.
+
+def _segment_rotations(
+    poses: _Poses, rest_poses: _Poses, seg_body: dict
+) -> tuple[dict[str, np.ndarray], dict[str, str], list[str]]:
+    """Each segment's rotation (F, 3, 3) over time: its body's, aligned with the world in the
+    default pose (a segment mapped to no body takes its parent's). Returns the rotations, the
+    segments that ride rigidly on their parent's body (segment -> body) and the segments
+    mapped to no body."""
     seg_rot: dict[str, np.ndarray] = {}
     rigid, absent = {}, []
     for seg in cv.SEGMENTS:
@@ -490,9 +490,17 @@ def _track_from_poses(
         seg_rot[seg] = poses.rot[body] @ r0.T
         if parent != "world" and body == seg_body[parent]:
             rigid[seg] = body
+    return seg_rot, rigid, absent
 
-    estimated = {}
-    # Joint centres of segments riding on their parent's body: on its long axis (+z at rest).
+
+def _estimate_trunk_joints(
+    rest: dict[str, np.ndarray], stature: float, estimated: dict[str, str]
+) -> None:
+    """Place a missing neck and thoracic joint (3,), m, in the default pose on the torso's
+    long axis (+z at rest) above the lumbar joint: the neck at the level of the shoulder
+    centres (else de Leva's OMPH-CERV length for ``stature``, m, above the lumbar joint), the
+    thoracic joint at de Leva's middle-trunk share of the lumbar-to-neck distance. Adds them
+    to ``rest`` and how they were placed to ``estimated``."""
     up = np.array([0.0, 0.0, 1.0])
     if "thoracic" not in rest or "neck" not in rest:
         lumbar = rest["lumbar"]
@@ -520,9 +528,18 @@ def _track_from_poses(
                 "on the lumbar-to-neck line at de Leva's middle-trunk share "
                 "(XYPH-OMPH of OMPH-CERV)"
             )
-    # Absent arms hang from the upper trunk.
+
+
+def _estimate_arm_joints(
+    rest: dict[str, np.ndarray], stature: float, estimated: dict[str, str]
+) -> None:
+    """Place missing shoulder, elbow and wrist centres (3,), m, in the default pose: absent
+    arms hang from the upper trunk, the shoulder beside the neck joint (the body model's
+    shoulder half-width for ``stature``, m), elbow and wrist below it at de Leva's upper-arm
+    and forearm lengths. Adds them to ``rest`` and how they were placed to ``estimated``."""
     from .bodymodel import SHOULDER_HALF_WIDTH_PER_HEIGHT
 
+    up = np.array([0.0, 0.0, 1.0])
     for side in cv.SIDES:
         sy = 1.0 if side == "left" else -1.0
         chain = (
@@ -544,34 +561,32 @@ def _track_from_poses(
                 length = stature * de_leva_male_mm(*seg_len) / 1741.0
                 rest[name] = above - length * up
                 estimated[name] = f"{length:.3f} m below (de Leva {seg_len[1]}-{seg_len[2]})"
-    for lm in REQUIRED_LANDMARKS:
-        if lm not in rest:
-            rest[lm], estimated[lm] = estimate_landmark(lm, rest)
 
-    def origin(seg, source_points):
-        j = cv.SEGMENT_PROXIMAL_JOINT[seg]
-        return source_points["pelvis_origin" if j is None else j]
 
-    # Points without their own body follow their segment rigidly (joints in topological order,
-    # so a thoracic joint comes before the neck and a shoulder before its elbow).
-    for name in (*cv.JOINTS, *LANDMARK_SEGMENT):
-        if name in points or name not in rest:
-            continue
-        seg = LANDMARK_SEGMENT.get(name) or cv.JOINTS[name][0]
-        local = rest[name] - origin(seg, rest)
-        points[name] = origin(seg, points) + np.einsum("fij,j->fi", seg_rot[seg], local)
-
+def _rigid_skeleton(
+    rest: dict[str, np.ndarray],
+    points: dict[str, np.ndarray],
+    seg_rot: dict[str, np.ndarray],
+    estimated: dict[str, str],
+    source: str,
+    fold_warn_m: float,
+) -> tuple[dict, dict[str, float]]:
+    """The skeleton of the track: every joint centre and landmark in its segment's frame
+    (the world's axes at rest; m, from the segment origin), the segment lengths (m) and the
+    rest frames; and, per point not estimated, the largest distance (m) between its rigid
+    prediction from its segment (rotations ``seg_rot`` (F, 3, 3)) and where the model puts it
+    (``points`` (F, 3)), logged above ``fold_warn_m``."""
     skeleton = {"joint_centres": {}, "landmarks": {}, "segment_lengths_m": {}}
     fold = {}
     placed = [(j, parent, "joint_centres") for j, (parent, _) in cv.JOINTS.items()]
     placed += [(lm, seg, "landmarks") for lm, seg in LANDMARK_SEGMENT.items() if lm in rest]
     for name, seg, kind in placed:
-        local = rest[name] - origin(seg, rest)  # rest frames are the world's axes
+        local = rest[name] - segment_origin(seg, rest)  # rest frames are the world's axes
         skeleton[kind][name] = {"segment": seg, "position_m": local.tolist()}
         if name in estimated:
             skeleton[kind][name]["estimated"] = True
             continue
-        predicted = origin(seg, points) + np.einsum("fij,j->fi", seg_rot[seg], local)
+        predicted = segment_origin(seg, points) + np.einsum("fij,j->fi", seg_rot[seg], local)
         fold[name] = float(np.max(np.linalg.norm(predicted - points[name], axis=1)))
         if fold[name] > fold_warn_m:
             log.warning(
@@ -583,13 +598,30 @@ def _track_from_poses(
             )
     for seg in cv.SEGMENTS[1:]:
         skeleton["segment_lengths_m"][seg] = float(
-            np.linalg.norm(rest[SEGMENT_DISTAL_POINT[seg]] - origin(seg, rest))
+            np.linalg.norm(rest[SEGMENT_DISTAL_POINT[seg]] - segment_origin(seg, rest))
         )
     skeleton["segment_lengths_m"]["pelvis"] = float(
         np.linalg.norm(rest["lumbar"] - rest["pelvis_origin"])
     )
     skeleton["rest_frames"] = {s: np.eye(3).tolist() for s in cv.SEGMENTS}
+    return skeleton, fold
 
+
+def _coordinate_values(
+    n: int,
+    points: dict[str, np.ndarray],
+    seg_rot: dict[str, np.ndarray],
+    rigid: dict[str, str],
+    absent: list[str],
+    dof: dict,
+    source: str,
+) -> tuple[dict[str, np.ndarray], dict[str, int], dict[str, dict]]:
+    """The model coordinates over the ``n`` frames: the root translation (m) and rotation
+    (rad) from the pelvis, and the Cardan joint angles (rad) of the relative segment
+    rotations (zero for a segment riding rigidly on its parent's body or mapped to none; a
+    knee whose OpenSim chain ``dof`` has one free coordinate keeps its flexion alone).
+    Returns the columns by name (n,), the frames near gimbal lock per joint and the
+    one-degree-of-freedom knees with the largest valgus and rotation they dropped (deg)."""
     columns = {}
     root = cv.root_angles(seg_rot["pelvis"])
     for k, axis in enumerate(cv.ROOT_TRANSLATIONS):
@@ -597,7 +629,6 @@ def _track_from_poses(
     for k, (name, _) in enumerate(cv.ROOT_ROTATIONS):
         columns[f"{name}_rad"] = root[:, k]
     gimbal, one_dof = {}, {}
-    dof = extra_quality.get("opensim_dof", {})
     for joint, (parent, child) in cv.JOINTS.items():
         if child in rigid or child in absent:
             ang = np.zeros((n, 3))
@@ -626,6 +657,55 @@ def _track_from_poses(
             gimbal[joint] = near
         for k, (name, _) in enumerate(cv.JOINT_HINGES[joint]):
             columns[f"{name}_rad"] = ang[:, k]
+    return columns, gimbal, one_dof
+
+
+def _track_from_poses(
+    time: np.ndarray,
+    poses: _Poses,
+    rest_poses: _Poses,
+    bmap: BodyMap,
+    *,
+    source: str,
+    height_m: float | None,
+    fold_warn_m: float,
+    extra_quality: dict,
+) -> PoseTrack:
+    """The pose track of the bodies' poses over the frames at ``time`` (F,), s, and in the
+    default pose (``rest_poses``, one frame) under the body map ``bmap``: joint centres and
+    landmarks (:func:`_joint_points`; the missing ones estimated), segment rotations
+    (:func:`_segment_rotations`), the rigid skeleton (:func:`_rigid_skeleton`) and the model
+    coordinates (:func:`_coordinate_values`), with the import's quality block
+    (``extra_quality`` first)."""
+    n = len(time)
+    # Joint centres over time and in the default pose (world, project axes).
+    points, rest = _joint_points(poses, rest_poses, bmap, source)
+    stature = float(height_m) if height_m else stature_from_legs(rest)
+
+    # Segment rotations: the body's, aligned with the world in the default pose.
+    seg_rot, rigid, absent = _segment_rotations(poses, rest_poses, bmap.segments)
+
+    estimated = {}
+    # Joint centres of segments riding on their parent's body: on its long axis (+z at rest).
+    _estimate_trunk_joints(rest, stature, estimated)
+    # Absent arms hang from the upper trunk.
+    _estimate_arm_joints(rest, stature, estimated)
+    for lm in REQUIRED_LANDMARKS:
+        if lm not in rest:
+            rest[lm], estimated[lm] = estimate_landmark(lm, rest)
+
+    # Points without their own body follow their segment rigidly (joints in topological order,
+    # so a thoracic joint comes before the neck and a shoulder before its elbow).
+    for name in (*cv.JOINTS, *LANDMARK_SEGMENT):
+        if name in points or name not in rest:
+            continue
+        seg = LANDMARK_SEGMENT.get(name) or cv.JOINTS[name][0]
+        local = rest[name] - segment_origin(seg, rest)
+        points[name] = segment_origin(seg, points) + np.einsum("fij,j->fi", seg_rot[seg], local)
+
+    skeleton, fold = _rigid_skeleton(rest, points, seg_rot, estimated, source, fold_warn_m)
+    dof = extra_quality.get("opensim_dof", {})
+    columns, gimbal, one_dof = _coordinate_values(n, points, seg_rot, rigid, absent, dof, source)
     correspondence = _corresponding_coordinates(columns, dof, extra_quality.get("coordinates"))
     data = pd.DataFrame({"time_s": np.asarray(time, float)})
     for col in coordinate_columns():

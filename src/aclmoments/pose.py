@@ -487,6 +487,145 @@ def _rest_frames(rest: dict[str, np.ndarray], source: str) -> dict[str, np.ndarr
     return frames
 
 
+def segment_origin(seg: str, source_points: dict[str, np.ndarray]) -> np.ndarray:
+    """The origin of segment ``seg`` among ``source_points`` (name -> (3,) or (F, 3), m): its
+    proximal joint centre, the pelvis origin for the pelvis."""
+    j = cv.SEGMENT_PROXIMAL_JOINT[seg]
+    return source_points["pelvis_origin" if j is None else j]
+
+
+def _bvh_points(
+    motion: BvhMotion,
+    preset: SkeletonPreset,
+    match: PresetMatch,
+    a: np.ndarray,
+    scale: float,
+) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray], dict[str, str], np.ndarray]:
+    """The joint centres and landmarks the preset finds in the file, in the rest pose (3,)
+    and over the frames (F, 3), m, in model axes (``a`` (3, 3): file to model axes;
+    ``scale``: metres per file unit), with the pelvis origin (the mid-point of the hip
+    centres) and the landmarks the file lacks estimated from anthropometry (logged). Returns
+    the rest points, the points over time, how each missing landmark was estimated and the
+    joint rotations (F, J, 3, 3) of the file's hierarchy."""
+    source = motion.source
+    idx = {**match.joints, **match.landmarks}
+    rest_pos, _ = forward_kinematics(motion, rest=True)
+    pos, rot = forward_kinematics(motion)
+    rest = {k: scale * (a @ rest_pos[0, i]) for k, i in idx.items()}
+    points = {k: scale * np.einsum("ij,fj->fi", a, pos[:, i]) for k, i in idx.items()}
+    rest["pelvis_origin"] = 0.5 * (rest["left_hip"] + rest["right_hip"])
+    points["pelvis_origin"] = 0.5 * (points["left_hip"] + points["right_hip"])
+    estimated = {}
+    for lm in match.missing_landmarks:
+        rest[lm], how = estimate_landmark(lm, rest)
+        estimated[lm] = how
+        log.warning(
+            "%s: the file has none of %s for landmark %s; estimated from anthropometry: %s",
+            source,
+            list(preset.landmarks.get(lm, ())),
+            lm,
+            how,
+        )
+    return rest, points, estimated, rot
+
+
+def _bvh_segment_rotations(
+    motion: BvhMotion,
+    preset: SkeletonPreset,
+    match: PresetMatch,
+    rot: np.ndarray,
+    a: np.ndarray,
+    rest_frames: dict[str, np.ndarray],
+) -> dict[str, np.ndarray]:
+    """Each segment's orientation (F, 3, 3) over time, ``A @ B(t) @ A.T @ R0``: ``B`` the
+    rotation (of ``rot`` (F, J, 3, 3)) of the file joint that drives the segment (the
+    preset's segment frame, else the segment's proximal joint; the root for the pelvis),
+    ``A`` (3, 3) the file-to-model axes and ``R0`` the segment's rest frame."""
+    seg_rot = {}
+    for seg in cv.SEGMENTS:
+        driver = preset.segment_frames.get(seg, motion.joints[0].name)
+        if seg == "pelvis" or seg in preset.segment_frames:
+            b = rot[:, _resolve(motion, (driver,), f"the frame of segment {seg}")]
+        else:
+            b = rot[:, match.joints[cv.SEGMENT_PROXIMAL_JOINT[seg]]]
+        seg_rot[seg] = a @ b @ a.T @ rest_frames[seg]
+    return seg_rot
+
+
+def _bvh_skeleton(
+    rest: dict[str, np.ndarray],
+    points: dict[str, np.ndarray],
+    rest_frames: dict[str, np.ndarray],
+    seg_rot: dict[str, np.ndarray],
+    estimated: dict[str, str],
+    keep: np.ndarray,
+    source: str,
+    fold_warn_m: float,
+) -> tuple[dict, dict[str, float]]:
+    """Rest-pose points in their segment frames, and how far folded joints move them: the
+    skeleton (every joint centre and landmark in its segment's rest frame, m from the
+    segment origin; the segment lengths, m; the rest frames (3, 3)) and, per point not
+    estimated, the largest distance (m) over the kept frames (``keep`` (F,) bool) between its
+    rigid prediction from its segment and the file's point, logged above ``fold_warn_m``."""
+    skeleton = {"joint_centres": {}, "landmarks": {}, "segment_lengths_m": {}}
+    fold = {}
+    placed = [(j, parent, "joint_centres") for j, (parent, _) in cv.JOINTS.items()]
+    placed += [(lm, seg, "landmarks") for lm, seg in LANDMARK_SEGMENT.items() if lm in rest]
+    for name, seg, kind in placed:
+        local = rest_frames[seg].T @ (rest[name] - segment_origin(seg, rest))
+        skeleton[kind][name] = {"segment": seg, "position_m": local.tolist()}
+        if name in estimated:
+            skeleton[kind][name]["estimated"] = True
+            continue
+        predicted = segment_origin(seg, points) + np.einsum("fij,j->fi", seg_rot[seg], local)
+        fold[name] = float(np.max(np.linalg.norm(predicted - points[name], axis=1)[keep]))
+    for seg in cv.SEGMENTS[1:]:
+        skeleton["segment_lengths_m"][seg] = float(
+            np.linalg.norm(rest[SEGMENT_DISTAL_POINT[seg]] - segment_origin(seg, rest))
+        )
+    skeleton["segment_lengths_m"]["pelvis"] = float(
+        np.linalg.norm(rest["lumbar"] - rest["pelvis_origin"])
+    )
+    skeleton["rest_frames"] = {s: r.tolist() for s, r in rest_frames.items()}
+    for name, d in fold.items():
+        if d > fold_warn_m:
+            log.warning(
+                "%s: folded BVH joints move %s by up to %.3f m relative to its rigid segment",
+                source,
+                name,
+                d,
+            )
+    return skeleton, fold
+
+
+def _bvh_coordinate_values(
+    seg_rot: dict[str, np.ndarray], points: dict[str, np.ndarray], keep: np.ndarray
+) -> tuple[dict[str, np.ndarray], dict[str, int]]:
+    """The model coordinates over all frames (F,): the root translation (m, the pelvis
+    origin) and rotation (rad), and the Cardan joint angles (rad) of the relative segment
+    rotations ``seg_rot`` (F, 3, 3); and per joint (and ``root``) the number of kept frames
+    (``keep`` (F,) bool) near gimbal lock."""
+    columns = {}
+    root = cv.root_angles(seg_rot["pelvis"])
+    for k, axis in enumerate(cv.ROOT_TRANSLATIONS):
+        columns[f"{axis}_m"] = points["pelvis_origin"][:, k]
+    for k, (name, _) in enumerate(cv.ROOT_ROTATIONS):
+        columns[f"{name}_rad"] = root[:, k]
+    gimbal = {}
+    for joint, (parent, child) in cv.JOINTS.items():
+        rel = np.swapaxes(seg_rot[parent], -1, -2) @ seg_rot[child]
+        ang = cv.joint_angles(joint, rel)
+        near = int(np.sum(np.abs(ang[keep, 1]) > GIMBAL_WARN_RAD))
+        if near:
+            gimbal[joint] = near
+        for k, (name, _) in enumerate(cv.JOINT_HINGES[joint]):
+            columns[f"{name}_rad"] = ang[:, k]
+    near_root = int(np.sum(np.abs(root[keep, 1]) > GIMBAL_WARN_RAD))
+    if near_root:
+        gimbal["root"] = near_root
+    return columns, gimbal
+
+
 def import_bvh(
     motion: BvhMotion,
     preset: SkeletonPreset | str = AUTO_PRESET,
@@ -538,25 +677,7 @@ def import_bvh(
             f"hierarchy; is the skeleton preset right (preset {preset.name!r})?"
         )
     idx = {**match.joints, **match.landmarks}
-
-    rest_pos, _ = forward_kinematics(motion, rest=True)
-    pos, rot = forward_kinematics(motion)
-    scale = float(metres_per_unit)
-    rest = {k: scale * (a @ rest_pos[0, i]) for k, i in idx.items()}
-    points = {k: scale * np.einsum("ij,fj->fi", a, pos[:, i]) for k, i in idx.items()}
-    rest["pelvis_origin"] = 0.5 * (rest["left_hip"] + rest["right_hip"])
-    points["pelvis_origin"] = 0.5 * (points["left_hip"] + points["right_hip"])
-    estimated = {}
-    for lm in match.missing_landmarks:
-        rest[lm], how = estimate_landmark(lm, rest)
-        estimated[lm] = how
-        log.warning(
-            "%s: the file has none of %s for landmark %s; estimated from anthropometry: %s",
-            source,
-            list(preset.landmarks.get(lm, ())),
-            lm,
-            how,
-        )
+    rest, points, estimated, rot = _bvh_points(motion, preset, match, a, float(metres_per_unit))
 
     dt = 1.0 / frame_rate_hz if frame_rate_hz else motion.frame_time_s
     frame_index = np.arange(motion.frames.shape[0])
@@ -567,67 +688,12 @@ def import_bvh(
     rest_frames = _rest_frames({**rest, None: rest["pelvis_origin"]}, source)
 
     # Segment orientations over time: A @ B(t) @ A.T @ R0.
-    seg_rot = {}
-    for seg in cv.SEGMENTS:
-        driver = preset.segment_frames.get(seg, motion.joints[0].name)
-        if seg == "pelvis" or seg in preset.segment_frames:
-            b = rot[:, _resolve(motion, (driver,), f"the frame of segment {seg}")]
-        else:
-            b = rot[:, match.joints[cv.SEGMENT_PROXIMAL_JOINT[seg]]]
-        seg_rot[seg] = a @ b @ a.T @ rest_frames[seg]
-
-    def origin(seg, source_points):
-        j = cv.SEGMENT_PROXIMAL_JOINT[seg]
-        return source_points["pelvis_origin" if j is None else j]
-
+    seg_rot = _bvh_segment_rotations(motion, preset, match, rot, a, rest_frames)
     # Rest-pose points in their segment frames, and how far folded joints move them.
-    skeleton = {"joint_centres": {}, "landmarks": {}, "segment_lengths_m": {}}
-    fold = {}
-    placed = [(j, parent, "joint_centres") for j, (parent, _) in cv.JOINTS.items()]
-    placed += [(lm, seg, "landmarks") for lm, seg in LANDMARK_SEGMENT.items() if lm in rest]
-    for name, seg, kind in placed:
-        local = rest_frames[seg].T @ (rest[name] - origin(seg, rest))
-        skeleton[kind][name] = {"segment": seg, "position_m": local.tolist()}
-        if name in estimated:
-            skeleton[kind][name]["estimated"] = True
-            continue
-        predicted = origin(seg, points) + np.einsum("fij,j->fi", seg_rot[seg], local)
-        fold[name] = float(np.max(np.linalg.norm(predicted - points[name], axis=1)[keep]))
-    for seg in cv.SEGMENTS[1:]:
-        skeleton["segment_lengths_m"][seg] = float(
-            np.linalg.norm(rest[SEGMENT_DISTAL_POINT[seg]] - origin(seg, rest))
-        )
-    skeleton["segment_lengths_m"]["pelvis"] = float(
-        np.linalg.norm(rest["lumbar"] - rest["pelvis_origin"])
+    skeleton, fold = _bvh_skeleton(
+        rest, points, rest_frames, seg_rot, estimated, keep, source, fold_warn_m
     )
-    skeleton["rest_frames"] = {s: r.tolist() for s, r in rest_frames.items()}
-    for name, d in fold.items():
-        if d > fold_warn_m:
-            log.warning(
-                "%s: folded BVH joints move %s by up to %.3f m relative to its rigid segment",
-                source,
-                name,
-                d,
-            )
-
-    columns = {}
-    root = cv.root_angles(seg_rot["pelvis"])
-    for k, axis in enumerate(cv.ROOT_TRANSLATIONS):
-        columns[f"{axis}_m"] = points["pelvis_origin"][:, k]
-    for k, (name, _) in enumerate(cv.ROOT_ROTATIONS):
-        columns[f"{name}_rad"] = root[:, k]
-    gimbal = {}
-    for joint, (parent, child) in cv.JOINTS.items():
-        rel = np.swapaxes(seg_rot[parent], -1, -2) @ seg_rot[child]
-        ang = cv.joint_angles(joint, rel)
-        near = int(np.sum(np.abs(ang[keep, 1]) > GIMBAL_WARN_RAD))
-        if near:
-            gimbal[joint] = near
-        for k, (name, _) in enumerate(cv.JOINT_HINGES[joint]):
-            columns[f"{name}_rad"] = ang[:, k]
-    near_root = int(np.sum(np.abs(root[keep, 1]) > GIMBAL_WARN_RAD))
-    if near_root:
-        gimbal["root"] = near_root
+    columns, gimbal = _bvh_coordinate_values(seg_rot, points, keep)
 
     data = pd.DataFrame({"time_s": frame_index[keep] * dt})
     for col in coordinate_columns():
