@@ -251,6 +251,89 @@ def _checked_length(segment: str, value: object) -> float:
     return value
 
 
+def _given_lengths(
+    segment_lengths_m: Mapping[str, float] | None, sources: Mapping[str, str] | None
+) -> tuple[dict[str, float], dict[str, object]]:
+    """The given segment lengths (m) and their ``length_source`` labels, both keyed by model
+    segment (:func:`_expand_per_segment`): every length positive and finite, every label one
+    of :data:`LENGTH_SOURCES` and given for a segment whose length is given."""
+    given = {
+        segment: _checked_length(segment, value)
+        for segment, value in _expand_per_segment(segment_lengths_m, "segment_lengths_m").items()
+    }
+    labels = _expand_per_segment(sources, "sources")
+    for segment, label in labels.items():
+        if label not in LENGTH_SOURCES:
+            raise ValueError(
+                f"unknown length source {label!r} for {segment!r}: expected one of "
+                f"{list(LENGTH_SOURCES)}"
+            )
+        if segment not in given:
+            raise ValueError(
+                f"sources gives a length source for {segment!r} but segment_lengths_m gives no "
+                "length for it"
+            )
+    return given, labels
+
+
+def _checked_heel_offset(heel_offset_m: object) -> float | None:
+    """The heel's offset behind the ankle (m) as a float, finite and >= 0; None stays None
+    (each foot's :data:`HEEL_OFFSET_FRACTION` of its length)."""
+    if heel_offset_m is not None:
+        if isinstance(heel_offset_m, bool) or not isinstance(heel_offset_m, Real):
+            raise TypeError(f"heel_offset_m must be a number in m, got {heel_offset_m!r}")
+        heel_offset_m = float(heel_offset_m)
+        if not math.isfinite(heel_offset_m) or heel_offset_m < 0.0:
+            raise ValueError(f"heel_offset_m must be finite and >= 0, got {heel_offset_m}")
+    return heel_offset_m
+
+
+def _segment_row(
+    segment: str,
+    entry: dict,
+    length_m: float,
+    length_source: str,
+    heel_offset_m: float | None,
+    sex: str,
+) -> dict:
+    """One segment's row before the masses are scaled: its de Leva entry ``entry`` (one row
+    of the table) applied to the length ``length_m`` (m, from ``length_source``): the mass
+    fraction, the COM (m, from the segment origin in the segment frame; the foot's from the
+    heel, ``heel_offset_m`` behind the ankle) and the radii of gyration (m) along the segment
+    axes."""
+    base = _base(segment)
+    name, origin, other, direction, anchor = DE_LEVA_ENDPOINTS[base]
+    com_fraction = float(entry["com_percent_from_origin"]) / 100.0
+    direction = np.asarray(direction)
+    if anchor == "origin":
+        com_m = direction * com_fraction * length_m
+    elif anchor == "other":
+        com_m = direction * (1.0 - com_fraction) * length_m
+    else:
+        heel_m = HEEL_OFFSET_FRACTION * length_m if heel_offset_m is None else heel_offset_m
+        com_m = direction * (com_fraction * length_m - heel_m)
+    axes = GYRATION_AXES["foot" if base == "foot" else "upright"]
+    radius_m = {
+        axes[key]: float(entry[f"{key}_percent"]) / 100.0 * length_m
+        for key in ("r_sagittal", "r_transverse", "r_longitudinal")
+    }
+    return {
+        "segment": segment,
+        "parent": SEGMENT_PARENTS[segment],
+        "de_leva_segment": name,
+        "mass_fraction": float(entry["mass_percent"]) / 100.0,
+        "length_m": length_m,
+        "com_x_m": float(com_m[0]) + 0.0,  # + 0.0 turns -0.0 into 0.0
+        "com_y_m": float(com_m[1]) + 0.0,
+        "com_z_m": float(com_m[2]) + 0.0,
+        "radius_x_m": radius_m["x"],
+        "radius_y_m": radius_m["y"],
+        "radius_z_m": radius_m["z"],
+        "length_source": length_source,
+        "source": f"{CITATION} ({sex}, {origin}-{other})",
+    }
+
+
 def segment_parameters(
     mass_kg: float,
     height_m: float,
@@ -312,28 +395,8 @@ def segment_parameters(
     mass_kg = _positive_scalar(mass_kg, "mass_kg", "kg")
     height_m = _positive_scalar(height_m, "height_m", "m")
     sex = _normalise_sex(sex)
-    given = {
-        segment: _checked_length(segment, value)
-        for segment, value in _expand_per_segment(segment_lengths_m, "segment_lengths_m").items()
-    }
-    labels = _expand_per_segment(sources, "sources")
-    for segment, label in labels.items():
-        if label not in LENGTH_SOURCES:
-            raise ValueError(
-                f"unknown length source {label!r} for {segment!r}: expected one of "
-                f"{list(LENGTH_SOURCES)}"
-            )
-        if segment not in given:
-            raise ValueError(
-                f"sources gives a length source for {segment!r} but segment_lengths_m gives no "
-                "length for it"
-            )
-    if heel_offset_m is not None:
-        if isinstance(heel_offset_m, bool) or not isinstance(heel_offset_m, Real):
-            raise TypeError(f"heel_offset_m must be a number in m, got {heel_offset_m!r}")
-        heel_offset_m = float(heel_offset_m)
-        if not math.isfinite(heel_offset_m) or heel_offset_m < 0.0:
-            raise ValueError(f"heel_offset_m must be finite and >= 0, got {heel_offset_m}")
+    given, labels = _given_lengths(segment_lengths_m, sources)
+    heel_offset_m = _checked_heel_offset(heel_offset_m)
 
     entries = _entries(sex)
     stature_mm = DE_LEVA_STATURE_MM[sex]
@@ -341,7 +404,7 @@ def segment_parameters(
     rows = []
     for segment in MODEL_SEGMENTS:
         base = _base(segment)
-        name, origin, other, direction, anchor = DE_LEVA_ENDPOINTS[base]
+        name, origin, other, _, _ = DE_LEVA_ENDPOINTS[base]
         entry = entries[(name, origin, other)]
         if segment in given:
             length_m = given[segment]
@@ -349,37 +412,7 @@ def segment_parameters(
         else:
             length_m = height_m * float(entry["length_mm"]) / stature_mm
             length_source = "height_proportion"
-        com_fraction = float(entry["com_percent_from_origin"]) / 100.0
-        direction = np.asarray(direction)
-        if anchor == "origin":
-            com_m = direction * com_fraction * length_m
-        elif anchor == "other":
-            com_m = direction * (1.0 - com_fraction) * length_m
-        else:
-            heel_m = HEEL_OFFSET_FRACTION * length_m if heel_offset_m is None else heel_offset_m
-            com_m = direction * (com_fraction * length_m - heel_m)
-        axes = GYRATION_AXES["foot" if base == "foot" else "upright"]
-        radius_m = {
-            axes[key]: float(entry[f"{key}_percent"]) / 100.0 * length_m
-            for key in ("r_sagittal", "r_transverse", "r_longitudinal")
-        }
-        rows.append(
-            {
-                "segment": segment,
-                "parent": SEGMENT_PARENTS[segment],
-                "de_leva_segment": name,
-                "mass_fraction": float(entry["mass_percent"]) / 100.0,
-                "length_m": length_m,
-                "com_x_m": float(com_m[0]) + 0.0,  # + 0.0 turns -0.0 into 0.0
-                "com_y_m": float(com_m[1]) + 0.0,
-                "com_z_m": float(com_m[2]) + 0.0,
-                "radius_x_m": radius_m["x"],
-                "radius_y_m": radius_m["y"],
-                "radius_z_m": radius_m["z"],
-                "length_source": length_source,
-                "source": f"{CITATION} ({sex}, {origin}-{other})",
-            }
-        )
+        rows.append(_segment_row(segment, entry, length_m, length_source, heel_offset_m, sex))
 
     fractions = np.array([r["mass_fraction"] for r in rows])
     masses = mass_kg * fractions / fractions.sum()
