@@ -18,9 +18,18 @@ def synthetic_pose(rate_hz=120.0, duration_s=2.0, f_hz=1.5):
     return pd.DataFrame(data), f_hz
 
 
-@pytest.mark.parametrize("method", ["butterworth", "none", "gcv_spline"])
-def test_columns_grid_and_known_derivatives(method):
-    pose, f = synthetic_pose()
+@pytest.mark.parametrize(
+    "method, rate_hz, duration_s",
+    [
+        pytest.param("butterworth", 120.0, 2.0, id="butterworth"),
+        pytest.param("none", 120.0, 2.0, id="none"),
+        # The GCV search fits each of the 51 columns several times: a short, sparse track
+        # (31 samples, 20 per period) keeps it to seconds.
+        pytest.param("gcv_spline", 30.0, 1.0, id="gcv_spline"),
+    ],
+)
+def test_columns_grid_and_known_derivatives(method, rate_hz, duration_s):
+    pose, f = synthetic_pose(rate_hz=rate_hz, duration_s=duration_s)
     kin, info = compute_kinematics(
         pose,
         analysis_rate_hz=1000.0,
@@ -29,7 +38,7 @@ def test_columns_grid_and_known_derivatives(method):
     assert list(kin.columns) == kinematics_columns()
     assert not kin.isna().any().any()
     assert_allclose(np.diff(kin["time_s"]), 1e-3, atol=1e-12)
-    inner = (kin["time_s"] > 0.2) & (kin["time_s"] < 1.8)
+    inner = (kin["time_s"] > 0.2) & (kin["time_s"] < duration_s - 0.2)
     t = kin["time_s"][inner].to_numpy()
     w = 2 * np.pi * f
     k = 10  # an arbitrary coordinate
