@@ -1,88 +1,79 @@
-"""The workflow itself, on a temporary copy of the repository: lint, format, a full run of the
-sample case, incremental cases and configuration errors that stop before any job."""
+"""The workflow itself, on temporary copies of the repository: lint, format, the smoke run
+(config/test/) shared by the tests of a built workflow (``built``, and with ``-m full`` the
+default run of every shipped case), incremental cases and configuration errors that stop
+before any job."""
 
-import os
 import shutil
-import subprocess
 import sys
 from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
 import pytest
+from repo_copy import (
+    FRAME_TIME_TARGETS,
+    REPO,
+    SAMPLE,
+    SNAKEMAKE,
+    case_ids,
+    copy_repo,
+    edited_config,
+    edited_sheet,
+    job_stats,
+    load_config,
+    measured_case_ids,
+    planned_jobs,
+    read_sheet,
+    run,
+    sample_sheet,
+    sheet_rows,
+    smoke_config,
+    truth_case_ids,
+)
 
 from aclmoments.io import read_table
 from aclmoments.kinematics import kinematics_columns
 
-REPO = Path(__file__).resolve().parents[1]
-IGNORE = shutil.ignore_patterns(
-    ".git",
-    ".snakemake",
-    "results",
-    "logs",
-    "benchmarks",
-    "__pycache__",
-    ".pytest_cache",
-    ".ruff_cache",
-    ".venv",
-)
-SNAKEMAKE = [sys.executable, "-m", "snakemake"]
-CASE_IDS = [
-    line.split("\t")[0]
-    for line in (REPO / "config" / "cases.tsv").read_text().splitlines()[1:]
-    if line.strip() and not line.startswith("#")
-]
-
-
-def _sheet_rows():
-    lines = (REPO / "config" / "cases.tsv").read_text().splitlines()
-    header = lines[0].split("\t")
-    rows = [line.split("\t") for line in lines[1:] if line.strip() and not line.startswith("#")]
-    return [dict(zip(header, row, strict=False)) for row in rows]
-
-
-#: Default cases with a measured force (grf.method is "measured" in the shipped config).
-MEASURED_CASE_IDS = [r["case_id"] for r in _sheet_rows() if r.get("force_file")]
-
 pytestmark = pytest.mark.workflow
 
-
-def copy_repo(dest: Path) -> Path:
-    shutil.copytree(REPO, dest, ignore=IGNORE)
-    return dest
+SHEET = REPO / "config" / "cases.tsv"
+SMOKE_SHEET = REPO / "config" / "test" / "cases.tsv"
 
 
-def run(args, cwd, check=True):
-    """Run a command in ``cwd``; a copy of the repository runs its own copy of the package."""
-    env = {**os.environ, "PYTHONPATH": str(Path(cwd) / "src")}
-    proc = subprocess.run(args, cwd=cwd, env=env, capture_output=True, text=True, timeout=900)
-    if check and proc.returncode != 0:
-        raise AssertionError(f"{' '.join(map(str, args))} failed:\n{proc.stdout}\n{proc.stderr}")
-    return proc
+@contextmanager
+def edited_text(path: Path, old: str, new: str):
+    """A source file with ``old`` replaced by ``new`` (which must occur), restored afterwards
+    (the configuration is changed through YAML: ``edited_config``)."""
+    original = path.read_text()
+    assert old in original, f"{old!r} not in {path}"
+    path.write_text(original.replace(old, new, 1))
+    try:
+        yield
+    finally:
+        path.write_text(original)
 
 
-#: Fewer uncertainty draws in the test copy (the default is 20 per case, 8 per source).
-TEST_UNCERTAINTY = (
-    ("draws: 20 ", "draws: 4 "),
-    ("batch_size: 20 ", "batch_size: 4 "),
-    ("share_draws: 8 ", "share_draws: 2 "),
-    ("body_variants: 5 ", "body_variants: 2 "),
-)
+def test_smoke_sheet_is_the_shipped_rows_of_a_sample_truth_and_measured_case():
+    """config/test/cases.tsv: rows of config/cases.tsv as shipped, the sample case, at least
+    one ground-truth case and a case with a measured force; the smoke configuration changes
+    the sheet and the uncertainty draws only."""
+    header, shipped = read_sheet(SHEET)
+    smoke_header, smoke = read_sheet(SMOKE_SHEET)
+    assert smoke_header == header
+    by_id = {r["case_id"]: r for r in shipped}
+    for row in smoke:
+        assert row == by_id[row["case_id"]], row["case_id"]
+    assert smoke[0]["case_id"] == SAMPLE
+    assert any(r["truth_file"] for r in smoke) and any(r["force_file"] for r in smoke)
+    assert len(smoke) < len(shipped)
+    config = smoke_config()
+    assert config["cases"] == "config/test/cases.tsv"
+    assert set(config) == {"cases", "uncertainty"}
 
 
-@pytest.fixture(scope="module")
-def built(tmp_path_factory):
-    """A copy of the repository on which the default workflow has run with --cores 2 (with
-    fewer uncertainty draws)."""
-    repo = copy_repo(tmp_path_factory.mktemp("wf") / "repo")
-    config = repo / "config" / "config.yaml"
-    text = config.read_text()
-    for old, new in TEST_UNCERTAINTY:
-        assert old in text, old
-        text = text.replace(old, new, 1)
-    config.write_text(text)
-    run([*SNAKEMAKE, "--cores", "2"], repo)
-    return repo
+def test_shipped_truth_cases_have_lab_and_video_quality():
+    """The full run's accuracy test scores a lab and a video case (``-m full``)."""
+    assert {r["quality"] for r in read_sheet(SHEET)[1] if r["truth_file"]} >= {"lab", "video"}
 
 
 def test_lint_and_formatting():
@@ -92,21 +83,26 @@ def test_lint_and_formatting():
     run([sys.executable, "-m", "ruff", "format", "--check", "."], REPO)
 
 
-def test_dry_run_plans_import_and_kinematics_for_every_case():
-    out = run([*SNAKEMAKE, "-n", "--forceall", "--cores", "2"], REPO).stdout
+@pytest.fixture(scope="module")
+def default_plan() -> str:
+    """What ``snakemake -n --forceall`` plans for the shipped configuration (every case)."""
+    return run([*SNAKEMAKE, "-n", "--forceall", "--cores", "2"], REPO).stdout
+
+
+def test_dry_run_plans_import_and_kinematics_for_every_case(default_plan):
     for rule in ("kinematics", "dynamics", "simulate", "case_figures"):
-        assert f"rule {rule}:" in out or f"localrule {rule}:" in out
+        assert f"rule {rule}:" in default_plan or f"localrule {rule}:" in default_plan
 
 
-def test_error_sources_is_planned_by_the_validation_target_only():
+def test_error_sources_is_planned_by_the_validation_target_only(default_plan):
     """The error-source table (several seconds) is not part of the default run."""
-    default = run([*SNAKEMAKE, "-n", "--forceall", "--cores", "2"], REPO).stdout
     validation = run([*SNAKEMAKE, "-n", "--forceall", "--cores", "2", "validation"], REPO).stdout
-    assert "rule error_sources:" not in default
+    assert "rule error_sources:" not in default_plan
     assert "rule error_sources:" in validation
 
 
-def test_sample_case_outputs(built):
+def test_sample_case_outputs(each_build):
+    built = each_build
     kin, meta = read_table(built / "results" / "cmu_127_13" / "kinematics.parquet")
     assert list(kin.columns) == kinematics_columns()
     assert (kin.dtypes == "float64").all()
@@ -131,52 +127,19 @@ def test_sample_case_outputs(built):
         ).stat().st_size > 1000
 
 
-def test_new_row_builds_only_that_case(built):
+def test_new_row_builds_only_that_case(each_build):
+    built = each_build
     bvh = built / "data" / "raw" / "cmu_127_13" / "cmu_127_13_run_sidestep_left.bvh"
     (built / "data" / "raw" / "second").mkdir(exist_ok=True)
     shutil.copy(bvh, built / "data" / "raw" / "second" / "second.bvh")
-    sheet = built / "config" / "cases.tsv"
-    original = sheet.read_text()
-    row = original.splitlines()[1].split("\t")
-    row[0], row[1] = "second_case", "data/raw/second/second.bvh"
-    sheet.write_text(original + "\t".join(row) + "\n")
-    try:
+    sample = next(r for r in sheet_rows(built) if r["case_id"] == SAMPLE)
+    row = {**sample, "case_id": "second_case", "pose_file": "data/raw/second/second.bvh"}
+    with edited_sheet(built, add=[row]):
         out = run([*SNAKEMAKE, "-n", "--cores", "2"], built).stdout
-        cases = {
-            line.split("case=")[1].split(",")[0].strip()
-            for line in out.splitlines()
-            if "case=" in line
-        }
-        assert cases == {"second_case"}
-    finally:
-        sheet.write_text(original)
-
-
-def planned_jobs(repo, *args) -> dict[str, int]:
-    """Rule -> number of jobs that ``snakemake -n`` plans in ``repo`` (none: {})."""
-    out = run([*SNAKEMAKE, "-n", *(args or ("--cores", "2"))], repo).stdout
-    if "Job stats:" not in out:
-        assert "Nothing to be done" in out, out
-        return {}
-    jobs = {}
-    for line in out.split("Job stats:", 1)[1].splitlines()[3:]:
-        parts = line.split()
-        if len(parts) != 2 or parts[0] == "total":
-            break
-        jobs[parts[0]] = int(parts[1])
-    return jobs
-
-
-@contextmanager
-def edited(path: Path, old: str, new: str):
-    """``path`` with ``old`` replaced by ``new`` (which must occur), restored afterwards."""
-    original = path.read_text()
-    assert old in original, f"{old!r} not in {path}"
-    path.write_text(original.replace(old, new, 1))
-    try:
-        yield
-    finally:
-        path.write_text(original)
+    cases = {
+        line.split("case=")[1].split(",")[0].strip() for line in out.splitlines() if "case=" in line
+    }
+    assert cases == {"second_case"}
 
 
 FIGURE_RULES = {
@@ -189,85 +152,94 @@ FIGURE_RULES = {
 }
 
 
-def test_built_workflow_is_up_to_date(built):
-    assert planned_jobs(built) == {}
+def test_built_workflow_is_up_to_date(each_build):
+    assert planned_jobs(each_build) == {}
 
 
-def test_comment_in_figure_module_plans_only_figure_jobs(built):
-    module = built / "src" / "aclmoments" / "figures.py"
-    with edited(module, '"""Figures', '# A comment.\n"""Figures'):
-        jobs = planned_jobs(built)
+def test_comment_in_figure_module_plans_only_figure_jobs(each_build):
+    module = each_build / "src" / "aclmoments" / "figures.py"
+    with edited_text(module, '"""Figures', '# A comment.\n"""Figures'):
+        jobs = planned_jobs(each_build)
     assert set(jobs) <= FIGURE_RULES, jobs
-    assert jobs["case_figures"] == len(CASE_IDS) and jobs["fig3"] == 1
+    assert jobs["case_figures"] == len(case_ids(each_build)) and jobs["fig3"] == 1
 
 
-def test_source_note_plans_no_numeric_job(built):
-    sheet = built / "config" / "cases.tsv"
-    with edited(sheet, "(real lab capture, 120 Hz)", "(real lab capture at 120 Hz)"):
-        jobs = planned_jobs(built)
+def test_source_note_plans_no_numeric_job(each_build):
+    source = next(r["source"] for r in sheet_rows(each_build) if r["case_id"] == SAMPLE)
+    old, new = "(real lab capture, 120 Hz)", "(real lab capture at 120 Hz)"
+    assert old in source
+    with edited_sheet(each_build, {(SAMPLE, "source"): source.replace(old, new)}):
+        jobs = planned_jobs(each_build)
     assert jobs == {"case_figures": 1, "fig3": 1, "all": 1}, jobs
 
 
-def test_simulation_gain_plans_only_that_stage_and_what_depends_on_it(built):
-    config = built / "config" / "config.yaml"
-    with edited(config, "kp_per_s: 2000.0", "kp_per_s: 2500.0"):
-        jobs = planned_jobs(built)
-    assert jobs["simulate"] == len(CASE_IDS), jobs
+def test_simulation_gain_plans_only_that_stage_and_what_depends_on_it(each_build):
+    assert load_config(each_build)["simulation"]["kp_per_s"] == 2000.0
+    with edited_config(each_build, {"simulation.kp_per_s": 2500.0}):
+        jobs = planned_jobs(each_build)
+    assert jobs["simulate"] == len(case_ids(each_build)), jobs
     assert not set(jobs) & {"kinematics", "dynamics"}, jobs
     downstream = {"case_figures", "tables", "fig3", "qc_case", "qc_table"}
     numeric = {"simulate", "accuracy_table", "accuracy_shipped", "input_quality", "all"}
     assert set(jobs) <= numeric | downstream
 
 
-def test_uncertainty_bands_tables_and_more_draws(built):
+def test_uncertainty_bands_tables_and_more_draws(each_build):
     """Every case has bands with ordered percentiles, Table 1 and the peaks have intervals,
     the truth cases' coverage is reported; more draws plan only the new batch."""
     from aclmoments.uncertainty import PERCENTILES, percentile_column
 
-    for case in CASE_IDS:
+    built = each_build
+    cases = case_ids(built)
+    draws = smoke_config()["uncertainty"]["draws"]
+    assert load_config(built)["uncertainty"]["draws"] == draws == 4
+    for case in cases:
         band, meta = read_table(built / "results" / case / "uncertainty.parquet")
-        assert meta["draws"] == 4
+        assert meta["draws"] == draws
         col = "right_knee_valgus_ext_Nm"  # both legs are in every band file
         values = band[[percentile_column(col, p) for p in PERCENTILES]].to_numpy()
         assert np.all(np.diff(values, axis=1) >= -1e-9)
         assert (built / "results" / "figures" / case / "overview_bands.png").stat().st_size > 1e4
     peaks, _ = read_table(built / "results" / "tables" / "peaks_with_intervals.parquet")
-    assert set(peaks["case_id"]) == set(CASE_IDS)
+    assert set(peaks["case_id"]) == set(cases)
     coverage, _ = read_table(built / "results" / "tables" / "uncertainty_coverage.parquet")
-    truth_cases = {r["case_id"] for r in _sheet_rows() if r.get("truth_file")}
-    assert set(coverage["case_id"]) == truth_cases
+    truth_cases = set(truth_case_ids(built))
+    assert truth_cases and set(coverage["case_id"]) == truth_cases
     assert len(coverage) == 6 * len(truth_cases)
     md = (built / "results" / "tables" / "uncertainty_coverage.md").read_text()
     if not coverage["meets_target"].all():
         assert "Under-coverage" in md
-    with edited(built / "config" / "config.yaml", "draws: 4 ", "draws: 8 "):
+    with edited_config(built, {"uncertainty.draws": 2 * draws}):
         jobs = planned_jobs(built)
-    assert jobs["uncertainty_draws"] == len(CASE_IDS), jobs  # batch 001 only
+    assert jobs["uncertainty_draws"] == len(cases), jobs  # batch 001 only
     assert not set(jobs) & {"kinematics", "dynamics", "simulate"}, jobs
 
 
-def test_a_grf_override_of_one_quality_plans_only_that_qualitys_cases(built):
-    video = {r["case_id"] for r in _sheet_rows() if r.get("quality") == "video"}
-    assert video and len(video) < len(CASE_IDS)
-    config = built / "config" / "config.yaml"
-    with edited(config, "video: {lean_weight: 1.0e-2}", "video: {lean_weight: 2.0e-2}"):
-        jobs = planned_jobs(built)
+def test_a_grf_override_of_one_quality_plans_only_that_qualitys_cases(each_build):
+    video = {r["case_id"] for r in sheet_rows(each_build) if r["quality"] == "video"}
+    assert video and len(video) < len(case_ids(each_build))
+    key = "grf.by_quality.video.lean_weight"
+    assert load_config(each_build)["grf"]["by_quality"]["video"]["lean_weight"] == 1.0e-2
+    with edited_config(each_build, {key: 2.0e-2}):
+        jobs = planned_jobs(each_build)
     assert jobs["dynamics"] == len(video), jobs
     assert "kinematics" not in jobs, jobs
 
 
 @pytest.mark.parametrize(
-    "old, new",
+    "key, value",
     [
         # The gain study's grid is not part of a case's simulation.
-        ("sweep_kp_per_s: [250.0,", "sweep_kp_per_s: [300.0,"),
+        ("simulation.sweep_kp_per_s.0", 300.0),
         # The moving-average window while the Butterworth filter is selected.
-        ("window_s: 0.05", "window_s: 0.08"),
+        ("kinematics.smoothing.wma.window_s", 0.08),
     ],
 )
-def test_unused_setting_plans_nothing(built, old, new):
-    with edited(built / "config" / "config.yaml", old, new):
-        assert planned_jobs(built) == {}
+def test_unused_setting_plans_nothing(each_build, key, value):
+    smoothing = load_config(each_build)["kinematics"]["smoothing"]
+    assert smoothing["method"] == "butterworth"
+    with edited_config(each_build, {key: value}):
+        assert planned_jobs(each_build) == {}
 
 
 def test_slurm_profile_plans_the_whole_workflow(tmp_path):
@@ -277,25 +249,23 @@ def test_slurm_profile_plans_the_whole_workflow(tmp_path):
     proc = run([*SNAKEMAKE, "--profile", "profiles/slurm", "-n"], repo)
     out = proc.stdout
     assert "Using profiles profiles/slurm" in proc.stdout + proc.stderr
-    jobs = planned_jobs(repo, "--profile", "profiles/slurm")
+    jobs = job_stats(out)
+    cases = case_ids(repo)
     per_case = {"kinematics", "simulate", "case_figures"}
-    assert {rule: jobs.get(rule) for rule in per_case} == dict.fromkeys(per_case, len(CASE_IDS))
+    assert {rule: jobs.get(rule) for rule in per_case} == dict.fromkeys(per_case, len(cases))
     # A case with a measured force has its own dynamics rule.
-    measured = len(MEASURED_CASE_IDS)
-    assert jobs.get("dynamics", 0) + jobs.get("dynamics_measured", 0) == len(CASE_IDS)
+    measured = len(measured_case_ids(repo))
+    assert measured
+    assert jobs.get("dynamics", 0) + jobs.get("dynamics_measured", 0) == len(cases)
     assert jobs.get("dynamics_measured", 0) == jobs.get("grf_vs_measured_figure", 0) == measured
     assert {"tables", "fig3", "accuracy_table", "input_quality", "all"} <= set(jobs)
     # One cluster job per case runs its chain.
-    assert out.count("Group job case") == len(CASE_IDS)
+    assert out.count("Group job case") == len(cases)
 
 
 def test_bad_config_stops_before_any_job(tmp_path):
     repo = copy_repo(tmp_path / "repo")
-    sheet = repo / "config" / "cases.tsv"
-    lines = sheet.read_text().splitlines()
-    row = lines[1].split("\t")
-    row[lines[0].split("\t").index("body_mass_kg")] = "-70"
-    sheet.write_text("\n".join([lines[0], "\t".join(row)]) + "\n")
+    sample_sheet(repo, body_mass_kg="-70")
     proc = run([*SNAKEMAKE, "--cores", "2"], repo, check=False)
     assert proc.returncode != 0
     message = proc.stdout + proc.stderr
@@ -304,10 +274,11 @@ def test_bad_config_stops_before_any_job(tmp_path):
     assert not (repo / "results").exists()
 
 
-def test_sample_case_body_model_grf_and_inverse_dynamics(built):
+def test_sample_case_body_model_grf_and_inverse_dynamics(each_build):
     from aclmoments import engines
     from aclmoments.com import com_columns
 
+    built = each_build
     case = built / "results" / "cmu_127_13"
     anthro, _ = read_table(case / "anthropometry.parquet")
     assert len(anthro) == 16
@@ -345,9 +316,9 @@ def test_sample_case_body_model_grf_and_inverse_dynamics(built):
             assert (built / "results" / "tables" / f"{table}.{ext}").stat().st_size > 100
 
 
-def test_report_builds(built):
-    run([*SNAKEMAKE, "--report", "results/report.html"], built)
-    html = (built / "results" / "report.html").read_text(errors="replace")
+def test_report_builds(each_build):
+    run([*SNAKEMAKE, "--report", "results/report.html"], each_build)
+    html = (each_build / "results" / "report.html").read_text(errors="replace")
     assert "knee_ankle_angles.png" in html and "kinematics_summary.csv" in html
 
 
@@ -371,11 +342,15 @@ ACCURACY_BOUNDS = {
 }
 
 
-def test_accuracy_of_shipped_truth_cases_is_bounded(built):
-    """At least one lab and one video case are scored, and none is worse than its bound."""
-    draws, _ = read_table(built / "results" / "tables" / "accuracy_shipped_draws.parquet")
+def test_accuracy_of_shipped_truth_cases_is_bounded(each_build):
+    """Every truth case of the build is scored (with ``-m full`` every shipped one, a lab and
+    a video case among them: test_shipped_truth_cases_have_lab_and_video_quality), and none
+    is worse than its bound."""
+    draws, _ = read_table(each_build / "results" / "tables" / "accuracy_shipped_draws.parquet")
     draws = draws[draws["source"] == "id"]
-    assert {"lab", "video"} <= set(draws["quality"])
+    truth = {r["case_id"]: r["quality"] for r in sheet_rows(each_build) if r["truth_file"]}
+    assert set(draws["case_id"]) == set(truth)
+    assert set(draws["quality"]) == set(truth.values())
     draws = draws.assign(
         abs_peak_vertical_grf_error_percent=draws["peak_vertical_grf_error_percent"].abs()
     )
@@ -385,32 +360,23 @@ def test_accuracy_of_shipped_truth_cases_is_bounded(built):
             assert row[metric] <= bound, (row["case_id"], metric, row[metric], bound)
 
 
-def test_wrong_frame_time_is_carried_through_with_a_failed_gate_and_strict_stops(tmp_path):
+def test_wrong_frame_time_is_carried_through_with_a_failed_gate_and_strict_stops(
+    doubled_frame_time,
+):
     """The sample file's Frame Time doubled (60 Hz read for 120 Hz data): the run finishes,
     qc.md fails the case on its flight COM acceleration and the figures carry the mark; with
-    qc.strict the run stops at that gate."""
-    repo = copy_repo(tmp_path / "repo")
-    sheet = repo / "config" / "cases.tsv"
-    header, sample = sheet.read_text().splitlines()[:2]
-    row = sample.split("\t")
-    row[header.split("\t").index("frame_rate_hz")] = ""
-    sheet.write_text("\n".join([header, "\t".join(row)]) + "\n")
-    bvh = repo / "data" / "raw" / "cmu_127_13" / "cmu_127_13_run_sidestep_left.bvh"
-    lines = bvh.read_text().splitlines()
-    k = next(i for i, line in enumerate(lines) if line.startswith("Frame Time:"))
-    assert float(lines[k].split(":")[1]) == pytest.approx(1 / 120, rel=1e-4)
-    lines[k] = "Frame Time: 0.0166667"
-    bvh.write_text("\n".join(lines) + "\n")
-    targets = ["results/tables/qc.md", "results/figures/cmu_127_13/overview.png"]
-    run([*SNAKEMAKE, "--cores", "2", *targets], repo)
+    qc.strict the run stops at that gate. The sample case alone, with the smoke
+    configuration's uncertainty draws (repo_copy.setup_doubled_frame_time)."""
+    repo = doubled_frame_time
+    for target in FRAME_TIME_TARGETS:
+        assert (repo / target).is_file(), target
     qc_md = (repo / "results" / "tables" / "qc.md").read_text()
     assert "| cmu_127_13 | FAIL | flight_com_acceleration" in qc_md
     table, _ = read_table(repo / "results" / "tables" / "qc.parquet")
     row = table[table["gate"] == "flight_com_acceleration"].iloc[0]
     assert row["status"] == "fail" and -3.5 < row["value"] < -1.0  # about -9.81 / 4
-    config = repo / "config" / "config.yaml"
-    config.write_text(config.read_text().replace("strict: false", "strict: true", 1))
-    proc = run([*SNAKEMAKE, "--cores", "2", *targets], repo, check=False)
+    with edited_config(repo, {"qc.strict": True}):
+        proc = run([*SNAKEMAKE, "--cores", "2", *FRAME_TIME_TARGETS], repo, check=False)
     assert proc.returncode != 0
     message = proc.stdout + proc.stderr
     assert "gate flight_com_acceleration failed" in message
@@ -419,11 +385,7 @@ def test_wrong_frame_time_is_carried_through_with_a_failed_gate_and_strict_stops
 
 def test_bad_input_is_one_line_without_traceback(tmp_path):
     repo = copy_repo(tmp_path / "repo")
-    sheet = repo / "config" / "cases.tsv"
-    header, sample = sheet.read_text().splitlines()[:2]
-    row = sample.split("\t")
-    row[header.split("\t").index("frame_rate_hz")] = "60"
-    sheet.write_text("\n".join([header, "\t".join(row)]) + "\n")
+    sample_sheet(repo, frame_rate_hz="60")
     proc = run([*SNAKEMAKE, "--cores", "2", "results/cmu_127_13/pose.parquet"], repo, check=False)
     assert proc.returncode != 0
     message = proc.stdout + proc.stderr
@@ -447,9 +409,10 @@ def test_empty_sheet_is_one_clean_line(tmp_path, content):
     assert "Traceback" not in message and 'File "' not in message
 
 
-def test_real_running_trial_is_scored_against_its_force_plate(built):
+def test_real_running_trial_is_scored_against_its_force_plate(each_build):
     """The shipped running trial (OpenSim model, IK motion, force plates, OpenSim inverse
     dynamics) goes through every stage; its estimate is scored against the plate."""
+    built = each_build
     tables = built / "results" / "tables"
     scores, _ = read_table(tables / "grf_vs_measured.parquet")
     row = scores.set_index("case_id").loc["bmc_running"]
@@ -479,9 +442,13 @@ def test_real_running_trial_is_scored_against_its_force_plate(built):
         assert path.stat().st_size > 10_000
 
 
-def test_cases_without_force_are_untouched_by_the_measured_force(built):
+@pytest.mark.parametrize(
+    "key, value", [("grf.contact_threshold_N", 30.0), ("grf.measured_cutoff_hz", 12.0)]
+)
+def test_cases_without_force_are_untouched_by_the_measured_force(each_build, key, value):
     """A BVH case without a force file: no measured-force files or metadata, the Newton's-law
     GRF in grf.parquet, and no setting of the measured force reruns any of its jobs."""
+    built = each_build
     case = built / "results" / "cmu_127_13"
     assert not (case / "grf_estimated.parquet").exists()
     assert not (case / "newton_euler_estimated.parquet").exists()
@@ -489,41 +456,33 @@ def test_cases_without_force_are_untouched_by_the_measured_force(built):
     assert "grf_source" not in meta["diagnostics"]
     assert "unmeasured_contact" not in grf
     assert set(meta["params"]["settings"]) >= {"height_threshold_m", "cop_method"}
-    config = built / "config" / "config.yaml"
-    for old, new in (
-        ("grf:\n", "grf:\n  contact_threshold_N: 30.0\n"),
-        ("grf:\n", "grf:\n  measured_cutoff_hz: 12.0\n"),
-    ):
-        with edited(config, old, new):
-            jobs = planned_jobs(built)
-        cases = set(MEASURED_CASE_IDS)
-        assert jobs.get("dynamics", 0) == 0, jobs
-        assert jobs.get("dynamics_measured", 0) == len(cases), jobs
-        assert jobs.get("kinematics", 0) == 0, jobs
+    with edited_config(built, {key: value}):
+        jobs = planned_jobs(built)
+    cases = set(measured_case_ids(built))
+    assert cases
+    assert jobs.get("dynamics", 0) == 0, jobs
+    assert jobs.get("dynamics_measured", 0) == len(cases), jobs
+    assert jobs.get("kinematics", 0) == 0, jobs
 
 
-def test_csv_case_without_force_builds_as_before(built):
+def test_csv_case_without_force_builds_as_before(each_build):
     """A CSV case of model coordinates (written from the sample case's pose) builds through
     import and dynamics with the Newton's-law GRF, whatever the measured-force settings."""
+    built = each_build
     pose, _ = read_table(built / "results" / "cmu_127_13" / "pose.parquet")
     csv = built / "data" / "raw" / "csv_case" / "pose.csv"
     csv.parent.mkdir(exist_ok=True)
     pose.to_csv(csv, index=False)
-    sheet = built / "config" / "cases.tsv"
-    original = sheet.read_text()
-    header = original.splitlines()[0].split("\t")
-    row = dict.fromkeys(header, "")
-    row.update(
-        case_id="csv_case",
-        pose_file="data/raw/csv_case/pose.csv",
-        format="csv",
-        body_mass_kg="70",
-        height_m="1.75",
-        sex="male",
-        injured_side="right",
-    )
-    sheet.write_text(original + "\t".join(row[h] for h in header) + "\n")
-    try:
+    row = {
+        "case_id": "csv_case",
+        "pose_file": "data/raw/csv_case/pose.csv",
+        "format": "csv",
+        "body_mass_kg": "70",
+        "height_m": "1.75",
+        "sex": "male",
+        "injured_side": "right",
+    }
+    with edited_sheet(built, add=[row]):
         target = "results/csv_case/newton_euler.parquet"
         run([*SNAKEMAKE, "--cores", "2", target], built)
         grf, meta = read_table(built / "results" / "csv_case" / "grf.parquet")
@@ -531,8 +490,6 @@ def test_csv_case_without_force_builds_as_before(built):
         assert not (built / "results" / "csv_case" / "grf_estimated.parquet").exists()
         ne, _ = read_table(built / target)
         assert np.isfinite(ne["right_knee_flexion_Nm"]).all()
-        with edited(built / "config" / "config.yaml", "grf:\n", "grf:\n  method: estimate\n"):
+        with edited_config(built, {"grf.method": "estimate"}):
             jobs = planned_jobs(built, "--cores", "2", target)
         assert jobs == {}, jobs
-    finally:
-        sheet.write_text(original)
