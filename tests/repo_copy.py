@@ -10,6 +10,7 @@ import shutil
 import subprocess
 import sys
 from collections.abc import Iterator, Mapping
+from concurrent.futures import ThreadPoolExecutor
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
@@ -26,7 +27,6 @@ IGNORE = shutil.ignore_patterns(
     "results",
     "logs",
     "benchmarks",
-    "__pycache__",
     ".pytest_cache",
     ".ruff_cache",
     ".venv",
@@ -46,6 +46,13 @@ def run(args, cwd, check=True):
     if check and proc.returncode != 0:
         raise AssertionError(f"{' '.join(map(str, args))} failed:\n{proc.stdout}\n{proc.stderr}")
     return proc
+
+
+def run_all(commands, check=True):
+    """Run the commands ``(args, cwd)`` at the same time (each as :func:`run` does); their
+    results in order."""
+    with ThreadPoolExecutor(max_workers=len(commands)) as pool:
+        return list(pool.map(lambda command: run(*command, check=check), commands))
 
 
 def job_stats(out: str) -> dict[str, int]:

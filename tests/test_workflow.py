@@ -25,6 +25,7 @@ from repo_copy import (
     planned_jobs,
     read_sheet,
     run,
+    run_all,
     sample_sheet,
     sheet_rows,
     smoke_config,
@@ -77,28 +78,34 @@ def test_shipped_truth_cases_have_lab_and_video_quality():
 
 
 def test_lint_and_formatting():
-    run([*SNAKEMAKE, "--lint"], REPO)
-    run([sys.executable, "-m", "snakefmt", "--check", "."], REPO)
-    run([sys.executable, "-m", "ruff", "check", "."], REPO)
-    run([sys.executable, "-m", "ruff", "format", "--check", "."], REPO)
+    commands = [
+        [*SNAKEMAKE, "--lint"],
+        [sys.executable, "-m", "snakefmt", "--check", "."],
+        [sys.executable, "-m", "ruff", "check", "."],
+        [sys.executable, "-m", "ruff", "format", "--check", "."],
+    ]
+    run_all([(command, REPO) for command in commands])
 
 
 @pytest.fixture(scope="module")
-def default_plan() -> str:
-    """What ``snakemake -n --forceall`` plans for the shipped configuration (every case)."""
-    return run([*SNAKEMAKE, "-n", "--forceall", "--cores", "2"], REPO).stdout
+def default_plans() -> dict[str, str]:
+    """What ``snakemake -n --forceall`` plans for the shipped configuration (every case), for
+    the default target and for ``validation``."""
+    dry_run = [*SNAKEMAKE, "-n", "--forceall", "--cores", "2"]
+    default, validation = run_all([(dry_run, REPO), ([*dry_run, "validation"], REPO)])
+    return {"default": default.stdout, "validation": validation.stdout}
 
 
-def test_dry_run_plans_import_and_kinematics_for_every_case(default_plan):
+def test_dry_run_plans_import_and_kinematics_for_every_case(default_plans):
+    out = default_plans["default"]
     for rule in ("kinematics", "dynamics", "simulate", "case_figures"):
-        assert f"rule {rule}:" in default_plan or f"localrule {rule}:" in default_plan
+        assert f"rule {rule}:" in out or f"localrule {rule}:" in out
 
 
-def test_error_sources_is_planned_by_the_validation_target_only(default_plan):
+def test_error_sources_is_planned_by_the_validation_target_only(default_plans):
     """The error-source table (several seconds) is not part of the default run."""
-    validation = run([*SNAKEMAKE, "-n", "--forceall", "--cores", "2", "validation"], REPO).stdout
-    assert "rule error_sources:" not in default_plan
-    assert "rule error_sources:" in validation
+    assert "rule error_sources:" not in default_plans["default"]
+    assert "rule error_sources:" in default_plans["validation"]
 
 
 def test_sample_case_outputs(each_build):
@@ -397,12 +404,26 @@ def test_bad_input_is_one_line_without_traceback(tmp_path):
     assert not (repo / "results" / "cmu_127_13" / "pose.parquet").exists()
 
 
-@pytest.mark.parametrize("content", ["", "# a comment only\n\n", None])
-def test_empty_sheet_is_one_clean_line(tmp_path, content):
-    repo = copy_repo(tmp_path / "repo")
-    sheet = repo / "config" / "cases.tsv"
-    sheet.write_text(sheet.read_text().splitlines()[0] + "\n" if content is None else content)
-    proc = run([*SNAKEMAKE, "-n", "--cores", "2"], repo, check=False)
+EMPTY_SHEETS = {"empty": "", "comments": "# a comment only\n\n", "header": None}
+
+
+@pytest.fixture(scope="module")
+def empty_sheet_runs(tmp_path_factory) -> dict:
+    """``snakemake -n`` on copies whose sheet is empty, only comments, or only the header
+    (all at once)."""
+    repos = []
+    for name, content in EMPTY_SHEETS.items():
+        repo = copy_repo(tmp_path_factory.mktemp(name) / "repo")
+        sheet = repo / "config" / "cases.tsv"
+        sheet.write_text(sheet.read_text().splitlines()[0] + "\n" if content is None else content)
+        repos.append(repo)
+    procs = run_all([([*SNAKEMAKE, "-n", "--cores", "2"], repo) for repo in repos], check=False)
+    return dict(zip(EMPTY_SHEETS, procs, strict=True))
+
+
+@pytest.mark.parametrize("content", list(EMPTY_SHEETS))
+def test_empty_sheet_is_one_clean_line(empty_sheet_runs, content):
+    proc = empty_sheet_runs[content]
     assert proc.returncode != 0
     message = proc.stdout + proc.stderr
     assert "Invalid configuration: config/cases.tsv: the cases sheet has no" in message
