@@ -2,8 +2,8 @@
 Snakemake, read the plan, and edit the configuration or the cases sheet with a restore.
 
 The fixtures that build such copies (``built``, the smoke configuration's run, and
-``built_full``, the default run of every shipped case) are in ``conftest.py``, and so are the
-copies' setups (``SETUPS``)."""
+``built_full``, the default run of every shipped case) are in ``conftest.py``; the setups of
+their copies (``setup_*``) are here."""
 
 import os
 import shutil

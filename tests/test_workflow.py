@@ -233,19 +233,14 @@ def test_a_grf_override_of_one_quality_plans_only_that_qualitys_cases(each_build
     assert "kinematics" not in jobs, jobs
 
 
-@pytest.mark.parametrize(
-    "key, value",
-    [
-        # The gain study's grid is not part of a case's simulation.
-        ("simulation.sweep_kp_per_s.0", 300.0),
-        # The moving-average window while the Butterworth filter is selected.
-        ("kinematics.smoothing.wma.window_s", 0.08),
-    ],
-)
-def test_unused_setting_plans_nothing(each_build, key, value):
+def test_unused_settings_plan_nothing(each_build):
+    """The gain study's grid is not part of a case's simulation, and the moving-average
+    window is not read while the Butterworth filter is selected. (Both at once: a job is
+    planned when a setting it reads changed, so no job for both means none for either.)"""
     smoothing = load_config(each_build)["kinematics"]["smoothing"]
     assert smoothing["method"] == "butterworth"
-    with edited_config(each_build, {key: value}):
+    changes = {"simulation.sweep_kp_per_s.0": 300.0, "kinematics.smoothing.wma.window_s": 0.08}
+    with edited_config(each_build, changes):
         assert planned_jobs(each_build) == {}
 
 
