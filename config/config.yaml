@@ -91,7 +91,7 @@ benchmark:                       # snakemake --cores 2 benchmark (not part of th
   sample_case: cmu_127_13        # copied in the scale runs; its stages are timed
   repeats: 15                    # timings of the stages: the fastest of this many
 
-uncertainty:                     # bands of the knee and ankle moments (aclmoments.uncertainty)
+uncertainty:                     # bands of the knee and ankle moments (aclmoments.studies.uncertainty)
   draws: 20                      # perturbed re-runs per case with every error source (200 for a paper)
   batch_size: 20                 # draws per job (a cluster runs the batches in parallel)
   share_draws: 8                 # draws per one-source batch of the variance shares

@@ -3,8 +3,8 @@
 
 from __future__ import annotations
 
-from aclmoments.grf import GrfSettings
-from aclmoments.kinematics import SmoothingSettings
+from aclmoments.estimation.grf import GrfSettings
+from aclmoments.estimation.kinematics import SmoothingSettings
 from aclmoments.pipeline.settings import schema_defaults
 
 #: The plain methods of the paper, which many GRF tests take as their baseline: the foot-point

@@ -6,12 +6,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from aclmoments import tables
-from aclmoments.accuracy import input_quality
-from aclmoments.io import read_meta, read_table
-from aclmoments.measured import grf_vs_measured_rows
-from aclmoments.opensim_io import read_storage_file
+from aclmoments.estimation.measured import grf_vs_measured_rows
+from aclmoments.formats.io import read_meta, read_table
+from aclmoments.formats.opensim_io import read_storage_file
+from aclmoments.outputs import tables
 from aclmoments.pipeline.case import run_case
+from aclmoments.studies.accuracy import input_quality
 
 REPO = Path(__file__).resolve().parents[1]
 CONFIG = REPO / "config" / "config.yaml"

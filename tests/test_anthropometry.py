@@ -8,8 +8,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from aclmoments import anthropometry as anth
-from aclmoments.anthropometry import segment_parameters
+from aclmoments.physics import anthropometry as anth
+from aclmoments.physics.anthropometry import segment_parameters
 
 MALE = (73.0, 1.741, "male")
 FEMALE = (61.9, 1.735, "female")

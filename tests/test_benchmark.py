@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from aclmoments.benchmark import fastest, linear_fit
+from aclmoments.studies.benchmark import fastest, linear_fit
 
 
 def test_linear_fit_of_an_exact_line():
@@ -24,7 +24,7 @@ def test_fastest_keeps_the_best_round_of_each():
 
 
 def test_cases_sheets_of_the_scale_runs():
-    from aclmoments.benchmark import n_cases, scaled_sheet
+    from aclmoments.studies.benchmark import n_cases, scaled_sheet
 
     sheet = "case_id\tpose_file\n# a comment\na\tx.bvh\nb\ty.bvh\n\n"
     assert n_cases(sheet) == 2
@@ -41,7 +41,7 @@ def test_cases_sheets_of_the_scale_runs():
 def test_job_records_and_the_report(tmp_path):
     import pandas as pd
 
-    from aclmoments.benchmark import Timings, job_records, per_rule_table, report
+    from aclmoments.studies.benchmark import Timings, job_records, per_rule_table, report
 
     for rule, k, s in (("dynamics", "a", 2.0), ("dynamics", "b", 4.0), ("qc", "a", 1.0)):
         (tmp_path / "benchmarks" / rule).mkdir(parents=True, exist_ok=True)

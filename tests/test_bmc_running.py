@@ -13,17 +13,17 @@ import pandas as pd
 import pytest
 from settings_presets import plain_grf, smoothing
 
-from aclmoments import bodymodel, engines
 from aclmoments import conventions as cv
-from aclmoments import inverse_dynamics as idyn
-from aclmoments.com import com_kinematics, state_arrays
-from aclmoments.forceplate import prepare_measured_loads, read_external_loads
-from aclmoments.grf import compute_grf
-from aclmoments.kinematics import compute_kinematics
-from aclmoments.loads import FootLoads
-from aclmoments.measured import grf_vs_measured_row, measured_grf_table, measured_stance
-from aclmoments.opensim_io import import_opensim, read_storage_file
-from aclmoments.sole import SOLE_POINTS
+from aclmoments.estimation.grf import compute_grf
+from aclmoments.estimation.kinematics import compute_kinematics
+from aclmoments.estimation.measured import grf_vs_measured_row, measured_grf_table, measured_stance
+from aclmoments.formats.forceplate import prepare_measured_loads, read_external_loads
+from aclmoments.formats.opensim_io import import_opensim, read_storage_file
+from aclmoments.physics import bodymodel, engines
+from aclmoments.physics import inverse_dynamics as idyn
+from aclmoments.physics.com import com_kinematics, state_arrays
+from aclmoments.physics.loads import FootLoads
+from aclmoments.physics.sole import SOLE_POINTS
 
 REPO = Path(__file__).resolve().parents[1]
 BMC = REPO / "data/raw/bmc_running"
@@ -123,8 +123,8 @@ def test_measured_grf_table_has_the_estimates_columns_and_the_measured_ic(trial)
 
 
 def test_figure_of_estimated_against_measured(trial, tmp_path):
-    from aclmoments.figures import plot_grf_vs_measured
-    from aclmoments.io import save_figure
+    from aclmoments.formats.io import save_figure
+    from aclmoments.outputs.figures import plot_grf_vs_measured
 
     fig = plot_grf_vs_measured(
         *trial["figure_inputs"],

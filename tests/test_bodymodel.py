@@ -15,19 +15,19 @@ import pytest
 from bvh_factory import POSER_JOINTS, make_bvh
 from numpy.testing import assert_allclose, assert_array_equal
 
-from aclmoments import anthropometry as anth
-from aclmoments import bodymodel as bm
-from aclmoments import com
 from aclmoments import conventions as cv
-from aclmoments import engines as en
-from aclmoments.bvh import BvhMotion, forward_kinematics, parse_bvh
-from aclmoments.pose import (
+from aclmoments.formats.bvh import BvhMotion, forward_kinematics, parse_bvh
+from aclmoments.formats.pose import (
     PoseTrack,
     coordinate_columns,
     file_to_model_axes,
     import_bvh,
     load_preset,
 )
+from aclmoments.physics import anthropometry as anth
+from aclmoments.physics import bodymodel as bm
+from aclmoments.physics import com
+from aclmoments.physics import engines as en
 
 POSER = load_preset("poser")
 CM = 0.01

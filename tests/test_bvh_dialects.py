@@ -9,8 +9,8 @@ import pytest
 from bvh_factory import DIALECTS, make_bvh
 from numpy.testing import assert_allclose
 
-from aclmoments.bvh import parse_bvh, read_bvh
-from aclmoments.pose import (
+from aclmoments.formats.bvh import parse_bvh, read_bvh
+from aclmoments.formats.pose import (
     PoseImportError,
     detect_preset,
     estimate_landmark,
@@ -37,7 +37,7 @@ def angles(track, hanging):
 @pytest.mark.parametrize("dialect", sorted(DIALECTS))
 def test_auto_picks_the_dialects_preset_and_the_rest_pose_is_zero(dialect, caplog):
     _, _, preset, _, missing, hanging = DIALECTS[dialect]
-    with caplog.at_level(logging.INFO, logger="aclmoments.pose"):
+    with caplog.at_level(logging.INFO, logger="aclmoments.formats.pose"):
         track = import_bvh(motion_of(dialect), "auto", metres_per_unit=0.01, up_axis="+y")
     assert track.quality["preset"] == preset
     assert track.quality["preset_choice"]["chosen"] == preset
@@ -62,7 +62,7 @@ def test_known_knee_rotations_give_known_angles_in_every_dialect(dialect):
 
 
 def test_missing_landmarks_are_estimated_with_a_warning_and_a_flag(caplog):
-    with caplog.at_level(logging.WARNING, logger="aclmoments.pose"):
+    with caplog.at_level(logging.WARNING, logger="aclmoments.formats.pose"):
         track = import_bvh(
             motion_of("cmu_thumb_only_no_toes"), "cmu", metres_per_unit=0.01, up_axis="+y"
         )

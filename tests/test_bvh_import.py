@@ -6,8 +6,8 @@ from bvh_factory import euler_for_order, make_bvh
 from numpy.testing import assert_allclose
 
 from aclmoments import conventions as cv
-from aclmoments.bvh import BvhFormatError, forward_kinematics, parse_bvh
-from aclmoments.pose import PoseImportError, file_to_model_axes, import_bvh, load_preset
+from aclmoments.formats.bvh import BvhFormatError, forward_kinematics, parse_bvh
+from aclmoments.formats.pose import PoseImportError, file_to_model_axes, import_bvh, load_preset
 
 POSER = load_preset("poser")
 CM = 0.01
@@ -166,9 +166,9 @@ def test_folded_collar_rotation_is_reported():
 def test_written_bvh_reads_back_to_the_same_coordinates_and_geometry():
     """bvh_export writes a skeleton from the model geometry; the aclmoments preset reads it
     back. Six decimals in cm and degrees: the round trip holds to 1e-7 rad and 1e-7 m."""
-    from aclmoments import bodymodel
-    from aclmoments.bvh_export import bvh_text
-    from aclmoments.pose import coordinate_columns
+    from aclmoments.formats.bvh_export import bvh_text
+    from aclmoments.formats.pose import coordinate_columns
+    from aclmoments.physics import bodymodel
 
     geometry = bodymodel.geometry_from_height(1.80, "female")
     rng = np.random.default_rng(3)
@@ -188,7 +188,7 @@ def test_written_bvh_reads_back_to_the_same_coordinates_and_geometry():
 
 
 def test_angle_csv_reads_degrees_or_radians_and_names_missing_columns(tmp_path):
-    from aclmoments.pose import coordinate_columns, read_angle_csv
+    from aclmoments.formats.pose import coordinate_columns, read_angle_csv
 
     track = imported([{"lShin": {"Xrotation": float(k)}} for k in range(6)])
     table = track.data.copy()

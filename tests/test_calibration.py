@@ -7,8 +7,8 @@ import pandas as pd
 import pytest
 from numpy.testing import assert_allclose
 
-from aclmoments import calibration as cal
-from aclmoments.comparison import leg_coordinates
+from aclmoments.studies import calibration as cal
+from aclmoments.studies.comparison import leg_coordinates
 
 
 def _moments(t, side="right", offset=0.0):
@@ -93,8 +93,8 @@ def test_leave_one_design_out():
 
 
 def test_calibrated_columns_reach_the_coverage_table():
-    from aclmoments import uncertainty as unc
-    from aclmoments import uncertainty_bands as ub
+    from aclmoments.studies import uncertainty as unc
+    from aclmoments.studies import uncertainty_bands as ub
 
     t = np.arange(-0.05, 0.3001, 0.001)
     band = pd.DataFrame({"time_s": t + 0.1, "time_from_ic_s": t})
@@ -150,8 +150,8 @@ def test_error_curves_of_the_validation_draws_from_their_moments_and_truth():
     draws sharing the truth publish it once."""
     from pathlib import Path
 
-    from aclmoments import io
-    from aclmoments.accuracy import published_truth
+    from aclmoments.formats import io
+    from aclmoments.studies.accuracy import published_truth
 
     truth, _ = io.read_table(Path(__file__).resolve().parents[1] / "data/raw/L1/truth.parquet")
     conventions = {"moment_convention": "external", "moment_frame": "jcs"}

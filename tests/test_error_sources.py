@@ -1,4 +1,4 @@
-"""The swap analysis of the accuracy errors (aclmoments.error_sources), on a shipped truth:
+"""The swap analysis of the accuracy errors (aclmoments.studies.error_sources), on a shipped truth:
 known answers without a workflow run."""
 
 from pathlib import Path
@@ -10,15 +10,15 @@ import yaml
 from settings_presets import plain_grf
 
 from aclmoments import conventions as cv
-from aclmoments import error_sources as es
-from aclmoments.com import com_kinematics, state_arrays
-from aclmoments.engines import load_model, pinocchio_body_joints
-from aclmoments.grf import GrfSettings, compute_grf
-from aclmoments.inverse_dynamics import joint_moments_table
-from aclmoments.io import read_table
-from aclmoments.loads import FootLoads, load_bandwidth, matched_load_table
-from aclmoments.sole import sole_trajectories
-from aclmoments.validation import draw_metrics
+from aclmoments.estimation.grf import GrfSettings, compute_grf
+from aclmoments.formats.io import read_table
+from aclmoments.physics.com import com_kinematics, state_arrays
+from aclmoments.physics.engines import load_model, pinocchio_body_joints
+from aclmoments.physics.inverse_dynamics import joint_moments_table
+from aclmoments.physics.loads import FootLoads, load_bandwidth, matched_load_table
+from aclmoments.physics.sole import sole_trajectories
+from aclmoments.studies import error_sources as es
+from aclmoments.studies.validation import draw_metrics
 
 REPO = Path(__file__).resolve().parents[1]
 TRUTH = REPO / "data" / "raw" / "lab_cut" / "truth.parquet"

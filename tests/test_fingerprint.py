@@ -12,43 +12,51 @@ SCRIPTS = Path(__file__).resolve().parents[1] / "workflow" / "scripts"
 def test_imports_found_anywhere_and_resolved_relative_to_the_module():
     source = (
         "import numpy\n"
-        "from . import conventions as cv\n"
-        "from .engines import CoordinateMap\n"
+        "from .. import conventions as cv\n"
+        "from ..physics.engines import CoordinateMap\n"
         "def f():\n"
         "    from .figures import STICK_LINES\n"
-        "    import aclmoments.io\n"
+        "    import aclmoments.formats.io\n"
     )
-    found = fp.imported_modules(source, "aclmoments.render")
+    found = fp.imported_modules(source, "aclmoments.outputs.render")
     assert found == {
         "aclmoments",
         "aclmoments.conventions",
-        "aclmoments.engines",
-        "aclmoments.figures",
-        "aclmoments.io",
+        "aclmoments.physics",
+        "aclmoments.physics.engines",
+        "aclmoments.outputs",
+        "aclmoments.outputs.figures",
+        "aclmoments.formats",
+        "aclmoments.formats.io",
     }
 
 
 def test_closure_follows_imports_and_stays_in_the_package():
-    closure = fp.module_closure("aclmoments.simulation")
-    assert {"aclmoments.simulation", "aclmoments.engines", "aclmoments.smoothing"} <= set(closure)
-    assert "aclmoments.figures" not in closure
-    assert "aclmoments.conventions" in fp.module_closure("aclmoments.figures")
+    closure = fp.module_closure("aclmoments.physics.simulation")
+    expected = {
+        "aclmoments.physics.simulation",
+        "aclmoments.physics.engines",
+        "aclmoments.estimation.smoothing",
+    }
+    assert expected <= set(closure)
+    assert "aclmoments.outputs.figures" not in closure
+    assert "aclmoments.conventions" in fp.module_closure("aclmoments.outputs.figures")
 
 
 def test_scripts_see_only_what_they_import():
     figures = fp.module_closure(*fp.script_modules(SCRIPTS / "case_figures.py"))
     simulate = fp.module_closure(*fp.script_modules(SCRIPTS / "simulate.py"))
-    assert "aclmoments.figures" in figures and "aclmoments.figures" not in simulate
+    assert "aclmoments.outputs.figures" in figures and "aclmoments.outputs.figures" not in simulate
     assert fp.script_fingerprint(SCRIPTS / "simulate.py") != fp.script_fingerprint(
         SCRIPTS / "case_figures.py"
     )
 
 
 def test_data_files_named_by_a_module_are_part_of_its_fingerprint():
-    anthropometry = fp.PACKAGE_DIR / "anthropometry.py"
+    anthropometry = fp.PACKAGE_DIR / "physics" / "anthropometry.py"
     files = fp._data_files(anthropometry.read_text(), anthropometry)
     assert [p.name for p in files] == ["de_leva_1996.csv"]
-    pose = fp.PACKAGE_DIR / "pose.py"
+    pose = fp.PACKAGE_DIR / "formats" / "pose.py"
     assert {p.parent.name for p in fp._data_files(pose.read_text(), pose)} == {"presets"}
 
 
@@ -61,18 +69,20 @@ def test_unknown_module_is_an_error():
     "script", ["validation_truth.py", "kinematics.py", "simulate.py", "case_figures.py"]
 )
 def test_the_load_estimator_is_outside_the_code_of_the_truth_kinematics_and_figures(script):
-    # A change of the GRF estimator (aclmoments.grf) reruns the dynamics and what reads its
+    # A change of the GRF estimator (aclmoments.estimation.grf) reruns the dynamics and what reads
+    # its
     # outputs, never the truth generator (whose new pose files would rerun every kinematics
     # job), the kinematics or the simulation by their code.
-    assert "aclmoments.grf" not in fp.module_closure(*fp.script_modules(SCRIPTS / script))
+    closure = fp.module_closure(*fp.script_modules(SCRIPTS / script))
+    assert "aclmoments.estimation.grf" not in closure
 
 
 def test_the_calibration_is_outside_the_code_of_the_uncertainty_draws():
     # The draws are the expensive part of the bands; the calibrated band and its check are
     # made from their results and the shipped error curves, so they may change alone.
     draws = fp.module_closure(*fp.script_modules(SCRIPTS / "uncertainty_draws.py"))
-    assert "aclmoments.calibration" not in draws
-    assert "aclmoments.calibration" in fp.module_closure(
+    assert "aclmoments.studies.calibration" not in draws
+    assert "aclmoments.studies.calibration" in fp.module_closure(
         *fp.script_modules(SCRIPTS / "calibration_check.py")
     )
 

@@ -10,7 +10,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 from aclmoments import conventions as cv
-from aclmoments.forceplate import (
+from aclmoments.formats.forceplate import (
     ForceDataError,
     centre_of_pressure,
     compare_reference_moments,
@@ -23,8 +23,8 @@ from aclmoments.forceplate import (
     score_grf,
     score_moments,
 )
-from aclmoments.opensim_export import external_loads_xml, grf_table, storage_text
-from aclmoments.opensim_io import read_storage_file
+from aclmoments.formats.opensim_export import external_loads_xml, grf_table, storage_text
+from aclmoments.formats.opensim_io import read_storage_file
 
 REPO = Path(__file__).resolve().parents[1]
 BMC = REPO / "data/raw/bmc_running"

@@ -4,9 +4,9 @@ from pathlib import Path
 
 import numpy as np
 
-from aclmoments.gain_study import gain_study
-from aclmoments.io import read_table
+from aclmoments.formats.io import read_table
 from aclmoments.pipeline.case import run_case
+from aclmoments.studies.gain_study import gain_study
 
 REPO = Path(__file__).resolve().parents[1]
 

@@ -11,12 +11,12 @@ from numpy.testing import assert_allclose
 from settings_presets import plain_grf
 
 from aclmoments import conventions as cv
-from aclmoments import engines as en
-from aclmoments.bodymodel import anthropometry_table, build_mjcf, geometry_from_height
-from aclmoments.com import com_kinematics, state_arrays
-from aclmoments.grf import compute_grf
-from aclmoments.pose import coordinate_columns
-from aclmoments.sole import sole_trajectories
+from aclmoments.estimation.grf import compute_grf
+from aclmoments.formats.pose import coordinate_columns
+from aclmoments.physics import engines as en
+from aclmoments.physics.bodymodel import anthropometry_table, build_mjcf, geometry_from_height
+from aclmoments.physics.com import com_kinematics, state_arrays
+from aclmoments.physics.sole import sole_trajectories
 
 G = 9.81
 MASS = 70.0
@@ -667,7 +667,7 @@ def test_the_bounded_fit_is_the_bounded_least_squares_answer(seed):
     equations."""
     from scipy.optimize import lsq_linear
 
-    from aclmoments.grf import _penalised_solve
+    from aclmoments.estimation.grf import _penalised_solve
 
     rng = np.random.default_rng(seed)
     n_rows, n = 40, 30

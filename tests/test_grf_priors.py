@@ -9,7 +9,7 @@ import pytest
 from numpy.testing import assert_allclose
 from settings_presets import plain_grf
 
-from aclmoments.grf import (
+from aclmoments.estimation.grf import (
     G_M_S2,
     SOLE_POINTS,
     compute_grf,

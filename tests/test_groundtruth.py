@@ -8,14 +8,14 @@ import pandas as pd
 import pytest
 
 from aclmoments import conventions as cv
-from aclmoments.com import com_kinematics, state_arrays
-from aclmoments.engines import load_model, pinocchio_body_joints
+from aclmoments.formats.io import read_table
 from aclmoments.groundtruth import degrade as dg
 from aclmoments.groundtruth.design import load_designs
 from aclmoments.groundtruth.plate import cop_from_wrench, truth_foot_loads
 from aclmoments.groundtruth.profiles import Profile, Quintic
-from aclmoments.inverse_dynamics import pinocchio_inverse_dynamics, root_residual_wrench
-from aclmoments.io import read_table
+from aclmoments.physics.com import com_kinematics, state_arrays
+from aclmoments.physics.engines import load_model, pinocchio_body_joints
+from aclmoments.physics.inverse_dynamics import pinocchio_inverse_dynamics, root_residual_wrench
 
 REPO = Path(__file__).resolve().parents[1]
 SHEET = pd.read_csv(REPO / "config" / "cases.tsv", sep="\t", comment="#")
@@ -145,7 +145,7 @@ def test_contact_is_realistic(shipped):
     assert not t[f"{other}_contact"].any()
     # ... and its sole stays at least 5 mm above the floor (z = 0) over the whole record: no
     # load acts on it, so it must not touch or pierce the ground.
-    from aclmoments.sole import SOLE_POINTS, sole_trajectories
+    from aclmoments.physics.sole import SOLE_POINTS, sole_trajectories
 
     sole, _, _ = sole_trajectories(shipped["mj"], shipped["cmap"], shipped["q"])
     assert min(sole[other][p][:, 2].min() for p in SOLE_POINTS) >= 0.005
@@ -250,7 +250,7 @@ def test_pose_error_is_temporally_correlated():
                          skeleton_error_m=0.02)  # fmt: skip
     time = np.linspace(0.0, 20.0, 20001)
     q = np.zeros((len(time), len(cv.COORDINATES)))
-    from aclmoments.bodymodel import geometry_from_height
+    from aclmoments.physics.bodymodel import geometry_from_height
 
     geometry = geometry_from_height(1.8, "male")
     _, noisy, file_geometry, record = dg.degrade(time, q, geometry, quality, seed=3)

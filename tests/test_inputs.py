@@ -5,8 +5,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from aclmoments.forceplate import ForceDataError
-from aclmoments.inputs import parse_plate_feet, read_case_force, read_case_pose
+from aclmoments.formats.forceplate import ForceDataError
+from aclmoments.formats.inputs import parse_plate_feet, read_case_force, read_case_pose
 
 REPO = Path(__file__).resolve().parents[1]
 

@@ -13,10 +13,10 @@ import pytest
 from numpy.testing import assert_allclose
 
 from aclmoments import conventions as cv
-from aclmoments import engines as en
-from aclmoments import inverse_dynamics as idyn
-from aclmoments.bodymodel import anthropometry_table, build_mjcf, geometry_from_height
-from aclmoments.loads import FootLoads
+from aclmoments.physics import engines as en
+from aclmoments.physics import inverse_dynamics as idyn
+from aclmoments.physics.bodymodel import anthropometry_table, build_mjcf, geometry_from_height
+from aclmoments.physics.loads import FootLoads
 
 G = 9.81
 N_COORD = len(cv.COORDINATES)

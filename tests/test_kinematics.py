@@ -6,8 +6,8 @@ import pytest
 from numpy.testing import assert_allclose
 from settings_presets import smoothing
 
-from aclmoments.kinematics import compute_kinematics, kinematics_columns
-from aclmoments.pose import coordinate_columns
+from aclmoments.estimation.kinematics import compute_kinematics, kinematics_columns
+from aclmoments.formats.pose import coordinate_columns
 
 
 def synthetic_pose(rate_hz=120.0, duration_s=2.0, f_hz=1.5):

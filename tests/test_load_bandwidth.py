@@ -1,12 +1,13 @@
 """The loads of inverse dynamics and simulation get the kinematics' bandwidth: known answers
-of :func:`aclmoments.loads.matched_load_table` and :func:`aclmoments.loads.load_bandwidth`."""
+of :func:`aclmoments.physics.loads.matched_load_table` and
+:func:`aclmoments.physics.loads.load_bandwidth`."""
 
 import numpy as np
 import pandas as pd
 import pytest
 from numpy.testing import assert_allclose
 
-from aclmoments.loads import SIDES, FootLoads, load_bandwidth, matched_load_table
+from aclmoments.physics.loads import SIDES, FootLoads, load_bandwidth, matched_load_table
 
 BW = 70.0 * 9.81
 DT = 0.001

@@ -10,16 +10,16 @@ from numpy.testing import assert_allclose
 from settings_presets import plain_grf
 
 from aclmoments import conventions as cv
-from aclmoments import inverse_dynamics as idyn
-from aclmoments.bodymodel import anthropometry_table, build_mjcf, geometry_from_height
-from aclmoments.engines import coordinate_map, load_mujoco, load_pinocchio, pinocchio_body_joints
-from aclmoments.grf import (
-    G_M_S2,
-    consistent_grf,
-    friction_clip,
-    stance_end,
+from aclmoments.estimation.grf import G_M_S2, consistent_grf, friction_clip, stance_end
+from aclmoments.physics import inverse_dynamics as idyn
+from aclmoments.physics.bodymodel import anthropometry_table, build_mjcf, geometry_from_height
+from aclmoments.physics.engines import (
+    coordinate_map,
+    load_mujoco,
+    load_pinocchio,
+    pinocchio_body_joints,
 )
-from aclmoments.loads import FootLoads
+from aclmoments.physics.loads import FootLoads
 
 MASS = 70.0
 BW = MASS * G_M_S2
@@ -200,7 +200,7 @@ def noisy_samples(t, pos, rate_hz=200.0, noise_m=0.001, seed=3):
 
 
 def test_take_off_is_where_the_com_turns_ballistic():
-    from aclmoments.grf import TAKEOFF_COARSE, consistent_takeoff
+    from aclmoments.estimation.grf import TAKEOFF_COARSE, consistent_takeoff
 
     t = np.arange(0.0, 0.5, DT)
     pos, _ = landing(t, t0=0.1, t1=0.35)
@@ -253,7 +253,7 @@ def _summary_grf(t, contact, fz, **extra):
 
 
 def test_peak_context_reports_impulse_mean_and_near_ic_flag():
-    from aclmoments.tables import kinematics_summary_row, peak_context
+    from aclmoments.outputs.tables import kinematics_summary_row, peak_context
 
     t = np.arange(0.0, 0.3, DT)
     fz = np.where((t >= 0.1) & (t < 0.2), 2.0 * BW, 0.0)
@@ -272,7 +272,7 @@ def test_peak_context_reports_impulse_mean_and_near_ic_flag():
 
 
 def _shares(left, right):
-    from aclmoments.grf import share_forces
+    from aclmoments.estimation.grf import share_forces
 
     total = np.tile([0.0, 0.0, BW], (len(left), 1))
     forces, both = share_forces(total, {"left": np.asarray(left), "right": np.asarray(right)})
@@ -305,7 +305,7 @@ def test_a_brief_touch_of_the_other_foot_takes_a_share_that_rises_and_falls():
 def test_table1_times_are_from_ic_when_the_stance_starts_a_frame_before_it():
     """The stance may start one pose frame before IC (grf.ic_lead_frames): the peak's time,
     the contact duration and the angle ranges of Table 1 still count from IC."""
-    from aclmoments.tables import kinematics_summary_row
+    from aclmoments.outputs.tables import kinematics_summary_row
 
     t = np.arange(0.0, 0.3, DT)
     contact = (t >= 0.08) & (t < 0.2)  # IC given at 0.1 s

@@ -6,9 +6,9 @@ import pytest
 from numpy.testing import assert_allclose
 
 from aclmoments import conventions as cv
-from aclmoments.loads import FootLoads
-from aclmoments.opensim_export import case_storage_files, read_storage, to_opensim_axes
-from aclmoments.pose import coordinate_columns
+from aclmoments.formats.opensim_export import case_storage_files, read_storage, to_opensim_axes
+from aclmoments.formats.pose import coordinate_columns
+from aclmoments.physics.loads import FootLoads
 
 
 def kinematics(n=20):

@@ -9,13 +9,13 @@ import yaml
 from numpy.testing import assert_allclose
 
 from aclmoments import conventions as cv
-from aclmoments.opensim_io import (
+from aclmoments.formats.opensim_io import (
     body_mass_kg,
     import_opensim,
     load_body_map,
     read_storage_file,
 )
-from aclmoments.pose import PoseImportError, coordinate_columns
+from aclmoments.formats.pose import PoseImportError, coordinate_columns
 
 REPO = Path(__file__).resolve().parents[1]
 BMC = REPO / "data/raw/bmc_running"

@@ -16,7 +16,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from aclmoments.io import read_table
+from aclmoments.formats.io import read_table
 from aclmoments.pipeline import settings as st
 from aclmoments.pipeline.tables import StageTable
 
@@ -109,7 +109,7 @@ RUN_CASE_CHECK = """
 import sys
 import numpy as np
 from aclmoments import run_case
-from aclmoments.io import read_table
+from aclmoments.formats.io import read_table
 worst = {}
 for case in sys.argv[1:]:
     result = run_case(case, config="config/config.yaml")

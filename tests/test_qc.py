@@ -9,10 +9,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from aclmoments import figures, qc, qc_physics, runlog
-from aclmoments.bvh import BvhFormatError, parse_bvh, read_bvh
+from aclmoments import runlog
 from aclmoments.errors import InputError, NoContactError
-from aclmoments.pose import PoseImportError, import_bvh, load_preset
+from aclmoments.formats.bvh import BvhFormatError, parse_bvh, read_bvh
+from aclmoments.formats.pose import PoseImportError, import_bvh, load_preset
+from aclmoments.outputs import figures, qc, qc_physics
 from aclmoments.workflow_config import ConfigError, load_cases
 
 REPO = Path(__file__).resolve().parents[1]
@@ -347,7 +348,7 @@ def test_script_input_error_is_one_line_without_traceback(tmp_path):
     log = tmp_path / "job.log"
     script.write_text(
         "from aclmoments import runlog\n"
-        "from aclmoments.bvh import BvhFormatError\n"
+        "from aclmoments.formats.bvh import BvhFormatError\n"
         f"runlog.configure({str(log)!r}, case='c1')\n"
         "raise BvhFormatError('x.bvh: line 3: motion frame 0 has 2 values')\n"
     )
@@ -422,7 +423,7 @@ def test_overview_without_initial_contact_draws():
 
 
 def test_csv_rate_against_the_sheet(tmp_path):
-    from aclmoments.pose import coordinate_columns, read_angle_csv
+    from aclmoments.formats.pose import coordinate_columns, read_angle_csv
 
     table = pd.DataFrame({"time_s": np.arange(20) / 100.0})
     for col in coordinate_columns():

@@ -3,10 +3,11 @@
 import numpy as np
 import pytest
 
-from aclmoments import engines, render
-from aclmoments.bodymodel import anthropometry_table, build_mjcf, geometry_from_height
-from aclmoments.loads import FootLoads
-from aclmoments.pose import coordinate_columns
+from aclmoments.formats.pose import coordinate_columns
+from aclmoments.outputs import render
+from aclmoments.physics import engines
+from aclmoments.physics.bodymodel import anthropometry_table, build_mjcf, geometry_from_height
+from aclmoments.physics.loads import FootLoads
 
 
 @pytest.fixture()

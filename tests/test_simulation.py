@@ -1,4 +1,5 @@
-"""Known-answer tests for aclmoments.simulation (tracking simulation of the knee and ankle)."""
+"""Known-answer tests for aclmoments.physics.simulation (tracking simulation of the knee and
+ankle)."""
 
 from __future__ import annotations
 
@@ -14,10 +15,10 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from aclmoments import conventions as cv
-from aclmoments.bodymodel import anthropometry_table, build_mjcf, geometry_from_height
-from aclmoments.engines import CoordinateMap, coordinate_map, load_mujoco, load_pinocchio
-from aclmoments.loads import SIDES, FootLoads
-from aclmoments.simulation import (
+from aclmoments.physics.bodymodel import anthropometry_table, build_mjcf, geometry_from_height
+from aclmoments.physics.engines import CoordinateMap, coordinate_map, load_mujoco, load_pinocchio
+from aclmoments.physics.loads import SIDES, FootLoads
+from aclmoments.physics.simulation import (
     FREE_COORDINATES,
     SimulationResult,
     TrackingGains,

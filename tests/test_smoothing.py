@@ -1,4 +1,4 @@
-"""Known-answer tests for aclmoments.smoothing."""
+"""Known-answer tests for aclmoments.estimation.smoothing."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pytest
 from scipy import signal
 from scipy.interpolate import make_smoothing_spline
 
-from aclmoments.smoothing import (
+from aclmoments.estimation.smoothing import (
     SMOOTHING_METHODS,
     GCVSpline,
     SmoothedSignal,

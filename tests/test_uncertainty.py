@@ -10,12 +10,12 @@ import pandas as pd
 import pytest
 import yaml
 
-from aclmoments import uncertainty as unc
-from aclmoments import uncertainty_bands as ub
-from aclmoments.com import state_arrays
+from aclmoments.physics.com import state_arrays
+from aclmoments.physics.sole import sole_trajectories
 from aclmoments.pipeline.body import com_and_sole
 from aclmoments.pipeline.case import run_case
-from aclmoments.sole import sole_trajectories
+from aclmoments.studies import uncertainty as unc
+from aclmoments.studies import uncertainty_bands as ub
 from aclmoments.workflow_config import batch_indices
 
 REPO = Path(__file__).resolve().parents[1]

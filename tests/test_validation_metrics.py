@@ -1,10 +1,10 @@
-"""Known answers of the accuracy metrics against a truth (aclmoments.validation)."""
+"""Known answers of the accuracy metrics against a truth (aclmoments.studies.validation)."""
 
 import numpy as np
 import pandas as pd
 import pytest
 
-from aclmoments.validation import grf_metrics, summarise_draws, summary_markdown
+from aclmoments.studies.validation import grf_metrics, summarise_draws, summary_markdown
 
 MASS = 70.0
 BW = MASS * 9.81

@@ -32,8 +32,8 @@ from repo_copy import (
     truth_case_ids,
 )
 
-from aclmoments.io import read_table
-from aclmoments.kinematics import kinematics_columns
+from aclmoments.estimation.kinematics import kinematics_columns
+from aclmoments.formats.io import read_table
 
 pytestmark = pytest.mark.workflow
 
@@ -164,7 +164,7 @@ def test_built_workflow_is_up_to_date(each_build):
 
 
 def test_comment_in_figure_module_plans_only_figure_jobs(each_build):
-    module = each_build / "src" / "aclmoments" / "figures.py"
+    module = each_build / "src" / "aclmoments" / "outputs" / "figures.py"
     with edited_text(module, '"""Figures', '# A comment.\n"""Figures'):
         jobs = planned_jobs(each_build)
     assert set(jobs) <= FIGURE_RULES, jobs
@@ -194,7 +194,7 @@ def test_simulation_gain_plans_only_that_stage_and_what_depends_on_it(each_build
 def test_uncertainty_bands_tables_and_more_draws(each_build):
     """Every case has bands with ordered percentiles, Table 1 and the peaks have intervals,
     the truth cases' coverage is reported; more draws plan only the new batch."""
-    from aclmoments.uncertainty import PERCENTILES, percentile_column
+    from aclmoments.studies.uncertainty import PERCENTILES, percentile_column
 
     built = each_build
     cases = case_ids(built)
@@ -277,8 +277,8 @@ def test_bad_config_stops_before_any_job(tmp_path):
 
 
 def test_sample_case_body_model_grf_and_inverse_dynamics(each_build):
-    from aclmoments import engines
-    from aclmoments.com import com_columns
+    from aclmoments.physics import engines
+    from aclmoments.physics.com import com_columns
 
     built = each_build
     case = built / "results" / "cmu_127_13"

@@ -104,6 +104,25 @@ JOINTS = {
     },
 }
 
+#: Segment -> point that, with the segment's origin, gives its longitudinal direction at rest.
+SEGMENT_DISTAL_POINT = {
+    "middle_trunk": "thoracic",
+    "upper_trunk": "neck",
+    "head": "head_vertex",
+    **{
+        f"{side}_{seg}": f"{side}_{point}"
+        for side in SIDES
+        for seg, point in (
+            ("thigh", "knee"),
+            ("shank", "ankle"),
+            ("foot", "toe_tip"),
+            ("upper_arm", "elbow"),
+            ("forearm", "wrist"),
+            ("hand", "hand_tip"),
+        )
+    },
+}
+
 #: Parent segment of every segment ("world" for the pelvis).
 SEGMENT_PARENT = {"pelvis": "world", **{child: parent for parent, child in JOINTS.values()}}
 

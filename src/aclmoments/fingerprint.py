@@ -87,7 +87,7 @@ def _data_files(source: str, module_file: Path) -> set[Path]:
     directory (every file in it, unless the module names files of that directory)."""
     literals = set(_LITERAL.findall(source))
     out = set()
-    for directory in sorted(p for p in module_file.parent.iterdir() if p.is_dir()):
+    for directory in sorted(p for p in PACKAGE_DIR.iterdir() if p.is_dir()):
         if (directory / "__init__.py").exists() or directory.name.startswith((".", "_")):
             continue
         files = sorted(p for p in directory.rglob("*") if p.is_file())

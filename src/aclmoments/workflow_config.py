@@ -15,8 +15,8 @@ import jsonschema
 import pandas as pd
 import yaml
 
-from .bvh import bvh_header_timing
-from .pose import AUTO_PRESET, available_presets
+from .formats.bvh import bvh_header_timing
+from .formats.pose import AUTO_PRESET, available_presets
 
 TRUE_WORDS = {"true", "yes", "1", "y"}
 FALSE_WORDS = {"false", "no", "0", "n"}
@@ -295,7 +295,7 @@ def _check_times_in_track(row: dict, where: str, pose: Path) -> None:
 
 def batch_indices(draws: int, batch_size: int) -> list[list[int]]:
     """Draw indices of each batch of uncertainty draws (``batch_size`` draws, the last one
-    shorter): one job each. Here, not in :mod:`aclmoments.uncertainty`, so that planning the
+    shorter): one job each. Here, not in :mod:`aclmoments.studies.uncertainty`, so that planning the
     workflow imports none of the numerics."""
     size = max(1, int(batch_size))
     return [list(range(i, min(i + size, draws))) for i in range(0, draws, size)]

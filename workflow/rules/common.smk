@@ -6,7 +6,7 @@ import pandas as pd
 from aclmoments.fingerprint import script_fingerprint
 from aclmoments.groundtruth.draws import validation_cases
 from aclmoments.pipeline import settings as stage_settings
-from aclmoments.pose import AUTO_PRESET, available_presets
+from aclmoments.formats.pose import AUTO_PRESET, available_presets
 from aclmoments.workflow_config import ConfigError, load_cases, validate_config
 
 SCHEMAS = Path(workflow.basedir) / "workflow" / "schemas"

@@ -418,7 +418,7 @@ properties:
         default: {video: 6.0}
   uncertainty:
     type: object
-    description: Uncertainty bands of the knee and ankle moments (aclmoments.uncertainty; config/README.md).
+    description: Uncertainty bands of the knee and ankle moments (aclmoments.studies.uncertainty; config/README.md).
     additionalProperties: false
     default: {}
     properties:

@@ -2,8 +2,10 @@
 
 from pathlib import Path
 
-from aclmoments import io, runlog, tables
-from aclmoments.accuracy import case_accuracy
+from aclmoments import runlog
+from aclmoments.formats import io
+from aclmoments.outputs import tables
+from aclmoments.studies.accuracy import case_accuracy
 
 sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])

@@ -1,10 +1,13 @@
 """Snakemake script of rule benchmark: how long the workflow takes, in temporary copies of the
 repository, and how fast its two dynamics stages run against their engines' bare calls
-(aclmoments.benchmark.run_benchmark); prints the report, writes results/tables/benchmark.md."""
+(aclmoments.studies.benchmark.run_benchmark); prints the report, writes
+results/tables/benchmark.md."""
 
 from pathlib import Path
 
-from aclmoments import benchmark, io, runlog
+from aclmoments import runlog
+from aclmoments.formats import io
+from aclmoments.studies import benchmark
 
 sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])

@@ -13,7 +13,9 @@ The same measurements for the sample case are part of ``snakemake --cores 2 benc
 import argparse
 from pathlib import Path
 
-from aclmoments import benchmark, engines, io
+from aclmoments.formats import io
+from aclmoments.physics import engines
+from aclmoments.studies import benchmark
 
 
 def main(argv: list[str] | None = None) -> int:

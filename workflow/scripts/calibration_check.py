@@ -1,9 +1,10 @@
 """Snakemake script of rule calibration_check: how the calibrated bands transfer to a design
 they have not seen, on every validation draw (leave-one-design-out;
-aclmoments.calibration.calibration_check)."""
+aclmoments.studies.calibration.calibration_check)."""
 
-from aclmoments import calibration as cal
-from aclmoments import io, runlog
+from aclmoments import runlog
+from aclmoments.formats import io
+from aclmoments.studies import calibration as cal
 
 sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])

@@ -1,12 +1,15 @@
 """Snakemake script of rule case_figures: every figure of one case in one job
-(aclmoments.case_figures), each saved as {name}_png and, where the rule has it, {name}_svg."""
+(aclmoments.outputs.case_figures), each saved as {name}_png and, where the rule has it,
+{name}_svg."""
 
 import os
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # offscreen rendering; before MuJoCo is imported
 
-from aclmoments import engines, io, runlog  # noqa: E402
-from aclmoments.case_figures import TABLES, case_figures  # noqa: E402
+from aclmoments import runlog
+from aclmoments.formats import io
+from aclmoments.outputs.case_figures import TABLES, case_figures  # noqa: E402
+from aclmoments.physics import engines  # noqa: E402
 
 sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])

@@ -4,7 +4,7 @@ import shutil
 from pathlib import Path
 
 from aclmoments import runlog
-from aclmoments.io import write_text_atomic
+from aclmoments.formats.io import write_text_atomic
 
 sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])

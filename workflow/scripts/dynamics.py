@@ -3,7 +3,8 @@ model_contact.xml, both engines checked), its COM kinematics (com.parquet), the 
 (grf.parquet; with a measured force also the estimate and its moments) and the Newton-Euler
 inverse dynamics (newton_euler.parquet) with the loads it applied (applied_loads.parquet)."""
 
-from aclmoments import io, runlog
+from aclmoments import runlog
+from aclmoments.formats import io
 from aclmoments.pipeline import body, dynamics, loads, settings
 from aclmoments.pipeline.tables import StageTable, write_all
 

@@ -1,10 +1,12 @@
 """Snakemake script of rule error_sources: the accuracy errors of the ground-truth cases taken
 apart by source (each variant swaps one input of the inverse dynamics for the truth;
-aclmoments.error_sources.error_sources_table)."""
+aclmoments.studies.error_sources.error_sources_table)."""
 
-from aclmoments import engines, io, runlog
-from aclmoments.error_sources import error_sources_table, markdown
+from aclmoments import runlog
+from aclmoments.formats import io
+from aclmoments.physics import engines
 from aclmoments.pipeline.tables import write
+from aclmoments.studies.error_sources import error_sources_table, markdown
 
 sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])

@@ -1,9 +1,10 @@
 """Snakemake script of rule estimator_residuals: every validation draw's published knee and
 ankle moments minus the truth's (% BW x height) against time after the given IC
-(aclmoments.calibration.estimator_residuals)."""
+(aclmoments.studies.calibration.estimator_residuals)."""
 
-from aclmoments import calibration as cal
-from aclmoments import io, runlog
+from aclmoments import runlog
+from aclmoments.formats import io
+from aclmoments.studies import calibration as cal
 
 sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])

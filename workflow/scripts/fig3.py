@@ -1,7 +1,9 @@
 """Snakemake script of rule fig3: the paper's Fig. 3 over all cases."""
 
-from aclmoments import figures, io, runlog
+from aclmoments import runlog
 from aclmoments.conventions import moment_tag
+from aclmoments.formats import io
+from aclmoments.outputs import figures
 
 sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])

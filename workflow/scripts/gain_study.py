@@ -1,10 +1,13 @@
 """Snakemake script of rule gain_study: sweep of Kp and Kv, table and heat map
-(aclmoments.gain_study.gain_study)."""
+(aclmoments.studies.gain_study.gain_study)."""
 
 from pathlib import Path
 
-from aclmoments import engines, figures, io, runlog, tables
-from aclmoments.gain_study import gain_study
+from aclmoments import runlog
+from aclmoments.formats import io
+from aclmoments.outputs import figures, tables
+from aclmoments.physics import engines
+from aclmoments.studies.gain_study import gain_study
 
 sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])

@@ -1,12 +1,14 @@
 """Snakemake script of rule grf_vs_measured: per case with a measured force, the Newton's-law
 GRF and the moments computed with it against the measured force and its moments (and OpenSim's
-inverse dynamics where the case names it; aclmoments.measured.grf_vs_measured_rows)."""
+inverse dynamics where the case names it; aclmoments.estimation.measured.grf_vs_measured_rows)."""
 
 from pathlib import Path
 
-from aclmoments import io, runlog, tables
-from aclmoments.measured import grf_vs_measured_rows
-from aclmoments.opensim_io import read_storage_file
+from aclmoments import runlog
+from aclmoments.estimation.measured import grf_vs_measured_rows
+from aclmoments.formats import io
+from aclmoments.formats.opensim_io import read_storage_file
+from aclmoments.outputs import tables
 
 sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])

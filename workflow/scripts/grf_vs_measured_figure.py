@@ -1,9 +1,11 @@
 """Snakemake script of rule grf_vs_measured_figure: the estimated against the measured GRF of
 one case, and the knee and ankle moments computed with each (and OpenSim's where given)."""
 
-from aclmoments import figures, io, runlog
-from aclmoments.measured import knee_ankle_moments
-from aclmoments.opensim_io import body_mass_kg, read_storage_file
+from aclmoments import runlog
+from aclmoments.estimation.measured import knee_ankle_moments
+from aclmoments.formats import io
+from aclmoments.formats.opensim_io import body_mass_kg, read_storage_file
+from aclmoments.outputs import figures
 
 sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])

@@ -1,10 +1,12 @@
 """Snakemake script of rule input_quality: lab against video quality against the truth
-(aclmoments.accuracy.input_quality)."""
+(aclmoments.studies.accuracy.input_quality)."""
 
 from pathlib import Path
 
-from aclmoments import figures, io, runlog, tables
-from aclmoments.accuracy import input_quality
+from aclmoments import runlog
+from aclmoments.formats import io
+from aclmoments.outputs import figures, tables
+from aclmoments.studies.accuracy import input_quality
 
 sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])

@@ -1,8 +1,9 @@
 """Snakemake script of rule qc_case: the quality gates of one case (results/{case}/qc.parquet;
-aclmoments.qc_physics.case_table)."""
+aclmoments.outputs.qc_physics.case_table)."""
 
-from aclmoments import io, runlog
-from aclmoments.qc_physics import case_table
+from aclmoments import runlog
+from aclmoments.formats import io
+from aclmoments.outputs.qc_physics import case_table
 
 sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])

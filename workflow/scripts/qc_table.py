@@ -2,7 +2,9 @@
 
 import pandas as pd
 
-from aclmoments import io, qc, runlog
+from aclmoments import runlog
+from aclmoments.formats import io
+from aclmoments.outputs import qc
 
 sm = snakemake  # noqa: F821
 log = runlog.configure(sm.log[0])

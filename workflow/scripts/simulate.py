@@ -3,7 +3,9 @@ comparison with the inverse dynamics (sim_vs_id.parquet) and the OpenSim exports
 
 from pathlib import Path
 
-from aclmoments import engines, io, runlog
+from aclmoments import runlog
+from aclmoments.formats import io
+from aclmoments.physics import engines
 from aclmoments.pipeline import settings, simulate
 from aclmoments.pipeline.tables import StageTable, write_all
 

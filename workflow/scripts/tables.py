@@ -1,9 +1,11 @@
 """Snakemake script of rule tables: the tables across cases (Parquet, CSV and Markdown;
-aclmoments.tables.case_tables)."""
+aclmoments.outputs.tables.case_tables)."""
 
 from pathlib import Path
 
-from aclmoments import io, runlog, tables
+from aclmoments import runlog
+from aclmoments.formats import io
+from aclmoments.outputs import tables
 
 sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])

@@ -1,10 +1,11 @@
 """Snakemake script of rule uncertainty: the bands of one case, the peaks of the injured leg's
 knee and ankle moments with 90 % intervals and variance shares, and the paper's Table 1 values
-with intervals (aclmoments.uncertainty_bands.case_bands)."""
+with intervals (aclmoments.studies.uncertainty_bands.case_bands)."""
 
-from aclmoments import io, runlog
-from aclmoments import uncertainty_bands as ub
+from aclmoments import runlog
+from aclmoments.formats import io
 from aclmoments.pipeline.tables import write_all
+from aclmoments.studies import uncertainty_bands as ub
 
 sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])

@@ -1,10 +1,11 @@
 """Snakemake script of rule uncertainty_draws: one batch of perturbed re-runs of a case's load
 and inverse-dynamics chain (batch ``000``, ``001``, ...: every error source; ``shares``: each
-source alone) and the deterministic chain as draw -1 (aclmoments.uncertainty.run_batch)."""
+source alone) and the deterministic chain as draw -1 (aclmoments.studies.uncertainty.run_batch)."""
 
-from aclmoments import io, runlog
-from aclmoments import uncertainty as unc
+from aclmoments import runlog
+from aclmoments.formats import io
 from aclmoments.pipeline.tables import write_all
+from aclmoments.studies import uncertainty as unc
 
 sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])

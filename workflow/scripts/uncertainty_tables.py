@@ -1,11 +1,12 @@
 """Snakemake script of rule uncertainty_tables: the paper's Table 1 and the peak knee and
 ankle moments with 90 % intervals and variance shares (peaks_with_intervals), and the coverage
-of the truth by the bands (uncertainty_coverage); aclmoments.uncertainty_bands."""
+of the truth by the bands (uncertainty_coverage); aclmoments.studies.uncertainty_bands."""
 
 import pandas as pd
 
-from aclmoments import io, runlog
-from aclmoments import uncertainty_bands as ub
+from aclmoments import runlog
+from aclmoments.formats import io
+from aclmoments.studies import uncertainty_bands as ub
 
 sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])

@@ -1,8 +1,9 @@
 """Snakemake script of rules validation_table and accuracy_shipped: every draw (case) scored
 against its truth, and the mean and SD over draws per design, quality and metric."""
 
-from aclmoments import io, runlog
-from aclmoments.validation import (
+from aclmoments import runlog
+from aclmoments.formats import io
+from aclmoments.studies.validation import (
     analysis_cutoff_hz,
     score_draws,
     summarise_draws,
@@ -18,7 +19,7 @@ tables = {
 }
 cutoffs = [analysis_cutoff_hz(io.read_meta(path)) for path in sm.input.kinematics]
 rows = score_draws(draws, tables, cutoffs)
-meta = {"caption": "Accuracy of every draw against its truth (see aclmoments.validation)"}
+meta = {"caption": "Accuracy of every draw against its truth (see aclmoments.studies.validation)"}
 io.write_table(rows, sm.output.draws, case_id=None, stage="accuracy_draws", frame="",
                extra=meta, allow_nan=True, code=sm.params.code)  # fmt: skip
 io.write_text_atomic(rows.to_csv(index=False, float_format="%.6g"), sm.output.draws_csv)

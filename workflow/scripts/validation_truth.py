@@ -3,7 +3,8 @@
 import json
 from pathlib import Path
 
-from aclmoments import io, runlog
+from aclmoments import runlog
+from aclmoments.formats import io
 from aclmoments.groundtruth.generate import write_validation_design
 
 sm = snakemake  # noqa: F821

@@ -29,8 +29,8 @@ import pandas as pd
 import pinocchio as pin
 
 from .. import conventions as cv
-from ..bodymodel import BodyGeometry, anthropometry_table, build_mjcf, geometry_from_height
-from ..engines import CoordinateMap, coordinate_map, load_mujoco, load_pinocchio
+from ..physics.bodymodel import BodyGeometry, anthropometry_table, build_mjcf, geometry_from_height
+from ..physics.engines import CoordinateMap, coordinate_map, load_mujoco, load_pinocchio
 
 #: Segments whose length (origin to distal joint) a mismatch changes.
 LENGTH_SEGMENTS = (

@@ -31,7 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import conventions as cv
-from ..bodymodel import BodyGeometry
+from ..physics.bodymodel import BodyGeometry
 from .body import draw_geometry_errors, perturbed_geometry
 
 

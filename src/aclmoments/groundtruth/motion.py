@@ -54,7 +54,7 @@ import pinocchio as pin
 from scipy.interpolate import make_interp_spline
 
 from .. import conventions as cv
-from ..bodymodel import FOOT_BREADTH_PER_HEIGHT
+from ..physics.bodymodel import FOOT_BREADTH_PER_HEIGHT
 from .body import TruthBody
 from .design import Design
 from .profiles import Profile, Quintic, smooth_step

@@ -27,7 +27,7 @@ import numpy as np
 import pinocchio as pin
 
 from .. import conventions as cv
-from ..loads import FootLoads
+from ..physics.loads import FootLoads
 from .body import TruthBody
 from .motion import Motion
 

@@ -220,8 +220,8 @@ def external_moment_peaks(truth: Truth, window_s=(0.0, 0.15)) -> dict:
 
 def other_foot_clearance_m(truth: Truth) -> float:
     """Lowest height (m) of the sole points of the foot without contact over the record."""
-    from ..engines import load_model_text
-    from ..sole import SOLE_POINTS, sole_trajectories
+    from ..physics.engines import load_model_text
+    from ..physics.sole import SOLE_POINTS, sole_trajectories
 
     mj, _, cmap = load_model_text(truth.body.mjcf)
     sole, _, _ = sole_trajectories(mj, cmap, truth.motion.q)

@@ -9,9 +9,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..bodymodel import geometry_to_json
-from ..bvh_export import write_bvh
-from ..io import write_table, write_text_atomic
+from ..formats.bvh_export import write_bvh
+from ..formats.io import write_table, write_text_atomic
+from ..physics.bodymodel import geometry_to_json
 from .degrade import Quality, degrade
 from .draws import ic_at_frame
 from .truth import Truth, realism_checks, table1_summary, truth_table

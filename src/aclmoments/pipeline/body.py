@@ -9,8 +9,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from .. import bodymodel, engines, io
 from .. import conventions as cv
+from ..formats import io
+from ..physics import bodymodel, engines
 from .settings import BodySettings
 from .tables import StageTable
 
@@ -41,14 +42,14 @@ class Body:
     @classmethod
     def of_model(cls, mj, pm, cmap: engines.CoordinateMap) -> Body:
         """The body of an existing model (e.g. a case's model.xml through
-        :func:`aclmoments.engines.load_model`), without its anthropometry or MJCF texts."""
+        :func:`aclmoments.physics.engines.load_model`), without its anthropometry or MJCF texts."""
         joints = engines.pinocchio_body_joints(mj, pm)
         return cls(None, None, "", "", mj, pm, cmap, joints, float(sum(mj.body_mass)))
 
 
 def case_body_mass_kg(case: dict, pose: StageTable) -> float:
     """The sheet's body mass, or an OpenSim case's model mass when the sheet leaves it empty."""
-    from ..opensim_io import body_mass_kg
+    from ..formats.opensim_io import body_mass_kg
 
     return body_mass_kg(case["body_mass_kg"], pose.extra["quality"])
 
@@ -121,11 +122,11 @@ def com_and_sole(
     momentum: bool = True,
     segments: bool = True,
 ) -> tuple[pd.DataFrame, dict]:
-    """The COM kinematics (:func:`aclmoments.com.com_pass`) and the sole points of one
+    """The COM kinematics (:func:`aclmoments.physics.com.com_pass`) and the sole points of one
     pass over the frames: the table of com.parquet (angular columns NaN without
     ``momentum``, no segment columns without ``segments``) and side -> point -> (N, 3)."""
-    from ..com import com_pass
-    from ..sole import sole_points
+    from ..physics.com import com_pass
+    from ..physics.sole import sole_points
 
     table, placements = com_pass(
         body.pm, body.cmap, body.joints, time_s, q, v, a, momentum=momentum, segments=segments
@@ -136,7 +137,7 @@ def com_and_sole(
 def com(body: Body, kin: StageTable) -> Com:
     """Whole-body and segment COM kinematics, the angular momentum about the COM and its
     rate, and the sole points."""
-    from ..com import state_arrays
+    from ..physics.com import state_arrays
 
     time_s = kin.data["time_s"].to_numpy()
     q, v, a = state_arrays(kin.data)
@@ -148,8 +149,8 @@ def com(body: Body, kin: StageTable) -> Com:
 def raw_com(body: Body, pose: pd.DataFrame, coordinates: np.ndarray | None = None) -> tuple:
     """(time (F,), COM (F, 3)) of the raw pose frames (``coordinates`` (F, n) instead of the
     track's, e.g. a draw's perturbed frames): what the consistent estimator fits."""
-    from ..com import com_positions
-    from ..pose import coordinate_columns
+    from ..formats.pose import coordinate_columns
+    from ..physics.com import com_positions
 
     if coordinates is None:
         coordinates = pose[coordinate_columns()].to_numpy(float)

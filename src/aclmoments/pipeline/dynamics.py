@@ -11,8 +11,8 @@ import numpy as np
 import pandas as pd
 
 from .. import conventions as cv
-from .. import io
-from ..loads import FootLoads
+from ..formats import io
+from ..physics.loads import FootLoads
 from .settings import DynamicsSettings
 from .tables import Loads, StageTable
 
@@ -26,7 +26,7 @@ PUBLISHED_JOINTS = tuple(f"{s}_{j}" for s in cv.SIDES for j in ("knee", "ankle")
 
 
 def state(kin: StageTable):
-    from ..com import state_arrays
+    from ..physics.com import state_arrays
 
     return state_arrays(kin.data)
 
@@ -35,10 +35,10 @@ def hinge_moments(
     body: Body, kinematics: pd.DataFrame, applied: FootLoads, tolerance: float
 ) -> tuple[pd.DataFrame, dict]:
     """The hinges' generalised forces of ``kinematics`` (a kinematics.parquet table) under
-    ``applied`` with the root residuals (:func:`aclmoments.inverse_dynamics.
+    ``applied`` with the root residuals (:func:`aclmoments.physics.inverse_dynamics.
     joint_moments_table`: Pinocchio, checked against MuJoCo within ``tolerance``)."""
-    from ..com import state_arrays
-    from ..inverse_dynamics import joint_moments_table
+    from ..physics.com import state_arrays
+    from ..physics.inverse_dynamics import joint_moments_table
 
     q, v, a = state_arrays(kinematics)
     time_s = kinematics["time_s"].to_numpy()
@@ -63,10 +63,11 @@ def joint_moments(
     joints: tuple[str, ...] = PUBLISHED_JOINTS,
 ) -> tuple[np.ndarray, pd.DataFrame]:
     """The hinges' generalised forces (N, n) under ``applied`` (Pinocchio RNEA,
-    :func:`aclmoments.inverse_dynamics.pinocchio_inverse_dynamics`) and the published moments
+    :func:`aclmoments.physics.inverse_dynamics.pinocchio_inverse_dynamics`) and the published
+    moments
     of ``joints`` (convention, frame, N m/kg, % BW x height; :func:`aclmoments.conventions.
     publish_moments`): the inverse dynamics of a draw, without the engine cross-check."""
-    from ..inverse_dynamics import pinocchio_inverse_dynamics
+    from ..physics.inverse_dynamics import pinocchio_inverse_dynamics
 
     tau = pinocchio_inverse_dynamics(body.pm, body.cmap, body.joints, q, v, a, applied)
     names = body.cmap.names
@@ -96,7 +97,7 @@ def inverse_dynamics(
     band -> ``newton_euler``; and ``applied_loads``, the loads exactly as applied (per foot:
     force, COP, free moment, contact; world frame), so that the moments recompute from the
     published files alone."""
-    from ..inverse_dynamics import cop_band_columns, cop_sensitivity, residual_summary
+    from ..physics.inverse_dynamics import cop_band_columns, cop_sensitivity, residual_summary
 
     cid = case["case_id"]
     applied, applied_table = loads_result.applied, loads_result.applied_table

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import logging
 
-from .. import io
+from ..formats import io
 from .settings import ImportSettings, KinematicsSettings
 from .tables import StageTable
 
@@ -19,9 +19,9 @@ def import_pose(
     motion) in model coordinates, with the import gates run (a failed one raises before any
     output). ``case``: the import's columns of the row (:func:`~aclmoments.pipeline.settings.
     import_params`); ``files``: ``pose_file`` (and ``model_file`` of an OpenSim case)."""
-    from ..bvh import read_bvh
-    from ..inputs import read_case_pose
-    from ..qc import check_bvh_values, check_import
+    from ..formats.bvh import read_bvh
+    from ..formats.inputs import read_case_pose
+    from ..outputs.qc import check_bvh_values, check_import
     from .settings import KINEMATICS_FIELDS
 
     source = str(files["pose_file"])
@@ -47,8 +47,8 @@ def import_pose(
 
 def kinematics(pose: StageTable, case: dict, settings: KinematicsSettings) -> StageTable:
     """Smoothed coordinates with their first and second derivatives on the analysis grid
-    (:func:`aclmoments.kinematics.case_kinematics`), over the case's window."""
-    from ..kinematics import case_kinematics
+    (:func:`aclmoments.estimation.kinematics.case_kinematics`), over the case's window."""
+    from ..estimation.kinematics import case_kinematics
 
     kin, info, window = case_kinematics(
         pose.data,

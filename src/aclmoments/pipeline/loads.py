@@ -11,9 +11,10 @@ import numpy as np
 import pandas as pd
 
 from .. import conventions as cv
-from .. import engines, io
-from ..grf import GrfSettings
-from ..loads import FootLoads, load_bandwidth, matched_load_table, matched_loads
+from ..estimation.grf import GrfSettings
+from ..formats import io
+from ..physics import engines
+from ..physics.loads import FootLoads, load_bandwidth, matched_load_table, matched_loads
 from .body import Body, Com, raw_com
 from .dynamics import moments_table
 from .settings import DynamicsSettings, LoadSettings
@@ -24,7 +25,7 @@ log = logging.getLogger(__name__)
 
 @dataclass(frozen=True, eq=False)
 class MeasuredForce:
-    """A case's force-plate loads as read (:func:`aclmoments.inputs.read_case_force`), its
+    """A case's force-plate loads as read (:func:`aclmoments.formats.inputs.read_case_force`), its
     info, and the plate loads filtered onto the analysis grid."""
 
     loads: object
@@ -45,9 +46,9 @@ def read_force(
     of an OpenSim .mot) and filter it onto the analysis grid at the kinematics' cutoff (or
     ``grf.measured_cutoff_hz``). A C3D without ``force_plate_feet`` gives each platform to
     the nearer ankle."""
-    from ..com import state_arrays
-    from ..forceplate import prepare_measured_loads
-    from ..inputs import read_case_force
+    from ..formats.forceplate import prepare_measured_loads
+    from ..formats.inputs import read_case_force
+    from ..physics.com import state_arrays
 
     measured = settings.measured
     time_s = kin.data["time_s"].to_numpy()
@@ -93,11 +94,12 @@ def estimate_loads(
     smoothing_info: dict,
     pose_frame_s: float | None = None,
 ) -> tuple[pd.DataFrame, dict, FootLoads]:
-    """The Newton's-law estimate of the loads (:func:`aclmoments.grf.compute_grf`) and the
+    """The Newton's-law estimate of the loads (:func:`aclmoments.estimation.grf.compute_grf`) and
+    the
     loads the inverse dynamics applies: the estimate at the kinematics' bandwidth
-    (:func:`aclmoments.loads.matched_loads`; as estimated when the kinematics' filter has no
+    (:func:`aclmoments.physics.loads.matched_loads`; as estimated when the kinematics' filter has no
     load equivalent). Returns (grf table, diagnostics, applied loads)."""
-    from ..grf import compute_grf
+    from ..estimation.grf import compute_grf
 
     grf, info = compute_grf(
         time_s,
@@ -134,7 +136,7 @@ def loads(
     estimate is kept beside it with its own moments (``grf_estimated``,
     ``newton_euler_estimated``) to be scored against it.
     """
-    from ..measured import measured_grf_table, measured_stance
+    from ..estimation.measured import measured_grf_table, measured_stance
 
     cid, side = case["case_id"], case["injured_side"]
     grf_settings = GrfSettings.from_config(settings.grf, case["cop_method"])

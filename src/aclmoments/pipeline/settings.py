@@ -103,7 +103,7 @@ def import_params(row) -> dict:
 
 def smoothing_params(config: dict, row) -> dict:
     """The smoothing keys the case's filter reads (the selected method's)."""
-    from ..kinematics import used_smoothing_config
+    from ..estimation.kinematics import used_smoothing_config
 
     cutoff = plain(row["smoothing_cutoff_hz"])
     return used_smoothing_config(config["kinematics"]["smoothing"], cutoff)
@@ -207,7 +207,7 @@ class ImportSettings:
 @dataclass(frozen=True)
 class KinematicsSettings:
     """Smoothing and differentiation: the analysis grid's rate (Hz) and the used part of
-    ``kinematics.smoothing`` (:func:`aclmoments.kinematics.used_smoothing_config`)."""
+    ``kinematics.smoothing`` (:func:`aclmoments.estimation.kinematics.used_smoothing_config`)."""
 
     analysis_rate_hz: float
     smoothing: dict

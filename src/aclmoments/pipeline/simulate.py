@@ -8,7 +8,8 @@ import logging
 import pandas as pd
 
 from .. import conventions as cv
-from .. import engines, io
+from ..formats import io
+from ..physics import engines
 from .dynamics import PUBLISHED_JOINTS
 from .settings import SimulationSettings
 from .tables import StageTable, applied_loads
@@ -29,15 +30,15 @@ def simulate(
     the applied loads, its comparison with the inverse dynamics, and the OpenSim Storage
     texts of the coordinates, the GRF and both sets of joint moments. Returns the tables
     (``simulation``, ``sim_vs_id``) and the OpenSim files (name -> text)."""
-    from ..comparison import KNEE_ANKLE, sim_vs_id_rows
-    from ..opensim_export import case_storage_files
-    from ..simulation import (
+    from ..formats.opensim_export import case_storage_files
+    from ..physics.simulation import (
         TRANSIENT_S,
         gains_from_config,
         moments_table,
         simulate_case,
         tracking_rms_rows,
     )
+    from ..studies.comparison import KNEE_ANKLE, sim_vs_id_rows
 
     cid, config_sim = case["case_id"], settings.simulation
     grf_meta = grf.meta

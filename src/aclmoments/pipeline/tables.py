@@ -1,7 +1,7 @@
 """The result of a stage: a table with the metadata it is written with.
 
 A stage function returns :class:`StageTable` objects; the workflow's scripts write them with
-:func:`write` (Parquet through :func:`aclmoments.io.write_table`) and :func:`run_case
+:func:`write` (Parquet through :func:`aclmoments.formats.io.write_table`) and :func:`run_case
 <aclmoments.pipeline.case.run_case>` keeps them in memory. A table read back from a file
 (:meth:`StageTable.from_file`) and the one a stage returned carry the same metadata, so the next
 stage reads either alike.
@@ -17,10 +17,10 @@ from typing import TYPE_CHECKING
 import pandas as pd
 
 from .. import conventions as cv
-from .. import io
+from ..formats import io
 
 if TYPE_CHECKING:
-    from ..loads import FootLoads
+    from ..physics.loads import FootLoads
 
 
 @dataclass(frozen=True, eq=False)
@@ -28,7 +28,8 @@ class StageTable:
     """One stage output: ``data`` (the Parquet file's table) and its metadata.
 
     ``stage``, ``frame``, ``params`` and ``extra`` are the arguments of
-    :func:`aclmoments.io.write_table`; ``allow_nan`` lets a table of values that do not apply
+    :func:`aclmoments.formats.io.write_table`; ``allow_nan`` lets a table of values that do not
+    apply
     everywhere hold NaN.
     """
 
@@ -41,7 +42,7 @@ class StageTable:
 
     @property
     def meta(self) -> dict:
-        """The metadata as :func:`aclmoments.io.read_table` returns it from the written file
+        """The metadata as :func:`aclmoments.formats.io.read_table` returns it from the written file
         (``frame``, ``params`` and every ``extra`` key; JSON types, as in the file)."""
         meta = {"stage": self.stage, "frame": self.frame, "params": self.params, **self.extra}
         return json.loads(json.dumps(meta, sort_keys=True))
@@ -82,8 +83,8 @@ def write_all(tables: dict, outputs, *, case_id: str | None, code: str | None) -
 def applied_loads(grf: StageTable) -> pd.DataFrame:
     """The loads that the inverse dynamics and the simulation apply, from a published
     ``grf`` table: each foot's load at the kinematics' bandwidth (``load_bandwidth`` of the
-    GRF metadata; :func:`aclmoments.loads.matched_load_table`)."""
-    from ..loads import matched_load_table
+    GRF metadata; :func:`aclmoments.physics.loads.matched_load_table`)."""
+    from ..physics.loads import matched_load_table
 
     meta = grf.meta
     return matched_load_table(grf.data, meta["load_bandwidth"], meta["body_mass_kg"] * cv.G_M_S2)

@@ -1,4 +1,4 @@
-# Skeleton preset of the BVH files this project writes (aclmoments.bvh_export): one BVH joint
+# Skeleton preset of the BVH files this project writes (aclmoments.formats.bvh_export): one BVH joint
 # per model joint, named after it, root "pelvis" at the mid-hip point; rest pose = the model's
 # q = 0 pose (arms hanging); facing +Z, Y up; lengths in centimetres (metres_per_unit 0.01).
 name: aclmoments

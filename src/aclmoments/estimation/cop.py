@@ -1,0 +1,147 @@
+"""Centre of pressure and free moment of a foot: the foot point on the heel-to-toe line
+(:func:`cop_foot_point`), the weighted sole points (:func:`cop_sole_weighted`) and the balance
+of angular momentum (:func:`cop_angular_momentum`), kept inside the support region
+(:func:`clamp_to_support`) and averaged with the foot point by precision (:func:`fuse_cop`,
+:func:`flight_hdot_noise`).
+
+See "Centre of pressure and free moment" in the docstring of :mod:`aclmoments.estimation.grf`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..physics.loads import intervals
+from ..physics.sole import SOLE_POINTS
+
+
+def contact_ground_heights(contact: np.ndarray, lowest_m: np.ndarray) -> np.ndarray:
+    """Ground height (N,) under a foot: per contact interval, the lowest height its sole
+    reaches during that interval (0 outside contact). Pose data often place the floor at
+    slightly different heights from step to step; this keeps each COP at its own foot."""
+    out = np.zeros(len(contact))
+    for start, stop in intervals(contact):
+        out[start:stop] = float(np.min(lowest_m[start:stop]))
+    return out
+
+
+def cop_foot_point(
+    time_s: np.ndarray,
+    contact: np.ndarray,
+    heel: np.ndarray,
+    toe: np.ndarray,
+    ground_m: np.ndarray,
+    start_fraction: float,
+    end_fraction: float,
+) -> np.ndarray:
+    """COP (N, 3) moving along the heel-toe line over each contact interval, at the height
+    ``ground_m`` (N,) of that contact's ground."""
+    cop = np.zeros((len(time_s), 3))
+    for start, stop in intervals(contact):
+        span = max(time_s[stop - 1] - time_s[start], 1e-12)
+        s = (time_s[start:stop] - time_s[start]) / span
+        frac = start_fraction + (end_fraction - start_fraction) * s
+        cop[start:stop] = heel[start:stop] + frac[:, None] * (toe[start:stop] - heel[start:stop])
+    cop[:, 2] = np.where(contact, ground_m, 0.0)
+    return cop
+
+
+def cop_sole_weighted(
+    contact: np.ndarray,
+    sole_points: dict[str, np.ndarray],
+    ground_m: np.ndarray,
+    dt_s: float,
+    height_scale_m: float = 0.01,
+    speed_scale_m_s: float = 0.5,
+) -> np.ndarray:
+    """COP (N, 3) as the weighted mean of the sole points' ground projections.
+
+    A sole point weighs ``exp(-h / height_scale_m) / (1 + (v / speed_scale_m_s)^2)`` with its
+    height ``h`` above the contact's ground (``ground_m`` (N,)) and its speed ``v``: the points
+    that are on the ground and at rest carry the load (heel at heel strike, forefoot at push
+    off). The COP lies in the convex hull of the sole points, at the ground's height.
+    """
+    pts = np.stack([np.asarray(sole_points[p], float) for p in SOLE_POINTS])  # (P, N, 3)
+    h = np.clip(pts[:, :, 2] - np.asarray(ground_m)[None, :], 0.0, None)
+    v = np.linalg.norm(np.gradient(pts, dt_s, axis=1), axis=2)
+    w = np.exp(-h / height_scale_m) / (1.0 + (v / speed_scale_m_s) ** 2)
+    w = w / np.maximum(w.sum(axis=0), 1e-300)
+    cop = np.einsum("pn,pnk->nk", w, pts)
+    cop[:, 2] = ground_m
+    cop[~np.asarray(contact, bool)] = 0.0
+    return cop
+
+
+def cop_angular_momentum(
+    force_N: np.ndarray, hdot_Nm: np.ndarray, com_m: np.ndarray, ground_m: float | np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """COP on the plane z = ground and free moment from ``dH_G/dt = (p - G) x F + T e_z``.
+
+    All (N, 3) world, ``ground_m`` scalar or (N,); returns cop (N, 3) and free moment (N,).
+    Requires F_z != 0.
+    """
+    f = np.asarray(force_N, float)
+    dz = ground_m - com_m[:, 2]
+    dy = (hdot_Nm[:, 0] + dz * f[:, 1]) / f[:, 2]
+    dx = (dz * f[:, 0] - hdot_Nm[:, 1]) / f[:, 2]
+    cop = np.stack([com_m[:, 0] + dx, com_m[:, 1] + dy, dz + com_m[:, 2]], axis=1)
+    free = hdot_Nm[:, 2] - (dx * f[:, 1] - dy * f[:, 0])
+    return cop, free
+
+
+def fuse_cop(
+    prior_m: np.ndarray, measured_m: np.ndarray, prior_sd_m: float, measured_sd_m: np.ndarray
+) -> np.ndarray:
+    """The precision-weighted mean (N, 3) of a prior COP (SD ``prior_sd_m``) and a measured
+    one (SD ``measured_sd_m`` (N,)): ``prior + w (measured - prior)`` with
+    ``w = prior_sd^2 / (prior_sd^2 + measured_sd^2)``. Both inside a convex support region
+    keeps the mean inside it."""
+    var = np.square(np.asarray(measured_sd_m, float))
+    w = prior_sd_m**2 / (prior_sd_m**2 + var)
+    prior = np.asarray(prior_m, float)
+    return prior + w[:, None] * (np.asarray(measured_m, float) - prior)
+
+
+#: Fewest flight samples for a noise estimate of the rate of angular momentum.
+MIN_FLIGHT_SAMPLES = 20
+
+
+def flight_hdot_noise(hdot_Nm: np.ndarray, flight: np.ndarray) -> float | None:
+    """The noise (N m) of the horizontal rate of angular momentum about the COM: in flight it
+    is exactly zero, so what the kinematics show there is their error (robust SD, 1.4826
+    times the median absolute value, of the x and y components pooled). None with fewer
+    than MIN_FLIGHT_SAMPLES flight samples."""
+    values = np.asarray(hdot_Nm, float)[np.asarray(flight, bool), :2].ravel()
+    if values.size < 2 * MIN_FLIGHT_SAMPLES:
+        return None
+    return float(1.4826 * np.median(np.abs(values)))
+
+
+def clamp_to_support(
+    cop: np.ndarray, polygons: np.ndarray, mask: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Keep the COP (N, 3) inside the convex support polygons (N, K, 2) where ``mask``: a COP
+    outside its polygon moves to the polygon's nearest boundary point. Returns the COP and
+    the flags (N,) of the moved samples."""
+    out = np.array(cop, float, copy=True)
+    active = np.zeros(len(out), bool)
+    idx = np.flatnonzero(mask)
+    if idx.size == 0:
+        return out, active
+    poly = np.asarray(polygons, float)[idx]  # (M, K, 2)
+    point = out[idx, :2][:, None, :]  # (M, 1, 2)
+    edges = np.roll(poly, -1, axis=1) - poly
+    rel = point - poly
+    cross = edges[..., 0] * rel[..., 1] - edges[..., 1] * rel[..., 0]
+    inside = np.all(cross >= 0, axis=1) | np.all(cross <= 0, axis=1)
+    # The nearest point of every edge; the nearest of those.
+    t = np.clip(
+        np.sum(rel * edges, axis=2) / np.maximum(np.sum(edges * edges, axis=2), 1e-300), 0.0, 1.0
+    )
+    candidates = poly + t[..., None] * edges  # (M, K, 2)
+    dist = np.linalg.norm(point - candidates, axis=2)
+    nearest = candidates[np.arange(len(idx)), np.argmin(dist, axis=1)]
+    moved = ~inside
+    out[idx[moved], :2] = nearest[moved]
+    active[idx[moved]] = True
+    return out, active

@@ -1,0 +1,724 @@
+"""Ground reaction force and centre of pressure from whole-body kinematics (Newton's second law).
+
+Total force
+    ``estimator: consistent`` (default): :func:`consistent_grf`, a fit of the COM of the raw
+    pose frames under the laws of motion (ballistic in flight, ``F_z >= 0``, no step at IC),
+    its roughness weight configured or chosen by generalised cross-validation, relieved over
+    the first ``consistent_impact_s`` of each contact (the impact transient), and the
+    horizontal force drawn toward the lean prior (a force from the support point through the
+    COM) with ``lean_weight``; the injured foot's stance ends by force and height, refined on
+    the fitted force, or (``takeoff: fit``, and wherever force and height leave the stance
+    open to the end of the record) where the COM path turns ballistic
+    (:func:`consistent_takeoff`).
+    ``estimator: newton_filtered`` (the paper's):
+    ``F = M (a_G - g)`` with the whole-body COM acceleration ``a_G`` and ``g = (0, 0, -9.81)``
+    m/s^2. In flight the same expression is the kinematic error (a perfect flight phase gives
+    zero); it is reported by :func:`flight_check`, and the force applied in flight is zero.
+
+Contact phases
+    Per foot, from its four sole points (heel, toe, medial and lateral forefoot): the foot is in
+    contact where at least one of them is both within ``height_threshold_m`` of the ground and
+    slower than ``speed_threshold_m_s`` (a heel strike touches with the heel, a push-off ends
+    on the toe); contact intervals shorter than ``min_contact_s`` are dropped, gaps shorter than
+    ``min_gap_s`` filled. The ground height is ``ground_height_m`` or, when not given, the
+    ``GROUND_PERCENTILE`` th percentile over the trial of the lowest sole point of both feet.
+    For the injured foot, a given initial contact (IC) time starts its first contact and a
+    given end time ends it (else the end is detected). IC is the start of the injured foot's
+    first contact. IC is known to a pose frame (the first frame with the foot down), so the
+    stance starts ``ic_lead_frames`` pose frames before it: the contact began after the last
+    frame seen in flight, and the consistent fit places the onset of force inside that
+    interval. Times after IC stay relative to the given IC.
+
+Double support
+    ``double_support: lever`` (the workflow's default): each foot's weight is its contact
+    envelope (rising and falling over ``share_ramp_s`` at the ends of its contact) over its
+    horizontal distance to the COM, and its share of the total force is its weight over the
+    sum: the lever rule of a body on two supports, entered and left without a step. A swing
+    foot that passes near the ground far from the COM takes little.
+    ``double_support: ramp``: over each double-support interval the share of the foot that
+    was in contact before falls from 1 to 0 and the other foot's share rises from 0 to 1
+    (both shares 0.5 if both feet touched down together); a foot that touches down briefly
+    while the other stays takes a share rising and falling as ``0.5 sin(pi s)``.
+    Both in :func:`share_forces`; samples are flagged ``double_support``.
+
+Centre of pressure and free moment (per case)
+    The COP lies at the height of the contact's ground: the lowest height the foot's sole
+    reaches during that contact interval.
+    ``foot_point``: the COP moves from a point of the heel-to-toe line at
+    ``cop_start_fraction`` to one at ``cop_end_fraction`` (0 = heel, 1 = toe), linearly in time
+    over each contact interval; no free moment.
+    ``angular_momentum`` (the workflow's default): in single support the COP on the ground
+    plane and the free moment solve ``dH_G/dt = (r_cop - r_G) x F + T e_z`` (three equations,
+    three unknowns); when the vertical force is below ``min_vertical_force_bw`` body weights
+    the method falls back to ``foot_point`` (flag ``cop_fallback``). The COP is then kept
+    inside the foot's support region (the quadrilateral of its sole points projected on the
+    ground): outside it is moved to the nearest point of the region (flag
+    ``cop_bound_active``). With ``cop_prior_sd_m > 0`` it is then averaged with the
+    ``foot_point`` COP by precision (:func:`fuse_cop`): the foot point has that SD, the
+    angular-momentum COP the noise of ``dH_G/dt`` (measured in flight, where it is zero:
+    :func:`flight_hdot_noise`) over ``F_z``, so a noisy pose leans on the foot point and a
+    clean one on the balance of angular momentum. The free moment is recomputed with that
+    COP and kept within ``free_moment_limit_m F_z`` (the torsional friction of a sole; flag
+    ``free_moment_clipped``). Double support uses ``foot_point`` for each foot.
+    ``sole_weighted``: the mean of the sole points weighted by nearness to the ground and
+    rest (:func:`cop_sole_weighted`); no free moment.
+
+Heading frame
+    Vertical is world z; anterior the horizontal COM velocity direction at IC (the mean
+    horizontal COM velocity when the case has no IC); medial points from the injured foot
+    toward the midline: ``e_z x anterior`` (the body's left) for a right injured leg, its
+    opposite for a left one.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from .. import conventions as cv
+from ..columns import column_stack
+from ..conventions import G_M_S2
+from ..physics.loads import SIDES, FootLoads, intervals
+from ..physics.sole import SOLE_POINTS
+from .consistent_fit import (  # noqa: F401 (the fit's names, importable from here)
+    GCV_GRID,
+    NORMAL_EQUATIONS_MIN_WEIGHT,
+    _penalised_solve,
+    consistent_grf,
+    consistent_takeoff,
+    gcv_smoothing,
+)
+from .contact import (  # noqa: F401 (the contact phases' names, importable from here)
+    GROUND_PERCENTILE,
+    GROUND_STANCE_S,
+    clean_mask,
+    contact_phases,
+    detect_contact,
+    refine_stance_end,
+    stance_end,
+)
+from .cop import (  # noqa: F401 (the COP methods' names, importable from here)
+    MIN_FLIGHT_SAMPLES,
+    clamp_to_support,
+    contact_ground_heights,
+    cop_angular_momentum,
+    cop_foot_point,
+    cop_sole_weighted,
+    flight_hdot_noise,
+    fuse_cop,
+)
+from .force_sharing import (  # noqa: F401 (the force sharing's names, importable from here)
+    LEVER_MIN_DISTANCE_M,
+    contact_envelope,
+    foot_midpoints,
+    friction_clip,
+    share_forces,
+    support_point,
+)
+from .grf_settings import GrfSettings
+
+GRAVITY = cv.GRAVITY_M_S2
+#: A detected contact of the injured foot that starts this long after its stance's force and
+#: height end is its next step; closer, it is the same stance broken by pose noise (s).
+NEXT_STEP_GAP_S = 0.05
+#: GRF estimators: the paper's M (a_G - g) of the filtered kinematics, and the dynamically
+#: consistent fit of the COM trajectory (:func:`consistent_grf`).
+ESTIMATORS = ("newton_filtered", "consistent")
+COP_METHODS = ("foot_point", "angular_momentum", "sole_weighted")
+#: How double support shares the total force (:func:`share_forces`).
+DOUBLE_SUPPORT_RULES = ("lever", "ramp")
+
+
+# --------------------------------------------------------------------------------------------
+# Forces
+# --------------------------------------------------------------------------------------------
+
+
+def total_grf(mass_kg: float, com_acc_m_s2: np.ndarray) -> np.ndarray:
+    """``M (a_G - g)`` (N, 3), newtons, world frame."""
+    return mass_kg * (np.asarray(com_acc_m_s2, float) - GRAVITY)
+
+
+#: The take-off search of :func:`compute_grf` scores every this-many-th candidate end first
+#: (:func:`consistent_takeoff`), then the candidates around the best of them: fewer than
+#: half of the candidates are scored, and the end is the exhaustive search's where the score
+#: falls smoothly toward its minimum.
+TAKEOFF_COARSE = 4
+
+
+def heading_frame(
+    com_vel_m_s: np.ndarray, ic_index: int | None, injured_side: str
+) -> tuple[np.ndarray, np.ndarray, str]:
+    """Unit anterior and medial vectors (3,) of the heading frame, and how anterior was set."""
+    horizontal = com_vel_m_s[:, :2]
+    if ic_index is not None:
+        v, source = horizontal[ic_index], "COM velocity at IC"
+    else:
+        v, source = horizontal.mean(axis=0), "mean COM velocity (no IC)"
+    if np.linalg.norm(v) < 1e-6:
+        v, source = np.array([1.0, 0.0]), "world x (the COM does not move horizontally)"
+    anterior = np.array([*(v / np.linalg.norm(v)), 0.0])
+    left = np.cross([0.0, 0.0, 1.0], anterior)
+    medial = left if injured_side == "right" else -left
+    return anterior, medial, source
+
+
+def flight_check(
+    flight: np.ndarray,
+    com_acc_m_s2: np.ndarray,
+    mass_kg: float,
+    dt_s: float,
+    margin_s: float = 0.03,
+) -> dict:
+    """Kinematic error in flight: mean and RMS of ``a_G - g`` and the implied force.
+
+    Also the mean vertical COM acceleration in the flight core, ``margin_s`` away from every
+    contact, where the smoothing of the landing and take-off transients matters least.
+    """
+    if not flight.any():
+        return {"flight_samples": 0}
+    err = com_acc_m_s2[flight] - GRAVITY
+    bw = mass_kg * G_M_S2
+    mean = err.mean(axis=0)
+    rms = float(np.sqrt(np.mean(np.sum(err**2, axis=1))))
+    margin = int(round(margin_s / dt_s))
+    core = flight.copy()
+    for start, stop in intervals(flight):
+        core[start : min(start + margin, stop)] = False
+        core[max(stop - margin, start) : stop] = False
+    core_mean = float(com_acc_m_s2[core, 2].mean()) if core.any() else float("nan")
+    return {
+        "flight_samples": int(flight.sum()),
+        "flight_core_samples": int(core.sum()),
+        "flight_core_mean_com_acc_z_m_s2": core_mean,
+        "flight_mean_error_x_m_s2": float(mean[0]),
+        "flight_mean_error_y_m_s2": float(mean[1]),
+        "flight_mean_error_z_m_s2": float(mean[2]),
+        "flight_mean_com_acc_z_m_s2": float(com_acc_m_s2[flight, 2].mean()),
+        "flight_rms_error_m_s2": rms,
+        "flight_rms_force_N": mass_kg * rms,
+        "flight_rms_force_BW": mass_kg * rms / bw,
+    }
+
+
+# --------------------------------------------------------------------------------------------
+# The stage
+# --------------------------------------------------------------------------------------------
+
+
+def _lead_stance(
+    time_s: np.ndarray,
+    contact: dict[str, np.ndarray],
+    info: dict,
+    injured_side: str,
+    dt: float,
+    frame_s: float,
+    ic_lead_frames: float,
+) -> None:
+    """Start the injured foot's stance ``ic_lead_frames`` pose frames (``frame_s`` s each)
+    before IC, on the samples (``dt`` s apart) of ``time_s``, but never into an earlier
+    contact. Updates ``contact[injured_side]`` (N,) bool and the stance entries of ``info``
+    (``stance_indices``, ``stance_lead_s``, ``contact_intervals_s``) in place.
+
+    IC is the first pose frame with the foot down: the contact itself began after the frame
+    before. The stance (and the fit's loaded interval) starts there, so the fit is free to
+    place the onset of force inside that frame interval."""
+    i0, i1 = info["stance_indices"]
+    lead = int(round(ic_lead_frames * frame_s / dt))
+    earlier = [b for a, b in intervals(contact[injured_side]) if b <= i0 - 1]
+    start = max(0, i0 - lead, earlier[-1] + 1 if earlier else 0)
+    contact[injured_side][start:i0] = True
+    info["stance_indices"] = [int(start), int(i1)]
+    info["stance_lead_s"] = float((i0 - start) * dt)
+    info["contact_intervals_s"][injured_side] = [
+        [float(time_s[a]), float(time_s[b - 1])] for a, b in intervals(contact[injured_side])
+    ]
+
+
+def _fit_loads(
+    time_s: np.ndarray,
+    pos: np.ndarray,
+    mass_kg: float,
+    sole: dict[str, dict[str, np.ndarray]],
+    contact: dict[str, np.ndarray],
+    ground_m: float,
+    settings: GrfSettings,
+    raw_com: tuple[np.ndarray, np.ndarray] | None,
+) -> tuple[np.ndarray, dict]:
+    """The consistent total force (N, 3), N, and its diagnostics (:func:`consistent_grf`)
+    for the contacts ``contact[side]`` (N,) bool as they stand: loaded where a foot is down,
+    the lean prior through the support point on the ground at ``ground_m`` (m), fitted to the
+    raw pose frames' COM ``raw_com`` (else the smoothed COM ``pos`` (N, 3), m)."""
+    return consistent_grf(
+        time_s,
+        pos,
+        mass_kg,
+        contact["left"] | contact["right"],
+        settings.consistent_knot_s,
+        settings.consistent_smoothing,
+        *(raw_com if raw_com is not None else (None, None)),
+        support_point_m=support_point(sole, contact, pos, ground_m),
+        lean_weight=settings.lean_weight,
+        impact=(settings.consistent_impact_s, settings.consistent_impact_relief),
+    )
+
+
+def _search_takeoff(
+    time_s: np.ndarray,
+    pos: np.ndarray,
+    mass_kg: float,
+    contact: dict[str, np.ndarray],
+    info: dict,
+    injured_side: str,
+    settings: GrfSettings,
+    raw_com: tuple[np.ndarray, np.ndarray] | None,
+    dt: float,
+) -> None:
+    """End the injured foot's stance where the laws of motion put it: the COM (``pos``
+    (N, 3), m; fitted on ``raw_com`` where given) is ballistic after take-off
+    (:func:`consistent_takeoff`); the force and height rule only bounds the search from
+    below. Updates ``contact[injured_side]`` (N,) bool and the stance entries of ``info``
+    (``stance_indices``, ``contact_end_source``, ``stance_rule``, the take-off diagnostics,
+    ``contact_intervals_s``) in place."""
+    i0, i1 = info["stance_indices"]
+    other = "left" if injured_side == "right" else "right"
+    first = i0 + max(1, int(round(settings.min_contact_s / dt)))
+    # The search ends where the injured foot's next step begins: a detected contact
+    # that starts more than NEXT_STEP_GAP_S after the force-and-height end (a contact
+    # closer than that is the same stance, broken by pose noise).
+    gap = int(round(NEXT_STEP_GAP_S / dt))
+    later = [a for a, _ in intervals(contact[injured_side]) if a > i1 + gap]
+    last = later[0] if later else len(time_s)
+    i_end, takeoff = consistent_takeoff(
+        time_s,
+        pos,
+        mass_kg,
+        contact[other],
+        i0,
+        first,
+        last,
+        settings.consistent_knot_s,
+        *(raw_com if raw_com is not None else (None, None)),
+        smoothing=settings.consistent_smoothing,
+        impact=(settings.consistent_impact_s, settings.consistent_impact_relief),
+        coarse=TAKEOFF_COARSE,
+    )
+    contact[injured_side][i0:last] = False
+    contact[injured_side][i0:i_end] = True
+    info["stance_indices"] = [int(i0), int(i_end)]
+    info["contact_end_source"] = (
+        "detected: the take-off that best explains the COM path (generalised "
+        "cross-validation of the consistent fit over candidate ends)"
+        if i_end < len(time_s)
+        else "end of the trial (the consistent fit finds no take-off)"
+    )
+    info["stance_rule"] = (
+        "one interval from IC; ends at the take-off after which the COM path is "
+        "ballistic (consistent fit)"
+        + ("" if settings.takeoff == "fit" else ", where force and height did not end it")
+    )
+    info.update(takeoff)
+    info["contact_intervals_s"][injured_side] = [
+        [float(time_s[a]), float(time_s[b - 1])] for a, b in intervals(contact[injured_side])
+    ]
+
+
+def _consistent_total(
+    time_s: np.ndarray,
+    pos: np.ndarray,
+    mass_kg: float,
+    sole: dict[str, dict[str, np.ndarray]],
+    contact: dict[str, np.ndarray],
+    info: dict,
+    injured_side: str,
+    settings: GrfSettings,
+    contact_end_s: float | None,
+    raw_com: tuple[np.ndarray, np.ndarray] | None,
+    dt: float,
+) -> np.ndarray:
+    """The total force (N, 3), N, of ``estimator: consistent`` (:func:`_fit_loads`), with the
+    injured foot's stance end searched on the fit (``takeoff: fit``, or a stance that force
+    and height leave open to the end of the record: :func:`_search_takeoff`) or refined on the
+    fitted force (``takeoff: force``). Updates ``contact`` and ``info`` (the stance and the
+    fit's diagnostics) in place."""
+    # With takeoff "force", a stance that the force and height rule runs to the end of
+    # the record (the filtered force is biased toward body weight at the record's end,
+    # so the rule cannot see a take-off in a short tail) ends where the fit does.
+    open_end = bool(info.get("stance_indices")) and info["stance_indices"][1] >= len(time_s)
+    searched = (
+        contact_end_s is None
+        and bool(info.get("stance_rule"))
+        and (settings.takeoff == "fit" or open_end)
+    )
+    if searched:
+        _search_takeoff(time_s, pos, mass_kg, contact, info, injured_side, settings, raw_com, dt)
+    ground_m = info["ground_height_m"]
+    total, fit = _fit_loads(time_s, pos, mass_kg, sole, contact, ground_m, settings, raw_com)
+    refine = contact_end_s is None and info.get("stance_rule") and not searched
+    if refine and settings.takeoff == "force":
+        # The stance end found on the averaged Newton force, refined on the fitted force:
+        # with the COM ballistic after it, the fit's own vertical force shows take-off.
+        i0, i1 = info["stance_indices"]
+        stance = np.zeros(len(time_s), bool)
+        stance[i0:i1] = True
+        bw = mass_kg * G_M_S2
+        i_end = refine_stance_end(stance, total[:, 2], settings.stance_end_force_bw * bw)
+        if i_end is not None:
+            contact[injured_side][i_end:i1] = False
+            info["stance_indices"] = [int(i0), int(i_end)]
+            stop = intervals(contact[injured_side])
+            info["contact_end_source"] += "; refined on the consistent fit's force"
+            info["contact_intervals_s"][injured_side] = [
+                [float(time_s[a]), float(time_s[b - 1])] for a, b in stop
+            ]
+            total, fit = _fit_loads(
+                time_s, pos, mass_kg, sole, contact, ground_m, settings, raw_com
+            )
+    info.update(fit)
+    return total
+
+
+def _foot_forces(
+    total: np.ndarray,
+    contact: dict[str, np.ndarray],
+    sole: dict[str, dict[str, np.ndarray]],
+    pos: np.ndarray,
+    settings: GrfSettings,
+    dt: float,
+) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray]:
+    """Each foot's force (N, 3), N: the total force ``total`` (N, 3) shared by the
+    double-support rule (:func:`share_forces`; the lever arms from the sole points and the COM
+    ``pos`` (N, 3), m) and kept inside the friction cone (:func:`friction_clip`). Returns the
+    forces by side, the double-support flags (N,) and the flags (N,) of the samples the
+    friction cone changed in contact."""
+    lever = None
+    if settings.double_support == "lever":
+        lever = {s: dist for s, (_, dist) in foot_midpoints(sole, pos).items()}
+    forces, double = share_forces(total, contact, lever, int(round(settings.share_ramp_s / dt)))
+    friction = np.zeros(len(total), bool)
+    for s in SIDES:
+        forces[s], clipped = friction_clip(forces[s], settings.friction_mu)
+        friction |= clipped & contact[s]
+    return forces, double, friction
+
+
+def _foot_point_cops(
+    time_s: np.ndarray,
+    contact: dict[str, np.ndarray],
+    sole: dict[str, dict[str, np.ndarray]],
+    settings: GrfSettings,
+) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+    """Each foot's COP (N, 3), m, of ``cop_method: foot_point`` (:func:`cop_foot_point`), or of
+    ``sole_weighted`` (:func:`cop_sole_weighted`), and the height (N,) of each contact's
+    ground (:func:`contact_ground_heights`), m, by side."""
+    lowest = {s: np.min(np.stack([sole[s][p][:, 2] for p in SOLE_POINTS]), axis=0) for s in SIDES}
+    floor = {s: contact_ground_heights(contact[s], lowest[s]) for s in SIDES}
+    cop = {
+        s: cop_foot_point(
+            time_s,
+            contact[s],
+            sole[s]["heel"],
+            sole[s]["toe"],
+            floor[s],
+            settings.cop_start_fraction,
+            settings.cop_end_fraction,
+        )
+        for s in SIDES
+    }
+    if settings.cop_method == "sole_weighted":
+        dt = float(np.median(np.diff(time_s)))
+        cop = {s: cop_sole_weighted(contact[s], sole[s], floor[s], dt) for s in SIDES}
+    return cop, floor
+
+
+def _angular_momentum_cops(
+    cop: dict[str, np.ndarray],
+    floor: dict[str, np.ndarray],
+    forces: dict[str, np.ndarray],
+    contact: dict[str, np.ndarray],
+    double: np.ndarray,
+    sole: dict[str, dict[str, np.ndarray]],
+    pos: np.ndarray,
+    hdot: np.ndarray,
+    mass_kg: float,
+    settings: GrfSettings,
+    hdot_noise: float | None,
+) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray, np.ndarray]:
+    """The COP and free moment of ``cop_method: angular_momentum`` in single support
+    (:func:`cop_angular_momentum` from the rate of angular momentum ``hdot`` (N, 3), N m,
+    and the COM ``pos`` (N, 3), m), kept inside the foot's support region
+    (:func:`clamp_to_support`), fused with the foot point ``cop`` where ``hdot_noise`` (N m)
+    is given (:func:`fuse_cop`), and the free moment bounded by the sole's torsional friction.
+    Writes the COP into ``cop[side]`` (N, 3) in place; returns the free moments (N,), N m, by
+    side and the flags (N,) ``cop_bound_active``, ``cop_fallback``, ``free_moment_clipped``."""
+    n = len(pos)
+    free = {s: np.zeros(n) for s in SIDES}
+    bound = np.zeros(n, bool)
+    fallback = np.zeros(n, bool)
+    free_clipped = np.zeros(n, bool)
+    bw = mass_kg * G_M_S2
+    for s in SIDES:
+        single = contact[s] & ~double
+        ok = single & (forces[s][:, 2] > settings.min_vertical_force_bw * bw)
+        fallback |= single & ~ok
+        if not ok.any():
+            continue
+        p, t_free = cop_angular_momentum(forces[s][ok], hdot[ok], pos[ok], floor[s][ok])
+        polygons = np.stack([sole[s][name][ok][:, :2] for name in SOLE_POINTS], axis=1)
+        p_clamped, active = clamp_to_support(p, polygons, np.ones(len(p), bool))
+        if hdot_noise is not None:
+            # Precision-weighted mean of the foot point (prior SD cop_prior_sd_m) and the
+            # angular-momentum COP (SD: the flight noise of dH/dt over F_z).
+            sd_am = hdot_noise / forces[s][ok, 2]
+            p_clamped = fuse_cop(cop[s][ok], p_clamped, settings.cop_prior_sd_m, sd_am)
+        # Free moment with the (possibly moved) COP: the vertical moment balance.
+        r = p_clamped - pos[ok]
+        t_free = hdot[ok, 2] - (r[:, 0] * forces[s][ok, 1] - r[:, 1] * forces[s][ok, 0])
+        cop[s][ok] = p_clamped
+        # The rate of vertical angular momentum of pose data is mostly noise; a sole's
+        # torsional friction bounds the free moment to free_moment_limit_m x F_z.
+        limit = settings.free_moment_limit_m * forces[s][ok, 2]
+        free_clipped[np.flatnonzero(ok)[np.abs(t_free) > limit]] = True
+        free[s][ok] = np.clip(t_free, -limit, limit)
+        bound[np.flatnonzero(ok)[active]] = True
+    return free, bound, fallback, free_clipped
+
+
+def _cops_and_free_moments(
+    time_s: np.ndarray,
+    contact: dict[str, np.ndarray],
+    double: np.ndarray,
+    forces: dict[str, np.ndarray],
+    sole: dict[str, dict[str, np.ndarray]],
+    pos: np.ndarray,
+    hdot: np.ndarray,
+    mass_kg: float,
+    settings: GrfSettings,
+    info: dict,
+) -> tuple[dict, dict, np.ndarray, np.ndarray, np.ndarray]:
+    """Each foot's COP (N, 3), m, and free moment (N,), N m, by the configured COP method
+    (:func:`_foot_point_cops`, then :func:`_angular_momentum_cops` for ``angular_momentum``,
+    with the flight noise of the rate of angular momentum ``hdot`` (N, 3), N m, in
+    ``info["flight_hdot_noise_Nm"]`` when the COP prior is on), and the flags (N,) bool
+    ``cop_bound_active``, ``cop_fallback`` and ``free_moment_clipped``."""
+    cop, floor = _foot_point_cops(time_s, contact, sole, settings)
+    free = {s: np.zeros(len(time_s)) for s in SIDES}
+    bound = np.zeros(len(time_s), bool)
+    fallback = np.zeros(len(time_s), bool)
+    free_clipped = np.zeros(len(time_s), bool)
+    hdot_noise = None
+    if settings.cop_method == "angular_momentum" and settings.cop_prior_sd_m > 0:
+        hdot_noise = flight_hdot_noise(hdot, ~(contact["left"] | contact["right"]))
+        info["flight_hdot_noise_Nm"] = hdot_noise
+    if settings.cop_method == "angular_momentum":
+        free, bound, fallback, free_clipped = _angular_momentum_cops(
+            cop, floor, forces, contact, double, sole, pos, hdot, mass_kg, settings, hdot_noise
+        )
+    return cop, free, bound, fallback, free_clipped
+
+
+def _grf_table(
+    time_s: np.ndarray,
+    forces: dict[str, np.ndarray],
+    cop: dict[str, np.ndarray],
+    free: dict[str, np.ndarray],
+    contact: dict[str, np.ndarray],
+    injured_side: str,
+    vel: np.ndarray,
+    info: dict,
+    mass_kg: float,
+    newton: np.ndarray,
+    settings: GrfSettings,
+    flags: dict[str, np.ndarray],
+) -> tuple[pd.DataFrame, np.ndarray, np.ndarray, str]:
+    """The grf.parquet table: both feet's loads (:class:`FootLoads` columns), the applied total
+    force, the injured foot's COP, free moment and force in the heading frame
+    (:func:`heading_frame`, from the COM velocity ``vel`` (N, 3), m/s), in newtons and body
+    weights, the Newton vertical force ``newton`` (N, 3), N, and the flags (N,) bool of
+    ``flags`` (``friction_clipped``, ``double_support``, ``flight``, ``cop_bound_active``,
+    ``cop_fallback``, ``free_moment_clipped``). Returns the table and the heading frame's
+    anterior and medial unit vectors (3,) and how anterior was set."""
+    loads = FootLoads(np.asarray(time_s, float), forces, cop, free, contact)
+    # One DataFrame from all columns (column by column costs pandas a copy per column).
+    table = loads.columns()
+    total_applied = forces["left"] + forces["right"]
+    for k, a in enumerate("xyz"):
+        table[f"grf_{a}_N"] = total_applied[:, k]
+    inj = injured_side
+    for k, a in enumerate("xyz"):
+        table[f"cop_{a}_m"] = cop[inj][:, k]
+    table["free_moment_Nm"] = free[inj]
+    anterior, medial, heading_source = heading_frame(vel, info["ic_index"], injured_side)
+    table["grf_vertical_N"] = forces[inj][:, 2]
+    table["grf_ap_N"] = forces[inj] @ anterior
+    table["grf_ml_N"] = forces[inj] @ medial
+    bw = mass_kg * G_M_S2
+    for name in ("grf_vertical", "grf_ap", "grf_ml", "grf_x", "grf_y", "grf_z"):
+        table[f"{name}_BW"] = table[f"{name}_N"] / bw
+    table["newton_grf_z_N"] = newton[:, 2]
+    table["friction_clipped"] = flags["friction_clipped"]
+    table["free_moment_estimated"] = np.full(len(time_s), settings.cop_method == "angular_momentum")
+    if info["ic_time_s"] is not None:
+        table["time_from_ic_s"] = time_s - info["ic_time_s"]
+    for name in (
+        "double_support",
+        "flight",
+        "cop_bound_active",
+        "cop_fallback",
+        "free_moment_clipped",
+    ):
+        table[name] = flags[name]
+    return pd.DataFrame(table), anterior, medial, heading_source
+
+
+def _flight_diagnostics(
+    time_s: np.ndarray,
+    flight: np.ndarray,
+    sole: dict[str, dict[str, np.ndarray]],
+    acc: np.ndarray,
+    mass_kg: float,
+    info: dict,
+    settings: GrfSettings,
+) -> None:
+    """Add :func:`flight_check` of the COM acceleration ``acc`` (N, 3), m/s^2, to ``info``,
+    over true flight only: no foot in contact (``flight`` (N,) bool) and no sole point near
+    the ground (every flight sample where there is no such sample)."""
+    near_any = np.zeros(len(time_s), bool)
+    for s in SIDES:
+        low = np.min(np.stack([sole[s][p][:, 2] for p in SOLE_POINTS]), axis=0)
+        near_any |= low - info["ground_height_m"] < settings.height_threshold_m
+    true_flight = flight & ~near_any
+    if not true_flight.any():
+        true_flight = flight  # the ground estimate itself is in doubt: every flight sample
+    info.update(flight_check(true_flight, acc, mass_kg, float(np.median(np.diff(time_s)))))
+    info["flight_check_samples"] = info["flight_samples"]
+    info["flight_samples"] = int(flight.sum())
+
+
+def _summary(
+    settings: GrfSettings,
+    anterior: np.ndarray,
+    medial: np.ndarray,
+    heading_source: str,
+    total: np.ndarray,
+    flags: dict[str, np.ndarray],
+) -> dict:
+    """The diagnostics of the stage's settings, heading frame (unit vectors (3,)) and
+    flags (N,) bool; ``total`` (N, 3), N, the total force before it is shared."""
+    flight = flags["flight"]
+    return {
+        "heading_anterior": anterior.tolist(),
+        "heading_medial": medial.tolist(),
+        "heading_source": heading_source,
+        "double_support_samples": int(flags["double_support"].sum()),
+        "cop_bound_active_samples": int(flags["cop_bound_active"].sum()),
+        "cop_fallback_samples": int(flags["cop_fallback"].sum()),
+        "free_moment_clipped_samples": int(flags["free_moment_clipped"].sum()),
+        "double_support_rule": settings.double_support,
+        "negative_vertical_in_contact_samples": int(np.sum((total[:, 2] < 0) & ~flight)),
+        "friction_clipped_samples": int(flags["friction_clipped"].sum()),
+        "friction_mu": settings.friction_mu,
+        "grf_estimator": settings.estimator,
+        "cop_method": settings.cop_method,
+        "free_moment_source": "estimated from the angular momentum"
+        if settings.cop_method == "angular_momentum"
+        else "none: zero free moment (flagged)",
+    }
+
+
+def compute_grf(
+    time_s: np.ndarray,
+    com: pd.DataFrame,
+    sole: dict[str, dict[str, np.ndarray]],
+    mass_kg: float,
+    injured_side: str,
+    settings: GrfSettings,
+    ic_time_s: float | None = None,
+    contact_end_s: float | None = None,
+    raw_com: tuple[np.ndarray, np.ndarray] | None = None,
+    pose_frame_s: float | None = None,
+) -> tuple[pd.DataFrame, dict]:
+    """The grf.parquet table and a dict of diagnostics.
+
+    ``raw_com``: (time (K,), COM (K, 3)) of the raw pose frames, which the consistent
+    estimator fits (default: the smoothed COM of ``com``). ``pose_frame_s``: the pose frame
+    interval (s) of the IC lead (default: that of ``raw_com``, else the sample interval).
+
+    ``com``: com.parquet on the same ``time_s``; ``sole[side][point]`` (N, 3) world positions
+    of the sole points heel, toe, forefoot_medial, forefoot_lateral.
+    """
+    if settings.cop_method not in COP_METHODS:
+        raise ValueError(f"unknown COP method {settings.cop_method!r}")
+    if settings.estimator not in ESTIMATORS:
+        raise ValueError(f"unknown GRF estimator {settings.estimator!r}; use one of {ESTIMATORS}")
+    acc = column_stack(com, [f"com_{a}_m_s2" for a in "xyz"])
+    pos = column_stack(com, [f"com_{a}_m" for a in "xyz"])
+    vel = column_stack(com, [f"com_{a}_m_s" for a in "xyz"])
+    hdot = column_stack(com, [f"angular_momentum_rate_{a}_Nm" for a in "xyz"])
+    newton = total_grf(mass_kg, acc)
+    bw = mass_kg * G_M_S2
+    if settings.double_support not in DOUBLE_SUPPORT_RULES:
+        raise ValueError(
+            f"unknown double-support rule {settings.double_support!r}; use one of "
+            f"{DOUBLE_SUPPORT_RULES}"
+        )
+    contact, info = contact_phases(
+        time_s, sole, injured_side, settings, ic_time_s, contact_end_s, newton[:, 2], bw
+    )
+    dt = float(np.median(np.diff(time_s)))
+    if pose_frame_s is not None:
+        frame_s = float(pose_frame_s)
+    else:
+        frame_s = float(np.median(np.diff(raw_com[0]))) if raw_com is not None else dt
+    if info.get("stance_indices") and settings.ic_lead_frames > 0:
+        _lead_stance(time_s, contact, info, injured_side, dt, frame_s, settings.ic_lead_frames)
+    if settings.estimator == "consistent":
+        total = _consistent_total(
+            time_s,
+            pos,
+            mass_kg,
+            sole,
+            contact,
+            info,
+            injured_side,
+            settings,
+            contact_end_s,
+            raw_com,
+            dt,
+        )
+    else:
+        total = newton
+    forces, double, friction = _foot_forces(total, contact, sole, pos, settings, dt)
+    flight = ~(contact["left"] | contact["right"])
+    cop, free, bound, fallback, free_clipped = _cops_and_free_moments(
+        time_s, contact, double, forces, sole, pos, hdot, mass_kg, settings, info
+    )
+    for s in SIDES:  # no load without contact
+        forces[s][~contact[s]] = 0.0
+    flags = {
+        "friction_clipped": friction,
+        "double_support": double,
+        "flight": flight,
+        "cop_bound_active": bound,
+        "cop_fallback": fallback,
+        "free_moment_clipped": free_clipped,
+    }
+    table, anterior, medial, heading_source = _grf_table(
+        time_s,
+        forces,
+        cop,
+        free,
+        contact,
+        injured_side,
+        vel,
+        info,
+        mass_kg,
+        newton,
+        settings,
+        flags,
+    )
+    # The flight check sees only true flight: no foot in contact and no sole point near the
+    # ground.
+    _flight_diagnostics(time_s, flight, sole, acc, mass_kg, info, settings)
+    info.update(_summary(settings, anterior, medial, heading_source, total, flags))
+    return table, info

@@ -1,0 +1,1 @@
+"""What the workflow reports: tables across cases, quality gates, figures and renderings."""

@@ -1,0 +1,417 @@
+"""Speed of the two dynamics stages against their engines' bare calls, and the workflow
+benchmark (``snakemake --cores 2 benchmark``): its runs in temporary copies of the repository
+(:func:`run_benchmark`), its arithmetic and its report (:func:`report`).
+
+Each timing repeats a run and keeps the fastest repeat (the one least disturbed by other
+processes), alternating the stage and its bare reference so that both see the same load.
+"""
+
+from __future__ import annotations
+
+import copy
+import logging
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pandas as pd
+import pinocchio as pin
+
+from ..physics.engines import CoordinateMap, pinocchio_body_joints
+from ..physics.inverse_dynamics import mujoco_inverse_dynamics, pinocchio_inverse_dynamics
+from ..physics.loads import FootLoads
+from ..physics.simulation import TrackingGains, simulate_tracking
+
+log = logging.getLogger(__name__)
+
+#: Joint damping (N m s/rad) of the unactuated model in the bare mj_step run: it tumbles
+#: freely, and light damping (integrated implicitly, at no extra cost) keeps it from going
+#: unstable, which would make MuJoCo reset the data and the timing meaningless.
+BARE_DAMPING_NM_S_PER_RAD = 0.5
+
+
+def fastest(runs: dict[str, Callable[[], object]], repeats: int) -> dict[str, float]:
+    """Best wall time (s) of each callable over ``repeats`` rounds, run in turn each round."""
+    best = dict.fromkeys(runs, float("inf"))
+    for _ in range(repeats):
+        for name, run in runs.items():
+            start = time.perf_counter()
+            run()
+            best[name] = min(best[name], time.perf_counter() - start)
+    return best
+
+
+def simulation_speed(
+    mj: mujoco.MjModel,
+    cmap: CoordinateMap,
+    time_s: np.ndarray,
+    q: np.ndarray,
+    v: np.ndarray,
+    a: np.ndarray,
+    loads: FootLoads | None,
+    *,
+    ic_s: float | None = None,
+    gains: TrackingGains | None = None,
+    timestep_s: float = 0.001,
+    repeats: int = 5,
+) -> dict:
+    """Steps per second of the whole tracking simulation (:func:`simulate_tracking`, input
+    preparation included) and of as many bare ``mj_step`` calls on the same model from the
+    first simulated state, and their ratio (simulation / mj_step)."""
+    gains = gains or TrackingGains()
+
+    def simulate():
+        return simulate_tracking(
+            mj, cmap, time_s, q, v, a, loads, gains, timestep_s=timestep_s, ic_s=ic_s
+        )
+
+    result = simulate()  # warm-up, and the number of steps
+    bare = copy.deepcopy(mj)
+    bare.opt.timestep = result.timestep_s
+    bare.dof_damping[:] = BARE_DAMPING_NM_S_PER_RAD
+    data = mujoco.MjData(bare)
+    i0 = int(np.searchsorted(time_s, result.time_s[0] - 1e-9))
+    qpos, qvel = cmap.to_mujoco(q[i0]), cmap.to_mujoco(v[i0])
+    n_steps, step = result.n_steps, mujoco.mj_step
+
+    def steps():
+        mujoco.mj_resetData(bare, data)
+        data.qpos[:], data.qvel[:] = qpos, qvel
+        for _ in range(n_steps):
+            step(bare, data)
+
+    best = fastest({"simulation": simulate, "mj_step": steps}, repeats)
+    if data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number:
+        raise RuntimeError("the bare mj_step run went unstable; its timing is not valid")
+    sim, bare_rate = n_steps / best["simulation"], n_steps / best["mj_step"]
+    return {
+        "steps": n_steps,
+        "simulation_steps_per_s": sim,
+        "mj_step_steps_per_s": bare_rate,
+        "ratio": sim / bare_rate,
+    }
+
+
+def inverse_dynamics_speed(
+    mj: mujoco.MjModel,
+    pm: pin.Model,
+    cmap: CoordinateMap,
+    q: np.ndarray,
+    v: np.ndarray,
+    a: np.ndarray,
+    loads: FootLoads | None,
+    *,
+    repeats: int = 5,
+) -> dict:
+    """Frames per second of the inverse dynamics with the foot loads
+    (:func:`pinocchio_inverse_dynamics`) and of bare ``pin.rnea`` on the same frames (no
+    loads), their ratio, and the frames per second of MuJoCo's cross-check
+    (:func:`mujoco_inverse_dynamics`). Both Pinocchio runs use the same ``pin.Data``, and the
+    stage's time includes its conversion of the coordinates to Pinocchio's order."""
+    body_joint = pinocchio_body_joints(mj, pm)
+    qp, vp, ap = cmap.to_pinocchio(q), cmap.to_pinocchio(v), cmap.to_pinocchio(a)
+    data = pm.createData()
+
+    def bare():
+        for qk, vk, ak in zip(qp, vp, ap, strict=True):
+            pin.rnea(pm, data, qk, vk, ak)
+
+    best = fastest(
+        {
+            "rnea": bare,
+            "pinocchio": lambda: pinocchio_inverse_dynamics(
+                pm, cmap, body_joint, q, v, a, loads, data=data
+            ),
+            "mujoco": lambda: mujoco_inverse_dynamics(mj, cmap, q, v, a, loads),
+        },
+        repeats,
+    )
+    n = len(q)
+    rates = {name: n / seconds for name, seconds in best.items()}
+    return {
+        "frames": n,
+        "inverse_dynamics_frames_per_s": rates["pinocchio"],
+        "rnea_frames_per_s": rates["rnea"],
+        "ratio": rates["pinocchio"] / rates["rnea"],
+        "mujoco_check_frames_per_s": rates["mujoco"],
+    }
+
+
+def linear_fit(n: np.ndarray, y: np.ndarray) -> dict:
+    """Least-squares line ``y = intercept + slope n`` and its coefficient of determination;
+    ``per_case_spread``: largest relative deviation of ``y / n`` from its mean."""
+    n, y = np.asarray(n, float), np.asarray(y, float)
+    slope, intercept = np.polyfit(n, y, 1)
+    residual = y - (intercept + slope * n)
+    total = float(np.sum((y - y.mean()) ** 2))
+    r2 = 1.0 - float(np.sum(residual**2)) / total if total > 0 else 1.0
+    per_case = y / n
+    spread = float(np.max(np.abs(per_case / per_case.mean() - 1.0)))
+    return {"slope": float(slope), "intercept": float(intercept), "r2": r2, "spread": spread}
+
+
+def case_speeds(
+    mj: mujoco.MjModel,
+    pm: pin.Model,
+    cmap: CoordinateMap,
+    kinematics: pd.DataFrame,
+    grf: pd.DataFrame | None = None,
+    grf_meta: dict | None = None,
+    *,
+    repeats: int = 5,
+) -> tuple[dict, dict]:
+    """:func:`simulation_speed` and :func:`inverse_dynamics_speed` of one case from its
+    kinematics.parquet and grf.parquet tables (table and metadata; without a GRF table the
+    feet are unloaded, flight)."""
+    from ..physics.com import state_arrays
+
+    q, v, a = state_arrays(kinematics)
+    loads, ic = None, None
+    if grf is not None:
+        loads = FootLoads.from_table(grf)
+        ic = (grf_meta or {}).get("diagnostics", {}).get("ic_time_s")
+    sim = simulation_speed(
+        mj, cmap, kinematics["time_s"].to_numpy(), q, v, a, loads, ic_s=ic, repeats=repeats
+    )
+    return sim, inverse_dynamics_speed(mj, pm, cmap, q, v, a, loads, repeats=repeats)
+
+
+def speed_lines(grf_label: str, sim: dict, idyn: dict) -> list[str]:
+    """The lines that ``workflow/scripts/benchmark_simulation.py`` prints."""
+    return [
+        f"grf               {grf_label}",
+        f"simulation        {sim['simulation_steps_per_s']:10.0f} steps/s ({sim['steps']} steps)",
+        f"bare mj_step      {sim['mj_step_steps_per_s']:10.0f} steps/s",
+        f"ratio             {sim['ratio']:10.2f}",
+        f"inverse dynamics  {idyn['inverse_dynamics_frames_per_s']:10.0f} frames/s",
+        f"bare pin.rnea     {idyn['rnea_frames_per_s']:10.0f} frames/s",
+        f"ratio             {idyn['ratio']:10.2f}",
+        f"MuJoCo check      {idyn['mujoco_check_frames_per_s']:10.0f} frames/s",
+    ]
+
+
+# --------------------------------------------------------------------------------------------
+# The workflow benchmark: runs in temporary copies of the repository, and its report
+# --------------------------------------------------------------------------------------------
+
+#: What a copy of the repository leaves out (results and caches of earlier runs).
+SKIP = shutil.ignore_patterns(
+    ".git", ".snakemake", "results", "logs", "benchmarks", "__pycache__", ".*_cache", ".venv"
+)
+
+
+def copy_repo(repo: Path, dest: Path) -> Path:
+    """A copy of the repository at ``dest``, without results, logs and caches."""
+    shutil.copytree(repo, dest, ignore=SKIP)
+    return dest
+
+
+def snakemake_wall_s(repo: Path, cores: int, *args: str) -> float:
+    """Wall time (s) of ``snakemake all ARGS --cores N`` in ``repo``, which runs its own
+    package."""
+    env = {**os.environ, "PYTHONPATH": str(repo / "src")}
+    cmd = [sys.executable, "-m", "snakemake", "all", *args, "--cores", str(cores)]
+    start = time.perf_counter()
+    proc = subprocess.run(cmd, cwd=repo, env=env, capture_output=True, text=True)
+    wall = time.perf_counter() - start
+    if proc.returncode:
+        raise RuntimeError(f"{' '.join(cmd)} failed in {repo}:\n{proc.stdout}\n{proc.stderr}")
+    return wall
+
+
+def job_records(repo: Path) -> pd.DataFrame:
+    """One row per job: rule, seconds, peak resident memory (MB), from benchmarks/."""
+    rows = []
+    for path in sorted((repo / "benchmarks").glob("*/*.tsv")):
+        record = pd.read_csv(path, sep="\t").iloc[0]
+        rows.append({"rule": path.parent.name, "s": record["s"], "max_rss_MB": record["max_rss"]})
+    return pd.DataFrame(rows)
+
+
+def n_cases(sheet_text: str) -> int:
+    """The number of cases of a cases sheet (rows after the header, no comments)."""
+    lines = sheet_text.splitlines()[1:]
+    return sum(1 for line in lines if line.strip() and not line.startswith("#"))
+
+
+def scaled_sheet(sheet_text: str, sample: str, n: int) -> str:
+    """The cases sheet of a scale run: ``n`` copies of the row of ``sample`` under the ids
+    ``{sample}_copy0000`` ..."""
+    header, *rows = sheet_text.splitlines()
+    row = next(r.split("\t") for r in rows if r.split("\t")[0] == sample)
+    sheet = [header] + ["\t".join([f"{sample}_copy{k:04d}", *row[1:]]) for k in range(n)]
+    return "\n".join(sheet) + "\n"
+
+
+@dataclass
+class Timings:
+    """What the workflow benchmark measured."""
+
+    rebuild_s: float
+    noop_s: float
+    jobs: pd.DataFrame  # job_records of the full rebuild
+    cases: int
+    simulation: dict  # simulation_speed on the sample case
+    inverse_dynamics: dict  # inverse_dynamics_speed on the sample case
+    scale: pd.DataFrame  # one row per scale run
+
+    @property
+    def per_case_s(self) -> float:
+        return float(self.jobs["s"].sum()) / self.cases
+
+
+def scale_run(repo: Path, dest: Path, sample: str, n: int, cores: int) -> dict:
+    """One scale run: ``n`` copies of the sample case in a fresh copy of the repository;
+    its wall time, jobs, job seconds and peak job memory."""
+    copy = copy_repo(repo, dest)
+    sheet = scaled_sheet((repo / "config" / "cases.tsv").read_text(), sample, n)
+    (copy / "config" / "cases_scale.tsv").write_text(sheet)
+    wall = snakemake_wall_s(copy, cores, "--config", "cases=config/cases_scale.tsv")
+    records = job_records(copy)
+    shutil.rmtree(copy)
+    return {
+        "cases": n,
+        "jobs": len(records),
+        "wall_s": wall,
+        "job_s": float(records["s"].sum()),
+        "job_s_per_case": float(records["s"].sum()) / n,
+        "peak_job_rss_MB": float(records["max_rss_MB"].max()),
+    }
+
+
+def run_benchmark(
+    repo: Path, *, cores: int, sample: str, scale: list[int], repeats: int
+) -> Timings:
+    """The workflow benchmark in temporary copies of ``repo``: the full rebuild from clean and
+    the no-op rerun, the job seconds of the rebuild's jobs, the stage speeds
+    (:func:`case_speeds`) on the rebuild's ``sample`` case, and a scale run per size in
+    ``scale``."""
+    from ..formats import io
+    from ..physics import engines
+
+    with tempfile.TemporaryDirectory(prefix="aclmoments-benchmark-") as tmp:
+        default = copy_repo(Path(repo), Path(tmp) / "default")
+        rebuild_s = snakemake_wall_s(default, cores)
+        noop_s = snakemake_wall_s(default, cores)
+        log.info("full rebuild %.1f s, no-op rerun %.2f s", rebuild_s, noop_s)
+        jobs = job_records(default)
+        cases = n_cases((default / "config" / "cases.tsv").read_text())
+        results = default / "results" / sample
+        mj, pm, cmap = engines.load_model(results / "model.xml")
+        kin, _ = io.read_table(results / "kinematics.parquet")
+        grf, grf_meta = io.read_table(results / "grf.parquet")
+        sim, idyn = case_speeds(mj, pm, cmap, kin, grf, grf_meta, repeats=repeats)
+        log.info("simulation %s; inverse dynamics %s", sim, idyn)
+        rows = []
+        for n in scale:
+            rows.append(scale_run(Path(repo), Path(tmp) / f"scale_{n}", sample, n, cores))
+            log.info("scale run with %d cases: %s", n, rows[-1])
+    return Timings(rebuild_s, noop_s, jobs, cases, sim, idyn, pd.DataFrame(rows))
+
+
+def per_rule_table(jobs: pd.DataFrame) -> pd.DataFrame:
+    """Jobs, summed and mean seconds and peak memory per rule, the costliest rule first."""
+    return (
+        jobs.groupby("rule", sort=False)
+        .agg(
+            jobs=("s", "size"),
+            job_s=("s", "sum"),
+            mean_s=("s", "mean"),
+            max_rss_MB=("max_rss_MB", "max"),
+        )
+        .sort_values("job_s", ascending=False)
+        .reset_index()
+    )
+
+
+def _verdict(ok: bool) -> str:
+    return "met" if ok else "NOT met"
+
+
+def targets_table(t: Timings, limits: dict) -> pd.DataFrame:
+    """Each measure against its target (``limits``: rebuild_s, per_case_s, noop_s, ratio)."""
+    sim, idyn, fit = (
+        t.simulation,
+        t.inverse_dynamics,
+        linear_fit(t.scale["cases"], t.scale["job_s"]),
+    )
+    rows = [
+        ("full rebuild from clean, wall", f"{t.rebuild_s:.1f} s", f"<= {limits['rebuild_s']} s",
+         t.rebuild_s <= limits["rebuild_s"]),
+        ("job time per case (summed job seconds / cases)", f"{t.per_case_s:.2f} s",
+         f"<= {limits['per_case_s']} s", t.per_case_s <= limits["per_case_s"]),
+        ("no-op rerun, wall", f"{t.noop_s:.2f} s", f"<= {limits['noop_s']} s",
+         t.noop_s <= limits["noop_s"]),
+        ("simulation / bare mj_step", f"{sim['ratio']:.2f}", f">= {limits['ratio']}",
+         sim["ratio"] >= limits["ratio"]),
+        ("inverse dynamics / bare pin.rnea", f"{idyn['ratio']:.2f}", f">= {limits['ratio']}",
+         idyn["ratio"] >= limits["ratio"]),
+        ("job seconds linear in cases (R^2 of the line)", f"{fit['r2']:.4f}",
+         ">= 0.99, three sizes or more", fit["r2"] >= 0.99 and len(t.scale) >= 3),
+    ]  # fmt: skip
+    rows = [(m, value, target, _verdict(ok)) for m, value, target, ok in rows]
+    return pd.DataFrame(rows, columns=["measure", "value", "target", "verdict"])
+
+
+def speeds_table(sim: dict, idyn: dict) -> pd.DataFrame:
+    """The stage speeds against their engines' bare calls (per second)."""
+    frames = idyn["frames"]
+    rows = [
+        ("simulation (whole stage call)", sim["steps"], "steps", sim["simulation_steps_per_s"]),
+        ("bare mj_step, same model", sim["steps"], "steps", sim["mj_step_steps_per_s"]),
+        ("inverse dynamics with foot loads (Pinocchio)", frames, "frames",
+         idyn["inverse_dynamics_frames_per_s"]),
+        ("bare pin.rnea, same frames", frames, "frames", idyn["rnea_frames_per_s"]),
+        ("MuJoCo cross-check (mj_inverse with loads)", frames, "frames",
+         idyn["mujoco_check_frames_per_s"]),
+    ]  # fmt: skip
+    return pd.DataFrame(rows, columns=["run", "count", "of", "per_s"])
+
+
+def _markdown(df: pd.DataFrame) -> str:
+    return df.to_markdown(index=False, floatfmt=".3g")
+
+
+def report(t: Timings, limits: dict, *, cores: int, sample: str, repeats: int) -> str:
+    """benchmark.md: the targets, the job seconds per rule, the stage speeds and the scale
+    runs with their least-squares lines."""
+    fit_job = linear_fit(t.scale["cases"], t.scale["job_s"])
+    fit_wall = linear_fit(t.scale["cases"], t.scale["wall_s"])
+    lines = [
+        "Benchmark of the workflow (`snakemake --cores 2 benchmark`): each run in a fresh "
+        f"temporary copy of the repository with --cores {cores}; job seconds from the jobs' "
+        f"benchmarks/ files. Default run: {t.cases} cases, {len(t.jobs)} jobs.",
+        "",
+        "## Targets",
+        "",
+        _markdown(targets_table(t, limits)),
+        "",
+        f"## Job seconds per rule (full rebuild, {t.cases} cases)",
+        "",
+        _markdown(per_rule_table(t.jobs)),
+        "",
+        f"Total {t.jobs['s'].sum():.1f} job seconds, {t.per_case_s:.2f} s per case.",
+        "",
+        f"## Stage speed on `{sample}` (best of {repeats})",
+        "",
+        _markdown(speeds_table(t.simulation, t.inverse_dynamics)),
+        "",
+        f"## Scale: N copies of `{sample}`",
+        "",
+        _markdown(t.scale),
+        "",
+        f"Job seconds = {fit_job['intercept']:.1f} + {fit_job['slope']:.2f} N "
+        f"(R^2 {fit_job['r2']:.4f}; job seconds per case within {100 * fit_job['spread']:.0f} % "
+        f"of their mean); wall = {fit_wall['intercept']:.1f} + {fit_wall['slope']:.2f} N s "
+        f"(R^2 {fit_wall['r2']:.4f}).",
+        "",
+    ]
+    return "\n".join(lines)
