@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 
 from ..physics.simulation import TrackingGains, simulate_case, tracking_rms_deg
+from ..pipeline.tables import StageTable, applied_loads
 from .comparison import truth_moment_rms
 
 log = logging.getLogger(__name__)
@@ -70,7 +71,8 @@ def gain_study(cases: list[dict], per_case: Iterable[dict], simulation: dict) ->
     """The sweep (:func:`gain_sweep`) of every case: ``cases`` the sheet's ``case_id`` and
     ``injured_side``; ``per_case`` each case's ``model``
     (:func:`aclmoments.physics.engines.load_model`),
-    ``kinematics`` and ``grf`` tables (the GRF's metadata gives the IC), and its ``truth``
+    ``kinematics`` and ``grf`` tables (the GRF's metadata gives the IC and the bandwidth of the
+    applied loads, :func:`aclmoments.pipeline.tables.applied_loads`), and its ``truth``
     table or None; ``simulation`` the sweep's gains, damping and time step
     (``sweep_kp_per_s``, ``sweep_kv_Nm_s_per_rad``, ``damping_Nm_s_per_rad``, ``timestep_s``
     of config.yaml's ``simulation``)."""
@@ -78,13 +80,15 @@ def gain_study(cases: list[dict], per_case: Iterable[dict], simulation: dict) ->
     for case, tables in zip(cases, per_case, strict=True):
         mj, _, cmap = tables["model"]
         grf, grf_meta = tables["grf"]
+        # The loads as the simulate stage applies them: at the kinematics' bandwidth.
+        applied = applied_loads(StageTable(grf, "grf", "", extra=grf_meta))
         rows += gain_sweep(
             mj,
             cmap,
             case["case_id"],
             case["injured_side"],
             tables["kinematics"],
-            grf,
+            applied,
             grf_meta["diagnostics"].get("ic_time_s"),
             kp_per_s=simulation["sweep_kp_per_s"],
             kv_Nm_s_per_rad=simulation["sweep_kv_Nm_s_per_rad"],
