@@ -306,3 +306,37 @@ def test_moment_scores_in_percent_body_weight_times_height():
     )
     assert diff["right_knee_flexion"]["rms_difference_Nm"] == pytest.approx(0.0, abs=1e-9)
     assert diff["right_knee_flexion"]["samples"] == len(t)
+
+
+def test_raw_peaks_keep_the_impact_that_the_bandwidth_match_removes():
+    """A 12 ms impact of 3 BW early in a 2 BW stance, at a plate rate of 1000 Hz: the raw peak
+    and its time are the impact's, the stance start the first sample above the threshold;
+    the force low-passed at 10 Hz (the kinematics' bandwidth) peaks far lower."""
+    from aclmoments.formats.forceplate import prepare_measured_loads, raw_peaks
+
+    bw = 700.0
+    t = np.arange(0.0, 0.6, 0.001)
+    fz = np.where((t >= 0.1) & (t < 0.4), 2.0 * bw * np.sin(np.pi * (t - 0.1) / 0.3), 0.0)
+    impact = np.exp(-0.5 * ((t - 0.115) / 0.003) ** 2) * 3.0 * bw
+    fz = np.where(fz > 0, fz + impact, 0.0)
+    zeros = np.zeros_like(t)
+    table = pd.DataFrame({"time_s": t})
+    for side, f in (("right", fz), ("left", zeros)):
+        table[f"{side}_grf_x_N"], table[f"{side}_grf_y_N"], table[f"{side}_grf_z_N"] = (
+            zeros, zeros, f,
+        )  # fmt: skip
+        for ax in "xyz":
+            table[f"{side}_cop_{ax}_m"] = zeros
+        table[f"{side}_free_moment_Nm"] = zeros
+        table[f"{side}_contact"] = f > 20.0
+    peaks = raw_peaks(table, 0.0, 0.6, 20.0)
+    right = peaks["right"]
+    assert right["peak_time_s"] == pytest.approx(0.115, abs=0.002)
+    assert right["peak_vertical_N"] > 3.0 * bw
+    assert right["stance_start_s"] == pytest.approx(0.102, abs=1e-9)  # first sample > 20 N
+    assert right["rate_hz"] == pytest.approx(1000.0)
+    assert peaks["left"]["peak_vertical_N"] is None
+    # Outside the span asked for, nothing is found.
+    assert raw_peaks(table, 0.45, 0.6, 20.0)["right"]["peak_vertical_N"] is None
+    matched = prepare_measured_loads(table, t, cutoff_hz=10.0, order=2, threshold_N=20.0)
+    assert matched["right_grf_z_N"].max() < 0.75 * right["peak_vertical_N"]

@@ -17,6 +17,7 @@ references = iter(inp.reference)  # one per case that names a reference_moments_
 per_case = (  # read one case at a time
     {
         "quality": io.read_meta(inp.pose[k])["quality"],
+        "grf_meta": io.read_meta(inp.grf[k]),
         **{key: io.read_table(inp[key][k])[0] for key in keys},
         "reference": read_storage_file(next(references))[1]
         if case["reference_moments_file"]

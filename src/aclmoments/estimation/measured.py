@@ -128,13 +128,22 @@ def grf_vs_measured_row(
     side: str,
     reference: pd.DataFrame | None = None,
     correspondence: dict | None = None,
+    raw: dict | None = None,
 ) -> dict:
     """One row of ``grf_vs_measured``: GRF scores over the measured stance of the injured
     foot, RMS differences of the knee and ankle moments (estimated-load against
     measured-load, % BW x height) over the same stance, and, with an OpenSim
-    inverse-dynamics result, the RMS difference of the measured-load moments to it."""
+    inverse-dynamics result, the RMS difference of the measured-load moments to it.
+
+    ``measured`` is the force at the kinematics' bandwidth (what the moments use), so its
+    peak is the bandwidth-matched one; ``raw`` (the injured foot's entry of
+    :func:`aclmoments.formats.forceplate.raw_peaks`, from the grf metadata) adds the plate's
+    own peak and its time, the estimate's peak error against it, and the stance start by the
+    plate against the estimate's (the start of the estimated contact that overlaps the
+    measured stance)."""
     row = {"case": case_id}
     row.update(score_grf(estimated, measured, body_mass_kg=body_mass_kg, side=side))
+    row.update(_raw_plate_scores(estimated, row, side, raw))
     t = moments_measured["time_s"].to_numpy(float)
     stance = (t >= row["stance_start_s"]) & (t <= row["stance_end_s"])
     moments = score_moments(
@@ -162,6 +171,36 @@ def grf_vs_measured_row(
     return row
 
 
+def _raw_plate_scores(estimated: pd.DataFrame, row: dict, side: str, raw: dict | None) -> dict:
+    """The plate's own peak beside the bandwidth-matched one (:func:`grf_vs_measured_row`)."""
+    nan = float("nan")
+    raw = raw or {}
+    peak = raw.get("peak_vertical_N")
+    start = raw.get("stance_start_s")
+    t = estimated["time_s"].to_numpy(float)
+    on = estimated[f"{side}_contact"].to_numpy(bool)
+    est_start = nan
+    if start is not None and on.any():
+        # The estimated contact run that overlaps the measured stance (or the first after).
+        edges = np.flatnonzero(np.diff(np.concatenate([[0], on.astype(int), [0]])))
+        runs = list(zip(edges[::2], edges[1::2], strict=True))
+        end = row["stance_end_s"]
+        overlapping = [(a, b) for a, b in runs if t[b - 1] >= start and t[a] <= end]
+        if overlapping:
+            est_start = float(t[overlapping[0][0]])
+    return {
+        "peak_vertical_measured_raw_N": nan if peak is None else float(peak),
+        "peak_vertical_measured_raw_time_s": nan if peak is None else float(raw["peak_time_s"]),
+        "peak_vertical_error_raw_percent": nan
+        if peak is None
+        else 100.0 * (row["peak_vertical_estimated_N"] - peak) / peak,
+        "plate_rate_hz": float(raw.get("rate_hz", nan)),
+        "stance_start_measured_raw_s": nan if start is None else float(start),
+        "stance_start_estimated_s": est_start,
+        "stance_start_error_s": nan if start is None else est_start - float(start),
+    }
+
+
 def knee_ankle_moments(table: pd.DataFrame) -> pd.DataFrame:
     """``time_s`` and the knee and ankle hinge moments of a newton_euler table, named
     ``{coordinate}_Nm`` (internal: proximal on distal) as :func:`grf_vs_measured_row` and
@@ -178,11 +217,18 @@ def knee_ankle_moments(table: pd.DataFrame) -> pd.DataFrame:
     return table[["time_s", *columns]]
 
 
+def _raw_of(grf_meta: dict | None, side: str) -> dict | None:
+    """The injured foot's raw plate values in a measured grf table's metadata, if any."""
+    measured = ((grf_meta or {}).get("diagnostics") or {}).get("measured_force") or {}
+    return (measured.get("raw") or {}).get(side)
+
+
 def grf_vs_measured_rows(cases: list[dict], per_case: Iterable[dict]) -> list[dict]:
     """The rows of ``grf_vs_measured`` (:func:`grf_vs_measured_row`), one per case with a
     measured force: ``cases`` the sheet's ``case_id``, ``injured_side``, ``body_mass_kg``
     (empty: an OpenSim model's mass) and ``height_m``; ``per_case`` each case's ``quality``
-    (pose.parquet's metadata), its measured ``grf`` and ``grf_estimated`` tables, its
+    (pose.parquet's metadata), its measured ``grf`` table (and its metadata ``grf_meta``, for
+    the plate's own peak) and ``grf_estimated`` table, its
     ``newton_euler`` and ``newton_euler_estimated`` tables, and its OpenSim ``reference``
     moments or None."""
     from ..formats.opensim_io import body_mass_kg
@@ -201,6 +247,7 @@ def grf_vs_measured_rows(cases: list[dict], per_case: Iterable[dict]) -> list[di
             side=case["injured_side"],
             reference=tables["reference"],
             correspondence=quality.get("opensim_coordinates"),
+            raw=_raw_of(tables.get("grf_meta"), case["injured_side"]),
         )
         row = {"case_id": row.pop("case"), **row}
         log.info("case %s: %s", case["case_id"], row)

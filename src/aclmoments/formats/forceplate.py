@@ -370,6 +370,35 @@ def prepare_measured_loads(
     return load_table(new_t, out_f, out_m, height, threshold_N)
 
 
+def raw_peaks(
+    table: pd.DataFrame, start_s: float, end_s: float, threshold_N: float
+) -> dict[str, dict]:
+    """Each foot's vertical force as measured (the plate's own rate, unfiltered) within
+    ``start_s`` to ``end_s``: its peak (N) and the peak's time (s), the first sample above
+    ``threshold_N`` (the measured stance start, s) and the plate's rate (Hz); None values
+    where the foot is never loaded in that span. The impact transient of a landing (10-20 ms)
+    lives here; the bandwidth-matched force that the moments use no longer shows it."""
+    t = table["time_s"].to_numpy(float)
+    inside = (t >= start_s - 1e-9) & (t <= end_s + 1e-9)
+    rate = 1.0 / float(np.median(np.diff(t))) if len(t) > 1 else float("nan")
+    out = {}
+    for side in SIDES:
+        fz = table[f"{side}_grf_z_N"].to_numpy(float)
+        loaded = inside & (fz > threshold_N)
+        if not loaded.any():
+            out[side] = {"peak_vertical_N": None, "peak_time_s": None, "stance_start_s": None,
+                         "rate_hz": rate}  # fmt: skip
+            continue
+        k = int(np.flatnonzero(inside)[np.argmax(fz[inside])])
+        out[side] = {
+            "peak_vertical_N": float(fz[k]),
+            "peak_time_s": float(t[k]),
+            "stance_start_s": float(t[np.flatnonzero(loaded)[0]]),
+            "rate_hz": rate,
+        }
+    return out
+
+
 # --------------------------------------------------------------------------------------------
 # Scores: estimated against measured
 # --------------------------------------------------------------------------------------------

@@ -277,7 +277,11 @@ CAPTIONS = {
     "removes; the truth's own beside), RMS error and correlation over 0-150 ms after IC.",
     "grf_vs_measured": "Newton's-law GRF against the measured force, per case with a force "
     "file, over the injured foot's measured stance: peak vertical force (N) and its error (% of "
-    "the measured peak), RMS errors of the vertical and horizontal force (% BW), COP error "
+    "the measured peak) against the measured force at the kinematics' bandwidth (what the "
+    "moments use; peak_vertical_measured_N) and against the plate's own unfiltered peak "
+    "(peak_vertical_measured_raw_N at peak_vertical_measured_raw_time_s: the impact "
+    "transient), the stance start by the plate's own force against the estimate's "
+    "(stance_start_error_s), RMS errors of the vertical and horizontal force (% BW), COP error "
     "(mm); RMS differences of the knee and ankle hinge moments computed with the estimated "
     "load against those computed with the measured load (N m, % BW x height); opensim_id_*: "
     "the measured-load moments against the case's OpenSim inverse-dynamics result.",

@@ -46,7 +46,7 @@ def read_force(
     of an OpenSim .mot) and filter it onto the analysis grid at the kinematics' cutoff (or
     ``grf.measured_cutoff_hz``). A C3D without ``force_plate_feet`` gives each platform to
     the nearer ankle."""
-    from ..formats.forceplate import prepare_measured_loads
+    from ..formats.forceplate import prepare_measured_loads, raw_peaks
     from ..formats.inputs import read_case_force
     from ..physics.com import state_arrays
 
@@ -77,6 +77,11 @@ def read_force(
         threshold_N=measured["contact_threshold_N"],
     )
     info["cutoff_hz"] = cutoff
+    # The plate's own peaks and stance starts over the analysis window, unfiltered (the
+    # impact transient), reported beside the bandwidth-matched force.
+    info["raw"] = raw_peaks(
+        loads, float(time_s[0]), float(time_s[-1]), measured["contact_threshold_N"]
+    )
     return MeasuredForce(loads, info, plate)
 
 
