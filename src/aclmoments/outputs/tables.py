@@ -75,7 +75,9 @@ def kinematics_summary_row(
 ) -> dict:
     """One row of Table 1 for a case (angles in degrees over the injured foot's contact).
 
-    Beside the peak vertical GRF: the vertical impulse over the contact (N s, and BW s), the
+    Beside the peak vertical GRF (for a case with a measured force: at the kinematics'
+    bandwidth, with the plate's own unfiltered peak and its time after IC beside it,
+    ``max_vertical_grf_raw_*``): the vertical impulse over the contact (N s, and BW s), the
     mean vertical force over the 50 ms centred on the peak, ``peak_near_ic`` (the peak lies
     within ``ic_peak_window_s`` of IC: likely an impact artefact of the estimate) and the
     number of friction-clipped samples in the contact.
@@ -118,6 +120,16 @@ def kinematics_summary_row(
         row["peak_near_ic"] = bool(row["time_of_max_from_ic_s"] <= ic_peak_window_s + 1e-9)
         if "friction_clipped" in grf:
             row["friction_clipped_samples"] = int(grf["friction_clipped"].to_numpy()[a:b].sum())
+    raw = ((diagnostics.get("measured_force") or {}).get("raw") or {}).get(side) or {}
+    if raw.get("peak_vertical_N") is not None:
+        # A case with a measured force: the plate's own peak (the impact transient, which the
+        # bandwidth-matched force of max_vertical_grf_N no longer shows) and its time.
+        row["max_vertical_grf_raw_N"] = float(raw["peak_vertical_N"])
+        row["max_vertical_grf_raw_BW"] = row["max_vertical_grf_raw_N"] / (mass * G_M_S2)
+        ic = diagnostics.get("ic_time_s")
+        row["time_of_raw_max_from_ic_s"] = (
+            float(raw["peak_time_s"]) - float(ic) if ic is not None else np.nan
+        )
     row["flight_rms_force_BW"] = diagnostics.get("flight_rms_force_BW", np.nan)
     row["flight_core_mean_com_acc_z_m_s2"] = diagnostics.get(
         "flight_core_mean_com_acc_z_m_s2", np.nan
