@@ -15,8 +15,13 @@ import signal
 import subprocess
 from pathlib import Path
 
-import pytest
-from repo_copy import (
+# One BLAS thread in the test process, as Snakemake gives each job (threads: 1): the builds run
+# beside the tests on the same cores, and OpenBLAS threads that outnumber the cores wait on
+# each other (the unit tests took about twice as long). Set before NumPy loads OpenBLAS.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import pytest  # noqa: E402
+from repo_copy import (  # noqa: E402
     SNAKEMAKE,
     copy_repo,
     setup_doubled_frame_time,
