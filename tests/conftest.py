@@ -17,7 +17,8 @@ from pathlib import Path
 
 # One BLAS thread in the test process, as Snakemake gives each job (threads: 1): the builds run
 # beside the tests on the same cores, and OpenBLAS threads that outnumber the cores wait on
-# each other (the unit tests took about twice as long). Set before NumPy loads OpenBLAS.
+# each other (with two, the GRF, loads and ground-truth tests took 15-30 % longer on a busy
+# 2-core machine). Set before NumPy loads OpenBLAS.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import pytest  # noqa: E402
