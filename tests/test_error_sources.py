@@ -1,6 +1,7 @@
 """The swap analysis of the accuracy errors (aclmoments.studies.error_sources), on a shipped truth:
 known answers without a workflow run."""
 
+import functools
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +20,10 @@ from aclmoments.physics.loads import FootLoads, load_bandwidth, matched_load_tab
 from aclmoments.physics.sole import sole_trajectories
 from aclmoments.studies import error_sources as es
 from aclmoments.studies.validation import draw_metrics
+
+#: Engine agreement of the inverse dynamics (newton_euler.engine_tolerance of the shipped
+#: config).
+case_variants = functools.partial(es.case_variants, tolerance=1e-6)
 
 REPO = Path(__file__).resolve().parents[1]
 TRUTH = REPO / "data" / "raw" / "lab_cut" / "truth.parquet"
@@ -105,7 +110,7 @@ def test_exact_kinematics_truth_body_and_true_loads_give_no_error(shipped):
     """The true loads on the exact kinematics through the truth body give zero load error
     and, without a load filter, the truth's joint moments (round-off)."""
     est = perturbed(shipped["loads"], shipped["case"].injured_side)
-    rows, moments = es.case_variants(
+    rows, moments = case_variants(
         shipped["model"],
         shipped["kinematics"],
         NO_FILTER,
@@ -131,7 +136,7 @@ def test_exact_kinematics_truth_body_and_true_loads_give_no_error(shipped):
 def test_true_loads_have_no_load_error_through_the_load_filter(shipped):
     """Loads are scored as given, before the bandwidth step."""
     est = perturbed(shipped["loads"], shipped["case"].injured_side)
-    rows, _ = es.case_variants(
+    rows, _ = case_variants(
         shipped["model"], shipped["kinematics"], BUTTERWORTH, est, shipped["truth"],
         shipped["case"], plain_grf(), variants=("true_loads", "estimate"),
     )  # fmt: skip
@@ -151,7 +156,7 @@ def test_swapping_nothing_reproduces_the_estimate(shipped):
     est["newton_grf_z_N"] = 1.0  # a column the loads do not carry
     loads = es.swapped_loads(est, shipped["loads"], "estimate", shipped["weight"])
     pd.testing.assert_frame_equal(loads, es.load_columns(est))
-    rows, moments = es.case_variants(
+    rows, moments = case_variants(
         shipped["model"], shipped["kinematics"], BUTTERWORTH, est, truth, case, plain_grf(),
         variants=("estimate",),
     )  # fmt: skip
@@ -159,7 +164,9 @@ def test_swapping_nothing_reproduces_the_estimate(shipped):
     q, v, a = state_arrays(shipped["kinematics"])
     bandwidth = load_bandwidth(BUTTERWORTH["smoothing_info"])
     applied = FootLoads.from_table(matched_load_table(est, bandwidth, shipped["weight"]))
-    want, _ = joint_moments_table(mj, pm, cmap, truth["time_s"].to_numpy(), q, v, a, applied)
+    want, _ = joint_moments_table(
+        mj, pm, cmap, truth["time_s"].to_numpy(), q, v, a, applied, tolerance=1e-6
+    )
     pd.testing.assert_frame_equal(moments["estimate"], want)
     metrics = draw_metrics(
         est, want, truth, side=case.injured_side, mass_kg=case.body_mass_kg,
@@ -210,7 +217,7 @@ def test_exact_kinematics_estimated_loads_are_the_projects_estimate(shipped):
     settings = GrfSettings.from_config(config["grf"])
     case, kin = shipped["case"], shipped["kinematics"]
     est = perturbed(shipped["loads"], case.injured_side)
-    rows, _ = es.case_variants(
+    rows, _ = case_variants(
         shipped["model"], kin, NO_FILTER, est, shipped["truth"], case, settings,
         variants=("exact_kinematics_estimated_loads",),
     )  # fmt: skip
@@ -230,7 +237,7 @@ def test_exact_kinematics_estimated_loads_are_the_projects_estimate(shipped):
 
 def test_markdown_has_the_caption_and_a_row_per_variant(shipped):
     est = perturbed(shipped["loads"], shipped["case"].injured_side)
-    rows, _ = es.case_variants(
+    rows, _ = case_variants(
         shipped["model"], shipped["kinematics"], NO_FILTER, est, shipped["truth"],
         shipped["case"], plain_grf(), variants=("estimate", "true_loads", "true_cop"),
     )  # fmt: skip
@@ -255,7 +262,7 @@ def test_the_table_of_the_cases_records_how_the_estimate_reproduces(shipped):
     config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
     case = shipped["case"]
     est = perturbed(shipped["loads"], case.injured_side)
-    _, moments = es.case_variants(
+    _, moments = case_variants(
         shipped["model"], shipped["kinematics"], NO_FILTER, est, shipped["truth"], case,
         GrfSettings.from_config(config["grf"]), variants=("estimate",),
     )  # fmt: skip
@@ -267,7 +274,7 @@ def test_the_table_of_the_cases_records_how_the_estimate_reproduces(shipped):
         "truth": shipped["truth"],
         "newton_euler": moments["estimate"],
     }
-    table = es.error_sources_table([fields], [config["grf"]], [tables])
+    table = es.error_sources_table([fields], [config["grf"]], [tables], tolerance=1e-6)
     assert table.data["variant"].tolist() == list(es.VARIANTS)
     assert table.meta["estimate_vs_newton_euler_max_abs_Nm"] == {case.case_id: 0.0}
     assert table.meta["params"]["cases"][0]["case_id"] == case.case_id

@@ -6,6 +6,7 @@ from __future__ import annotations
 import copy
 import subprocess
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import mujoco
@@ -184,7 +185,7 @@ def test_gains_arrays_apply_overrides():
 )
 def test_gains_reject_invalid_values(kwargs):
     with pytest.raises(ValueError):
-        TrackingGains(**kwargs)
+        replace(TrackingGains.configured(), **kwargs)
 
 
 def test_free_coordinates_are_the_twelve_knee_and_ankle_hinges():
@@ -202,7 +203,7 @@ def test_free_coordinates_are_the_twelve_knee_and_ankle_hinges():
 SOFT = TrackingGains(kp_per_s=20.0, kv_Nm_s_per_rad=10.0, damping_Nm_s_per_rad=2.0)
 
 
-@pytest.mark.parametrize("gains", [SOFT, TrackingGains()], ids=["soft", "default"])
+@pytest.mark.parametrize("gains", [SOFT, TrackingGains.configured()], ids=["soft", "default"])
 def test_gravity_on_a_horizontal_segment_is_held_with_the_predicted_error(gains):
     """Desired angle 0 (segment horizontal). At rest the motor balances gravity,
     T = -m g L cos(q) (gravity's moment about +y is +m g L cos q), and the angle error is
@@ -301,7 +302,7 @@ def test_stiff_gains_are_stable_where_explicit_euler_is_not():
     w = 2 * np.pi * 3.0
     q, v = (0.2 * np.sin(w * t))[:, None], (0.2 * w * np.cos(w * t))[:, None]
     a = (-0.2 * w * w * np.sin(w * t))[:, None]
-    gains = TrackingGains(kp_per_s=5000.0, kv_Nm_s_per_rad=1e5)
+    gains = replace(TrackingGains.configured(), kp_per_s=5000.0, kv_Nm_s_per_rad=1e5)
     r = simulate_tracking(mj, cmap, t, q, v, a, None, gains)
     assert np.all(np.isfinite(r.net_Nm))
     lag_bound = 0.2 * w / 5000.0  # largest velocity over Kp
@@ -602,7 +603,7 @@ def test_tracking_rms_deg_by_hand():
         q_full=zeros,
         v_full=zeros,
         a_full=zeros,
-        gains=TrackingGains(),
+        gains=TrackingGains.configured(),
         timestep_s=0.001,
         steps_per_sample=1,
         n_steps=n - 1,

@@ -11,7 +11,7 @@ import math
 from pathlib import Path
 
 from .bvh import read_bvh
-from .forceplate import CONTACT_THRESHOLD_N, ForceDataError, read_c3d_force_plates
+from .forceplate import ForceDataError, read_c3d_force_plates
 from .forceplate import read_external_loads as _read_external_loads
 from .pose import AUTO_PRESET, PoseTrack, import_bvh, read_angle_csv
 
@@ -28,7 +28,7 @@ def read_case_pose(
     *,
     base_dir: str | Path = ".",
     preset_dirs: tuple = (),
-    fold_warn_m: float = 0.02,
+    fold_warn_m: float,
 ) -> PoseTrack:
     """The case's pose track by its ``format``: ``bvh`` (``skeleton_preset``, ``auto`` by
     default; ``metres_per_unit``, ``up_axis``, ``frame_rate_hz``, ``drop_first_frame``),
@@ -86,7 +86,7 @@ def read_case_force(
     *,
     base_dir: str | Path = ".",
     foot_points: dict | None = None,
-    threshold_N: float = CONTACT_THRESHOLD_N,
+    threshold_N: float,
 ) -> tuple[object, dict] | None:
     """The case's measured force as a load table (world frame) and its info, or None when the
     case has no ``force_file``. A ``.mot``/``.sto`` needs ``external_loads_file``; a ``.c3d``

@@ -474,7 +474,7 @@ def case_anthropometry(
     body_mass_kg: float,
     height_m: float,
     sex: str,
-    inertia_source: str = "de_leva",
+    inertia_source: str,
 ) -> tuple[pd.DataFrame, BodyGeometry]:
     """de Leva anthropometry of one case on its geometry: the table and the geometry.
 

@@ -500,7 +500,7 @@ def joint_moments_table(
     v: np.ndarray,
     a: np.ndarray,
     loads: FootLoads | None,
-    tolerance: float = 1e-6,
+    tolerance: float,
 ) -> tuple[pd.DataFrame, dict]:
     """The newton_euler.parquet table and the agreement of the two engines.
 

@@ -160,7 +160,8 @@ class TrackingGains:
         Per-coordinate values: coordinate -> {field name: value}, e.g.
         ``{"right_knee_flexion": {"kp_per_s": 3000.0}}``.
 
-    Defaults (70 kg, 1.75 m model; knee flexion inertia of shank and foot about the knee
+    The configured values (``simulation`` in config.yaml; the schema's defaults) and why
+    (70 kg, 1.75 m model; knee flexion inertia of shank and foot about the knee
     I ~ 0.4 kg m^2, the foot's axial rotation ~0.005 kg m^2):
 
     * ``Kp = 2000 /s``: the lag ``qdot / Kp`` stays below 0.5 deg for angular velocities up to
@@ -175,9 +176,9 @@ class TrackingGains:
       lengthens the lag by a factor 1 + c / Kv).
     """
 
-    kp_per_s: float = 2000.0
-    kv_Nm_s_per_rad: float = 10000.0
-    damping_Nm_s_per_rad: float = 1.0
+    kp_per_s: float
+    kv_Nm_s_per_rad: float
+    damping_Nm_s_per_rad: float
     overrides: Mapping[str, Mapping[str, float]] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -198,6 +199,13 @@ class TrackingGains:
                 )
             for key, value in values.items():
                 _check_gain(f"{coord} {key}", value, allow_zero=key == "damping_Nm_s_per_rad")
+
+    @classmethod
+    def configured(cls) -> TrackingGains:
+        """The gains of the config schema's defaults (``simulation`` in config.yaml)."""
+        from ..defaults import schema_defaults
+
+        return gains_from_config(schema_defaults()["simulation"])
 
     def arrays(self, coordinates: Sequence[str]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(Kp, Kv, c), each (n,), for ``coordinates`` (overrides applied)."""
@@ -482,7 +490,8 @@ def simulate_tracking(
         Foot loads (None: no load, flight); must cover [start, end]. Linear in time between
         its samples.
     gains
-        :class:`TrackingGains` (default: ``TrackingGains()``).
+        :class:`TrackingGains` (default: the configured gains,
+        :meth:`TrackingGains.configured`).
     timestep_s
         Largest integration step (s); each sample interval is split into
         ``ceil(interval / timestep_s)`` equal steps.
@@ -501,7 +510,7 @@ def simulate_tracking(
     -------
     SimulationResult
     """
-    gains = TrackingGains() if gains is None else gains
+    gains = TrackingGains.configured() if gains is None else gains
     names, free = _free_coordinates(mj, cmap, gains, free_coordinates)
     time_s, step, arrays = _checked_states(time_s, q, v, a, len(names))
     timestep_s = float(timestep_s)

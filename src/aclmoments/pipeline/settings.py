@@ -15,13 +15,8 @@ of its own for a configured value.
 
 from __future__ import annotations
 
-import copy
 import math
 from dataclasses import dataclass
-from functools import cache
-from pathlib import Path
-
-import yaml
 
 #: The cases-sheet columns the import of each format reads.
 IMPORT_FIELDS = {
@@ -283,29 +278,4 @@ class SimulationSettings:
         return cls(dict(params["simulation"]), dict(params["conventions"]))
 
 
-def schema_dir() -> Path:
-    """``workflow/schemas`` of the repository the package is installed from (editable, from
-    ``src/``, as the README installs it)."""
-    return Path(__file__).resolve().parents[3] / "workflow" / "schemas"
-
-
-def _defaults(node: dict):
-    value = copy.deepcopy(node.get("default"))
-    props = node.get("properties")
-    if props:
-        nested = {k: _defaults(p) for k, p in props.items() if "default" in p or "properties" in p}
-        value = {**(value or {}), **nested}
-    return value
-
-
-@cache
-def _schema_defaults() -> dict:
-    schema = yaml.safe_load((schema_dir() / "config.schema.yaml").read_text())
-    return _defaults(schema)
-
-
-def schema_defaults() -> dict:
-    """The configuration that the config schema's defaults alone make (a copy): what a
-    config that sets no key runs with, and what config/config.yaml sets (a test keeps the
-    two equal). The one source of every configured default."""
-    return copy.deepcopy(_schema_defaults())
+from ..defaults import schema_defaults, schema_dir  # noqa: E402, F401  (re-exported)

@@ -66,7 +66,7 @@ def simulation_speed(
     """Steps per second of the whole tracking simulation (:func:`simulate_tracking`, input
     preparation included) and of as many bare ``mj_step`` calls on the same model from the
     first simulated state, and their ratio (simulation / mj_step)."""
-    gains = gains or TrackingGains()
+    gains = gains or TrackingGains.configured()
 
     def simulate():
         return simulate_tracking(

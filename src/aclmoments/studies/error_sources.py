@@ -232,7 +232,7 @@ def inverse_dynamics(
     loads: pd.DataFrame,
     bandwidth: dict,
     body_weight_N: float,
-    tolerance: float = 1e-6,
+    tolerance: float,
 ) -> pd.DataFrame:
     """The joint moments (newton_euler.parquet's ``{coordinate}_Nm`` and residuals) of
     ``kinematics`` with ``loads`` brought to ``bandwidth`` first, as the dynamics stage does
@@ -306,7 +306,7 @@ def case_variants(
     case: Case,
     settings: GrfSettings,
     *,
-    tolerance: float = 1e-6,
+    tolerance: float,
     variants=tuple(VARIANTS),
 ) -> tuple[list[dict], dict[str, pd.DataFrame]]:
     """Every variant of one case: one row of metrics per variant (with ``case_id``,
@@ -381,7 +381,7 @@ def error_sources_table(
     grf_params: list[dict],
     per_case: Iterable[dict],
     *,
-    tolerance: float = 1e-6,
+    tolerance: float,
 ) -> StageTable:
     """error_sources.parquet: the variants (:func:`case_variants`) of every truth case.
 
