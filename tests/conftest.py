@@ -7,12 +7,14 @@ the tests marked ``full`` (``python -m pytest -m full``). A test that changes a 
 it (``repo_copy.edited_config``, ``repo_copy.edited_sheet``).
 
 The runs that the selected tests need start in the background as soon as the tests are
-collected, at a lower CPU priority, so that they use the core the other tests leave idle; the
-tests that need one run after all others, and its fixture waits for it."""
+collected, one after another and at a lower CPU priority, so that they use the core the other
+tests leave idle; the tests that need a run come after all others, and its fixture waits for
+it."""
 
 import os
 import signal
 import subprocess
+import threading
 from pathlib import Path
 
 # One BLAS thread in the test process, as Snakemake gives each job (threads: 1): the builds run
@@ -30,42 +32,53 @@ from repo_copy import (  # noqa: E402
     setup_smoke,
 )
 
-#: Fixture -> (setup of its copy, niceness of its run). Tests that need one run last, in this
-#: order.
+#: Fixture -> setup of its copy. The runs go one after another in this order, and so do the
+#: tests that need them (after all others).
 SETUPS = {
-    "built": (setup_smoke, 10),
-    "built_full": (setup_full, 10),
-    "doubled_frame_time": (setup_doubled_frame_time, 15),
+    "built": setup_smoke,
+    "built_full": setup_full,
+    "doubled_frame_time": setup_doubled_frame_time,
 }
+#: Niceness of the background runs (the tests beside them come first).
+NICENESS = 10
 
 
 class BackgroundRun:
     """Snakemake on a fresh copy of the repository (set up by ``setup``), in the background."""
 
-    def __init__(self, dest: Path, setup, niceness: int):
+    def __init__(self, dest: Path, setup):
         self.repo = dest / "repo"
         self.log = dest / "snakemake.log"
+        self.setup = setup
         self.proc = None
+        self.error = None
+        self.started = threading.Event()
+
+    def start(self) -> None:
         try:
-            self.args = setup(copy_repo(self.repo))
+            self.args = self.setup(copy_repo(self.repo))
+            env = {**os.environ, "PYTHONPATH": str(self.repo / "src")}
+            with open(self.log, "w") as log:
+                self.proc = subprocess.Popen(
+                    [*SNAKEMAKE, *self.args],
+                    cwd=self.repo,
+                    env=env,
+                    stdout=log,
+                    stderr=subprocess.STDOUT,
+                    # Its own process group (to stop it and its jobs), in the session of
+                    # the tests: the kernel weighs the niceness within a session's group.
+                    process_group=0,
+                    preexec_fn=lambda: os.nice(NICENESS),
+                )
         except Exception as exc:  # raised by the fixture, in the tests that need the copy
             self.error = exc
-            return
-        env = {**os.environ, "PYTHONPATH": str(self.repo / "src")}
-        with open(self.log, "w") as log:
-            self.proc = subprocess.Popen(
-                [*SNAKEMAKE, *self.args],
-                cwd=self.repo,
-                env=env,
-                stdout=log,
-                stderr=subprocess.STDOUT,
-                start_new_session=True,
-                preexec_fn=lambda: os.nice(niceness),
-            )
+        finally:
+            self.started.set()
 
     def result(self) -> Path:
         """The copy, once its run has finished (it must succeed)."""
-        if self.proc is None:
+        self.started.wait()
+        if self.error is not None:
             raise self.error
         try:
             status = self.proc.wait(timeout=1800)
@@ -85,6 +98,21 @@ class BackgroundRun:
 
 
 RUNS: dict[str, BackgroundRun] = {}
+STOPPING = threading.Event()
+STARTING = threading.Lock()
+
+
+def _in_turn(runs: list[BackgroundRun]) -> None:
+    """Start each run when the one before has finished (the two cores go to one run)."""
+    for run in runs:
+        with STARTING:
+            if STOPPING.is_set():
+                run.error = RuntimeError("the session ended before this run started")
+                run.started.set()
+                continue
+            run.start()
+        if run.proc is not None:
+            run.proc.wait()
 
 
 def _needed(item) -> set[str]:
@@ -108,19 +136,21 @@ def pytest_collection_modifyitems(session, config, items):
     factory = config._tmp_path_factory  # the tmp_path_factory fixture's (pytest_configure)
     for name in order:
         if any(order.index(name) in needs for needs in last.values()):
-            setup, niceness = SETUPS[name]
-            RUNS[name] = BackgroundRun(factory.mktemp(name), setup, niceness)
+            RUNS[name] = BackgroundRun(factory.mktemp(name), SETUPS[name])
+    threading.Thread(target=_in_turn, args=(list(RUNS.values()),), daemon=True).start()
 
 
 def pytest_sessionfinish(session):
+    with STARTING:
+        STOPPING.set()
     for run in RUNS.values():
         run.stop()
 
 
 def _run(request, name: str) -> Path:
     if name not in RUNS:  # requested dynamically by a test the collection did not see
-        setup, niceness = SETUPS[name]
-        RUNS[name] = BackgroundRun(request.config._tmp_path_factory.mktemp(name), setup, niceness)
+        RUNS[name] = BackgroundRun(request.config._tmp_path_factory.mktemp(name), SETUPS[name])
+        RUNS[name].start()
     return RUNS[name].result()
 
 
