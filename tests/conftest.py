@@ -60,15 +60,14 @@ class BackgroundRun:
             env = {**os.environ, "PYTHONPATH": str(self.repo / "src")}
             with open(self.log, "w") as log:
                 self.proc = subprocess.Popen(
-                    [*SNAKEMAKE, *self.args],
+                    ["nice", "-n", str(NICENESS), *SNAKEMAKE, *self.args],
                     cwd=self.repo,
                     env=env,
                     stdout=log,
                     stderr=subprocess.STDOUT,
-                    # Its own process group (to stop it and its jobs), in the session of
-                    # the tests: the kernel weighs the niceness within a session's group.
+                    # Its own process group (to stop it), in the session of the tests: the
+                    # kernel weighs niceness within a session's group.
                     process_group=0,
-                    preexec_fn=lambda: os.nice(NICENESS),
                 )
         except Exception as exc:  # raised by the fixture, in the tests that need the copy
             self.error = exc
@@ -137,7 +136,8 @@ def pytest_collection_modifyitems(session, config, items):
     for name in order:
         if any(order.index(name) in needs for needs in last.values()):
             RUNS[name] = BackgroundRun(factory.mktemp(name), SETUPS[name])
-    threading.Thread(target=_in_turn, args=(list(RUNS.values()),), daemon=True).start()
+    if RUNS:
+        threading.Thread(target=_in_turn, args=(list(RUNS.values()),), daemon=True).start()
 
 
 def pytest_sessionfinish(session):
