@@ -84,3 +84,35 @@ def test_winter_cutoff_is_chosen_and_recorded():
     )
     assert 1.0 <= info["butterworth_cutoff_hz"] <= 20.0
     assert info["winter_signals"] == len(cols)
+
+
+@pytest.mark.parametrize("method", ["butterworth", "wma"])
+def test_batched_kinematics_of_several_tracks_is_the_stage_per_track(method):
+    """batch_kinematics (the draws' form of the stage) gives every track what
+    compute_kinematics gives it alone, with the track's own cutoff, over a window."""
+    from dataclasses import replace
+
+    from aclmoments.estimation.kinematics import batch_kinematics
+
+    pose, _ = synthetic_pose(duration_s=1.0)
+    columns = coordinate_columns()
+    x = pose[columns].to_numpy()
+    rng = np.random.default_rng(4)
+    tracks = [x, x + 0.01 * rng.standard_normal(x.shape)]
+    factors = [1.0, 0.8] if method == "butterworth" else [1.0, 1.0]
+    settings = smoothing(method=method, butterworth_cutoff_hz=12.0)
+    window = (0.2, 0.8)
+    batch = batch_kinematics(pose, tracks, factors, analysis_rate_hz=500.0, settings=settings,
+                             window_s=window)  # fmt: skip
+    for (t, q, v, a, info), track, factor in zip(batch, tracks, factors, strict=True):
+        alone = pose.copy()
+        alone[columns] = track
+        own = replace(settings, butterworth_cutoff_hz=12.0 * factor)
+        kin, _ = compute_kinematics(alone, analysis_rate_hz=500.0, settings=own, window_s=window)
+        assert_allclose(t, kin["time_s"], rtol=0, atol=1e-12)
+        for values, suffix in ((q, ""), (v, "_s"), (a, "_s2")):
+            expected = kin[[f"{c}{suffix}" for c in columns]].to_numpy()
+            scale = np.abs(expected).max()
+            assert_allclose(values, expected, rtol=0, atol=1e-10 * scale)
+        if method == "butterworth":
+            assert info["butterworth_cutoff_hz"] == pytest.approx(12.0 * factor)

@@ -173,6 +173,75 @@ def compute_kinematics(
     return pd.DataFrame(out), info
 
 
+def batch_kinematics(
+    pose: pd.DataFrame,
+    tracks: list[np.ndarray],
+    cutoff_factors: list[float],
+    *,
+    analysis_rate_hz: float,
+    settings: SmoothingSettings,
+    window_s: tuple[float, float] | None = None,
+) -> list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]]:
+    """:func:`compute_kinematics` of several tracks of one pose file at once (the draws of
+    the uncertainty bands): ``tracks`` (frames, coordinates) each, in
+    :func:`coordinate_columns` order, on ``pose``'s frame times; ``cutoff_factors`` scale
+    the Butterworth cutoff of each. Returns (time, q, qdot, qddot, info) per track on the
+    analysis grid.
+
+    With the Butterworth filter at a fixed cutoff the tracks are filtered one by one
+    (:func:`aclmoments.estimation.smoothing.butterworth_zero_lag`) and then pass through
+    one quintic interpolating spline together (the two steps of
+    :func:`aclmoments.estimation.smoothing.smooth_and_differentiate`, whose solve is column
+    by column); other filters run :func:`compute_kinematics` per track (the cutoff factors
+    then do not apply).
+    """
+    from ..columns import column_stack
+    from .smoothing import butterworth_zero_lag
+
+    if not tracks:
+        return []
+    columns = coordinate_columns()
+    t = pose["time_s"].to_numpy(float)
+    if settings.method != "butterworth" or settings.cutoff_selection != "fixed":
+        out = []
+        for x in tracks:
+            track = pose.copy()
+            track[columns] = x
+            kin, info = compute_kinematics(
+                track, analysis_rate_hz=analysis_rate_hz, settings=settings, window_s=window_s
+            )
+            q, v, a = (column_stack(kin, [f"{c}{s}" for c in columns]) for s in ("", "_s", "_s2"))
+            out.append((kin["time_s"].to_numpy(float), q, v, a, info))
+        return out
+    start, end = window_s if window_s else (t[0], t[-1])
+    t_out = analysis_grid(start, end, analysis_rate_hz)
+    rate = float(1.0 / np.median(np.diff(t)))
+    smoothed, infos = [], []
+    for x, factor in zip(tracks, cutoff_factors, strict=True):
+        cutoff = settings.butterworth_cutoff_hz * factor
+        smoothed.append(butterworth_zero_lag(x, rate, cutoff, order=settings.butterworth_order))
+        infos.append(
+            {
+                "method": "butterworth",
+                "butterworth_cutoff_hz": cutoff,
+                "butterworth_order": settings.butterworth_order,
+                "cutoff_selection": "fixed",
+            }
+        )
+    sig = smooth_and_differentiate(t, np.concatenate(smoothed, axis=1), t_out, "none")
+    n = len(columns)
+    return [
+        (
+            t_out,
+            sig.position[:, k * n : (k + 1) * n],
+            sig.velocity[:, k * n : (k + 1) * n],
+            sig.acceleration[:, k * n : (k + 1) * n],
+            infos[k],
+        )
+        for k in range(len(tracks))
+    ]
+
+
 def used_smoothing_config(smoothing: dict, case_cutoff_hz: float | None = None) -> dict:
     """The part of the ``kinematics.smoothing`` section that a case's filter reads.
 

@@ -80,14 +80,13 @@ import pandas as pd
 
 from .. import conventions as cv
 from ..estimation.grf import GrfSettings
-from ..estimation.kinematics import SmoothingSettings, analysis_grid, compute_kinematics
-from ..estimation.smoothing import butterworth_zero_lag, smooth_and_differentiate
+from ..estimation.kinematics import SmoothingSettings
+from ..estimation.kinematics import batch_kinematics as kinematics_of_tracks
 from ..formats.pose import coordinate_columns
 from ..groundtruth.body import LENGTH_SEGMENTS, perturbed_geometry
 from ..groundtruth.degrade import gauss_markov
 from ..outputs.tables import TRUTH_SUMMARY_KEYS, kinematics_summary_row
 from ..physics import bodymodel
-from ..physics.com import state_arrays
 from ..physics.loads import FootLoads
 from ..pipeline.body import Body, body_model, com_and_sole
 from ..pipeline.body import raw_com as raw_com_of
@@ -373,66 +372,17 @@ def raw_pose(inputs: CaseInputs, p: Perturbation) -> np.ndarray:
 def batch_kinematics(
     inputs: CaseInputs, perturbations: list[Perturbation]
 ) -> list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]]:
-    """(time, q, qdot, qddot, smoothing info) of every draw on the analysis grid.
-
-    With the Butterworth filter (fixed cutoff): each draw's track is filtered at its cutoff
-    (:func:`aclmoments.estimation.smoothing.butterworth_zero_lag`), then one quintic interpolating
-    spline
-    through all draws at once gives values and derivatives (the two steps of
-    :func:`aclmoments.estimation.smoothing.smooth_and_differentiate`). Other filters run
-    :func:`aclmoments.estimation.kinematics.compute_kinematics` draw by draw.
-    """
-    if not perturbations:
-        return []
-    cols = coordinate_columns()
-    t = inputs.pose["time_s"].to_numpy(float)
-    x0 = inputs.pose[cols].to_numpy(float)
-    s = inputs.smoothing
-    moving = moving_coordinates(inputs.pose)
-    if s.method != "butterworth" or s.cutoff_selection != "fixed":
-        out = []
-        for p in perturbations:
-            pose = inputs.pose.copy()
-            if p.pose_error is not None:
-                pose[cols] = x0 + p.pose_error * moving
-            kin, info = compute_kinematics(
-                pose,
-                analysis_rate_hz=inputs.analysis_rate_hz,
-                settings=s,
-                window_s=inputs.window_s,
-            )
-            q, v, a = state_arrays(kin)
-            out.append((kin["time_s"].to_numpy(float), q, v, a, info))
-        return out
-    start, end = inputs.window_s if inputs.window_s else (t[0], t[-1])
-    t_out = analysis_grid(start, end, inputs.analysis_rate_hz)
-    rate = float(1.0 / np.median(np.diff(t)))
-    smoothed, infos = [], []
-    for p in perturbations:
-        x = x0 if p.pose_error is None else x0 + p.pose_error * moving
-        cutoff = s.butterworth_cutoff_hz * p.cutoff_factor
-        smoothed.append(butterworth_zero_lag(x, rate, cutoff, order=s.butterworth_order))
-        infos.append(
-            {
-                "method": "butterworth",
-                "butterworth_cutoff_hz": cutoff,
-                "butterworth_order": s.butterworth_order,
-                "cutoff_selection": "fixed",
-            }
-        )
-    stack = np.concatenate(smoothed, axis=1)
-    sig = smooth_and_differentiate(t, stack, t_out, "none")
-    n = x0.shape[1]
-    return [
-        (
-            t_out,
-            sig.position[:, k * n : (k + 1) * n],
-            sig.velocity[:, k * n : (k + 1) * n],
-            sig.acceleration[:, k * n : (k + 1) * n],
-            infos[k],
-        )
-        for k in range(len(perturbations))
-    ]
+    """(time, q, qdot, qddot, smoothing info) of every draw on the analysis grid: the
+    kinematics stage's batched form (:func:`aclmoments.estimation.kinematics.
+    batch_kinematics`) of the draws' pose frames and cutoff factors."""
+    return kinematics_of_tracks(
+        inputs.pose,
+        [raw_pose(inputs, p) for p in perturbations],
+        [p.cutoff_factor for p in perturbations],
+        analysis_rate_hz=inputs.analysis_rate_hz,
+        settings=inputs.smoothing,
+        window_s=inputs.window_s,
+    )
 
 
 @dataclass
