@@ -37,3 +37,13 @@ def schema_defaults() -> dict:
     config that sets no key runs with, and what config/config.yaml sets (a test keeps the
     two equal). The one source of every configured default."""
     return copy.deepcopy(_schema_defaults())
+
+
+def configured(*path: str):
+    """The configured default of one key (the schema's; a copy), e.g.
+    ``configured("simulation", "timestep_s")``: what a function takes when its caller gives
+    no value for a configured setting."""
+    node = _schema_defaults()
+    for key in path:
+        node = node[key]
+    return copy.deepcopy(node)

@@ -33,8 +33,8 @@ import numpy as np
 import pandas as pd
 
 from .. import conventions as cv
+from ..defaults import configured
 from ..physics.loads import (  # noqa: F401  (the wrench and COP functions, read here and re-exported)
-    CONTACT_THRESHOLD_N,
     SIDES,
     FootLoads,
     centre_of_pressure,
@@ -114,7 +114,7 @@ def read_external_loads(
     data_path: str | Path | None = None,
     *,
     body_sides: dict[str, str] | None = None,
-    threshold_N: float = CONTACT_THRESHOLD_N,
+    threshold_N: float | None = None,
 ) -> tuple[pd.DataFrame, dict]:
     """Foot loads from an OpenSim ExternalLoads ``.xml`` and its ``.mot`` (world frame, z up).
 
@@ -123,6 +123,8 @@ def read_external_loads(
     to the foot of its ``applied_to_body`` (``*_r`` right, ``*_l`` left, or ``body_sides``);
     forces on the same foot add up. Force and point must be expressed in ground.
     """
+    if threshold_N is None:
+        threshold_N = configured("grf", "contact_threshold_N")
     xml_path = Path(xml_path)
     spec = read_external_loads_xml(xml_path)
     if data_path is None:
@@ -248,11 +250,13 @@ def assign_plates(
     platforms: dict,
     foot_of_plate: dict[int, str] | None = None,
     foot_points: dict[str, tuple[np.ndarray, np.ndarray]] | None = None,
-    threshold_N: float = CONTACT_THRESHOLD_N,
+    threshold_N: float | None = None,
 ) -> dict[int, str]:
     """The foot on each loaded platform: as given (``{plate: side}``, plates numbered from 1),
     else the foot whose point (``foot_points[side] = (time_s, (N, 3) world)``, e.g. the ankle
     or heel) lies nearest the platform's COP, horizontally, over the loaded samples."""
+    if threshold_N is None:
+        threshold_N = configured("grf", "contact_threshold_N")
     out = {}
     for plate in platforms["plates"]:
         k = plate["index"]
@@ -290,10 +294,12 @@ def read_c3d_force_plates(
     foot_of_plate: dict[int, str] | None = None,
     foot_points: dict[str, tuple[np.ndarray, np.ndarray]] | None = None,
     lab_to_world: np.ndarray | None = None,
-    threshold_N: float = CONTACT_THRESHOLD_N,
+    threshold_N: float | None = None,
 ) -> tuple[pd.DataFrame, dict]:
     """Foot loads from the force platforms of a C3D file (see :func:`read_c3d_platforms` and
     :func:`assign_plates`); platforms under the same foot add up."""
+    if threshold_N is None:
+        threshold_N = configured("grf", "contact_threshold_N")
     platforms = read_c3d_platforms(path, lab_to_world)
     feet = assign_plates(platforms, foot_of_plate, foot_points, threshold_N)
     n = len(platforms["time_s"])
@@ -340,7 +346,7 @@ def prepare_measured_loads(
     *,
     cutoff_hz: float | None,
     order: int = 2,
-    threshold_N: float = CONTACT_THRESHOLD_N,
+    threshold_N: float | None = None,
 ) -> pd.DataFrame:
     """Measured loads low-passed and resampled onto ``time_s`` (the analysis grid).
 
@@ -351,6 +357,8 @@ def prepare_measured_loads(
     linearly onto ``time_s`` (zero outside the measured span), and turned back into COP and
     free moment with the contact threshold.
     """
+    if threshold_N is None:
+        threshold_N = configured("grf", "contact_threshold_N")
     from ..estimation.smoothing import butterworth_zero_lag
 
     src_t = table["time_s"].to_numpy(float)

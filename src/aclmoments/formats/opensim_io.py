@@ -46,6 +46,7 @@ import pandas as pd
 import yaml
 
 from .. import conventions as cv
+from ..defaults import configured
 from .pose import (
     GIMBAL_WARN_RAD,
     LANDMARK_SEGMENT,
@@ -337,7 +338,7 @@ def import_opensim(
     body_map: str | Path | None = None,
     height_m: float | None = None,
     frame_rate_hz: float | None = None,
-    fold_warn_m: float = 0.02,
+    fold_warn_m: float | None = None,
 ) -> PoseTrack:
     """An OpenSim model and its IK motion as a pose track (see the module docstring).
 
@@ -357,6 +358,8 @@ def import_opensim(
 
     ``quality['model_mass_kg']`` holds the model's total mass (see :func:`body_mass_kg`).
     """
+    if fold_warn_m is None:
+        fold_warn_m = configured("import", "fold_warn_m")
     osim = _opensim()
     model_path, motion_path = Path(model_path), Path(motion_path)
     source = f"{model_path.name} + {motion_path.name}"

@@ -48,6 +48,7 @@ import yaml
 
 from .. import conventions as cv
 from ..conventions import SEGMENT_DISTAL_POINT  # noqa: F401  (re-exported)
+from ..defaults import configured
 from ..errors import InputError
 from .bvh import BvhMotion, forward_kinematics
 
@@ -616,7 +617,7 @@ def import_bvh(
     up_axis: str,
     frame_rate_hz: float | None = None,
     drop_first_frame: bool = False,
-    fold_warn_m: float = 0.02,
+    fold_warn_m: float | None = None,
     preset_dirs: tuple[str | Path, ...] = (),
 ) -> PoseTrack:
     """Turn a parsed BVH into model coordinates (see the module docstring for the method).
@@ -646,6 +647,8 @@ def import_bvh(
     flagged in ``quality['estimated_landmarks']`` and marked ``estimated`` in the skeleton.
     Missing joints are an error.
     """
+    if fold_warn_m is None:
+        fold_warn_m = configured("import", "fold_warn_m")
     source = motion.source
     if not metres_per_unit > 0:
         raise PoseImportError(f"{source}: metres per file unit must be positive")

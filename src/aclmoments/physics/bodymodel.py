@@ -44,6 +44,7 @@ import pandas as pd
 
 from .. import conventions as cv
 from ..conventions import SEGMENT_DISTAL_POINT
+from ..defaults import configured
 from .anthropometry import HEEL_OFFSET_FRACTION, segment_parameters
 
 ANKLE_HEIGHT_PER_HEIGHT = 0.039
@@ -331,9 +332,9 @@ def build_mjcf(
     *,
     model_name: str,
     contact: bool = False,
-    timestep_s: float = 0.001,
-    contact_friction: float = 1.0,
-    contact_radius_m: float = 0.02,
+    timestep_s: float | None = None,
+    contact_friction: float | None = None,
+    contact_radius_m: float | None = None,
 ) -> str:
     """The MJCF text of the model.
 
@@ -347,6 +348,12 @@ def build_mjcf(
     contact at all; with it, spheres of ``contact_radius_m`` touching the sole at the four foot
     points collide with a floor plane at z = 0.
     """
+    if contact_friction is None:
+        contact_friction = configured("body_model", "contact_friction")
+    if contact_radius_m is None:
+        contact_radius_m = configured("body_model", "contact_radius_m")
+    if timestep_s is None:
+        timestep_s = configured("body_model", "timestep_s")
     rows = {r["segment"]: r for r in anthropometry.to_dict("records")}
     root = ET.Element("mujoco", model=model_name)
     ET.SubElement(root, "compiler", angle="radian", inertiafromgeom="false", autolimits="true")

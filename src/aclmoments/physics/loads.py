@@ -16,6 +16,7 @@ import numpy as np
 import pandas as pd
 
 from ..columns import column_stack
+from ..defaults import configured
 
 SIDES = ("left", "right")
 
@@ -200,10 +201,6 @@ def matched_loads(table: pd.DataFrame, bandwidth: dict, body_weight_N: float) ->
     return wrench_loads(t, out_f, out_m, height, MATCHED_MIN_FZ_BW * body_weight_N)
 
 
-#: Below this vertical force (N) a foot is not in contact and its load is set to zero.
-CONTACT_THRESHOLD_N = 20.0
-
-
 # --------------------------------------------------------------------------------------------
 # Wrench <-> centre of pressure
 # --------------------------------------------------------------------------------------------
@@ -240,10 +237,12 @@ def wrench_loads(
     force: dict[str, np.ndarray],
     moment0: dict[str, np.ndarray],
     height: dict[str, np.ndarray],
-    threshold_N: float = CONTACT_THRESHOLD_N,
+    threshold_N: float | None = None,
 ) -> FootLoads:
     """Each foot's load (COP, free moment, contact) from its force and moment about the
     origin (world frame); below ``threshold_N`` of vertical force the foot is unloaded."""
+    if threshold_N is None:
+        threshold_N = configured("grf", "contact_threshold_N")
     forces, cops, frees, contact = {}, {}, {}, {}
     for side in SIDES:
         f = np.asarray(force[side], float).copy()
@@ -260,10 +259,12 @@ def load_table(
     force: dict[str, np.ndarray],
     moment0: dict[str, np.ndarray],
     height: dict[str, np.ndarray],
-    threshold_N: float = CONTACT_THRESHOLD_N,
+    threshold_N: float | None = None,
 ) -> pd.DataFrame:
     """A load table (:meth:`FootLoads.to_table` and the totals ``grf_{x,y,z}_N``) from each
     foot's force and moment about the origin (world frame): :func:`wrench_loads`."""
+    if threshold_N is None:
+        threshold_N = configured("grf", "contact_threshold_N")
     return with_totals(wrench_loads(time_s, force, moment0, height, threshold_N).to_table())
 
 

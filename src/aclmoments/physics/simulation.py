@@ -80,6 +80,7 @@ import numpy as np
 import pandas as pd
 
 from .. import conventions as cv
+from ..defaults import configured
 from ..estimation.smoothing import weighted_moving_average
 from .engines import CoordinateMap
 from .loads import SIDES, FootLoads
@@ -468,7 +469,7 @@ def simulate_tracking(
     loads: FootLoads | None,
     gains: TrackingGains | None = None,
     *,
-    timestep_s: float = 0.001,
+    timestep_s: float | None = None,
     start_s: float | None = None,
     end_s: float | None = None,
     free_coordinates: Sequence[str] | None = None,
@@ -510,6 +511,8 @@ def simulate_tracking(
     -------
     SimulationResult
     """
+    if timestep_s is None:
+        timestep_s = configured("simulation", "timestep_s")
     gains = TrackingGains.configured() if gains is None else gains
     names, free = _free_coordinates(mj, cmap, gains, free_coordinates)
     time_s, step, arrays = _checked_states(time_s, q, v, a, len(names))

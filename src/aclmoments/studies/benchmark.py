@@ -25,6 +25,7 @@ import numpy as np
 import pandas as pd
 import pinocchio as pin
 
+from ..defaults import configured
 from ..physics.engines import CoordinateMap, pinocchio_body_joints
 from ..physics.inverse_dynamics import mujoco_inverse_dynamics, pinocchio_inverse_dynamics
 from ..physics.loads import FootLoads
@@ -60,12 +61,14 @@ def simulation_speed(
     *,
     ic_s: float | None = None,
     gains: TrackingGains | None = None,
-    timestep_s: float = 0.001,
+    timestep_s: float | None = None,
     repeats: int = 5,
 ) -> dict:
     """Steps per second of the whole tracking simulation (:func:`simulate_tracking`, input
     preparation included) and of as many bare ``mj_step`` calls on the same model from the
     first simulated state, and their ratio (simulation / mj_step)."""
+    if timestep_s is None:
+        timestep_s = configured("simulation", "timestep_s")
     gains = gains or TrackingGains.configured()
 
     def simulate():
