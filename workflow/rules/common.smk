@@ -119,13 +119,23 @@ def opensim_files(wildcards):
     return files
 
 
+#: Case -> :func:`aclmoments.pipeline.settings.rule_params` of it, built once per case.
+_RULE_PARAMS = {}
+
+
+def case_rule_params(case):
+    """Every stage rule's params of one case (once per case: each rule has several params
+    functions, and the validation target plans hundreds of cases)."""
+    if case not in _RULE_PARAMS:
+        _RULE_PARAMS[case] = stage_settings.rule_params(config, LOOKUP.loc[case])
+    return _RULE_PARAMS[case]
+
+
 def stage_params(job, key):
     """Params function: the ``key`` parameter of rule ``job`` for the job's case, as
     :func:`aclmoments.pipeline.settings.rule_params` gives it (and ``run_case`` reads it).
     """
-    return lambda wildcards: stage_settings.rule_params(
-        config, LOOKUP.loc[wildcards.case]
-    )[job][key]
+    return lambda wildcards: case_rule_params(wildcards.case)[job][key]
 
 
 def smoothing_params(wildcards):

@@ -4,7 +4,7 @@ model, both engines checked) and its COM kinematics."""
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
@@ -33,7 +33,6 @@ class Body:
     cmap: engines.CoordinateMap
     joints: dict
     mass_kg: float
-    engine_agreement: dict = field(default_factory=dict)
 
     @property
     def weight_N(self) -> float:
@@ -100,7 +99,7 @@ def body_model(
     )
     joints = engines.pinocchio_body_joints(mj, pm)
     return Body(table_out, geometry, model, contact_model, mj, pm, cmap, joints,
-                float(sum(mj.body_mass)), worst)  # fmt: skip
+                float(sum(mj.body_mass)))  # fmt: skip
 
 
 @dataclass(frozen=True, eq=False)

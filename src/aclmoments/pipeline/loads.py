@@ -18,7 +18,7 @@ from ..physics.loads import FootLoads, load_bandwidth, matched_load_table, match
 from .body import Body, Com, raw_com
 from .dynamics import moments_table
 from .settings import DynamicsSettings, LoadSettings
-from .tables import Loads, StageTable
+from .tables import Loads, StageTable, applied_loads
 
 log = logging.getLogger(__name__)
 
@@ -85,6 +85,37 @@ def read_force(
     return MeasuredForce(loads, info, plate)
 
 
+def estimate_grf(
+    time_s: np.ndarray,
+    com_table: pd.DataFrame,
+    sole: dict,
+    mass_kg: float,
+    injured_side: str,
+    grf_settings,
+    *,
+    ic_time_s: float | None,
+    contact_end_s: float | None,
+    raw_com: tuple | None,
+    pose_frame_s: float | None = None,
+) -> tuple[pd.DataFrame, dict]:
+    """The Newton's-law estimate of the loads (:func:`aclmoments.estimation.grf.compute_grf`):
+    the grf table and its diagnostics."""
+    from ..estimation.grf import compute_grf
+
+    return compute_grf(
+        time_s,
+        com_table,
+        sole,
+        mass_kg,
+        injured_side,
+        grf_settings,
+        ic_time_s=ic_time_s,
+        contact_end_s=contact_end_s,
+        raw_com=raw_com,
+        pose_frame_s=pose_frame_s,
+    )
+
+
 def estimate_loads(
     time_s: np.ndarray,
     com_table: pd.DataFrame,
@@ -97,27 +128,15 @@ def estimate_loads(
     contact_end_s: float | None,
     raw_com: tuple | None,
     smoothing_info: dict,
-    pose_frame_s: float | None = None,
 ) -> tuple[pd.DataFrame, dict, FootLoads]:
-    """The Newton's-law estimate of the loads (:func:`aclmoments.estimation.grf.compute_grf`) and
-    the
-    loads the inverse dynamics applies: the estimate at the kinematics' bandwidth
-    (:func:`aclmoments.physics.loads.matched_loads`; as estimated when the kinematics' filter has no
-    load equivalent). Returns (grf table, diagnostics, applied loads)."""
-    from ..estimation.grf import compute_grf
-
-    grf, info = compute_grf(
-        time_s,
-        com_table,
-        sole,
-        mass_kg,
-        injured_side,
-        grf_settings,
-        ic_time_s=ic_time_s,
-        contact_end_s=contact_end_s,
-        raw_com=raw_com,
-        pose_frame_s=pose_frame_s,
-    )
+    """:func:`estimate_grf` and the loads the inverse dynamics applies: the estimate at the
+    kinematics' bandwidth (:func:`aclmoments.physics.loads.matched_loads`; as estimated when
+    the kinematics' filter has no load equivalent). Returns (grf table, diagnostics, applied
+    loads): the loads of a draw, without the tables of the loads stage."""
+    grf, info = estimate_grf(
+        time_s, com_table, sole, mass_kg, injured_side, grf_settings,
+        ic_time_s=ic_time_s, contact_end_s=contact_end_s, raw_com=raw_com,
+    )  # fmt: skip
     applied = matched_loads(grf, load_bandwidth(smoothing_info), mass_kg * cv.G_M_S2)
     return grf, info, FootLoads.from_table(grf) if applied is None else applied
 
@@ -154,7 +173,7 @@ def loads(
             ic = stance[0]
         log.info("case %s: measured force %s, %s stance %s s", cid, measured.info, side, stance)
     smoothing_info = kin.meta.get("smoothing_info") or {}
-    grf, info, _ = estimate_loads(
+    grf, info = estimate_grf(
         time_s,
         com.table.data,
         com.sole,
@@ -164,7 +183,6 @@ def loads(
         ic_time_s=ic,
         contact_end_s=case["contact_end_s"],
         raw_com=raw_com(body, pose.data),
-        smoothing_info=smoothing_info,
     )
     log.info("case %s: GRF diagnostics %s", cid, info)
     # The loads of inverse dynamics and simulation get the kinematics' bandwidth (a measured
@@ -206,5 +224,6 @@ def loads(
         params,
         {"diagnostics": info, "body_mass_kg": body.mass_kg, "load_bandwidth": bandwidth},
     )
-    applied_table = matched_load_table(grf, bandwidth, body.weight_N)
+    # The loads as every later stage applies them (pipeline.tables.applied_loads of grf).
+    applied_table = applied_loads(table)
     return Loads(table, FootLoads.from_table(applied_table), applied_table, bandwidth, estimated)

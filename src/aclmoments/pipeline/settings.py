@@ -120,9 +120,9 @@ def grf_params(config: dict, row) -> dict:
         drop |= {"cop_start_fraction", "cop_end_fraction", "cop_prior_sd_m"}
     elif method == "foot_point":
         drop.add("cop_prior_sd_m")
-    if grf.get("estimator", "consistent") != "consistent":
+    if grf["estimator"] != "consistent":
         drop.update(CONSISTENT_GRF_KEYS)
-    if grf.get("double_support", "lever") != "lever":
+    if grf["double_support"] != "lever":
         drop.add("share_ramp_s")
     drop.add("ic_peak_window_s")  # read by the tables, not by the dynamics
     return {k: v for k, v in grf.items() if k not in drop}

@@ -70,7 +70,7 @@ from ..physics.loads import (
 )
 from ..pipeline.body import Body, com_and_sole
 from ..pipeline.dynamics import hinge_moments
-from ..pipeline.loads import estimate_loads
+from ..pipeline.loads import estimate_grf
 from ..pipeline.tables import StageTable
 from .validation import G_M_S2, analysis_cutoff_hz, draw_metrics, pooled_moment_rms
 
@@ -248,13 +248,13 @@ def estimated_loads(
     """The loads the project's estimator finds from ``kinematics`` through ``model``: the
     COM pass and sole points of the COM stage and the estimate of the loads stage
     (:func:`aclmoments.pipeline.body.com_and_sole`, :func:`aclmoments.pipeline.loads.
-    estimate_loads`), with the case's IC and contact end, fitting the COM of ``kinematics``
+    estimate_grf`), with the case's IC and contact end, fitting the COM of ``kinematics``
     itself (no raw pose frames)."""
     body = Body.of_model(*model)
     time_s = kinematics["time_s"].to_numpy(float)
     q, v, a = state_arrays(kinematics)
     com, sole = com_and_sole(body, time_s, q, v, a)
-    grf, _, _ = estimate_loads(
+    grf, _ = estimate_grf(
         time_s,
         com,
         sole,
@@ -264,7 +264,6 @@ def estimated_loads(
         ic_time_s=case.ic_time_s,
         contact_end_s=case.contact_end_s,
         raw_com=None,
-        smoothing_info={},
         # The IC lead of the pipeline: one pose frame of the case, not one analysis sample.
         pose_frame_s=1.0 / case.frame_rate_hz if case.frame_rate_hz else None,
     )

@@ -461,9 +461,9 @@ def _run_one(
             com, sole = com_and_sole(body, t, q, v, a, momentum=momentum, segments=False)
         # The COM of the draw's raw pose frames: what the consistent estimator fits.
         if same_motion:
-            raw = base["raw_com"]
+            raw_com = base["raw_com"]
         else:
-            raw = raw_com_of(body, inputs.pose, raw_pose(inputs, p))
+            raw_com = raw_com_of(body, inputs.pose, raw_pose(inputs, p))
         ic = inputs.ic_time_s
         if ic is None and nominal is not None:
             ic = nominal.ic_time_s
@@ -471,9 +471,8 @@ def _run_one(
             ic = ic + p.ic_shift_frames / inputs.pose_rate_hz
         grf, ginfo, applied = estimate_loads(
             t, com, sole, body.mass_kg, side, settings, ic_time_s=ic,
-            contact_end_s=inputs.contact_end_s, raw_com=raw, smoothing_info=info,
+            contact_end_s=inputs.contact_end_s, raw_com=raw_com, smoothing_info=info,
         )  # fmt: skip
-        raw_com = raw
     loads = applied
     if any(p.cop_shift_m):
         shift = p.cop_shift_m[0] * np.asarray(ginfo["heading_anterior"], float)
