@@ -47,8 +47,9 @@ grf:
   min_vertical_force_bw: 0.1 # angular_momentum: fall back to foot_point below this force (BW)
   free_moment_limit_m: 0.01  # angular_momentum: |free moment| <= this x F_z (m); clipped samples are flagged
   cop_prior_sd_m: 0.1        # angular_momentum: SD of the foot-point COP prior (m); 0: the angular-momentum COP alone
-  double_support: lever      # lever (weights by contact and distance to the COM) | ramp (linear transfer)
+  double_support: contact_points # contact_points (split over both soles' points by height and angular momentum) | lever (weights by contact and distance to the COM) | ramp (linear transfer)
   share_ramp_s: 0.02         # lever: a foot's weight ramps in and out over this long (s)
+  contact_height_scale_m: 0.01 # contact_points: a sole point this much above the lowest one in contact has its load's prior SD cut by e (m)
   ic_lead_frames: 1.0        # the stance starts this many pose frames before IC (the contact began after the last flight frame)
   estimator: consistent      # consistent (fit of the COM path under the laws of motion) | newton_filtered (the paper's M (a - g))
   consistent_knot_s: 0.005   # consistent: force knot spacing (s)
@@ -57,6 +58,7 @@ grf:
   consistent_impact_relief: 0.01 # ... by this factor (the impact transient)
   lean_weight: 1.0e-3        # consistent: weight of the lean prior on the horizontal force (m^2 per BW^2 per fitted pose frame; 0: none)
   takeoff: force             # consistent: stance end by force and height, refined on the fit (force) | where the COM turns ballistic (fit; config/README.md)
+  takeoff_rise_s: 0.1        # consistent: with the other foot down, a stance ends only where the foot leaves the contact band within this long (s)
   stance_end_force_bw: 0.05  # stance ends where the averaged Newton vertical force stays below this (BW) ...
   stance_force_window_s: 0.05 # ... averaged over this centred window (s) ...
   stance_rise_m: 0.15        # ... or where the foot's lowest sole point rises this far above the ground (m)

@@ -88,7 +88,7 @@ properties:
   cop_method:
     type: string
     description: Centre-of-pressure method of this case; empty takes config grf.cop_method.
-    enum: [foot_point, angular_momentum, sole_weighted]
+    enum: [foot_point, angular_momentum, sole_weighted, contact_points]
   paper_reference:
     type: string
     description: The reference paper's case (Table 1) this case corresponds to, for side-by-side values.

@@ -149,7 +149,7 @@ properties:
       cop_method:
         type: string
         description: Default centre-of-pressure method; a case can choose its own.
-        enum: [foot_point, angular_momentum, sole_weighted]
+        enum: [foot_point, angular_momentum, sole_weighted, contact_points]
         default: angular_momentum
       cop_start_fraction:
         type: number
@@ -202,9 +202,14 @@ properties:
         default: 0.01
       double_support:
         type: string
-        description: How double support shares the total force - lever (each foot's contact weight over its horizontal distance to the COM, ramped in and out over share_ramp_s) or ramp (a linear transfer over the double-support interval).
-        enum: [lever, ramp]
-        default: lever
+        description: How double support shares the total force - contact_points (a non-negative least-squares split over the sole points of both feet, each inside its friction cone, weighted by the point's height above the lowest sole point and balancing the rate of angular momentum to its flight noise), lever (each foot's contact weight over its horizontal distance to the COM, ramped in and out over share_ramp_s) or ramp (a linear transfer over the double-support interval).
+        enum: [contact_points, lever, ramp]
+        default: contact_points
+      contact_height_scale_m:
+        type: number
+        description: contact_points split (and COP method), a sole point this much higher than the lowest sole point in contact has its load's prior SD cut by a factor e (m).
+        exclusiveMinimum: 0
+        default: 0.01
       share_ramp_s:
         type: number
         description: lever rule, a foot's weight rises over this long after its contact starts and falls over this long before it ends (s).
@@ -236,6 +241,11 @@ properties:
         description: consistent estimator, how the injured foot's stance ends - force (the force and height rule, refined on the fitted force) or fit (the candidate end with the best generalised cross-validation score of the fit).
         enum: [force, fit]
         default: force
+      takeoff_rise_s:
+        type: number
+        description: While the other foot is down, the injured foot's stance ends only where its lowest sole point leaves the contact band (height_threshold_m) within this long after the end (s); a foot that stays on the ground stays in stance.
+        exclusiveMinimum: 0
+        default: 0.1
       stance_end_force_bw:
         type: number
         description: The injured foot's stance ends where the averaged Newton vertical force stays below this (body weights).

@@ -280,6 +280,7 @@ def consistent_takeoff(
     smoothing: float | str = "gcv",
     impact: tuple[float, float] = (0.0, 1.0),
     coarse: int = 1,
+    allowed: np.ndarray | None = None,
 ) -> tuple[int, dict]:
     """The end (exclusive index on ``time_s``) of a stance that starts at ``i0``, chosen where
     the laws of motion say it ends: the COM is ballistic after take-off.
@@ -292,8 +293,9 @@ def consistent_takeoff(
     with the smallest score wins: an end too early forces a ballistic path on a COM still
     pushed by the ground; an end too late spends degrees of freedom on fitting noise.
     ``coarse`` > 1 scores every ``coarse``-th candidate first and then only the candidates
-    around the best of them (the score falls smoothly toward its minimum). Returns the
-    index and diagnostics (the winning score, the candidates and how many were scored).
+    around the best of them (the score falls smoothly toward its minimum). ``allowed`` (N,)
+    bool: the ends that may be candidates (``last_end``, no take-off before it, always may).
+    Returns the index and diagnostics (the winning score, the candidates and how many were scored).
     """
     t, fit_t, pos = _fit_samples(time_s, com_m, fit_time_s, fit_com_m)
     n = len(t)
@@ -302,7 +304,10 @@ def consistent_takeoff(
     k_fit = len(fit_t)
     step = max(1, int(round(step_s / float(np.median(np.diff(t))))))
     last_end = min(last_end, n)
-    candidates = list(range(min(first_end, last_end), last_end, step)) + [last_end]
+    candidates = list(range(min(first_end, last_end), last_end, step))
+    if allowed is not None:
+        candidates = [c for c in candidates if allowed[c]]
+    candidates.append(last_end)
     grid = GCV_GRID if smoothing == "gcv" else np.array([float(smoothing)])
     scores = {}
 

@@ -117,6 +117,18 @@ def flight_hdot_noise(hdot_Nm: np.ndarray, flight: np.ndarray) -> float | None:
     return float(1.4826 * np.median(np.abs(values)))
 
 
+def flight_hdot_noise_axes(hdot_Nm: np.ndarray, flight: np.ndarray) -> np.ndarray | None:
+    """The noise (3,), N m, of the rate of angular momentum about the COM: the horizontal
+    components' pooled (:func:`flight_hdot_noise`) and the vertical one's own (robust SD
+    over the flight samples, where it is exactly zero). None with fewer than
+    MIN_FLIGHT_SAMPLES flight samples."""
+    horizontal = flight_hdot_noise(hdot_Nm, flight)
+    if horizontal is None:
+        return None
+    vertical = np.asarray(hdot_Nm, float)[np.asarray(flight, bool), 2]
+    return np.array([horizontal, horizontal, float(1.4826 * np.median(np.abs(vertical)))])
+
+
 def clamp_to_support(
     cop: np.ndarray, polygons: np.ndarray, mask: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:

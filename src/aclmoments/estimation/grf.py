@@ -22,15 +22,22 @@ Contact phases
     on the toe); contact intervals shorter than ``min_contact_s`` are dropped, gaps shorter than
     ``min_gap_s`` filled. The ground height is ``ground_height_m`` or, when not given, the
     ``GROUND_PERCENTILE`` th percentile over the trial of the lowest sole point of both feet.
-    For the injured foot, a given initial contact (IC) time starts its first contact and a
-    given end time ends it (else the end is detected). IC is the start of the injured foot's
-    first contact. IC is known to a pose frame (the first frame with the foot down), so the
-    stance starts ``ic_lead_frames`` pose frames before it: the contact began after the last
+    For the injured foot, a given initial contact (IC) time starts its first contact and a given end
+    time ends it (else the end is detected: while the other foot is down, only where the injured
+    foot leaves the ground, :func:`takeoff_candidates`). IC is the start of the injured foot's first
+    contact. IC is known to a pose frame (the first frame with the foot down), so the stance starts
+    ``ic_lead_frames`` pose frames before it: the contact began after the last
     frame seen in flight, and the consistent fit places the onset of force inside that
     interval. Times after IC stay relative to the given IC.
 
 Double support
-    ``double_support: lever`` (the workflow's default): each foot's weight is its contact
+    ``double_support: contact_points`` (the workflow's default): the total force is split per
+    instant over the sole points of both feet by non-negative least squares, each point's
+    force inside its friction pyramid, balancing the rate of angular momentum to its flight
+    noise, a point taking load by its height above the lowest sole point in contact
+    (:func:`aclmoments.estimation.contact_points.split_over_sole_points`); each foot's COP and
+    free moment come from its points' forces.
+    ``double_support: lever``: each foot's weight is its contact
     envelope (rising and falling over ``share_ramp_s`` at the ends of its contact) over its
     horizontal distance to the COM, and its share of the total force is its weight over the
     sum: the lever rule of a body on two supports, entered and left without a step. A swing
@@ -59,7 +66,9 @@ Centre of pressure and free moment (per case)
     :func:`flight_hdot_noise`) over ``F_z``, so a noisy pose leans on the foot point and a
     clean one on the balance of angular momentum. The free moment is recomputed with that
     COP and kept within ``free_moment_limit_m F_z`` (the torsional friction of a sole; flag
-    ``free_moment_clipped``). Double support uses ``foot_point`` for each foot.
+    ``free_moment_clipped``). Double support uses ``foot_point`` for each foot (with the
+    ``lever`` and ``ramp`` rules; ``contact_points`` solves the COPs with the split).
+    ``contact_points``: the split over the sole points in single support too.
     ``sole_weighted``: the mean of the sole points weighted by nearness to the ground and
     rest (:func:`cop_sole_weighted`); no free moment.
 
@@ -105,6 +114,7 @@ from .cop import (  # noqa: F401 (the COP methods' names, importable from here)
     cop_foot_point,
     cop_sole_weighted,
     flight_hdot_noise,
+    flight_hdot_noise_axes,
     fuse_cop,
 )
 from .force_sharing import (  # noqa: F401 (the force sharing's names, importable from here)
@@ -124,9 +134,12 @@ NEXT_STEP_GAP_S = 0.05
 #: GRF estimators: the paper's M (a_G - g) of the filtered kinematics, and the dynamically
 #: consistent fit of the COM trajectory (:func:`consistent_grf`).
 ESTIMATORS = ("newton_filtered", "consistent")
-COP_METHODS = ("foot_point", "angular_momentum", "sole_weighted")
+COP_METHODS = ("foot_point", "angular_momentum", "sole_weighted", "contact_points")
 #: How double support shares the total force (:func:`share_forces`).
-DOUBLE_SUPPORT_RULES = ("lever", "ramp")
+DOUBLE_SUPPORT_RULES = ("contact_points", "lever", "ramp")
+#: The split over the sole points flags a sample as friction-limited where it leaves more
+#: than this much of the total force (body weights) uncarried.
+FRICTION_RESIDUAL_BW = 1e-3
 
 
 # --------------------------------------------------------------------------------------------
@@ -263,6 +276,30 @@ def _fit_loads(
     )
 
 
+def takeoff_candidates(
+    sole_points: dict[str, np.ndarray],
+    other_contact: np.ndarray,
+    ground_m: float,
+    dt_s: float,
+    settings: GrfSettings,
+) -> np.ndarray:
+    """Where (N,) bool the injured foot's stance may end: wherever the other foot is off the
+    ground (``other_contact`` (N,) bool; the COM is then ballistic after a take-off, which the
+    fit sees), and where the other foot is down only if the injured foot's lowest sole point
+    (``sole_points[point]`` (N, 3)) leaves the contact band (``height_threshold_m`` above
+    ``ground_m``) within ``takeoff_rise_s`` after the candidate. A foot that stays on the
+    ground stays in stance, whatever the other foot does: with both feet down the COM path
+    cannot tell which foot carries the load."""
+    lowest = np.min(np.stack([np.asarray(sole_points[p])[:, 2] for p in SOLE_POINTS]), axis=0)
+    above = (lowest - ground_m) >= settings.height_threshold_m
+    n = len(lowest)
+    rise = max(1, int(round(settings.takeoff_rise_s / dt_s)))
+    count = np.concatenate([[0], np.cumsum(above)])
+    idx = np.arange(n)
+    leaves = count[np.minimum(idx + rise + 1, n)] - count[np.minimum(idx + 1, n)] > 0
+    return ~np.asarray(other_contact, bool) | leaves
+
+
 def _search_takeoff(
     time_s: np.ndarray,
     pos: np.ndarray,
@@ -273,11 +310,14 @@ def _search_takeoff(
     settings: GrfSettings,
     raw_com: tuple[np.ndarray, np.ndarray] | None,
     dt: float,
+    sole: dict[str, dict[str, np.ndarray]],
 ) -> None:
     """End the injured foot's stance where the laws of motion put it: the COM (``pos``
     (N, 3), m; fitted on ``raw_com`` where given) is ballistic after take-off
     (:func:`consistent_takeoff`); the force and height rule only bounds the search from
-    below. Updates ``contact[injured_side]`` (N,) bool and the stance entries of ``info``
+    below, and while the other foot is down only a candidate after which the injured foot
+    leaves the ground may end it (:func:`takeoff_candidates`; ``sole`` its sole points).
+    Updates ``contact[injured_side]`` (N,) bool and the stance entries of ``info``
     (``stance_indices``, ``contact_end_source``, ``stance_rule``, the take-off diagnostics,
     ``contact_intervals_s``) in place."""
     i0, i1 = info["stance_indices"]
@@ -289,6 +329,9 @@ def _search_takeoff(
     gap = int(round(NEXT_STEP_GAP_S / dt))
     later = [a for a, _ in intervals(contact[injured_side]) if a > i1 + gap]
     last = later[0] if later else len(time_s)
+    allowed = takeoff_candidates(
+        sole[injured_side], contact[other], info["ground_height_m"], dt, settings
+    )
     i_end, takeoff = consistent_takeoff(
         time_s,
         pos,
@@ -302,6 +345,7 @@ def _search_takeoff(
         smoothing=settings.consistent_smoothing,
         impact=(settings.consistent_impact_s, settings.consistent_impact_relief),
         coarse=TAKEOFF_COARSE,
+        allowed=allowed,
     )
     contact[injured_side][i0:last] = False
     contact[injured_side][i0:i_end] = True
@@ -351,7 +395,9 @@ def _consistent_total(
         and (settings.takeoff == "fit" or open_end)
     )
     if searched:
-        _search_takeoff(time_s, pos, mass_kg, contact, info, injured_side, settings, raw_com, dt)
+        _search_takeoff(
+            time_s, pos, mass_kg, contact, info, injured_side, settings, raw_com, dt, sole
+        )
     ground_m = info["ground_height_m"]
     total, fit = _fit_loads(time_s, pos, mass_kg, sole, contact, ground_m, settings, raw_com)
     refine = contact_end_s is None and info.get("stance_rule") and not searched
@@ -391,15 +437,67 @@ def _foot_forces(
     ``pos`` (N, 3), m) and kept inside the friction cone (:func:`friction_clip`). Returns the
     forces by side, the double-support flags (N,) and the flags (N,) of the samples the
     friction cone changed in contact."""
-    lever = None
-    if settings.double_support == "lever":
-        lever = {s: dist for s, (_, dist) in foot_midpoints(sole, pos).items()}
-    forces, double = share_forces(total, contact, lever, int(round(settings.share_ramp_s / dt)))
+    if settings.double_support == "contact_points":
+        # Single support: the foot down carries the total force; double support is split
+        # over the sole points afterwards (:func:`_contact_point_loads`).
+        double = contact["left"] & contact["right"]
+        forces = {s: total * (contact[s] & ~double)[:, None] for s in SIDES}
+    else:
+        lever = None
+        if settings.double_support == "lever":
+            lever = {s: dist for s, (_, dist) in foot_midpoints(sole, pos).items()}
+        ramp = int(round(settings.share_ramp_s / dt)) if lever is not None else 1
+        forces, double = share_forces(total, contact, lever, ramp)
     friction = np.zeros(len(total), bool)
     for s in SIDES:
         forces[s], clipped = friction_clip(forces[s], settings.friction_mu)
         friction |= clipped & contact[s]
     return forces, double, friction
+
+
+def _contact_point_loads(
+    total: np.ndarray,
+    hdot: np.ndarray,
+    pos: np.ndarray,
+    sole: dict[str, dict[str, np.ndarray]],
+    contact: dict[str, np.ndarray],
+    double: np.ndarray,
+    forces: dict[str, np.ndarray],
+    cop: dict[str, np.ndarray],
+    free: dict[str, np.ndarray],
+    mass_kg: float,
+    settings: GrfSettings,
+    info: dict,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The loads of the split over the sole points (:func:`split_over_sole_points`): on
+    every contact sample for ``cop_method: contact_points``, else on the double-support
+    samples ``double`` (N,) of ``double_support: contact_points``. Writes each foot's force,
+    COP and free moment into ``forces``, ``cop`` and ``free`` (by side) in place and the
+    split's diagnostics into ``info``; returns the flags (N,) of the samples it solved and of
+    those where the friction cone kept part of the total force ``total`` (N, 3), N, from the
+    feet."""
+    from .contact_points import split_over_sole_points
+
+    bw = mass_kg * G_M_S2
+    flight = ~(contact["left"] | contact["right"])
+    noise = flight_hdot_noise_axes(hdot, flight)
+    lowest = {s: np.min(np.stack([sole[s][p][:, 2] for p in SOLE_POINTS]), axis=0) for s in SIDES}
+    floor = {s: contact_ground_heights(contact[s], lowest[s]) for s in SIDES}
+    everywhere = settings.cop_method == "contact_points"
+    samples = ~flight if everywhere else np.asarray(double, bool)
+    split = split_over_sole_points(
+        total, hdot, pos, sole, contact, floor, bw, settings.friction_mu,
+        settings.contact_height_scale_m, noise, samples=samples,
+    )  # fmt: skip
+    for s in SIDES:
+        forces[s][samples] = split["force"][s][samples]
+        cop[s][samples] = split["cop"][s][samples]
+        free[s][samples] = split["free_moment"][s][samples]
+    residual = split["residual_force_N"]
+    info["contact_points_samples"] = int(samples.sum())
+    info["contact_points_hdot_noise_Nm"] = None if noise is None else noise.tolist()
+    info["contact_points_max_residual_force_N"] = float(residual.max(initial=0.0))
+    return samples, samples & (residual > FRICTION_RESIDUAL_BW * bw)
 
 
 def _foot_point_cops(
@@ -501,11 +599,14 @@ def _cops_and_free_moments(
     with the flight noise of the rate of angular momentum ``hdot`` (N, 3), N m, in
     ``info["flight_hdot_noise_Nm"]`` when the COP prior is on), and the flags (N,) bool
     ``cop_bound_active``, ``cop_fallback`` and ``free_moment_clipped``."""
-    cop, floor = _foot_point_cops(time_s, contact, sole, settings)
     free = {s: np.zeros(len(time_s)) for s in SIDES}
     bound = np.zeros(len(time_s), bool)
     fallback = np.zeros(len(time_s), bool)
     free_clipped = np.zeros(len(time_s), bool)
+    if settings.cop_method == "contact_points":  # solved with the split over the sole points
+        cop = {s: np.zeros((len(time_s), 3)) for s in SIDES}
+        return cop, free, bound, fallback, free_clipped
+    cop, floor = _foot_point_cops(time_s, contact, sole, settings)
     hdot_noise = None
     if settings.cop_method == "angular_momentum" and settings.cop_prior_sd_m > 0:
         hdot_noise = flight_hdot_noise(hdot, ~(contact["left"] | contact["right"]))
@@ -693,6 +794,11 @@ def compute_grf(
     cop, free, bound, fallback, free_clipped = _cops_and_free_moments(
         time_s, contact, double, forces, sole, pos, hdot, mass_kg, settings, info
     )
+    if "contact_points" in (settings.cop_method, settings.double_support):
+        solved, limited = _contact_point_loads(
+            total, hdot, pos, sole, contact, double, forces, cop, free, mass_kg, settings, info
+        )
+        friction = (friction & ~solved) | limited
     for s in SIDES:  # no load without contact
         forces[s][~contact[s]] = 0.0
     flags = {

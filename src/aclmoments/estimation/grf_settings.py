@@ -33,8 +33,10 @@ class GrfSettings:
     consistent_smoothing: float | str | None
     ic_peak_window_s: float | None
     takeoff: str | None
+    takeoff_rise_s: float | None
     double_support: str | None
     share_ramp_s: float | None
+    contact_height_scale_m: float | None
     ic_lead_frames: float | None
     free_moment_limit_m: float | None
     cop_prior_sd_m: float | None

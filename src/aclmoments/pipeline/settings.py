@@ -44,7 +44,7 @@ SIMULATION_FIELDS = ("injured_side", "body_mass_kg", "height_m")
 MEASURED_GRF_KEYS = ("method", "measured_cutoff_hz", "contact_threshold_N")
 #: The consistent estimator's own keys.
 CONSISTENT_GRF_KEYS = (
-    "consistent_knot_s", "consistent_smoothing", "takeoff", "lean_weight",
+    "consistent_knot_s", "consistent_smoothing", "takeoff", "takeoff_rise_s", "lean_weight",
     "consistent_impact_s", "consistent_impact_relief",
 )  # fmt: skip
 #: Largest relative difference between the MuJoCo and Pinocchio models of a case (a check
@@ -116,7 +116,7 @@ def grf_params(config: dict, row) -> dict:
         drop |= {"min_vertical_force_bw", "free_moment_limit_m"}
     drop.update(MEASURED_GRF_KEYS)
     # angular_momentum falls back to the foot point and leans on it (cop_prior_sd_m)
-    if method == "sole_weighted":
+    if method in ("sole_weighted", "contact_points"):
         drop |= {"cop_start_fraction", "cop_end_fraction", "cop_prior_sd_m"}
     elif method == "foot_point":
         drop.add("cop_prior_sd_m")
@@ -124,6 +124,8 @@ def grf_params(config: dict, row) -> dict:
         drop.update(CONSISTENT_GRF_KEYS)
     if grf["double_support"] != "lever":
         drop.add("share_ramp_s")
+    if "contact_points" not in (grf["double_support"], method):
+        drop.add("contact_height_scale_m")
     drop.add("ic_peak_window_s")  # read by the tables, not by the dynamics
     return {k: v for k, v in grf.items() if k not in drop}
 

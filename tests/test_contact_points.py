@@ -1,0 +1,189 @@
+"""Known answers of the split of the total force over the sole points of both feet
+(``grf.double_support: contact_points``) and of the stance of a foot that stays on the ground:
+quiet standing on two feet, the statics of two supports recovered from a clean angular momentum,
+a foot hovering beside a planted one, the COP inside the sole and the friction pyramid, and a
+stick landing whose stance lasts to the end of the record."""
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+from settings_presets import plain_grf
+from test_grf_priors import _com_table, _feet
+
+from aclmoments.estimation.contact_points import availability, split_over_sole_points
+from aclmoments.estimation.grf import (
+    G_M_S2,
+    SOLE_POINTS,
+    GrfSettings,
+    compute_grf,
+    takeoff_candidates,
+)
+from aclmoments.pipeline.settings import schema_defaults
+
+MASS = 70.0
+BW = MASS * G_M_S2
+DT = 0.001
+
+
+def _split(total, sole, com, hdot=None, noise=None, contact=None, n=None, mu=1.0, scale=0.01):
+    n = len(total)
+    contact = contact or {s: np.ones(n, bool) for s in ("left", "right")}
+    floor = {s: np.zeros(n) for s in ("left", "right")}
+    return split_over_sole_points(total, hdot, com, sole, contact, floor, BW, mu, scale, noise)
+
+
+def test_quiet_standing_on_two_level_feet_shares_body_weight_equally():
+    # Two feet side by side, level, the COM midway above them and no angular momentum: by
+    # symmetry each foot takes half the body weight, COP at its own points' centroid.
+    n = 3
+    sole = _feet(n, (0.0, 0.12), (0.0, -0.12))
+    total = np.tile([0.0, 0.0, BW], (n, 1))
+    com = np.tile([0.06, 0.0, 1.0], (n, 1))
+    out = _split(total, sole, com, hdot=np.zeros((n, 3)), noise=1.0)
+    for s in ("left", "right"):
+        assert_allclose(out["force"][s][:, 2], 0.5 * BW, rtol=1e-3)
+        assert_allclose(out["force"][s][:, :2], 0.0, atol=1e-3 * BW)
+    assert_allclose(out["residual_force_N"], 0.0, atol=1e-2)
+
+
+def test_a_clean_angular_momentum_gives_the_statics_of_two_supports():
+    # Feet 0.4 m apart along y, the COM 0.1 m from the left foot's line: with zero rate of
+    # angular momentum the moment balance about the COM gives the lever rule of point feet
+    # (left 3/4, right 1/4 of the weight), whatever the prior says, up to where inside each
+    # foot's breadth (+-4 cm) the COPs lie (0.01 in share); the balance itself holds to
+    # round-off on a clean pose (noise 0.1 N m).
+    n = 2
+    sole = _feet(n, (0.0, 0.2), (0.0, -0.2))
+    pts_x = np.mean([sole["left"][p][0, 0] for p in SOLE_POINTS])
+    com = np.tile([pts_x, 0.1, 1.0], (n, 1))
+    total = np.tile([0.0, 0.0, BW], (n, 1))
+    out = _split(total, sole, com, hdot=np.zeros((n, 3)), noise=0.1)
+    assert_allclose(out["share"]["left"], 0.75, atol=0.01)
+    assert_allclose(out["share"]["right"], 0.25, atol=0.01)
+    # The moment about the COM of the feet's loads is the (zero) rate of angular momentum.
+    moment = np.zeros((n, 3))
+    for s in ("left", "right"):
+        r = out["cop"][s] - com
+        moment += np.cross(r, out["force"][s]) + out["free_moment"][s][:, None] * [0, 0, 1]
+    assert_allclose(moment, 0.0, atol=1e-3)
+
+
+def test_a_foot_hovering_beside_a_planted_one_takes_almost_nothing():
+    # The other foot of a stick landing: 2 cm and 3 cm above the ground, detected "in contact"
+    # by the 6 cm band. Without angular momentum information (no flight noise) the prior
+    # decides: the prior SD falls as exp(-h / scale), the share as its square: below 3 % at
+    # 2 cm and 0.5 % at 3 cm.
+    n = 2
+    for height, most in ((0.02, 0.03), (0.03, 0.005)):
+        sole = _feet(n, (0.0, 0.15), (0.0, -0.15), z_left=height, z_right=0.0)
+        total = np.tile([50.0, 0.0, 1.2 * BW], (n, 1))
+        out = _split(total, sole, np.tile([0.05, 0.0, 1.0], (n, 1)))
+        assert 0.0 < out["share"]["left"][0] < most
+        assert_allclose(out["force"]["left"] + out["force"]["right"], total, atol=1e-2)
+
+
+def test_the_cop_lies_in_the_sole_and_every_point_force_in_its_friction_pyramid():
+    rng = np.random.default_rng(3)
+    n = 40
+    sole = _feet(n, (0.0, 0.15), (0.3, -0.1), z_left=rng.uniform(0, 0.02, n))
+    total = np.column_stack(
+        [rng.normal(0, 0.3 * BW, n), rng.normal(0, 0.2 * BW, n), rng.uniform(0.5, 3.0, n) * BW]
+    )
+    com = np.column_stack([rng.normal(0.15, 0.1, n), rng.normal(0, 0.1, n), np.ones(n)])
+    hdot = rng.normal(0, 50.0, (n, 3))
+    out = _split(total, sole, com, hdot=hdot, noise=20.0, mu=0.8)
+    for s in ("left", "right"):
+        xs = np.stack([sole[s][p][:, 0] for p in SOLE_POINTS])
+        ys = np.stack([sole[s][p][:, 1] for p in SOLE_POINTS])
+        loaded = out["force"][s][:, 2] > 1e-6 * BW
+        cop = out["cop"][s][loaded]
+        assert np.all(cop[:, 0] >= xs.min(axis=0)[loaded] - 1e-9)
+        assert np.all(cop[:, 0] <= xs.max(axis=0)[loaded] + 1e-9)
+        assert np.all(cop[:, 1] >= ys.min(axis=0)[loaded] - 1e-9)
+        assert np.all(cop[:, 1] <= ys.max(axis=0)[loaded] + 1e-9)
+        f = out["force"][s]
+        assert np.all(f[:, 2] >= 0)
+        # The sum of pyramid forces keeps |F_x| + |F_y| <= mu F_z.
+        assert np.all(np.abs(f[:, 0]) + np.abs(f[:, 1]) <= 0.8 * f[:, 2] + 1e-6)
+    carried = out["force"]["left"] + out["force"]["right"]
+    within = np.abs(total[:, 0]) + np.abs(total[:, 1]) <= 0.8 * total[:, 2]
+    assert_allclose(carried[within], total[within], atol=0.05)
+
+
+def test_availability_is_relative_to_the_lowest_point_in_contact():
+    h = np.array([[0.05, 0.0], [0.06, 0.01], [0.09, 0.5]])
+    usable = np.array([[True, True], [True, True], [True, False]])
+    a = availability(h, usable, 0.01)
+    assert_allclose(a[:, 0], np.exp(-np.array([0.0, 1.0, 4.0])))
+    assert_allclose(a[:, 1], [1.0, np.exp(-1.0), 0.0])
+
+
+def test_a_stance_cannot_end_while_the_foot_stays_on_the_ground_and_the_other_is_down():
+    n = 400
+    sole = _feet(n, (0.0, 0.2), (0.0, -0.1))["right"]
+    settings = plain_grf(takeoff_rise_s=0.1)
+    other = np.zeros(n, bool)
+    other[200:] = True
+    allowed = takeoff_candidates(sole, other, 0.0, DT, settings)
+    assert allowed[:200].all() and not allowed[200:].any()
+    # The foot rises from sample 350 on: only ends within takeoff_rise_s (100 samples) of
+    # that may end the stance while the other foot is down.
+    lifted = {p: v.copy() for p, v in sole.items()}
+    for v in lifted.values():
+        v[350:, 2] = 0.1
+    allowed = takeoff_candidates(lifted, other, 0.0, DT, settings)
+    assert allowed[:200].all() and not allowed[200:250].any() and allowed[250:-1].all()
+
+
+def _stick_landing(t, t0=0.1, tau=0.05, v0=-1.5):
+    """A landing that ends standing: the COM falls onto the foot at ``v0`` and comes to rest
+    as a critically damped mass, with the vertical force rising from zero at contact."""
+    g = G_M_S2
+    s = np.clip(t - t0, 0, None)
+    a_coef = g * tau**2 - 2 * v0 * tau
+    b_coef = a_coef / tau + v0
+    e = np.exp(-s / tau)
+    before = t < t0
+    z = np.where(
+        before,
+        1.0 + v0 * (t - t0) - 0.5 * g * (t - t0) ** 2,
+        1.0 - a_coef + (a_coef + b_coef * s) * e,
+    )
+    vz = np.where(before, v0 - g * (t - t0), (b_coef - (a_coef + b_coef * s) / tau) * e)
+    az = np.where(before, -g, e * (a_coef / tau**2 - 2 * b_coef / tau + b_coef * s / tau**2))
+    zeros = np.zeros_like(t)
+    stack = lambda c: np.stack([zeros, zeros, c], axis=1)  # noqa: E731
+    return stack(z), stack(vz), stack(az), MASS * (az + g)
+
+
+@pytest.mark.parametrize("double_support", ["contact_points", "lever"])
+def test_a_stick_landing_is_one_stance_to_the_end_of_the_record(double_support):
+    # The injured (right) foot lands at 0.1 s and stays; the other foot comes down to hover
+    # 2 cm above the ground from 0.25 s (inside the 6 cm contact band, and slow). The stance
+    # lasts to the end of the record with either rule; the sole-point split also keeps the
+    # load on the planted foot (the lever rule hands half of it to the hovering foot).
+    t = np.arange(0.0, 0.9, DT)
+    pos, vel, acc, fz = _stick_landing(t)
+    n = len(t)
+    z_left = np.where(t < 0.25, 0.3 - (t / 0.25) * 0.28, 0.02)
+    z_right = np.where(t < 0.1, 1.5 * (0.1 - t), 0.0)
+    sole = _feet(n, (0.0, 0.3), (0.0, -0.12), z_left=z_left, z_right=z_right)
+    frames = slice(None, None, 5)
+    rng = np.random.default_rng(7)
+    raw = (t[frames], pos[frames] + rng.normal(0.0, 0.001, pos[frames].shape))
+    settings = GrfSettings.from_config(
+        {**schema_defaults()["grf"], "double_support": double_support}
+    )
+    table, info = compute_grf(
+        t, _com_table(t, pos, vel, acc), sole, MASS, "right", settings, raw_com=raw
+    )
+    right = table["right_contact"].to_numpy()
+    assert right[-1] and right[t >= 0.1].all()
+    stance = t >= 0.1
+    err = table["right_grf_z_N"].to_numpy() - fz
+    rms_bw = np.sqrt(np.mean(err[stance] ** 2)) / BW
+    if double_support == "contact_points":
+        assert rms_bw < 0.12
+        assert table["left_grf_z_N"].max() < 0.05 * BW
+    else:
+        assert table["left_grf_z_N"].max() > 0.3 * BW  # the failure the split removes
