@@ -53,7 +53,8 @@ grf:
   ic_lead_frames: 1.0        # the stance starts this many pose frames before IC (the contact began after the last flight frame)
   estimator: consistent      # consistent (fit of the COM path under the laws of motion) | newton_filtered (the paper's M (a - g))
   consistent_knot_s: 0.005   # consistent: force knot spacing (s)
-  consistent_smoothing: 1.0e-2 # consistent: weight of the force roughness penalty (m^2 per BW^2 per fitted pose frame), or gcv (config/README.md)
+  consistent_smoothing: 1.0e-2 # consistent: weight of the force roughness penalty (m^2 per BW^2 per fitted pose frame), or gcv, or discrepancy (config/README.md)
+  consistent_smoothing_fallback: 1.0e-2 # consistent, discrepancy: the weight where the record has too little flight
   consistent_impact_s: 0.04  # consistent: the roughness penalty is relieved over this long after each contact starts (s) ...
   consistent_impact_relief: 0.01 # ... by this factor (the impact transient)
   lean_weight: 1.0e-3        # consistent: weight of the lean prior on the horizontal force (m^2 per BW^2 per fitted pose frame; 0: none)

@@ -187,3 +187,48 @@ def test_a_stick_landing_is_one_stance_to_the_end_of_the_record(double_support):
         assert table["left_grf_z_N"].max() < 0.05 * BW
     else:
         assert table["left_grf_z_N"].max() > 0.3 * BW  # the failure the split removes
+
+
+def test_the_flight_noise_of_a_ballistic_com_is_the_pose_noise():
+    # Two flight runs of a ballistic COM with white noise of 2 mm on every axis: the COM less
+    # the fall under gravity is a line per run, and the residuals' RMS with the lines'
+    # degrees of freedom taken off estimates the noise (to about 10 % with 200 frames).
+    from aclmoments.estimation.consistent_fit import GRAVITY, flight_noise_m
+
+    rng = np.random.default_rng(11)
+    t = np.arange(0.0, 1.0, 0.005)
+    loaded = (t > 0.4) & (t < 0.6)
+    pos = np.array([0.0, 0.0, 1.0]) + np.outer(t, [3.0, 0.2, 1.0]) + 0.5 * np.outer(t**2, GRAVITY)
+    pos = pos + rng.normal(0.0, 0.002, pos.shape)
+    targets = pos - 0.5 * np.outer(t**2, GRAVITY)
+    noise, frames = flight_noise_m(t, targets, loaded)
+    assert frames == int((~loaded).sum()) - 4  # the margins next to the loaded run
+    assert noise == pytest.approx(0.002, rel=0.1)
+    assert flight_noise_m(t[:6], targets[:6], loaded[:6])[0] is None
+
+
+def test_the_discrepancy_weight_leaves_the_residual_at_the_flight_noise():
+    from test_grf_priors import impact_landing
+
+    from aclmoments.estimation.consistent_fit import consistent_grf
+
+    t = np.arange(0.0, 0.45, DT)
+    pos, fz, on = impact_landing(t)
+    frames = slice(None, None, 5)
+    rng = np.random.default_rng(5)
+    raw = pos[frames] + rng.normal(0.0, 0.001, pos[frames].shape)
+    force, info = consistent_grf(
+        t, pos, MASS, on, 0.005, "discrepancy", t[frames], raw, smoothing_fallback=None
+    )
+    assert info["consistent_smoothing_source"].startswith("discrepancy principle")
+    assert info["consistent_flight_noise_m"] == pytest.approx(0.001, rel=0.25)
+    assert info["consistent_fit_rms_at_weight_m"] <= info["consistent_flight_noise_m"]
+    # With no flight, the fallback weight is taken and said so; without one it is an error.
+    everywhere = np.ones(len(t), bool)
+    _, info = consistent_grf(
+        t, pos, MASS, everywhere, 0.005, "discrepancy", t[frames], raw, smoothing_fallback=1e-2
+    )
+    assert info["consistent_smoothing"] == 1e-2
+    assert "fallback" in info["consistent_smoothing_source"]
+    with pytest.raises(ValueError, match="no flight"):
+        consistent_grf(t, pos, MASS, everywhere, 0.005, "discrepancy", t[frames], raw)

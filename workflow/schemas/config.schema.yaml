@@ -180,8 +180,13 @@ properties:
         default: 0.005
       consistent_smoothing:
         type: [number, string]
-        description: consistent estimator, weight of the force roughness penalty (m^2 per BW^2 per fitted pose frame), or "gcv" (chosen per case by generalised cross-validation).
-        pattern: "^gcv$"
+        description: consistent estimator, weight of the force roughness penalty (m^2 per BW^2 per fitted pose frame), or "gcv" (chosen per case by generalised cross-validation), or "discrepancy" (chosen per case so that the fit leaves residuals at the COM noise measured in flight).
+        pattern: "^(gcv|discrepancy)$"
+        minimum: 0
+        default: 1.0e-2
+      consistent_smoothing_fallback:
+        type: number
+        description: consistent estimator with consistent_smoothing discrepancy, the weight of a case whose record has too little flight to measure the noise (m^2 per BW^2 per fitted pose frame; flagged in the GRF metadata).
         minimum: 0
         default: 1.0e-2
       lean_weight:

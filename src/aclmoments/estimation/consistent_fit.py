@@ -112,6 +112,63 @@ def gcv_smoothing(design: np.ndarray, d2: np.ndarray, targets: np.ndarray, grid)
 
 #: Roughness weights the GCV choice searches (m^2 per BW^2 per fitted sample).
 GCV_GRID = np.logspace(-9, 0, 37)
+#: Fewest pose frames of COM in flight for a noise estimate of ``smoothing: discrepancy``.
+MIN_FLIGHT_FRAMES = 8
+#: Flight frames this close to a loaded interval are left out of the noise estimate.
+FLIGHT_MARGIN_FRAMES = 2
+
+
+def flight_noise_m(fit_t: np.ndarray, targets: np.ndarray, loaded_at_fit: np.ndarray):
+    """The noise (m) of the COM of the pose frames, measured where it is known exactly: in
+    flight the COM less the fall under gravity (``targets`` (K, 3) at ``fit_t`` (K,)) is a
+    straight line in time. Each flight run of at least 3 frames, :data:`FLIGHT_MARGIN_FRAMES`
+    away from the loaded frames (``loaded_at_fit`` (K,) bool), gets a line per axis; the noise
+    is the RMS of the residuals over all axes with the lines' degrees of freedom taken off.
+    Returns (noise or None with fewer than :data:`MIN_FLIGHT_FRAMES` frames, frames used)."""
+    free = ~np.asarray(loaded_at_fit, bool)
+    core = free.copy()
+    for a, b in intervals(free):
+        core[a : a + (FLIGHT_MARGIN_FRAMES if a > 0 else 0)] = False
+        core[max(a, b - (FLIGHT_MARGIN_FRAMES if b < len(free) else 0)) : b] = False
+    sq, frames, dof = 0.0, 0, 0
+    for a, b in intervals(core):
+        if b - a < 3:
+            continue
+        tt = fit_t[a:b] - fit_t[a]
+        basis = np.column_stack([np.ones(b - a), tt])
+        coef, *_ = np.linalg.lstsq(basis, targets[a:b], rcond=None)
+        sq += float(np.sum((targets[a:b] - basis @ coef) ** 2))
+        frames += b - a
+        dof += 3 * (b - a - 2)
+    if frames < MIN_FLIGHT_FRAMES or dof <= 0:
+        return None, frames
+    return float(np.sqrt(sq / dof)), frames
+
+
+def discrepancy_smoothing(design, d2, targets, grid, noise_m: float) -> tuple:
+    """The largest roughness weight of ``grid`` whose unconstrained penalised fit leaves
+    residuals (RMS over the samples and axes of ``targets`` (n, 3)) no larger than the
+    measured noise ``noise_m`` (m, :func:`flight_noise_m`), with the fit's effective degrees
+    of freedom taken off (Morozov's discrepancy principle): the force explains the COM
+    path down to its noise and no further. Returns the weight and the residual RMS (m) over
+    ``grid``."""
+    xtx, dtd = design.T @ design, d2.T @ d2
+    rhs = np.hstack([xtx, design.T @ targets])
+    p = xtx.shape[1]
+    rms = []
+    for lam in grid:
+        system = xtx + lam * dtd
+        try:
+            solved = np.linalg.solve(system, rhs)
+        except np.linalg.LinAlgError:
+            solved = np.linalg.pinv(system) @ rhs
+        hat_trace = float(np.trace(solved[:, :p]))
+        resid = targets - design @ solved[:, p:]
+        rms.append(np.sqrt(float(np.sum(resid**2)) / max(targets.size - 3 * hat_trace, 1.0)))
+    rms = np.asarray(rms)
+    ok = np.flatnonzero(rms <= noise_m)
+    k = int(ok[-1]) if ok.size else 0
+    return float(grid[k]), rms
 
 
 def _consistent_design(t, fit_t, loaded, knot_s, bw, mass_kg, impact=(0.0, 1.0)):
@@ -192,6 +249,7 @@ def consistent_grf(
     support_point_m: np.ndarray | None = None,
     lean_weight: float = 0.0,
     impact: tuple[float, float] = (0.0, 1.0),
+    smoothing_fallback: float | None = None,
 ) -> tuple[np.ndarray, dict]:
     """A dynamically consistent total GRF (N, 3) on ``time_s``: a regularised least-squares fit
     of the COM trajectory under the laws of motion.
@@ -206,7 +264,10 @@ def consistent_grf(
     position and velocity, force at the knots) minimise
     ``|p_model - com|^2 + smoothing K |D2 F / (M g)|^2`` (m^2; D2 the second difference of
     the knot forces in body weights); ``smoothing="gcv"`` chooses the weight by generalised
-    cross-validation (:func:`gcv_smoothing`, on the unconstrained fit). By construction the
+    cross-validation (:func:`gcv_smoothing`, on the unconstrained fit), ``"discrepancy"``
+    the largest weight whose fit leaves residuals at the COM noise measured in flight
+    (:func:`flight_noise_m`, :func:`discrepancy_smoothing`; ``smoothing_fallback`` where the
+    record has too little flight, else an error). By construction the
     momentum change over a contact equals its impulse. Returns the force and diagnostics.
     """
     t, fit_t, pos = _fit_samples(time_s, com_m, fit_time_s, fit_com_m)
@@ -219,9 +280,27 @@ def consistent_grf(
     n_f = basis.shape[1]
     targets = _ballistic_targets(fit_t, pos)
     k_fit = len(fit_t)
+    extra = {}
     if smoothing == "gcv":
         lam, _ = gcv_smoothing(design, d2, targets, GCV_GRID * k_fit)
         weight, source = lam / k_fit, "generalised cross-validation"
+    elif smoothing == "discrepancy":
+        fallback = smoothing_fallback
+        loaded_fit = _interp_rows(fit_t, t, np.asarray(loaded, float)[:, None])[:, 0] > 0
+        noise, frames = flight_noise_m(fit_t, targets, loaded_fit)
+        extra = {"consistent_flight_noise_m": noise, "consistent_flight_frames": int(frames)}
+        if noise is not None:
+            lam, rms = discrepancy_smoothing(design, d2, targets, GCV_GRID * k_fit, noise)
+            weight = lam / k_fit
+            source = "discrepancy principle: fit residual at the COM noise measured in flight"
+            extra["consistent_fit_rms_at_weight_m"] = float(
+                rms[np.argmin(np.abs(GCV_GRID - weight))]
+            )
+        elif fallback is not None:
+            weight = fallback
+            source = f"configured fallback: {frames} flight frames, too few to measure the noise"
+        else:
+            raise ValueError(f"no flight to measure the COM noise in ({frames} frames)")
     else:
         weight, source = float(smoothing), "configured"
     force = np.zeros((n, 3))
@@ -262,6 +341,7 @@ def consistent_grf(
         "consistent_smoothing": weight,
         "consistent_smoothing_source": source,
         "consistent_fit_rms_m": float(np.sqrt(np.mean(np.square(rms)))),
+        **extra,
     }
 
 
@@ -308,7 +388,7 @@ def consistent_takeoff(
     if allowed is not None:
         candidates = [c for c in candidates if allowed[c]]
     candidates.append(last_end)
-    grid = GCV_GRID if smoothing == "gcv" else np.array([float(smoothing)])
+    grid = GCV_GRID if isinstance(smoothing, str) else np.array([float(smoothing)])
     scores = {}
 
     def score(k):

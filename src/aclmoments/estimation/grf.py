@@ -273,6 +273,7 @@ def _fit_loads(
         support_point_m=support_point(sole, contact, pos, ground_m),
         lean_weight=settings.lean_weight,
         impact=(settings.consistent_impact_s, settings.consistent_impact_relief),
+        smoothing_fallback=settings.consistent_smoothing_fallback,
     )
 
 

@@ -31,6 +31,7 @@ class GrfSettings:
     estimator: str | None
     consistent_knot_s: float | None
     consistent_smoothing: float | str | None
+    consistent_smoothing_fallback: float | None
     ic_peak_window_s: float | None
     takeoff: str | None
     takeoff_rise_s: float | None

@@ -44,7 +44,8 @@ SIMULATION_FIELDS = ("injured_side", "body_mass_kg", "height_m")
 MEASURED_GRF_KEYS = ("method", "measured_cutoff_hz", "contact_threshold_N")
 #: The consistent estimator's own keys.
 CONSISTENT_GRF_KEYS = (
-    "consistent_knot_s", "consistent_smoothing", "takeoff", "takeoff_rise_s", "lean_weight",
+    "consistent_knot_s", "consistent_smoothing", "consistent_smoothing_fallback", "takeoff",
+    "takeoff_rise_s", "lean_weight",
     "consistent_impact_s", "consistent_impact_relief",
 )  # fmt: skip
 #: Largest relative difference between the MuJoCo and Pinocchio models of a case (a check
@@ -122,6 +123,8 @@ def grf_params(config: dict, row) -> dict:
         drop.add("cop_prior_sd_m")
     if grf["estimator"] != "consistent":
         drop.update(CONSISTENT_GRF_KEYS)
+    if grf.get("consistent_smoothing") != "discrepancy":
+        drop.add("consistent_smoothing_fallback")
     if grf["double_support"] != "lever":
         drop.add("share_ramp_s")
     if "contact_points" not in (grf["double_support"], method):
