@@ -232,3 +232,20 @@ def test_the_discrepancy_weight_leaves_the_residual_at_the_flight_noise():
     assert "fallback" in info["consistent_smoothing_source"]
     with pytest.raises(ValueError, match="no flight"):
         consistent_grf(t, pos, MASS, everywhere, 0.005, "discrepancy", t[frames], raw)
+
+
+def test_momentum_consistency_is_zero_for_a_force_and_com_that_obey_newton():
+    from aclmoments.estimation.grf import momentum_consistency
+
+    t = np.arange(0.0, 0.9, DT)
+    pos, vel, acc, fz = _stick_landing(t)
+    loaded = t >= 0.1
+    (row,) = momentum_consistency(t, fz, vel[:, 2], MASS, loaded)
+    assert row["difference_BW"] == pytest.approx(0.0, abs=1e-3)
+    assert row["com_momentum_change_BW"] == pytest.approx(
+        MASS * (vel[-1, 2] - vel[99, 2]) / (t[-1] - t[99]) / BW
+    )
+    # 10 % too much force is 0.1 BW of mean force too much over a contact that holds the
+    # body up (mean force 1 BW).
+    (row,) = momentum_consistency(t, 1.1 * fz, vel[:, 2], MASS, loaded)
+    assert row["difference_BW"] == pytest.approx(0.1 * np.mean(fz[99:]) / BW, rel=0.02)

@@ -673,6 +673,38 @@ def _grf_table(
     return pd.DataFrame(table), anterior, medial, heading_source
 
 
+def momentum_consistency(
+    time_s: np.ndarray,
+    applied_z_N: np.ndarray,
+    com_vel_z_m_s: np.ndarray,
+    mass_kg: float,
+    loaded: np.ndarray,
+) -> list[dict]:
+    """Per loaded interval (``loaded`` (N,) bool): the mean of ``F_z - M g`` of the applied
+    vertical force ``applied_z_N`` (N,), and ``M`` times the change of the vertical COM
+    velocity ``com_vel_z_m_s`` (N,) of com.parquet over the interval, both per second of the
+    interval in body weights, and their difference: whether the published force and COM agree
+    with Newton's second law (0 for a consistent pair)."""
+    bw = mass_kg * G_M_S2
+    out = []
+    for a, b in intervals(loaded):
+        lo, hi = max(a - 1, 0), min(b, len(time_s) - 1)
+        span = float(time_s[hi] - time_s[lo])
+        if span <= 0:
+            continue
+        f = applied_z_N[lo : hi + 1] - bw
+        impulse = float(np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(time_s[lo : hi + 1])))
+        change = mass_kg * float(com_vel_z_m_s[hi] - com_vel_z_m_s[lo])
+        out.append({
+            "start_s": float(time_s[lo]),
+            "end_s": float(time_s[hi]),
+            "mean_force_less_weight_BW": impulse / span / bw,
+            "com_momentum_change_BW": change / span / bw,
+            "difference_BW": (impulse - change) / span / bw,
+        })  # fmt: skip
+    return out
+
+
 def _flight_diagnostics(
     time_s: np.ndarray,
     flight: np.ndarray,
@@ -828,4 +860,8 @@ def compute_grf(
     # ground.
     _flight_diagnostics(time_s, flight, sole, acc, mass_kg, info, settings)
     info.update(_summary(settings, anterior, medial, heading_source, total, flags))
+    applied_z = forces["left"][:, 2] + forces["right"][:, 2]
+    info["momentum_consistency"] = momentum_consistency(
+        time_s, applied_z, vel[:, 2], mass_kg, ~flight
+    )
     return table, info
