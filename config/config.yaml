@@ -68,6 +68,15 @@ grf:
 qc:
   strict: false              # true: stop the run at the first failed quality gate (README, "Quality gates")
 
+gates:                       # consistency gates and glitch repair (README, "Quality gates")
+  ic_sole_height_m: 0.1      # at IC the injured foot's lowest sole point is at most this above the ground (m)
+  ic_speed_ratio_max: 1.0    # ... and slowing: its speed after IC over its speed before stays below this
+  plate_cop_distance_m: 0.05 # a plate's COP lies within this of the sole of the foot it loads (m)
+  impulse_warn_fraction: 0.1 # measured impulse against the momentum change: warn beyond this fraction ...
+  impulse_fail_fraction: 0.3 # ... and refuse beyond this
+  glitch_max_frames: 3       # a jump beyond the angular-velocity bound that returns within this many frames is a glitch ...
+  glitch_max_effect_pct_bwh: 1.0 # ... repaired (interpolated) when its effect on knee and ankle moments is below this (% BW x height)
+
 newton_euler:
   engine_tolerance: 1.0e-6   # Pinocchio vs MuJoCo joint moments: relative, and N m
   cop_shift_m: 0.02          # COP sensitivity band: moments with the COP moved this far AP and ML (m)

@@ -33,6 +33,7 @@ rule dynamics:
         model_tolerance=stage_params("dynamics", "model_tolerance"),
         grf=stage_params("dynamics", "grf"),
         engine_tolerance=stage_params("dynamics", "engine_tolerance"),
+        gates=stage_params("dynamics", "gates"),
         cop_shift_m=stage_params("dynamics", "cop_shift_m"),
         conventions=stage_params("dynamics", "conventions"),
     script:
@@ -74,3 +75,4 @@ if MEASURED_CASES:
             grf=stage_params("dynamics", "grf"),
             measured=stage_params("dynamics", "measured"),
             engine_tolerance=stage_params("dynamics", "engine_tolerance"),
+            gates=stage_params("dynamics", "gates"),

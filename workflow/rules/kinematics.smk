@@ -20,6 +20,7 @@ rule kinematics:
         case=stage_params("kinematics", "case"),
         preset_dirs=stage_params("kinematics", "preset_dirs"),
         fold_warn_m=stage_params("kinematics", "fold_warn_m"),
+        gates=stage_params("kinematics", "gates"),
         analysis_rate_hz=stage_params("kinematics", "analysis_rate_hz"),
         smoothing=stage_params("kinematics", "smoothing"),
     script:

@@ -286,6 +286,47 @@ properties:
         type: boolean
         description: Stop the run at the first case with a failed physics gate (off - flag the case in qc.md and on its figures, and go on).
         default: false
+  gates:
+    type: object
+    description: Consistency gates of the initial contact and of a measured force (loads stage), and the repair of glitches of light segments (import); README "Quality gates".
+    additionalProperties: false
+    default: {}
+    properties:
+      ic_sole_height_m:
+        type: number
+        description: At the initial contact the injured foot's lowest sole point lies at most this far above the ground (the 5th percentile of both feet's lowest sole point), else the case is refused (m; shipped cases 0.00-0.07 m).
+        exclusiveMinimum: 0
+        default: 0.1
+      ic_speed_ratio_max:
+        type: number
+        description: At the initial contact the foot is slowing - the mean speed of its lowest sole point over the 50 ms after IC over that over the 50 ms before stays below this, else the case is refused (ratio; shipped cases 0.16-0.83).
+        exclusiveMinimum: 0
+        default: 1.0
+      plate_cop_distance_m:
+        type: number
+        description: A measured foot's centre of pressure lies within this of that foot's sole outline while loaded (force-weighted mean), else the case is refused (m; bmc_running 0.0003 m, swapped 0.45 m).
+        exclusiveMinimum: 0
+        default: 0.05
+      impulse_warn_fraction:
+        type: number
+        description: Warn when the measured impulse with gravity differs from the motion's momentum change over the injured foot's measured stance by more than this fraction of the measured impulse (bmc_running 0.02).
+        exclusiveMinimum: 0
+        default: 0.1
+      impulse_fail_fraction:
+        type: number
+        description: Refuse the case beyond this fraction (see impulse_warn_fraction).
+        exclusiveMinimum: 0
+        default: 0.3
+      glitch_max_frames:
+        type: integer
+        description: A jump beyond the angular-velocity bound that returns within this many pose frames is a glitch; glitches of a segment whose effect on the knee and ankle moments stays below glitch_max_effect_pct_bwh are interpolated (frames).
+        minimum: 0
+        default: 3
+      glitch_max_effect_pct_bwh:
+        type: number
+        description: Largest bound on a glitch's effect on the knee and ankle moments for which it is repaired - the displaced segments' weight times their displacement, over body weight times height (% BW x height); heavier glitches and glitches of segments below a knee or ankle refuse the case.
+        minimum: 0
+        default: 1.0
   newton_euler:
     type: object
     description: Inverse-dynamics cross-check.

@@ -34,6 +34,7 @@ import pandas as pd
 
 from .. import conventions as cv
 from ..defaults import configured
+from ..errors import InputError
 from ..physics.loads import (  # noqa: F401  (the wrench and COP functions, read here and re-exported)
     SIDES,
     FootLoads,
@@ -49,8 +50,9 @@ from .opensim_io import read_storage_file
 log = logging.getLogger(__name__)
 
 
-class ForceDataError(ValueError):
-    """A force file that cannot be read or turned into foot loads; the message names it."""
+class ForceDataError(InputError):
+    """A force file that cannot be read or turned into foot loads; the message names it (an
+    input error: one line, no traceback)."""
 
 
 # --------------------------------------------------------------------------------------------
@@ -105,7 +107,12 @@ def _columns(table: pd.DataFrame, identifier: str, what: str, source: str) -> np
     names = [f"{identifier}{a}" for a in "xyz"]
     missing = [n for n in names if n not in table]
     if missing:
-        raise ForceDataError(f"{source}: the {what} columns {missing} are not in the data file")
+        hint = " or leave it empty for a load without torque" if what == "torque" else ""
+        raise ForceDataError(
+            f"{source}: the {what} columns {missing} (the ExternalLoads file's "
+            f"{what}_identifier {identifier!r}) are not in the data file; name its columns in "
+            f"{what}_identifier{hint}"
+        )
     return table[names].to_numpy(float)
 
 
@@ -150,8 +157,9 @@ def read_external_loads(
         side = (body_sides or {}).get(body) or side_of_body(body)
         if side not in SIDES:
             raise ForceDataError(
-                f"{xml_path}: ExternalForce {ef['name']!r} acts on {body!r}, which is not a "
-                "left or right foot body; give body_sides"
+                f"{xml_path}: ExternalForce {ef['name']!r}: applied_to_body {body!r} is not a "
+                "left or right foot body of an OpenSim model (a body name ending in _r or _l, "
+                "e.g. calcn_r, calcn_l); correct applied_to_body in the ExternalLoads file"
             )
         for key in ("force_expressed_in_body", "point_expressed_in_body"):
             if ef[key] != "ground":

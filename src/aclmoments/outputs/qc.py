@@ -316,12 +316,17 @@ def standing_height_m(skeleton: dict) -> float | None:
 
 
 def likely_unit(metres_per_unit: float, ratio: float) -> str:
-    """The known unit nearest to the scale that would give the sheet's height."""
+    """The known unit nearest to the scale that would give the sheet's height, and what to
+    check: ``metres_per_unit`` when a known unit other than the case's explains the ratio,
+    else the sheet's ``height_m`` (no length unit differs by less than a factor 1.2)."""
     wanted = metres_per_unit / ratio
     name, mpu = min(KNOWN_UNITS.items(), key=lambda kv: abs(math.log(kv[1] / wanted)))
-    if abs(math.log(mpu / wanted)) < math.log(1.3):
-        return f"the file is likely in {name} (metres_per_unit {mpu:.6g})"
-    return f"metres_per_unit would have to be about {wanted:.4g}"
+    if abs(math.log(mpu / wanted)) < math.log(1.3) and abs(math.log(mpu / metres_per_unit)) > 1e-6:
+        return f"the file is likely in {name} (metres_per_unit {mpu:.6g}); check metres_per_unit"
+    return (
+        f"no length unit explains it (metres_per_unit would have to be {wanted:.4g}); check "
+        "the sheet's height_m (and body_mass_kg) for this player"
+    )
 
 
 def height_gate(case_id: str, skeleton: dict, height_m: float | None, metres_per_unit) -> dict:
@@ -345,7 +350,7 @@ def height_gate(case_id: str, skeleton: dict, height_m: float | None, metres_per
         f"{float(height_m):g} m (ratio {ratio:.3g})"
     )
     if status != "pass" and metres_per_unit:
-        message += f"; {likely_unit(float(metres_per_unit), ratio)}; check metres_per_unit"
+        message += f"; {likely_unit(float(metres_per_unit), ratio)}"
     return gate_row(
         case_id,
         "import",
@@ -445,8 +450,8 @@ def track_bound_gates(case_id: str, data: pd.DataFrame, frame_time_s: float) -> 
                     unit="rad/s",
                     message=f"row {frame + 1} (time {data['time_s'].iloc[frame + 1]:.6g} s), "
                     f"column {ang_cols[k]!r}: {rate[frame, k]:.4g} rad/s from the row before, "
-                    f"beyond {MAX_ANGULAR_VELOCITY_RAD_S:g} rad/s; a jump in the data or a wrong "
-                    "frame rate",
+                    f"beyond {MAX_ANGULAR_VELOCITY_RAD_S:g} rad/s; "
+                    + rate_hint(ang[:, k], rate[:, k]),
                 )
             )
         else:
@@ -462,6 +467,29 @@ def track_bound_gates(case_id: str, data: pd.DataFrame, frame_time_s: float) -> 
                 )
             )
     return rows
+
+
+#: An angle column spanning more than this (rad, four turns) is likely in degrees.
+DEGREE_SPAN_RAD = 4.0 * math.pi
+
+
+def rate_hint(angle_rad: np.ndarray, rate_rad_s: np.ndarray) -> str:
+    """The likely cause of an angular rate beyond the bound in one column: angles in degrees
+    read as radians (the column spans more than :data:`DEGREE_SPAN_RAD`), a jump at a few
+    frames, or a wrong frame rate (the bound exceeded in many frames)."""
+    span = float(np.nanmax(angle_rad) - np.nanmin(angle_rad))
+    if span > DEGREE_SPAN_RAD:
+        return (
+            f"the column spans {span:.4g} rad ({span / (2 * math.pi):.3g} turns): the angles "
+            "are likely in degrees, not radians (check the file's angle unit)"
+        )
+    n = int(np.sum(~(rate_rad_s <= MAX_ANGULAR_VELOCITY_RAD_S)))
+    if n <= 4:
+        return (
+            f"a jump in the data at {n} step(s) (a glitch too heavy to repair, see "
+            "gates.glitch_* in config/README.md)"
+        )
+    return f"in {n} steps: a wrong frame rate (too high) or noise in the data"
 
 
 def time_gates(case_id: str, time_s: np.ndarray, case: dict) -> list[dict]:
@@ -486,6 +514,39 @@ def time_gates(case_id: str, time_s: np.ndarray, case: dict) -> list[dict]:
                 unit="s",
                 message=message,
             )
+        )
+    return rows + window_gates(case_id, t0, t1, case)
+
+
+def window_gates(case_id: str, t0: float, t1: float, case: dict) -> list[dict]:
+    """The sheet's ic_time_s and contact_end_s inside the case's window (window_start_s to
+    window_end_s, each defaulting to the track's own end ``t0``/``t1``), when it has one."""
+    lo, hi = case.get("window_start_s"), case.get("window_end_s")
+    if lo is None and hi is None:
+        return []
+    lo = t0 if lo is None else float(lo)
+    hi = t1 if hi is None else float(hi)
+    rows = []
+    for column in ("ic_time_s", "contact_end_s"):
+        value = case.get(column)
+        if value is None or (isinstance(value, float) and math.isnan(value)):
+            continue
+        inside = lo <= float(value) <= hi
+        message = f"column {column!r}: {float(value):g} s, the window spans {lo:g} to {hi:g} s"
+        if not inside:
+            message += (
+                " (window_start_s, window_end_s): move the window to include it or correct it"
+            )
+        rows.append(
+            gate_row(
+                case_id,
+                "import",
+                f"{column}_inside_window",
+                "pass" if inside else "fail",
+                float(value),
+                unit="s",
+                message=message,
+            )  # fmt: skip
         )
     return rows
 

@@ -47,18 +47,15 @@ def contact_gate(cid: str, diagnostics: dict) -> dict:
     if "ic_time_s" not in diagnostics:
         return _na(cid, "initial_contact", "s", "the GRF metadata has no ic_time_s")
     if ic is None:
-        return gate_row(
-            cid,
-            "physics",
-            "initial_contact",
-            "fail",
-            unit="s",
-            message=(
-                "no initial contact of the injured foot found "
-                f"({diagnostics.get('ic_source', 'not detected')}); give ic_time_s in the sheet or "
-                "check the grf contact thresholds, metres_per_unit and the frame rate"
-            ),
+        message = diagnostics.get("no_ic_message") or (
+            "no initial contact of the injured foot found "
+            f"({diagnostics.get('ic_source', 'not detected')}); give ic_time_s in the sheet or "
+            "check the grf contact thresholds, metres_per_unit and the frame rate"
         )
+        return gate_row(
+            cid, "physics", "initial_contact", "fail", unit="s",
+            message=message.removeprefix(f"case {cid}: "),
+        )  # fmt: skip
     return gate_row(
         cid,
         "physics",
@@ -67,6 +64,29 @@ def contact_gate(cid: str, diagnostics: dict) -> dict:
         ic,
         unit="s",
         message=f"initial contact at {ic:.4g} s ({diagnostics.get('ic_source', '')})",
+    )
+
+
+def time_base_hint(acc: float, parabola: float | None) -> str:
+    """What a flight acceleration ``acc`` off -g suggests: the time base's factor from the
+    parabola fitted to the raw COM over the flights (``parabola``, m/s^2;
+    :func:`aclmoments.estimation.contact_gates.flight_parabola`), which the filter's leak of
+    the contact impulse does not bias, else from ``acc``."""
+    source, value = "the parabola of the raw COM in flight", parabola
+    if not _finite(value) or value >= 0:
+        source, value = "the mean acceleration", acc
+    if not value < 0:
+        return "; check the frame rate and the length unit"
+    ratio = math.sqrt(G_M_S2 / -value)
+    if abs(ratio - 1.0) < 0.05:
+        return (
+            f"; {source} gives {value:.3g} m/s^2, a right time base: the filter spreads the "
+            "contact's impulse into the flight (a lower smoothing cutoff, a short flight)"
+        )
+    slower = "slower" if ratio > 1 else "faster"
+    return (
+        f"; {source} gives {value:.3g} m/s^2: a time base off by a factor {ratio:.3g} (the "
+        f"track runs {slower} than real time): check the frame rate (frame_rate_hz, Frame Time)"
     )
 
 
@@ -92,12 +112,7 @@ def flight_gates(cid: str, diagnostics: dict) -> list[dict]:
             f"says -{G_M_S2} (off by {err:.3g})"
         )
         if status != "pass":
-            ratio = math.sqrt(G_M_S2 / -acc) if acc < 0 else None
-            message += (
-                f"; a time base off by a factor {ratio:.2g} would explain it (check the frame rate)"
-                if ratio
-                else "; check the frame rate and the length unit"
-            )
+            message += time_base_hint(acc, diagnostics.get("flight_parabola_com_acc_z_m_s2"))
         rows.append(
             gate_row(
                 cid,
@@ -271,6 +286,8 @@ def physics_gates(
     diagnostics = (grf_meta or {}).get("diagnostics") or {}
     contact = _contact_samples(grf)
     rows = [contact_gate(case_id, diagnostics)]
+    # The consistency gates of the loads stage that let the case through (pass or warn).
+    rows += [dict(r) for r in diagnostics.get("consistency_gates") or []]
     rows += flight_gates(case_id, diagnostics)
     rows.append(peak_grf_gate(case_id, grf))
     rows += residual_gates(case_id, (ne_meta or {}).get("residuals"))

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import logging
 
+import numpy as np
+
 from ..formats import io
 from .settings import ImportSettings, KinematicsSettings
 from .tables import StageTable
@@ -25,15 +27,17 @@ def import_pose(
     from .settings import KINEMATICS_FIELDS
 
     source = str(files["pose_file"])
-    gates = []
+    gates, motion = [], None
     if case["format"] == "bvh":
-        gates = check_bvh_values(case, read_bvh(source), source=source)
+        motion = read_bvh(source)
+        gates = check_bvh_values(case, motion, source=source)
     track = read_case_pose(
         {**case, **files},
         base_dir=base_dir,
         preset_dirs=settings.preset_dirs,
         fold_warn_m=settings.fold_warn_m,
     )
+    gates = repair_track(case, track, settings, gates, motion)
     track.quality["gates"] = check_import(case, track, source=source, before=gates)
     import_fields = [k for k in case if k not in ("case_id", *KINEMATICS_FIELDS)]
     return StageTable(
@@ -43,6 +47,31 @@ def import_pose(
         params={**{k: case[k] for k in import_fields}, "fold_warn_m": settings.fold_warn_m},
         extra={"skeleton": track.skeleton, "quality": track.quality},
     )
+
+
+def repair_track(case: dict, track, settings: ImportSettings, gates: list, motion) -> list:
+    """Interpolate the glitches of light segments in ``track`` (in place;
+    :mod:`aclmoments.estimation.glitch_repair`), recording them in its quality
+    (``repaired_glitches``); the gate rows ``gates`` with the ``glitch_repair`` row first and,
+    for a BVH ``motion``, the point speeds recomputed over the repaired joints."""
+    from ..estimation.glitch_repair import glitch_gate, repair_glitches
+    from ..outputs.qc import MAX_ANGULAR_VELOCITY_RAD_S
+
+    quality = track.quality
+    dt = float(quality.get("frame_time_s") or np.median(np.diff(track.data["time_s"])))
+    data, repaired, left = repair_glitches(
+        case["case_id"], track.data, dt, case.get("height_m"), track.skeleton, settings.glitch,
+        MAX_ANGULAR_VELOCITY_RAD_S,
+    )  # fmt: skip
+    track.data = data
+    quality["repaired_glitches"] = repaired
+    if repaired and motion is not None:
+        from ..estimation.glitch_repair import bvh_speed_gate
+
+        speed = bvh_speed_gate(case, motion, quality, repaired)
+        gates = [speed if r["gate"] == "point_speed" else r for r in gates]
+    row = glitch_gate(case["case_id"], repaired, left, settings.glitch["glitch_max_effect_pct_bwh"])
+    return [row, *gates]
 
 
 def kinematics(pose: StageTable, case: dict, settings: KinematicsSettings) -> StageTable:

@@ -141,6 +141,42 @@ def estimate_loads(
     return grf, info, FootLoads.from_table(grf) if applied is None else applied
 
 
+def consistency(
+    case: dict,
+    kin: StageTable,
+    com: Com,
+    body: Body,
+    raw: tuple | None,
+    grf: pd.DataFrame,
+    info: dict,
+    settings: LoadSettings,
+    rows: list[dict],
+) -> dict:
+    """The consistency gates of the loads (:mod:`aclmoments.estimation.contact_gates`; the
+    measured force's ``rows`` of :mod:`aclmoments.estimation.plate_gates` before them),
+    raising at a failed one: the diagnostics they add (``consistency_gates``, the rows for the
+    QC table; ``no_ic_message`` without an IC; ``flight_parabola_com_acc_z_m_s2``)."""
+    from ..estimation.contact_gates import (
+        body_gate,
+        flight_parabola,
+        ic_gates,
+        no_ic_message,
+        raise_failed,
+    )
+
+    cid, side = case["case_id"], case["injured_side"]
+    time_s = kin.data["time_s"].to_numpy()
+    window = tuple(kin.params.get("window_s") or (None, None))
+    rows = [*rows, body_gate(cid, body.mass_kg, case["height_m"])]
+    rows += ic_gates(cid, time_s, com.sole, side, info, settings.gates, window=window)
+    raise_failed(cid, rows, "the cases sheet against the pose track")
+    out = {"consistency_gates": rows}
+    if info.get("ic_time_s") is None:
+        out["no_ic_message"] = no_ic_message(cid, time_s, side, window, info)
+    out["flight_parabola_com_acc_z_m_s2"] = flight_parabola(raw, grf)
+    return out
+
+
 def loads(
     case: dict,
     body: Body,
@@ -173,6 +209,7 @@ def loads(
             ic = stance[0]
         log.info("case %s: measured force %s, %s stance %s s", cid, measured.info, side, stance)
     smoothing_info = kin.meta.get("smoothing_info") or {}
+    raw = raw_com(body, pose.data)
     grf, info = estimate_grf(
         time_s,
         com.table.data,
@@ -182,9 +219,18 @@ def loads(
         grf_settings,
         ic_time_s=ic,
         contact_end_s=case["contact_end_s"],
-        raw_com=raw_com(body, pose.data),
+        raw_com=raw,
     )
     log.info("case %s: GRF diagnostics %s", cid, info)
+    gate_rows = []
+    if measured is not None:
+        from ..estimation.plate_gates import plate_gates
+
+        estimated_contact = {s: grf[f"{s}_contact"].to_numpy(bool) for s in cv.SIDES}
+        gate_rows = plate_gates(
+            cid, measured, com.sole, com.table.data, estimated_contact, body.mass_kg, side,
+            settings.gates,
+        )  # fmt: skip
     # The loads of inverse dynamics and simulation get the kinematics' bandwidth (a measured
     # force was filtered at the kinematics' cutoff when it was read).
     bandwidth = load_bandwidth(
@@ -217,6 +263,7 @@ def loads(
         )
         info["measured_force"] = measured.info
         log.info("case %s: grf.parquet from the measured force", cid)
+    info = {**info, **consistency(case, kin, com, body, raw, grf, info, settings, gate_rows)}
     table = StageTable(
         grf,
         "grf",

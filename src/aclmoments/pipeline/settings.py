@@ -165,11 +165,16 @@ def rule_params(config: dict, row) -> dict:
     }
     if measured:
         dynamics["measured"] = measured_params(config, row)
+    gates = config["gates"]
+    dynamics["gates"] = {k: v for k, v in gates.items() if not k.startswith("glitch_")}
+    if not measured:
+        dynamics["gates"] = {k: v for k, v in dynamics["gates"].items() if k.startswith("ic_")}
     return {
         "kinematics": {
             "case": import_params(row),
             "preset_dirs": config["preset_dirs"],
             "fold_warn_m": config["import"]["fold_warn_m"],
+            "gates": {k: v for k, v in gates.items() if k.startswith("glitch_")},
             "analysis_rate_hz": config["kinematics"]["analysis_rate_hz"],
             "smoothing": smoothing_params(config, row),
         },
@@ -189,14 +194,18 @@ def rule_params(config: dict, row) -> dict:
 
 @dataclass(frozen=True)
 class ImportSettings:
-    """Pose import: extra skeleton-preset directories and the fold warning (m)."""
+    """Pose import: extra skeleton-preset directories, the fold warning (m) and the glitch
+    repair's keys of ``gates`` (``glitch_*``)."""
 
     preset_dirs: tuple[str, ...]
     fold_warn_m: float
+    glitch: dict
 
     @classmethod
     def from_params(cls, params) -> ImportSettings:
-        return cls(tuple(params["preset_dirs"]), float(params["fold_warn_m"]))
+        return cls(
+            tuple(params["preset_dirs"]), float(params["fold_warn_m"]), dict(params["gates"])
+        )
 
 
 @dataclass(frozen=True)
@@ -236,16 +245,19 @@ class BodySettings:
 
 @dataclass(frozen=True)
 class LoadSettings:
-    """Loads: the used ``grf`` keys (:func:`grf_params`) and, for a case whose moments use
-    its measured force, what reading that force takes (:func:`measured_params`, else None)."""
+    """Loads: the used ``grf`` keys (:func:`grf_params`), for a case whose moments use
+    its measured force what reading that force takes (:func:`measured_params`, else None), and
+    the consistency gates' keys of ``gates`` (the ``ic_*`` ones, and the force plate's for a
+    measured force)."""
 
     grf: dict
     measured: dict | None
+    gates: dict
 
     @classmethod
     def from_params(cls, params) -> LoadSettings:
         measured = params.get("measured")
-        return cls(dict(params["grf"]), dict(measured) if measured else None)
+        return cls(dict(params["grf"]), dict(measured) if measured else None, dict(params["gates"]))
 
 
 @dataclass(frozen=True)

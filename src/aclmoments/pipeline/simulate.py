@@ -43,6 +43,13 @@ def simulate(
     cid, config_sim = case["case_id"], settings.simulation
     grf_meta = grf.meta
     ic = grf_meta["diagnostics"].get("ic_time_s")
+    if ic is None:
+        from ..errors import NoContactError
+
+        raise NoContactError(
+            grf_meta["diagnostics"].get("no_ic_message")
+            or f"case {cid}: no initial contact of the injured foot was found in the GRF stage"
+        )
     # The sheet's body mass, else (an OpenSim case without one) the model's, as the dynamics
     # used.
     mass = case["body_mass_kg"] or grf_meta["body_mass_kg"]
