@@ -17,11 +17,11 @@ carries none. So before any output of the loads stage:
 - without any IC the messages of the ``initial_contact`` gate and of the simulation say what
   was searched and offer the sheet's ``ic_time_s`` and the window.
 
-Measured on the shipped cases (``python tools/gate_values.py``): heights at IC 0.00-0.07 m
+Measured on the shipped cases (rows of ``results/tables/qc.md``): heights at IC 0.00-0.07 m
 (bmc_running 0.067 m, its plate's first loaded sample), speed ratios 0.16-0.83
 (lab_cut_video, 50 Hz video); the left foot of ``drop_landing_lab`` at the sheet's IC, still in
-the air: 0.34 m and 0.93. Each gate is also a row of the case's QC table (``consistency_gates``
-in the grf metadata).
+the air (``tests/test_consistency_gates.py``): 0.34 m and 0.93. Each gate is also a row of
+the case's QC table (``consistency_gates`` in the grf metadata).
 """
 
 from __future__ import annotations

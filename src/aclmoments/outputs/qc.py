@@ -30,13 +30,15 @@ Thresholds and their sources
       (a sprinter's foot reaches about 20 m/s), rotation channels within +-1e5 degrees.
     - Flight COM acceleration: in flight only gravity acts, so the vertical COM acceleration
       is -9.81 m/s^2; a track with the wrong time base scales it by the square of the rate
-      error (60 Hz read as 120 Hz: about -2.4 m/s^2). Measured on the shipped cases: -9.57
-      (CMU, 120 Hz), -10.06 (lab quality, 200 Hz), -6.22, -4.56, -3.82 and -3.78 m/s^2 (video
-      quality, 50 Hz, filtered at 6 Hz, which spreads the contact impulse into the flight).
+      error (60 Hz read as 120 Hz: -9.81 / 4; the sample file with its Frame Time doubled
+      gives -1.46 m/s^2, the filter leaking the contact impulse into the flight, and its raw
+      COM's flight parabola -2.22). The shipped cases' values are in results/tables/qc.md
+      (lab quality about -8 to -13 m/s^2; video quality at 50 Hz filtered at 6 Hz, which
+      spreads the contact impulse into the flight, -17 to +2).
       Warning beyond 4 m/s^2 from -g, failure beyond 7 m/s^2 (above -2.8 or below -16.8).
     - Flight force RMS: the RMS of M (a_com - g) in flight, in body weights (zero for a true
-      ballistic flight). Shipped: 0.56 (CMU), 0.75 (lab), 1.69 to 2.40 BW (video). Warning
-      beyond 1 BW, failure beyond 4 BW.
+      ballistic flight; the shipped cases' values in results/tables/qc.md). Warning beyond
+      1 BW, failure beyond 4 BW.
     - Peak GRF: landings and cuts reach 2 to 7 body weights (e.g. Dai et al. 2015; drop
       landings up to about 7 BW); warning beyond 7 BW, failure beyond 10 BW.
     - Root residuals: Hicks et al. (2015, J Biomech Eng 137:020905) - peak residual force
