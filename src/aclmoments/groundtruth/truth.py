@@ -16,8 +16,9 @@ import pandas as pd
 from .. import conventions as cv
 from .body import TruthBody, truth_body
 from .design import Design
-from .motion import Motion, solve_motion
+from .motion import Motion
 from .plate import COP_MIN_FZ_BW, TruthLoads, truth_loads
+from .solver import solve_motion
 
 G_M_S2 = cv.G_M_S2
 
