@@ -249,3 +249,16 @@ def test_momentum_consistency_is_zero_for_a_force_and_com_that_obey_newton():
     # body up (mean force 1 BW).
     (row,) = momentum_consistency(t, 1.1 * fz, vel[:, 2], MASS, loaded)
     assert row["difference_BW"] == pytest.approx(0.1 * np.mean(fz[99:]) / BW, rel=0.02)
+
+
+def test_the_ic_of_a_measured_force_is_the_plates_own_onset():
+    # The filtered force crosses the contact threshold before the plate does (the zero-lag
+    # filter spreads a landing's impact earlier): the plate's own first loaded sample is the
+    # IC when it belongs to the filtered force's first stance; otherwise the filtered start.
+    from aclmoments.pipeline.loads import plate_ic
+
+    ic, source = plate_ic((0.397, 0.66), {"stance_start_s": 0.4033})
+    assert ic == 0.4033 and "unfiltered" in source
+    assert plate_ic((0.397, 0.66), {"stance_start_s": 0.2})[0] == 0.397  # an earlier contact
+    assert plate_ic((0.397, 0.66), {"stance_start_s": None})[0] == 0.397
+    assert plate_ic((0.397, 0.66), {})[0] == 0.397

@@ -85,6 +85,25 @@ def read_force(
     return MeasuredForce(loads, info, plate)
 
 
+#: The plate's own stance start is taken as IC when it lies this close before the filtered
+#: force's (s): a zero-lag filter spreads a landing's onset earlier, never by more.
+PLATE_ONSET_LEAD_S = 0.05
+
+
+def plate_ic(stance_s: tuple[float, float], raw: dict) -> tuple[float, str]:
+    """IC (s) from a measured force and how it was found: the plate's own first sample above
+    the contact threshold (``raw["stance_start_s"]``, unfiltered, :func:`raw_peaks`) where it
+    belongs to the filtered force's first stance ``stance_s`` (start, end), else that stance's
+    start. The filtered force crosses the threshold before the plate does (the filter spreads
+    the impact), by tens of milliseconds for a sharp landing."""
+    start = raw.get("stance_start_s")
+    if start is not None and stance_s[0] - PLATE_ONSET_LEAD_S <= start <= stance_s[1]:
+        return float(start), (
+            "measured force (the plate's own first sample above the contact threshold, unfiltered)"
+        )
+    return float(stance_s[0]), "measured force (first measured contact of the injured foot)"
+
+
 def estimate_grf(
     time_s: np.ndarray,
     com_table: pd.DataFrame,
@@ -205,8 +224,9 @@ def loads(
     ic, stance = case["ic_time_s"], None
     if measured is not None:
         stance = measured_stance(measured.plate, side)
+        ic_source = None
         if ic is None and stance is not None:
-            ic = stance[0]
+            ic, ic_source = plate_ic(stance, (measured.info.get("raw") or {}).get(side) or {})
         log.info("case %s: measured force %s, %s stance %s s", cid, measured.info, side, stance)
     smoothing_info = kin.meta.get("smoothing_info") or {}
     raw = raw_com(body, pose.data)
@@ -242,7 +262,7 @@ def loads(
     estimated = {}
     if measured is not None:
         if case["ic_time_s"] is None and stance is not None:
-            info["ic_source"] = "measured force (first measured contact of the injured foot)"
+            info["ic_source"] = ic_source
         estimate_bandwidth = load_bandwidth(smoothing_info)
         matched = matched_load_table(grf, estimate_bandwidth, body.weight_N)
         moments, agreement = moments_table(body, kin, FootLoads.from_table(matched), dynamics)

@@ -1,0 +1,235 @@
+"""The injured foot's stance under the consistent estimator: its start before a
+frame-quantised IC (:func:`lead_stance`), its end where the COM turns ballistic or where the
+fitted force ends it, never while the foot stays on the ground with the other foot down
+(:func:`takeoff_candidates`), and the consistent total force of the stance
+(:func:`consistent_total`).
+
+See "Contact phases" and "Total force" in the docstring of :mod:`aclmoments.estimation.grf`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..conventions import G_M_S2
+from ..physics.loads import intervals
+from ..physics.sole import SOLE_POINTS
+from .consistent_fit import consistent_grf, consistent_takeoff
+from .contact import refine_stance_end
+from .force_sharing import support_point
+from .grf_settings import GrfSettings
+
+#: A detected contact of the injured foot that starts this long after its stance's force and
+#: height end is its next step; closer, it is the same stance broken by pose noise (s).
+NEXT_STEP_GAP_S = 0.05
+#: The take-off search scores every this-many-th candidate end first
+#: (:func:`consistent_takeoff`), then the candidates around the best of them: fewer than
+#: half of the candidates are scored, and the end is the exhaustive search's where the score
+#: falls smoothly toward its minimum.
+TAKEOFF_COARSE = 4
+
+
+def lead_stance(
+    time_s: np.ndarray,
+    contact: dict[str, np.ndarray],
+    info: dict,
+    injured_side: str,
+    dt: float,
+    frame_s: float,
+    ic_lead_frames: float,
+) -> None:
+    """Start the injured foot's stance ``ic_lead_frames`` pose frames (``frame_s`` s each)
+    before IC, on the samples (``dt`` s apart) of ``time_s``, but never into an earlier
+    contact. Updates ``contact[injured_side]`` (N,) bool and the stance entries of ``info``
+    (``stance_indices``, ``stance_lead_s``, ``contact_intervals_s``) in place.
+
+    IC is the first pose frame with the foot down: the contact itself began after the frame
+    before. The stance (and the fit's loaded interval) starts there, so the fit is free to
+    place the onset of force inside that frame interval."""
+    i0, i1 = info["stance_indices"]
+    lead = int(round(ic_lead_frames * frame_s / dt))
+    earlier = [b for a, b in intervals(contact[injured_side]) if b <= i0 - 1]
+    start = max(0, i0 - lead, earlier[-1] + 1 if earlier else 0)
+    contact[injured_side][start:i0] = True
+    info["stance_indices"] = [int(start), int(i1)]
+    info["stance_lead_s"] = float((i0 - start) * dt)
+    info["contact_intervals_s"][injured_side] = [
+        [float(time_s[a]), float(time_s[b - 1])] for a, b in intervals(contact[injured_side])
+    ]
+
+
+def _fit_loads(
+    time_s: np.ndarray,
+    pos: np.ndarray,
+    mass_kg: float,
+    sole: dict[str, dict[str, np.ndarray]],
+    contact: dict[str, np.ndarray],
+    ground_m: float,
+    settings: GrfSettings,
+    raw_com: tuple[np.ndarray, np.ndarray] | None,
+) -> tuple[np.ndarray, dict]:
+    """The consistent total force (N, 3), N, and its diagnostics (:func:`consistent_grf`)
+    for the contacts ``contact[side]`` (N,) bool as they stand: loaded where a foot is down,
+    the lean prior through the support point on the ground at ``ground_m`` (m), fitted to the
+    raw pose frames' COM ``raw_com`` (else the smoothed COM ``pos`` (N, 3), m)."""
+    return consistent_grf(
+        time_s,
+        pos,
+        mass_kg,
+        contact["left"] | contact["right"],
+        settings.consistent_knot_s,
+        settings.consistent_smoothing,
+        *(raw_com if raw_com is not None else (None, None)),
+        support_point_m=support_point(sole, contact, pos, ground_m),
+        lean_weight=settings.lean_weight,
+        impact=(settings.consistent_impact_s, settings.consistent_impact_relief),
+        smoothing_fallback=settings.consistent_smoothing_fallback,
+    )
+
+
+def takeoff_candidates(
+    sole_points: dict[str, np.ndarray],
+    other_contact: np.ndarray,
+    ground_m: float,
+    dt_s: float,
+    settings: GrfSettings,
+) -> np.ndarray:
+    """Where (N,) bool the injured foot's stance may end: wherever the other foot is off the
+    ground (``other_contact`` (N,) bool; the COM is then ballistic after a take-off, which the
+    fit sees), and where the other foot is down only if the injured foot's lowest sole point
+    (``sole_points[point]`` (N, 3)) leaves the contact band (``height_threshold_m`` above
+    ``ground_m``) within ``takeoff_rise_s`` after the candidate. A foot that stays on the
+    ground stays in stance, whatever the other foot does: with both feet down the COM path
+    cannot tell which foot carries the load."""
+    lowest = np.min(np.stack([np.asarray(sole_points[p])[:, 2] for p in SOLE_POINTS]), axis=0)
+    above = (lowest - ground_m) >= settings.height_threshold_m
+    n = len(lowest)
+    rise = max(1, int(round(settings.takeoff_rise_s / dt_s)))
+    count = np.concatenate([[0], np.cumsum(above)])
+    idx = np.arange(n)
+    leaves = count[np.minimum(idx + rise + 1, n)] - count[np.minimum(idx + 1, n)] > 0
+    return ~np.asarray(other_contact, bool) | leaves
+
+
+def _search_takeoff(
+    time_s: np.ndarray,
+    pos: np.ndarray,
+    mass_kg: float,
+    contact: dict[str, np.ndarray],
+    info: dict,
+    injured_side: str,
+    settings: GrfSettings,
+    raw_com: tuple[np.ndarray, np.ndarray] | None,
+    dt: float,
+    sole: dict[str, dict[str, np.ndarray]],
+) -> None:
+    """End the injured foot's stance where the laws of motion put it: the COM (``pos``
+    (N, 3), m; fitted on ``raw_com`` where given) is ballistic after take-off
+    (:func:`consistent_takeoff`); the force and height rule only bounds the search from
+    below, and while the other foot is down only a candidate after which the injured foot
+    leaves the ground may end it (:func:`takeoff_candidates`; ``sole`` its sole points).
+    Updates ``contact[injured_side]`` (N,) bool and the stance entries of ``info``
+    (``stance_indices``, ``contact_end_source``, ``stance_rule``, the take-off diagnostics,
+    ``contact_intervals_s``) in place."""
+    i0, i1 = info["stance_indices"]
+    other = "left" if injured_side == "right" else "right"
+    first = i0 + max(1, int(round(settings.min_contact_s / dt)))
+    # The search ends where the injured foot's next step begins: a detected contact
+    # that starts more than NEXT_STEP_GAP_S after the force-and-height end (a contact
+    # closer than that is the same stance, broken by pose noise).
+    gap = int(round(NEXT_STEP_GAP_S / dt))
+    later = [a for a, _ in intervals(contact[injured_side]) if a > i1 + gap]
+    last = later[0] if later else len(time_s)
+    allowed = takeoff_candidates(
+        sole[injured_side], contact[other], info["ground_height_m"], dt, settings
+    )
+    i_end, takeoff = consistent_takeoff(
+        time_s,
+        pos,
+        mass_kg,
+        contact[other],
+        i0,
+        first,
+        last,
+        settings.consistent_knot_s,
+        *(raw_com if raw_com is not None else (None, None)),
+        smoothing=settings.consistent_smoothing,
+        impact=(settings.consistent_impact_s, settings.consistent_impact_relief),
+        coarse=TAKEOFF_COARSE,
+        allowed=allowed,
+    )
+    contact[injured_side][i0:last] = False
+    contact[injured_side][i0:i_end] = True
+    info["stance_indices"] = [int(i0), int(i_end)]
+    info["contact_end_source"] = (
+        "detected: the take-off that best explains the COM path (generalised "
+        "cross-validation of the consistent fit over candidate ends)"
+        if i_end < len(time_s)
+        else "end of the trial (the consistent fit finds no take-off)"
+    )
+    info["stance_rule"] = (
+        "one interval from IC; ends at the take-off after which the COM path is "
+        "ballistic (consistent fit)"
+        + ("" if settings.takeoff == "fit" else ", where force and height did not end it")
+    )
+    info.update(takeoff)
+    info["contact_intervals_s"][injured_side] = [
+        [float(time_s[a]), float(time_s[b - 1])] for a, b in intervals(contact[injured_side])
+    ]
+
+
+def consistent_total(
+    time_s: np.ndarray,
+    pos: np.ndarray,
+    mass_kg: float,
+    sole: dict[str, dict[str, np.ndarray]],
+    contact: dict[str, np.ndarray],
+    info: dict,
+    injured_side: str,
+    settings: GrfSettings,
+    contact_end_s: float | None,
+    raw_com: tuple[np.ndarray, np.ndarray] | None,
+    dt: float,
+) -> np.ndarray:
+    """The total force (N, 3), N, of ``estimator: consistent`` (:func:`_fit_loads`), with the
+    injured foot's stance end searched on the fit (``takeoff: fit``, or a stance that force
+    and height leave open to the end of the record: :func:`_search_takeoff`) or refined on the
+    fitted force (``takeoff: force``). Updates ``contact`` and ``info`` (the stance and the
+    fit's diagnostics) in place."""
+    # With takeoff "force", a stance that the force and height rule runs to the end of
+    # the record (the filtered force is biased toward body weight at the record's end,
+    # so the rule cannot see a take-off in a short tail) ends where the fit does.
+    open_end = bool(info.get("stance_indices")) and info["stance_indices"][1] >= len(time_s)
+    searched = (
+        contact_end_s is None
+        and bool(info.get("stance_rule"))
+        and (settings.takeoff == "fit" or open_end)
+    )
+    if searched:
+        _search_takeoff(
+            time_s, pos, mass_kg, contact, info, injured_side, settings, raw_com, dt, sole
+        )
+    ground_m = info["ground_height_m"]
+    total, fit = _fit_loads(time_s, pos, mass_kg, sole, contact, ground_m, settings, raw_com)
+    refine = contact_end_s is None and info.get("stance_rule") and not searched
+    if refine and settings.takeoff == "force":
+        # The stance end found on the averaged Newton force, refined on the fitted force:
+        # with the COM ballistic after it, the fit's own vertical force shows take-off.
+        i0, i1 = info["stance_indices"]
+        stance = np.zeros(len(time_s), bool)
+        stance[i0:i1] = True
+        bw = mass_kg * G_M_S2
+        i_end = refine_stance_end(stance, total[:, 2], settings.stance_end_force_bw * bw)
+        if i_end is not None:
+            contact[injured_side][i_end:i1] = False
+            info["stance_indices"] = [int(i0), int(i_end)]
+            stop = intervals(contact[injured_side])
+            info["contact_end_source"] += "; refined on the consistent fit's force"
+            info["contact_intervals_s"][injured_side] = [
+                [float(time_s[a]), float(time_s[b - 1])] for a, b in stop
+            ]
+            total, fit = _fit_loads(
+                time_s, pos, mass_kg, sole, contact, ground_m, settings, raw_com
+            )
+    info.update(fit)
+    return total
