@@ -278,3 +278,30 @@ def test_the_table_of_the_cases_records_how_the_estimate_reproduces(shipped):
     assert table.data["variant"].tolist() == list(es.VARIANTS)
     assert table.meta["estimate_vs_newton_euler_max_abs_Nm"] == {case.case_id: 0.0}
     assert table.meta["params"]["cases"][0]["case_id"] == case.case_id
+
+
+def test_error_sources_over_draws_are_the_mean_and_sd_of_each_design_quality_and_variant():
+    rows = [
+        {"case_id": f"{d}_{q}_{k}", "variant": v, "swapped": "", "knee_rms_error_pct_BW_h": x}
+        for (d, q), base in ((("L1", "lab"), 1.0), (("L1", "video"), 3.0))
+        for k in range(3)
+        for v, x in (("estimate", base + k), ("true_loads", base / 2))
+    ]
+    draws = [
+        {"case_id": f"{d}_{q}_{k}", "design": d, "quality": q, "draw": k}
+        for d, q in (("L1", "lab"), ("L1", "video"))
+        for k in range(3)
+    ]
+    summary = es.error_sources_over_draws(pd.DataFrame(rows), draws)
+    pick = summary.set_index(["quality", "variant", "metric"])
+    lab = pick.loc[("lab", "estimate", "knee_rms_error_pct_BW_h")]
+    assert (
+        lab["n_draws"] == 3
+        and lab["mean"] == pytest.approx(2.0)
+        and lab["sd"] == pytest.approx(1.0)
+    )
+    assert pick.loc[("video", "true_loads", "knee_rms_error_pct_BW_h"), "mean"] == 1.5
+    text = es.markdown_over_draws(summary)
+    assert "| L1 | lab | estimate |" in text and "L1 lab: 3" in text
+    with pytest.raises(ValueError, match="no validation draw"):
+        es.error_sources_over_draws(pd.DataFrame(rows), draws[:2])

@@ -39,3 +39,55 @@ rule error_sources:
         engine_tolerance=config["newton_euler"]["engine_tolerance"],
     script:
         "../scripts/error_sources.py"
+
+
+rule validation_error_sources:
+    """The error sources of every validation draw (each variant swaps one input for the
+    truth) and their mean and SD over the draws of each design and input quality: every
+    floor quoted from the validation comes from this table (part of the validation target;
+    snakemake --cores 2 validation_error_sources builds it alone)."""
+    input:
+        kinematics=per_case("results/{case}/kinematics.parquet", VALIDATION_CASES.index),
+        grf=per_case("results/{case}/grf.parquet", VALIDATION_CASES.index),
+        model=per_case("results/{case}/model.xml", VALIDATION_CASES.index),
+        newton_euler=per_case(
+            "results/{case}/newton_euler.parquet", VALIDATION_CASES.index
+        ),
+        truth=[
+            f"results/validation/{d}/truth.parquet" for d in VALIDATION_CASES["design"]
+        ],
+    output:
+        draws="results/tables/validation_error_sources_draws.parquet",
+        table="results/tables/validation_error_sources.parquet",
+        csv=report(
+            "results/tables/validation_error_sources.csv",
+            caption="../report/error_sources.rst",
+            category="Validation",
+            labels={"table": "error sources over draws"},
+        ),
+        md="results/tables/validation_error_sources.md",
+    log:
+        "logs/validation_error_sources/all.log",
+    benchmark:
+        "benchmarks/validation_error_sources/all.tsv"
+    conda:
+        "../envs/aclmoments.yaml"
+    params:
+        code=code("validation_error_sources.py"),
+        cases=lambda wildcards: validation_records(
+            "case_id",
+            "injured_side",
+            "body_mass_kg",
+            "height_m",
+            "ic_time_s",
+            "contact_end_s",
+            "cop_method",
+            "frame_rate_hz",
+        ),
+        draws=lambda wildcards: validation_records(
+            "case_id", "design", "quality", "draw"
+        ),
+        grf=lambda wildcards: all_grf_params(VALIDATION_CASES.index),
+        engine_tolerance=config["newton_euler"]["engine_tolerance"],
+    script:
+        "../scripts/validation_error_sources.py"

@@ -10,6 +10,7 @@ rule validation:
     input:
         "results/tables/accuracy.md",
         "results/tables/error_sources.md",
+        "results/tables/validation_error_sources.md",
         "results/tables/estimator_residuals.md",
 
 

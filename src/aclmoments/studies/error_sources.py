@@ -409,3 +409,51 @@ def error_sources_table(
     extra = {"caption": caption(), "estimate_vs_newton_euler_max_abs_Nm": reproduction}
     params = {"cases": cases, "grf": grf_params}
     return StageTable(pd.DataFrame(rows), "error_sources", "", params, extra, allow_nan=True)
+
+
+#: Keys of a validation draw that group the error sources over draws.
+DRAW_KEYS = ("design", "quality")
+
+
+def error_sources_over_draws(table: pd.DataFrame, draws: list[dict]) -> pd.DataFrame:
+    """Mean and SD over the validation draws of every metric of ``table`` (the per-draw rows of
+    :func:`error_sources_table`), per design, input quality and variant: one row per group
+    and metric (``n_draws``, ``mean``, ``sd``). ``draws``: each draw's ``case_id``, ``design``,
+    ``quality`` and ``draw``."""
+    from .validation import summarise_draws
+
+    keys = pd.DataFrame(draws)[["case_id", *DRAW_KEYS, "draw"]]
+    joined = table.merge(keys, on="case_id", how="left", validate="many_to_one")
+    missing = joined["design"].isna()
+    if missing.any():
+        raise ValueError(f"error sources of cases that are no validation draw: "
+                         f"{sorted(joined.loc[missing, 'case_id'].unique())}")  # fmt: skip
+    metrics = [c for c in joined.select_dtypes("number").columns if c not in ("draw",)]
+    return summarise_draws(joined[[*DRAW_KEYS, "variant", "draw", *metrics]],
+                           keys=(*DRAW_KEYS, "variant"))  # fmt: skip
+
+
+def markdown_over_draws(summary: pd.DataFrame) -> str:
+    """A Markdown table of the mean over draws of the main metrics: one row per design,
+    quality and variant (the number of draws in the caption)."""
+    header = ["design", "quality", "variant"] + [h for _, h, _ in SUMMARY]
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    means = summary.pivot_table(index=[*DRAW_KEYS, "variant"], columns="metric",
+                                values="mean", sort=True)  # fmt: skip
+    order = {v: k for k, v in enumerate(VARIANTS)}
+    rows = sorted(means.index, key=lambda i: (i[0], i[1], order.get(i[2], len(order))))
+    for index in rows:
+        cells = list(index)
+        for col, _, scale in SUMMARY:
+            value = means.loc[index, col] if col in means.columns else np.nan
+            value = round(float(value) * scale, 6) + 0.0
+            cells.append(f"{value:.3g}" if np.isfinite(value) else "")
+        lines.append("| " + " | ".join(cells) + " |")
+    n = summary.groupby(list(DRAW_KEYS))["n_draws"].max()
+    counts = ", ".join(f"{d} {q}: {int(k)}" for (d, q), k in n.items())
+    text = (
+        caption().replace("of the ground-truth cases", "of the validation draws, mean over the "
+                          "draws of each design and input quality,", 1)
+        + f" Draws: {counts}."
+    )  # fmt: skip
+    return text + "\n\n" + "\n".join(lines) + "\n"
