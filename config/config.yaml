@@ -121,9 +121,10 @@ groundtruth:                     # snakemake --cores 2 groundtruth (not part of 
     - {case_id: L2, design: L2, quality: video, draw: 0, paper_reference: L2}
     - {case_id: L3, design: L3, quality: video, draw: 0, paper_reference: L3}
     - {case_id: drop_landing_lab, design: drop_landing, quality: lab, draw: 0}
+    - {case_id: stick_landing_lab, design: stick_landing, quality: lab, draw: 0}
 
 validation:                      # snakemake --cores 2 validation (not part of the default run)
-  designs: [L1, L2, L3, lab_cut, drop_landing]
+  designs: [L1, L2, L3, lab_cut, drop_landing, stick_landing, bilateral_drop, other_foot_midstance, heel_strike_cut, forefoot_landing]
   qualities: [lab, video]
   draws: 20                      # pose files per design and quality, each with its own seed
   first_seed: 1000               # draw k has seed first_seed + k (the shipped cases use 0)

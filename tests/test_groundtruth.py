@@ -88,9 +88,22 @@ def test_joint_moments_are_the_inverse_dynamics_of_the_truth(shipped):
             np.testing.assert_allclose(shipped["table"][f"{coord}_Nm"], tau[:, k], atol=1e-6)
 
 
+def _other(side):
+    return "left" if side == "right" else "right"
+
+
+def _contacts(shipped):
+    """Side -> (touchdown, lift-off) of every foot that touches the ground (s)."""
+    meta = shipped["meta"]
+    if "contacts_s" in meta:
+        return {s: tuple(v) for s, v in meta["contacts_s"].items()}
+    return {shipped["side"]: (meta["ic_time_s"], meta["contact_end_s"])}
+
+
 def test_angular_momentum_cop_of_exact_inputs_is_the_truth_cop(shipped):
     """The COP from the whole-body rate of angular momentum (the project's COM module on the
-    exact kinematics) and the truth GRF equals the truth COP within 1 mm where Fz > 0.1 BW."""
+    exact kinematics) and the truth GRF equals the truth COP within 1 mm where Fz > 0.1 BW
+    and the injured foot is the only one loaded."""
     t = shipped["table"]
     com = com_kinematics(
         shipped["pm"], shipped["cmap"], shipped["body_joint"], t["time_s"].to_numpy(),
@@ -101,7 +114,8 @@ def test_angular_momentum_cop_of_exact_inputs_is_the_truth_cop(shipped):
     rate = com[[f"angular_momentum_rate_{a}_Nm" for a in "xyz"]].to_numpy()
     centre = com[[f"com_{a}_m" for a in "xyz"]].to_numpy()
     cop, _ = cop_from_wrench(force, rate, centre, 0.0)
-    loaded = force[:, 2] > 0.1 * shipped["mass"] * G
+    alone = t[f"{_other(side)}_grf_z_N"].to_numpy() == 0.0
+    loaded = (force[:, 2] > 0.1 * shipped["mass"] * G) & alone
     truth_cop = t[[f"{side}_cop_{a}_m" for a in "xy"]].to_numpy()
     err = np.linalg.norm(cop[loaded, :2] - truth_cop[loaded], axis=1)
     assert loaded.sum() > 50
@@ -109,19 +123,24 @@ def test_angular_momentum_cop_of_exact_inputs_is_the_truth_cop(shipped):
 
 
 def test_flight_is_ballistic(shipped):
-    """Before IC and after take-off the COM accelerates at g (within 1e-4 m/s^2)."""
+    """Where no foot is in its designed contact (before IC, after the last take-off) the COM
+    accelerates at g (within 1e-4 m/s^2) and no foot is loaded."""
     t = shipped["table"]
-    meta = shipped["meta"]
     time = t["time_s"].to_numpy()
-    flight = (time < meta["ic_time_s"] - 1e-9) | (time > meta["contact_end_s"] + 1e-9)
+    flight = np.ones(len(time), bool)
+    for start, end in _contacts(shipped).values():
+        flight &= (time < start - 1e-9) | (time > end + 1e-9)
+    assert flight.sum() >= 100
     acc = t[[f"com_{a}_m_s2" for a in "xyz"]].to_numpy()[flight]
     np.testing.assert_allclose(acc, np.tile([0.0, 0.0, -G], (len(acc), 1)), atol=1e-4)
-    assert not t[f"{shipped['side']}_contact"].to_numpy()[flight].any()
+    for side in cv.SIDES:
+        assert not t[f"{side}_contact"].to_numpy()[flight].any()
 
 
 def test_contact_is_realistic(shipped):
     """|Tz| <= 0.005 m Fz; COP only where Fz > 0.05 BW and inside the sole; friction mu <= 1;
-    the COP path is smooth (no chatter); the other foot never touches the ground."""
+    the COP path is smooth (no chatter); the other foot touches the ground only in its
+    designed contact and is clear of it (5 mm) more than 30 ms from that."""
     t = shipped["table"]
     side, bw = shipped["side"], shipped["mass"] * G
     fz = t[f"{side}_grf_z_N"].to_numpy()
@@ -141,14 +160,23 @@ def test_contact_is_realistic(shipped):
     along = step[:, 0]
     reversals = np.count_nonzero(np.diff(np.sign(along[np.abs(along) > 1e-6])))
     assert reversals <= 6, reversals
-    other = "left" if side == "right" else "right"
-    assert not t[f"{other}_contact"].any()
-    # ... and its sole stays at least 5 mm above the floor (z = 0) over the whole record: no
-    # load acts on it, so it must not touch or pierce the ground.
+    other = _other(side)
+    time = t["time_s"].to_numpy()
+    free = np.ones(len(time), bool)
+    if other in _contacts(shipped):
+        start, end = _contacts(shipped)[other]
+        assert (
+            not t[f"{other}_contact"].to_numpy()[(time < start - 1e-9) | (time > end + 1e-9)].any()
+        )
+        free = (time < start - 0.03) | (time > end + 0.03)
+    else:
+        assert not t[f"{other}_contact"].any()
+    # ... and its sole stays at least 5 mm above the floor (z = 0) while no load acts on it,
+    # so it does not touch or pierce the ground unloaded.
     from aclmoments.physics.sole import SOLE_POINTS, sole_trajectories
 
     sole, _, _ = sole_trajectories(shipped["mj"], shipped["cmap"], shipped["q"])
-    assert min(sole[other][p][:, 2].min() for p in SOLE_POINTS) >= 0.005
+    assert min(sole[other][p][free, 2].min() for p in SOLE_POINTS) >= 0.005
     # The COP lies inside the sole rectangle of the planted foot.
     geometry = shipped["meta"]["geometry"]["foot_points"]
     heel, toe = np.array(geometry[f"{side}_heel"]), np.array(geometry[f"{side}_toe"])
@@ -186,13 +214,19 @@ def test_truth_moments_are_in_literature_ranges(shipped):
 
 
 def test_record_spans_the_contact(shipped):
-    """At least 100 ms before IC, through take-off, and 50 ms after it."""
+    """At least 100 ms before IC, through take-off, and 50 ms after the last one; a landing
+    that ends standing (no take-off) ends with the injured foot loaded."""
     time = shipped["table"]["time_s"].to_numpy()
     meta = shipped["meta"]
     assert meta["ic_time_s"] - time[0] >= 0.1 - 1e-9
-    assert time[-1] - meta["contact_end_s"] >= 0.05 - 1e-9
     fz = shipped["table"][f"{shipped['side']}_grf_z_N"].to_numpy()
-    assert fz[-1] == 0.0 and fz[0] == 0.0
+    assert fz[0] == 0.0
+    if meta["summary"].get("ends_in_contact", False):
+        assert fz[-1] > 0.5 * shipped["mass"] * G
+        return
+    last = max(end for _, end in _contacts(shipped).values())
+    assert time[-1] - last >= 0.05 - 1e-9
+    assert fz[-1] == 0.0
 
 
 def test_paper_situations_keep_table1(shipped):

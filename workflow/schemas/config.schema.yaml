@@ -395,7 +395,7 @@ properties:
         type: array
         description: Designs (in src/aclmoments/data/groundtruth_designs.yaml) to validate on.
         items: {type: string}
-        default: [L1, L2, L3, lab_cut, drop_landing]
+        default: [L1, L2, L3, lab_cut, drop_landing, stick_landing, bilateral_drop, other_foot_midstance, heel_strike_cut, forefoot_landing]
       qualities:
         type: array
         description: Input qualities (keys of groundtruth.qualities) to validate at.
@@ -557,3 +557,4 @@ properties:
           - {case_id: L2, design: L2, quality: video, draw: 0, paper_reference: L2}
           - {case_id: L3, design: L3, quality: video, draw: 0, paper_reference: L3}
           - {case_id: drop_landing_lab, design: drop_landing, quality: lab, draw: 0}
+          - {case_id: stick_landing_lab, design: stick_landing, quality: lab, draw: 0}

@@ -2,13 +2,31 @@
 # values of `defaults` unless it sets its own (profiles merge key by key). Units: kg, m, m/s, s;
 # angles in degrees; profiles are a number (constant) or [[time from initial contact (s),
 # value], ...] knots joined by quintic smooth steps. The motion is solved so that only gravity
-# and the contact of the injured foot act on the body (aclmoments.groundtruth.motion): the six
-# coordinates of the root and the injured hip (3), knee flexion, ankle dorsiflexion and
-# inversion follow from the designed GRF, COM, foot path and COP; the other angles are designed.
-# vertical_grf_bw: list of profiles in body weights (summed), each starting and ending at 0
-# inside the stance; grf_ratio_x / grf_ratio_y: horizontal force per vertical force (x anterior,
-# y left, for a right-side design; mirrored for the left); cop_fraction: nominal COP from heel
-# (0) to toe (1); cop_lateral_fraction: nominal COP's lateral offset per half foot breadth.
+# and the contacts of the feet act on the body (aclmoments.groundtruth.motion, .solver): the six
+# coordinates of the root and, for every foot whose pose is constrained, its leg's hip (3), knee
+# flexion, ankle dorsiflexion and inversion follow from the designed GRF, COM, foot paths and
+# COPs; the other angles are designed. Without `other_contact` only the injured foot touches the
+# ground and the other leg follows its designed profiles in the air; with it, both legs are
+# solved (18 unknowns) and both feet follow designed paths.
+# vertical_grf_bw: list of profiles in body weights (summed), each starting at 0 and ending at 0
+# inside the stance (or at any value when the foot stays down to the end); the last one is scaled
+# so that the COM leaves the last contact (or ends the record) with
+# com_vertical_velocity_to_m_s. grf_ratio_x / grf_ratio_y: horizontal force per vertical force
+# beyond the leg force through the COM (x anterior, y left, for a right-side design; mirrored for
+# the left); cop_fraction: nominal COP from heel (0) to toe (1); cop_lateral_fraction: nominal
+# COP's lateral offset per half foot breadth.
+# foot_pitch_deg: the foot's pitch (+ toes up: a heel strike rotating about the heel's edge;
+# - heel up: a forefoot contact rotating about the toe's edge); while pitched, cop_fraction must
+# stay at that edge (0 or 1); once the pitch reaches 0 it stays 0.
+# take_off: false makes a stick landing (the stance lasts to the end of the record, stance_s is
+# the record's time after IC); com_hold_hz / com_hold_m / com_hold_engage_s: a horizontal hold
+# that moves the flat feet's COPs so that the COM comes to rest at com_hold_m ([anterior, toward
+# the other foot's side] of the injured foot's mid-sole at rest).
+# other_contact: the other foot's contact: touchdown_s and liftoff_s (null: stays down) from IC,
+# position_m of its mid-sole at rest ([anterior, toward its side] of the injured foot's), its
+# yaw, landing velocity, approach and swing (as the injured foot's), and its own load design
+# (vertical_grf_bw in time from IC, grf ratios, COP, pitch): the split of the load between the
+# feet is designed. See aclmoments.groundtruth.design.OtherContact.
 # targets: the published values the design aims at (checked by the tests of the truth).
 defaults:
   sex: male
@@ -30,9 +48,6 @@ defaults:
     pelvis_tilt: 10.0
     lumbar_flexion: 10.0
     thoracic_flexion: 5.0
-    other_hip_flexion: 40.0
-    other_knee_flexion: 90.0
-    other_ankle_dorsiflexion: -10.0
     injured_shoulder_flexion: 10.0
     injured_shoulder_adduction: -25.0
     injured_elbow_flexion: 45.0
@@ -60,6 +75,9 @@ designs:
     grf_ratio_x: 0.0114
     grf_ratio_y: 0.0
     profiles:
+      other_hip_flexion: 40.0
+      other_knee_flexion: 90.0
+      other_ankle_dorsiflexion: -10.0
       injured_knee_valgus: [[0.0, -2.0], [0.1, 10.0]]
       injured_knee_int_rotation: [[0.0, -3.0], [0.12, 1.0]]
       pelvis_rotation: -10
@@ -99,6 +117,7 @@ designs:
       - [[0.0, 0.0], [0.12, 1.6], [0.221, 0.0]]
     cop_lateral_fraction: 0.6
     profiles:
+      other_ankle_dorsiflexion: -10.0
       pelvis_rotation: -10
       pelvis_tilt: 21.8
       pelvis_list: -8
@@ -137,6 +156,7 @@ designs:
       - [[0, 0], [0.1, 1.6], [0.2, 0]]
     cop_lateral_fraction: 0.6
     profiles:
+      other_ankle_dorsiflexion: -10.0
       pelvis_rotation: -10
       pelvis_tilt: 16.8
       lumbar_flexion: 25.0
@@ -177,6 +197,7 @@ designs:
     cop_lateral_fraction: 0.6
     grf_ratio_y: 0.0
     profiles:
+      other_ankle_dorsiflexion: -10.0
       pelvis_rotation: -10
       pelvis_tilt: 15.03
       lumbar_flexion: 2.349
@@ -211,6 +232,7 @@ designs:
       - [[0.0, 0.0], [0.12, 1.8], [0.292, 0.0]]
     cop_lateral_fraction: 0.5
     profiles:
+      other_ankle_dorsiflexion: -10.0
       pelvis_rotation: -10
       pelvis_tilt: 35.0
       lumbar_flexion: 9.589
@@ -227,3 +249,246 @@ designs:
     grf_ratio_x: -0.062
     cop_fraction: [[0.0, 0.37], [0.1, 0.47], [0.292, 0.8]]
     balance_hz: 1.8
+  stick_landing:
+    description: >-
+      Single-leg hop-and-stick onto the right leg (the landing of ACL screening that ends
+      standing): no take-off, the player comes to rest on the flexed right leg and the left foot
+      touches down late on its toes (heel up) beside it, taking about a tenth of the body
+      weight to the end of the record.
+    body_mass_kg: 72.0
+    height_m: 1.8
+    body_seed: 7
+    take_off: false
+    stance_s: 0.7
+    com_velocity_ic_m_s: [0.5, -0.25, -1.5]
+    foot_velocity_ic_m_s: [0.1, 0.0, -1.3]
+    com_vertical_velocity_to_m_s: 0.0
+    foot_ahead_m: 0.12
+    foot_lateral_m: 0.08
+    com_height_ic_m: 0.97
+    foot_yaw_deg: 4.0
+    settle_s: 0.015
+    foot_start_offset_m: [0, 0, 0]
+    vertical_grf_bw:
+      - [[0.0, 0.0], [0.15, 1.0], [0.45, 1.0], [0.55, 0.88]]
+      - [[0.0, 0.0], [0.045, 2.3], [0.25, 0.0]]
+    grf_ratio_y: -0.05
+    cop_fraction: [[0.0, 0.45], [0.1, 0.5], [0.3, 0.55]]
+    cop_lateral_fraction: 0.9
+    com_hold_hz: 1.2
+    com_hold_m: [0.01, 0.02]
+    com_hold_engage_s: 0.12
+    other_contact:
+      touchdown_s: 0.45
+      position_m: [-0.05, 0.22]
+      foot_yaw_deg: 5.0
+      foot_velocity_td_m_s: [0.0, 0.0, -0.3]
+      foot_start_offset_m: [0.0, 0.0, 0.05]
+      foot_pitch_deg: -20.0
+      vertical_grf_bw:
+        - [[0.45, 0.0], [0.55, 0.12]]
+      cop_fraction: 1.0
+      cop_lateral_fraction: 0.0
+    profiles:
+      pelvis_tilt: 25.0
+      lumbar_flexion: 10.0
+      pelvis_rotation: -10
+      pelvis_list: -8
+      lumbar_lateral_bending: -25
+      thoracic_lateral_bending: -10
+      injured_knee_valgus: [[0.0, -4.0], [0.1, 12.0], [0.4, 6.0]]
+      injured_knee_int_rotation: [[0.0, 0.0], [0.12, -6.0]]
+    targets:
+      max_vertical_grf_BW: 2.39
+      knee_flexion_max_deg: 82.0
+    source: >-
+      synthetic: designed single-leg hop-and-stick (peak vertical GRF of 2-3.5 BW in
+      single-leg landings; the knee going from varus to valgus loading during the impact)
+  bilateral_drop:
+    description: >-
+      Drop vertical jump of a female player: drop from a 30 cm box onto both feet at once,
+      knees collapsing into valgus, and a rebound jump off both feet (the bilateral landing
+      of ACL screening); the load is shared between the feet over the whole contact.
+    body_mass_kg: 62.0
+    height_m: 1.68
+    sex: female
+    body_seed: 8
+    stance_s: 0.42
+    com_velocity_ic_m_s: [0.25, 0.0, -2.42]
+    foot_velocity_ic_m_s: [0.1, 0.0, -2.0]
+    com_vertical_velocity_to_m_s: 0.8
+    foot_ahead_m: 0.08
+    foot_lateral_m: 0.07
+    com_height_ic_m: 0.88
+    foot_yaw_deg: 6.0
+    settle_s: 0.015
+    foot_start_offset_m: [0, 0, 0.05]
+    vertical_grf_bw:
+      - [[0.0, 0.0], [0.04, 2.2], [0.1, 0.0]]
+      - [[0.0, 0.0], [0.15, 0.9], [0.28, 1.0], [0.42, 0.0]]
+    grf_ratio_y: -0.08
+    cop_fraction: [[0.0, 0.5], [0.1, 0.45], [0.42, 0.8]]
+    cop_lateral_fraction: 0.7
+    com_hold_hz: 1.5
+    com_hold_m: [0.0, 0.07]
+    com_hold_engage_s: 0.1
+    other_contact:
+      touchdown_s: 0.0
+      liftoff_s: 0.42
+      position_m: [0.02, 0.14]
+      foot_yaw_deg: -6.0
+      foot_velocity_td_m_s: [0.1, 0.0, -2.0]
+      settle_s: 0.015
+      foot_start_offset_m: [0, 0, 0.05]
+      foot_swing_reversal: 0.0
+      swing_s: 0.08
+      vertical_grf_bw:
+        - [[0.0, 0.0], [0.04, 2.1], [0.1, 0.0]]
+        - [[0.0, 0.0], [0.15, 0.9], [0.28, 1.0], [0.42, 0.0]]
+      grf_ratio_y: 0.08
+      cop_fraction: [[0.0, 0.5], [0.1, 0.45], [0.42, 0.8]]
+      cop_lateral_fraction: 0.7
+    profiles:
+      pelvis_tilt: 30.0
+      lumbar_flexion: 10.0
+      injured_knee_valgus: [[0.0, 0.0], [0.12, 12.0]]
+      other_knee_valgus: [[0.0, 0.0], [0.12, 10.0]]
+      injured_knee_int_rotation: [[0.0, 0.0], [0.12, -6.0]]
+      other_knee_int_rotation: [[0.0, 0.0], [0.12, -5.0]]
+    targets:
+      max_vertical_grf_BW: 2.34
+      knee_flexion_max_deg: 97.0
+    source: >-
+      synthetic: designed drop vertical jump (30 cm box; per-limb peak vertical GRF of about
+      2-2.5 BW and peak knee flexion of 90-100 deg as in the landings of Hewett et al. 2005,
+      Am J Sports Med 33:492)
+  other_foot_midstance:
+    description: >-
+      Single-leg landing of a running player onto the right leg; the left foot touches down
+      beside it 100 ms into the stance, takes up to half a body weight and leaves again before
+      the right foot pushes off.
+    body_mass_kg: 80.0
+    height_m: 1.83
+    body_seed: 9
+    stance_s: 0.28
+    com_velocity_ic_m_s: [1.5, 0.0, -1.2]
+    foot_velocity_ic_m_s: [0.4, 0.0, -1.0]
+    com_vertical_velocity_to_m_s: 0.2
+    foot_ahead_m: 0.25
+    foot_lateral_m: 0.15
+    com_height_ic_m: 0.95
+    foot_yaw_deg: 6.0
+    post_to_s: 0.07
+    vertical_grf_bw:
+      - [[0.0, 0.0], [0.03, 2.2], [0.08, 0.0]]
+      - [[0.0, 0.0], [0.12, 1.5], [0.28, 0.0]]
+    cop_fraction: [[0.0, 0.45], [0.1, 0.55], [0.28, 0.8]]
+    cop_lateral_fraction: 0.5
+    other_contact:
+      touchdown_s: 0.1
+      liftoff_s: 0.22
+      position_m: [0.15, 0.32]
+      foot_yaw_deg: -5.0
+      foot_velocity_td_m_s: [0.2, 0.0, -0.6]
+      foot_start_offset_m: [-0.1, 0.0, 0.1]
+      foot_swing_reversal: 0.0
+      swing_s: 0.08
+      vertical_grf_bw:
+        - [[0.1, 0.0], [0.16, 0.5], [0.22, 0.0]]
+      cop_fraction: 0.5
+      cop_lateral_fraction: 0.0
+    profiles:
+      pelvis_tilt: 20.0
+      lumbar_flexion: 15.0
+      pelvis_rotation: -10
+      pelvis_list: -8
+      lumbar_lateral_bending: -25
+      thoracic_lateral_bending: -10
+      injured_knee_valgus: [[0.0, -3.0], [0.12, 8.0]]
+      injured_knee_int_rotation: [[0.0, -2.0], [0.12, 2.0]]
+    targets:
+      max_vertical_grf_BW: 2.54
+      knee_flexion_max_deg: 64.0
+    source: "synthetic: designed single-leg landing with a touch of the other foot mid-stance"
+  heel_strike_cut:
+    description: >-
+      Plant-and-cut with a heel strike: the right foot lands dorsiflexed on its heel, rolls
+      flat within 50 ms (the COP moving from the heel toward the toe) and pushes off into a
+      side-step cut to the left.
+    body_mass_kg: 75.0
+    height_m: 1.8
+    body_seed: 6
+    stance_s: 0.2
+    com_velocity_ic_m_s: [1.374, 0, -0.8]
+    foot_velocity_ic_m_s: [0.4, 0.0, -1.0]
+    com_vertical_velocity_to_m_s: -0.5
+    foot_ahead_m: 0.295
+    foot_lateral_m: 0.18
+    foot_swing_reversal: 0.8
+    com_height_ic_m: 0.946
+    foot_yaw_deg: 9.642
+    foot_pitch_deg: [[0.0, 12.0], [0.05, 0.0]]
+    post_to_s: 0.06
+    vertical_grf_bw:
+      - [[0, 0], [0.0444, 1.4], [0.07, 0]]
+      - [[0, 0], [0.1, 1.8], [0.2, 0]]
+    grf_ratio_x: -0.0175
+    grf_ratio_y: 0.0
+    cop_fraction: [[0.0, 0.0], [0.05, 0.0], [0.1, 0.55], [0.2, 0.8]]
+    cop_lateral_fraction: [[0.0, 0.2], [0.05, 0.2], [0.12, 0.6]]
+    profiles:
+      pelvis_rotation: -10
+      pelvis_tilt: 15.03
+      pelvis_list: -8
+      lumbar_flexion: 2.349
+      lumbar_lateral_bending: -25
+      thoracic_lateral_bending: -10
+      thoracic_flexion: 5
+      other_hip_flexion: 30.0
+      other_knee_flexion: 90.0
+      other_ankle_dorsiflexion: -10.0
+      injured_knee_valgus: [[0.0, 0.0], [0.1, 8.0]]
+    targets:
+      max_vertical_grf_BW: 2.21
+      knee_flexion_min_deg: 17.0
+      knee_flexion_max_deg: 59.0
+    source: "synthetic: designed heel-strike plant-and-cut"
+  forefoot_landing:
+    description: >-
+      Single-leg forefoot landing onto the right leg: the foot lands plantarflexed on its toes
+      (the COP at the forefoot), the heel drops within 50 ms and the player hops on.
+    body_mass_kg: 68.0
+    height_m: 1.76
+    body_seed: 10
+    stance_s: 0.35
+    com_velocity_ic_m_s: [0.8, 0.0, -1.3]
+    foot_velocity_ic_m_s: [0.2, 0.0, -1.0]
+    com_vertical_velocity_to_m_s: 0.0
+    foot_ahead_m: 0.1
+    foot_lateral_m: 0.09
+    com_height_ic_m: 1.0
+    foot_yaw_deg: 8.0
+    foot_pitch_deg: [[0.0, -15.0], [0.05, 0.0]]
+    settle_s: 0.015
+    foot_start_offset_m: [0, 0, 0.02]
+    vertical_grf_bw:
+      - [[0.0, 0.0], [0.025, 0.8], [0.06, 0.0]]
+      - [[0.0, 0.0], [0.12, 1.6], [0.35, 0.0]]
+    cop_fraction: [[0.0, 1.0], [0.05, 1.0], [0.09, 0.65], [0.35, 0.8]]
+    cop_lateral_fraction: [[0.0, 0.2], [0.05, 0.2], [0.12, 0.6]]
+    profiles:
+      pelvis_tilt: 20.0
+      lumbar_flexion: 10.0
+      pelvis_rotation: -10
+      pelvis_list: -8
+      lumbar_lateral_bending: -25
+      thoracic_lateral_bending: -10
+      other_hip_flexion: 80.0
+      other_knee_flexion: 115.0
+      other_ankle_dorsiflexion: -10.0
+      injured_knee_valgus: [[0.0, -4.0], [0.1, 8.0]]
+      injured_knee_int_rotation: [[0.0, -2.0], [0.12, 3.0]]
+    targets:
+      max_vertical_grf_BW: 2.62
+      knee_flexion_max_deg: 71.0
+    source: "synthetic: designed single-leg forefoot landing with heel drop"

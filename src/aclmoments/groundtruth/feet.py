@@ -182,6 +182,13 @@ class FootContact:
             return 0.0
         return float(smooth_step(np.array((tau - start) / FEEDBACK_ENGAGE_S))[0])
 
+    def engages(self, tau: np.ndarray) -> np.ndarray:
+        """:meth:`engage` at the times ``tau`` (n,)."""
+        start = max(self.start_s - self.ic_s, self.pitch.flat_s)
+        if not np.isfinite(start):
+            return np.zeros(np.shape(tau))
+        return smooth_step((np.asarray(tau, float) - start) / FEEDBACK_ENGAGE_S)[0]
+
     def base_cop(self, nominal: np.ndarray) -> np.ndarray:
         """The COP before the balance feedback: the nominal one kept off the edges of a flat
         sole; on a pitched foot the nominal one (on the edge that bears the load)."""

@@ -163,7 +163,7 @@ class Targets:
             c, v, _ = s.com(s.ic_s)
             tau = t - s.ic_s
             return c + v * tau + 0.5 * G * tau**2, v + G * tau, G.copy()
-        if t <= s.takeoff_s:
+        if t <= s.takeoff_s or s.ends_in_contact:
             return s.com(t)
         c, v, _ = s.com(s.takeoff_s)
         dt = t - s.takeoff_s
@@ -205,7 +205,7 @@ def _hold(design: Design, mass_kg: float, rest: np.ndarray) -> Hold | None:
     w = 2 * np.pi * design.com_hold_hz
     goal = rest[:2] + np.array(design.com_hold_m) * [1.0, _mirror(design)]
     return Hold(goal, w**2, 2 * design.com_hold_damping * w, design.com_hold_engage_s,
-                mass_kg * -G[2])  # fmt: skip
+                mass_kg * -G[2], mass_kg)  # fmt: skip
 
 
 def _other_path(design: Design, stance: Stance, com) -> FootPath:

@@ -1,22 +1,29 @@
 """The loads of a ground-truth motion, derived from it exactly.
 
-With only gravity and the injured foot's contact acting on the body, the contact wrench is the
-whole body's rate of momentum less its weight (Newton-Euler of the whole body):
+With only gravity and the feet's contacts acting on the body, the sum of the contact wrenches is
+the whole body's rate of momentum less its weight (Newton-Euler of the whole body):
 
 * force ``F = M (a_com - g)`` (Pinocchio's COM acceleration of the exact ``q, v, a``);
 * moment about the COM ``dH_G/dt`` (Pinocchio's centroidal momentum rate).
 
-A force plate reports this wrench as the COP on the ground plane ``z = z0`` and the free moment
-``T`` about the vertical through it: with the moment ``M_c`` about the COM ``c``,
+While one foot is down it carries all of it. In double support the split is the designed one
+(:mod:`.stance`): the other foot carries the wrench the motion was solved with (its force, COP
+and free moment) plus its share (its part of the designed vertical load) of the difference
+between the exact total and the designed sum (the integration's round-off), and the injured
+foot carries the rest, so the two wrenches sum to the exact total.
+
+A force plate reports a foot's wrench as the COP on the ground plane ``z = z0`` and the free
+moment ``T`` about the vertical through it: with the moment ``M_c`` about the COM ``c``,
 ``M_p = M_c - (p - c) x F`` must be vertical at ``p``, which gives
 ``p_x = c_x - ((c_z - z0) F_x + M_y) / F_z``, ``p_y = c_y + (M_x - (c_z - z0) F_y) / F_z`` and
-``T = M_z - ((p - c) x F)_z``. The COP is defined where the vertical force exceeds
+``T = M_z - ((p - c) x F)_z``. The COP is defined where the foot's vertical force exceeds
 :data:`COP_MIN_FZ_BW` body weights; elsewhere the plate reports no COP (NaN) and the free
-moment is that of the whole wrench about the vertical through the mid-sole point.
+moment is that of the foot's wrench about the vertical through its mid-sole point.
 
-The joint moments are the generalised forces of the hinges: ``tau = RNEA(q, v, a) - J^T w``
-with the contact wrench ``w`` on the injured foot, which leaves the root's six generalised
-forces at zero to round-off (checked, and reported as the truth's residual).
+The joint moments are the generalised forces of the hinges: ``tau = RNEA(q, v, a) - sum_i
+J_i^T w_i`` with each foot's wrench ``w_i`` at its foot frame (so a leg's moments depend only
+on its own foot's wrench), which leaves the root's six generalised forces at zero to round-off
+(checked, and reported as the truth's residual).
 """
 
 from __future__ import annotations
@@ -39,21 +46,34 @@ CONTACT_MIN_FZ_N = 1.0
 
 
 @dataclass(frozen=True)
-class TruthLoads:
-    """Loads on the output grid, world frame: contact ``force_N`` (N, 3), ``moment_com_Nm``
+class FootTruth:
+    """One foot's loads on the output grid, world frame: ``force_N`` (N, 3), ``moment_com_Nm``
     (N, 3) about the COM, ``cop_m`` (N, 3; NaN where unloaded), ``free_moment_Nm`` (N,),
-    ``com_m``/``com_m_s``/``com_m_s2`` (N, 3), ``tau_Nm`` (N, n) generalised forces in
-    :data:`cv.COORDINATES` order (root entries are the residual), ``contact`` (N,) bool."""
+    ``contact`` (N,) bool (vertical force above :data:`CONTACT_MIN_FZ_N` inside the designed
+    contact) and ``in_contact`` (N,) bool (the designed contact interval)."""
 
     force_N: np.ndarray
     moment_com_Nm: np.ndarray
     cop_m: np.ndarray
     free_moment_Nm: np.ndarray
+    contact: np.ndarray
+    in_contact: np.ndarray
+
+
+@dataclass(frozen=True)
+class TruthLoads:
+    """Loads on the output grid, world frame: the total contact ``force_N`` (N, 3) and
+    ``moment_com_Nm`` (N, 3) about the COM, ``com_m``/``com_m_s``/``com_m_s2`` (N, 3),
+    ``tau_Nm`` (N, n) generalised forces in :data:`cv.COORDINATES` order (root entries are
+    the residual), and ``feet``: side -> :class:`FootTruth`."""
+
+    force_N: np.ndarray
+    moment_com_Nm: np.ndarray
     com_m: np.ndarray
     com_m_s: np.ndarray
     com_m_s2: np.ndarray
     tau_Nm: np.ndarray
-    contact: np.ndarray
+    feet: dict
 
 
 def cop_from_wrench(force, moment_com, com, ground_z: float):
@@ -71,55 +91,85 @@ def cop_from_wrench(force, moment_com, com, ground_z: float):
     return cop, free
 
 
-def truth_loads(motion: Motion, body: TruthBody, side: str) -> TruthLoads:
-    """The contact wrench, COP, free moment and joint moments of ``motion`` (module doc).
+def _split(motion: Motion, k: int, force, moment, com, side: str) -> dict:
+    """The wrenches (force, moment about the COM) of the feet at sample ``k`` (module doc)."""
+    zero = (np.zeros(3), np.zeros(3))
+    other = "left" if side == "right" else "right"
+    down = {s: bool(motion.in_contact(s)[k]) for s in motion.contacts}
+    if other not in motion.contacts or not down[other]:
+        return {side: (force, moment), other: zero}
+    if not down[side]:
+        return {side: zero, other: (force, moment)}
+    designed = {}
+    for s in (side, other):
+        f, p, t = (x[k] for x in motion.designed_loads[s])
+        designed[s] = (f, np.cross(p - com, f) + np.array([0.0, 0.0, t]))
+    fz = designed[side][0][2] + designed[other][0][2]
+    share = designed[other][0][2] / fz if fz > 0.0 else 0.0
+    f_o = designed[other][0] + share * (force - designed[side][0] - designed[other][0])
+    m_o = designed[other][1] + share * (moment - designed[side][1] - designed[other][1])
+    return {side: (force - f_o, moment - m_o), other: (f_o, m_o)}
 
-    Outside the stance (``motion.ic_s`` to ``motion.takeoff_s``) no contact exists: the wrench
-    is set to zero there (Newton-Euler of the solved flight gives the integration's round-off,
-    of the order of 1e-3 N, which thus appears as the truth's root residual), and the joint
-    moments are those of the reported wrench."""
+
+def truth_loads(motion: Motion, body: TruthBody, side: str) -> TruthLoads:
+    """The contact wrenches, COPs, free moments and joint moments of ``motion`` (module doc).
+
+    Outside every designed contact (``motion.contacts``) no contact exists: the wrench is set
+    to zero there (Newton-Euler of the solved flight gives the integration's round-off, of
+    the order of 1e-3 N, which thus appears as the truth's root residual), and the joint
+    moments are those of the reported wrenches."""
     m = body.model
     d = m.createData()
     idx = np.asarray(body.cmap.pinocchio)
     n = len(motion.time_s)
     mass = body.mass_kg
-    force = np.zeros((n, 3))
-    moment = np.zeros((n, 3))
-    com = np.zeros((n, 3))
-    vcom = np.zeros((n, 3))
-    acom = np.zeros((n, 3))
+    force, moment = np.zeros((n, 3)), np.zeros((n, 3))
+    com, vcom, acom = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3))
     tau = np.zeros((n, len(cv.COORDINATES)))
-    sole_mid = np.zeros((n, 3))
-    foot = body.foot_frame[side]
+    feet = {s: {"force": np.zeros((n, 3)), "moment": np.zeros((n, 3)), "mid": np.zeros((n, 3))}
+            for s in cv.SIDES}  # fmt: skip
+    in_any = np.zeros(n, bool)
+    for s in motion.contacts:
+        in_any |= motion.in_contact(s)
     for k in range(n):
         q, v, a = (np.empty(m.nq) for _ in range(3))
         q[idx], v[idx], a[idx] = motion.q[k], motion.v[k], motion.a[k]
         pin.centerOfMass(m, d, q, v, a)
         com[k], vcom[k], acom[k] = d.com[0], d.vcom[0], d.acom[0]
         pin.computeCentroidalMomentumTimeVariation(m, d, q, v, a)
-        in_stance = motion.ic_s - 1e-9 <= motion.time_s[k] <= motion.takeoff_s + 1e-9
-        force[k] = mass * (acom[k] - G) if in_stance else 0.0
-        moment[k] = d.dhg.angular if in_stance else 0.0
+        force[k] = mass * (acom[k] - G) if in_any[k] else 0.0
+        moment[k] = d.dhg.angular if in_any[k] else 0.0
         full = pin.rnea(m, d, q, v, a)
         pin.computeJointJacobians(m, d, q)
         pin.updateFramePlacements(m, d)
-        origin = d.oMf[foot].translation
-        sole_mid[k] = d.oMf[body.sole_frame[side]].translation
-        jac = pin.getFrameJacobian(m, d, foot, pin.LOCAL_WORLD_ALIGNED)
-        # The contact wrench at the foot frame's origin.
-        m_origin = moment[k] + np.cross(com[k] - origin, force[k])
-        external = jac[:3].T @ force[k] + jac[3:].T @ m_origin
+        external = np.zeros(m.nv)
+        for s, (f, m_c) in _split(motion, k, force[k], moment[k], com[k], side).items():
+            feet[s]["force"][k], feet[s]["moment"][k] = f, m_c
+            feet[s]["mid"][k] = d.oMf[body.sole_frame[s]].translation
+            if s != side and not f.any() and not m_c.any():
+                continue
+            origin = d.oMf[body.foot_frame[s]].translation
+            jac = pin.getFrameJacobian(m, d, body.foot_frame[s], pin.LOCAL_WORLD_ALIGNED)
+            # The foot's wrench at its foot frame's origin.
+            m_origin = m_c + np.cross(com[k] - origin, f)
+            external = external + (jac[:3].T @ f + jac[3:].T @ m_origin)
         tau[k] = (full - external)[idx]
-    ground_z = 0.0
-    fz = force[:, 2]
-    contact = fz > CONTACT_MIN_FZ_N
-    cop, free = cop_from_wrench(force, moment, com, ground_z)
+    out = {}
+    for s in cv.SIDES:
+        out[s] = _foot_truth(feet[s], com, mass, motion.in_contact(s))
+    return TruthLoads(force, moment, com, vcom, acom, tau, out)
+
+
+def _foot_truth(foot: dict, com: np.ndarray, mass: float, in_contact: np.ndarray) -> FootTruth:
+    f, m_c = foot["force"], foot["moment"]
+    fz = f[:, 2]
+    cop, free = cop_from_wrench(f, m_c, com, 0.0)
     unloaded = ~(fz > COP_MIN_FZ_BW * mass * -G[2])
     cop[unloaded] = np.nan
     # Without a COP, the free moment is the wrench's vertical moment about the mid-sole point.
-    free_mid = moment[:, 2] - np.cross(sole_mid - com, force)[:, 2]
+    free_mid = m_c[:, 2] - np.cross(foot["mid"] - com, f)[:, 2]
     free = np.where(unloaded, free_mid, free)
-    return TruthLoads(force, moment, cop, free, com, vcom, acom, tau, contact)
+    return FootTruth(f, m_c, cop, free, (fz > CONTACT_MIN_FZ_N) & in_contact, in_contact)
 
 
 def truth_foot_loads(table) -> FootLoads:

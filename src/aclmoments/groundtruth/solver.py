@@ -17,7 +17,7 @@ from .design import Design
 from .feet import COP_MARGIN_FRACTION
 from .motion import ROOT, Motion, Targets, design_solved_coordinates, design_targets
 from .motion import designed_profiles as _designed_profiles
-from .stance import STEP_S
+from .stance import STEP_S, designed_feet
 
 G = cv.GRAVITY_M_S2
 #: Output samples every :data:`OUTPUT_STEP_S` (s).
@@ -70,6 +70,16 @@ class Solver:
         self.inertia = self.mass * (0.3 * height / 1.8) ** 2
         w = 2 * np.pi * design.balance_hz
         self.kp_bal, self.kd_bal = w**2, 2 * design.balance_damping * w
+        grid = len(self.contacts) > 1 or targets.stance.hold is not None
+        self.feet_grid = self._feet_grid(tau) if grid else None
+
+    def _feet_grid(self, tau: np.ndarray) -> list[dict]:
+        """Each foot's designed vertical force, nominal COP, extra horizontal ratios and
+        feedback engagement on the half-step grid (two solved feet, or a COM hold)."""
+        out = designed_feet(self.targets.stance, tau)
+        for grid, contact in zip(out, self.contacts, strict=True):
+            grid["engage"] = contact.engages(tau)
+        return out
 
     def _grid(self, t: float) -> int:
         k = t / self.grid_dt
@@ -119,8 +129,9 @@ class Solver:
         f_ref = max(fz_total, weight)
         shift = np.array([-m_corr[1] / f_ref, m_corr[0] / f_ref, 0.0])
         out = []
-        for contact, force in zip(self.contacts, forces, strict=True):
-            nominal = contact.nominal_cop(tau)
+        for k, (contact, force) in enumerate(zip(self.contacts, forces, strict=True)):
+            grid = None if self.feet_grid is None else self.feet_grid[k]
+            nominal = contact.nominal_cop(tau) if grid is None else grid["cop"][i]
             fz = force[2]
             if fz <= 1e-9:
                 out.append((contact.base_cop(nominal), 0.0))
@@ -129,7 +140,7 @@ class Solver:
             # down and flat (a smooth step), so that the COP starts on its nominal path and
             # does not sweep the sole within a few milliseconds of IC, however fast the load
             # rises; a pitched foot's COP stays on the edge that bears the load.
-            engage = contact.engage(tau)
+            engage = contact.engage(tau) if grid is None else grid["engage"][i]
             target = contact.sole.clip(nominal + shift, COP_MARGIN_FRACTION)
             cop = contact.base_cop(nominal)
             cop = cop + engage * (target - cop)
@@ -190,7 +201,11 @@ class Solver:
         jacs, feet, j_com, ag, h, (com, vcom, acom0), dh0 = self._kinematics(q, v, a0)
         c_des, vc_des, ac_des = self.targets.com(t)
         stance = self.targets.stance
-        forces = [stance.grf(t)] if len(self.frames) == 1 else stance.split(t)
+        if len(self.contacts) == 1:
+            forces = [stance.grf(t)]
+        else:
+            designed = [(g["fz"][i], g["cop"][i], g["ratio"][i]) for g in self.feet_grid]
+            forces = stance.split(t, designed)
         cops = self.cops_and_free_moments(t, i, q_named, v_named, forces)
         (cop, free), force = cops[0], forces[0]
         dh_target = np.cross(cop - com, force) + np.array([0.0, 0.0, free])

@@ -10,10 +10,11 @@ Horizontal force
     Each foot's horizontal force points from its nominal COP to the COM (a leg force through
     the COM, which changes no angular momentum) plus the design's extra ratios of its
     vertical force (``grf_ratio_x``/``grf_ratio_y``). A stick landing adds a horizontal hold
-    (``com_hold_hz``), a damped spring that brings the COM to rest over the support; it
-    takes hold over ``com_hold_engage_s`` and in proportion to the load up to one body
-    weight, so the force still rises from zero at IC, and each loaded foot carries the share
-    of it that it carries of the vertical load.
+    (``com_hold_hz``): the COPs of the flat feet move (within their soles) so that the leg
+    forces add the horizontal acceleration of a damped spring that brings the COM to rest
+    over the support (the ankle strategy of standing balance; the forces still pass through
+    the COM, so the hold changes no angular momentum); it takes hold over
+    ``com_hold_engage_s`` after IC.
 
 COM
     The COM is integrated under the sum of the forces (Runge-Kutta, at half the motion's
@@ -31,7 +32,7 @@ from scipy.interpolate import make_interp_spline
 
 from .. import conventions as cv
 from .design import Design
-from .feet import FootContact
+from .feet import COP_MARGIN_FRACTION, FootContact
 from .profiles import Profile, smooth_step
 
 G = cv.GRAVITY_M_S2
@@ -133,17 +134,6 @@ class FootLoad:
     ratio_y: Profile
     mirror: float
 
-    def forces(self, tau: np.ndarray, com: np.ndarray):
-        """Vertical force (n,) and the horizontal force per vertical force (n, 2) of the
-        leg through the COM ``com`` (n, 3) plus the design's ratios."""
-        fz = self.vertical_N(tau)
-        cop = self.contact.nominal_cops(np.atleast_1d(tau))
-        rel = np.atleast_2d(com) - cop
-        ratio = rel[:, :2] / rel[:, 2:3]
-        ratio[:, 0] += self.ratio_x(tau)[0]
-        ratio[:, 1] += self.ratio_y(tau)[0] * self.mirror
-        return fz, ratio
-
 
 @dataclass(frozen=True)
 class Hold:
@@ -154,12 +144,60 @@ class Hold:
     kd: float
     engage_s: float
     weight_N: float
+    mass_kg: float
 
-    def accel(self, tau: float, fz_total: float, c: np.ndarray, v: np.ndarray) -> np.ndarray:
+    def cop_shift(self, tau: float, fz_total: float, c: np.ndarray, v: np.ndarray,
+                  height_m: float) -> np.ndarray:  # fmt: skip
+        """The horizontal shift (3,) of the COPs that makes the leg forces add the hold's
+        acceleration (over the vertical force, at least one body weight)."""
         engage = float(smooth_step(np.array(tau / self.engage_s))[0])
-        share = engage * min(1.0, fz_total / self.weight_N)
-        a = -share * (self.kp * (c[:2] - self.goal_m) + self.kd * v[:2])
-        return np.array([a[0], a[1], 0.0])
+        accel = -engage * (self.kp * (c[:2] - self.goal_m) + self.kd * v[:2])
+        shift = -accel * self.mass_kg * height_m / max(fz_total, self.weight_N)
+        return np.array([shift[0], shift[1], 0.0])
+
+
+def held_cops(loads, hold: Hold | None, tau: float, fz, cops, c, v) -> list[np.ndarray]:
+    """The feet's nominal COPs ``cops`` at ``tau`` moved by the ``hold`` (flat feet only,
+    kept inside their soles less the margin), given their vertical forces ``fz`` and the COM
+    state ``c, v``."""
+    if hold is None:
+        return list(cops)
+    fz_total = float(sum(fz))
+    if fz_total <= 0.0:
+        return list(cops)
+    height = float(c[2] - sum(f * p[2] for f, p in zip(fz, cops, strict=True)) / fz_total)
+    shift = hold.cop_shift(tau, fz_total, c, v, height)
+    out = []
+    for load, cop in zip(loads, cops, strict=True):
+        contact = load.contact
+        if tau < contact.pitch.flat_s:
+            out.append(cop)
+        else:
+            out.append(contact.sole.clip(cop + shift, COP_MARGIN_FRACTION))
+    return out
+
+
+def designed_feet(stance, tau: np.ndarray) -> list[dict]:
+    """Each foot's designed vertical force ``fz`` (n,), nominal COP ``cop`` (n, 3; moved by
+    the hold) and extra horizontal ratios ``ratio`` (n, 2) at ``tau`` (s from IC), on the
+    stance's COM spline."""
+    loads = stance.loads
+    t_abs = tau + stance.ic_s
+    out = []
+    for load in loads:
+        c = load.contact
+        inside = (t_abs >= c.start_s - 1e-9) & (t_abs <= c.end_s + 1e-9)
+        ratio = np.stack([load.ratio_x(tau)[0], load.ratio_y(tau)[0] * load.mirror], axis=1)
+        out.append({"fz": np.where(inside, load.vertical_N(tau), 0.0),
+                    "cop": c.nominal_cops(tau), "ratio": ratio})  # fmt: skip
+    if stance.hold is not None:
+        for k, x in enumerate(tau):
+            c, v, _ = stance.com(x + stance.ic_s)
+            fz = [f["fz"][k] for f in out]
+            cops = held_cops(loads, stance.hold, x, fz, [f["cop"][k] for f in out], c, v)
+            for f, cop in zip(out, cops, strict=True):
+                f["cop"][k] = cop
+    return out
 
 
 @dataclass(frozen=True)
@@ -184,38 +222,30 @@ class Stance:
             return np.zeros(3)
         return self.mass_kg * (np.asarray(self.com_spline(t - self.ic_s, 2), float) - G)
 
-    def split(self, t: float) -> list[np.ndarray]:
+    def split(self, t: float, designed: list) -> list[np.ndarray]:
         """The total GRF at ``t`` split between the feet (one (3,) force per entry of
-        ``loads``): a foot alone in contact carries all of it; in double support each foot
-        carries its designed force, and the (round-off) difference between the spline's
-        force and their sum is shared in proportion to their vertical forces."""
+        ``loads``), given each foot's designed vertical force, nominal COP (3,) and extra
+        horizontal ratios (2,) at ``t`` (``designed``, one triple per foot): a foot alone in
+        contact carries all of it; in double support each foot carries its designed force
+        (:class:`FootLoad`; the nominal COPs already moved by the hold), and the
+        (round-off) difference
+        between the spline's force and their sum is shared in proportion to their vertical
+        forces."""
         total = self.grf(t)
-        if len(self.loads) == 1:
-            return [total]
-        tau = t - self.ic_s
-        c, v, _ = self.com(t)
-        designed = []
-        for load in self.loads:
-            if not load.contact.in_contact(t):
-                designed.append((0.0, np.zeros(2)))
-                continue
-            fz, ratio = load.forces(np.array([tau]), c[None, :])
-            designed.append((float(fz[0]), ratio[0]))
-        fz_total = sum(fz for fz, _ in designed)
-        if fz_total <= 0.0:
-            return [total * 0.0 for _ in self.loads]
-        hold = np.zeros(3) if self.hold is None else self.hold.accel(tau, fz_total, c, v)
-        forces = [
-            fz * np.array([r[0], r[1], 1.0]) + (fz / fz_total) * self.mass_kg * hold
-            for fz, r in designed
-        ]
-        loaded = [k for k, (fz, _) in enumerate(designed) if fz > 0.0]
-        if len(loaded) == 1:
-            out = [np.zeros(3) for _ in self.loads]
-            out[loaded[0]] = total
+        loaded = [k for k, (fz, _, _) in enumerate(designed) if fz > 0.0]
+        if len(loaded) <= 1:
+            out = [np.zeros(3) for _ in designed]
+            out[loaded[0] if loaded else 0] = total
             return out
+        c, _, _ = self.com(t)
+        fz_total = sum(fz for fz, _, _ in designed)
+        forces = []
+        for fz, cop, ratio in designed:
+            rel = c - cop
+            r = rel[:2] / rel[2] + ratio
+            forces.append(fz * np.array([r[0], r[1], 1.0]))
         residual = total - sum(forces)
-        return [f + (fz / fz_total) * residual for f, (fz, _) in zip(forces, designed, strict=True)]
+        return [f + (d[0] / fz_total) * residual for f, d in zip(forces, designed, strict=True)]
 
 
 def _accel_function(design: Design, mass_kg: float, loads, hold, tau_fine):
@@ -227,14 +257,15 @@ def _accel_function(design: Design, mass_kg: float, loads, hold, tau_fine):
 
     def accel(k: int, c: np.ndarray, v: np.ndarray) -> np.ndarray:
         out = G
+        points = [p[k] for p in cops]
+        if hold is not None:
+            points = held_cops(loads, hold, tau_fine[k], [f[k] for f in fz], points, c, v)
         for i in range(len(loads)):
             if fz[i][k] == 0.0 and i > 0:
                 continue
-            rel = c - cops[i][k]
+            rel = c - points[i]
             ratio = rel[:2] / rel[2] + np.array([rx[i][k], ry[i][k]])
             out = out + fz[i][k] / mass_kg * np.array([ratio[0], ratio[1], 1.0])
-        if hold is not None:
-            out = out + hold.accel(tau_fine[k], sum(f[k] for f in fz), c, v)
         return out
 
     return accel

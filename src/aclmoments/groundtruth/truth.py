@@ -51,13 +51,38 @@ LIMITS = {
     ),
     "ankle_rotation_Nm_kg": (0.5, "peak ankle axial moment, |M| <= 0.5 N m/kg"),
     "pre_ic_s": (0.1, "the record starts at least 100 ms before IC"),
-    "post_takeoff_s": (0.05, "the record ends at least 50 ms after take-off"),
+    "post_takeoff_s": (
+        0.05,
+        "the record ends at least 50 ms after the last take-off (designs that end in flight)",
+    ),
     "other_foot_clearance_m": (
         0.005,
-        "the foot without contact stays at least 5 mm above the floor over the whole record "
-        "(no load acts on it, so it must not touch or pierce the ground)",
+        "the other foot stays at least 5 mm above the floor while no load acts on it (over the "
+        "whole record without a second contact; more than 30 ms from its contact with one), "
+        "so it does not touch or pierce the ground unloaded",
+    ),
+    "sole_penetration_m": (
+        0.001,
+        "no sole point of either foot goes more than 1 mm below the floor (a pitched foot "
+        "rests on its heel's or toe's edge, a flat one on its whole sole)",
+    ),
+    "end_com_speed_m_s": (
+        0.1,
+        "a landing that ends standing (stick) ends with the COM at rest within 0.1 m/s",
+    ),
+    "end_vertical_grf_bw": (
+        0.1,
+        "a landing that ends standing carries its body weight at the end of the record "
+        "(|sum of Fz / BW - 1| <= 0.1)",
     ),
 }
+#: Checks whose value must reach the limit (the others must stay below it).
+_AT_LEAST = ("pre_ic_s", "post_takeoff_s", "other_foot_clearance_m")
+#: Checks of designs that end in flight, and of designs that end standing.
+_FLIGHT_END = ("post_takeoff_s",)
+_STANDING_END = ("end_com_speed_m_s", "end_vertical_grf_bw")
+#: A foot's clearance is checked this far from its contact (s).
+CLEARANCE_GUARD_S = 0.03
 
 
 @dataclass(frozen=True, eq=False)
@@ -106,21 +131,19 @@ def coordinate_column(coord: str, suffix: str = "") -> str:
 def truth_table(truth: Truth) -> pd.DataFrame:
     """The truth as a wide table (see the README's ground-truth section for the columns)."""
     m, loads = truth.motion, truth.loads
-    side = truth.side
-    n = len(m.time_s)
     cols: dict[str, np.ndarray] = {"time_s": m.time_s}
-    # Outside the stance no contact exists: the contact wrench is zero there by construction
-    # (what Newton-Euler gives from the solved motion is the integration's round-off, below
-    # 1e-6 N; it shows up as the truth's root residual).
-    stance = stance_mask(truth)
-    # The complete wrench: its moment about the world origin (a plate's own moment output).
-    plate_moment = loads.moment_com_Nm + np.cross(loads.com_m, loads.force_N)
+    # Outside a foot's designed contact no contact exists: its wrench is zero there by
+    # construction (what Newton-Euler gives from the solved motion in flight is the
+    # integration's round-off, below 1e-6 N; it shows up as the truth's root residual).
     for foot in cv.SIDES:
-        on = foot == side
-        force = np.where(stance[:, None], loads.force_N, 0.0) if on else np.zeros((n, 3))
-        cop = np.where(stance[:, None], loads.cop_m, np.nan) if on else np.full((n, 3), np.nan)
-        free = np.where(stance, loads.free_moment_Nm, 0.0) if on else np.zeros(n)
-        moment_o = np.where(stance[:, None], plate_moment, 0.0) if on else np.zeros((n, 3))
+        ft = loads.feet[foot]
+        on = ft.in_contact
+        # The complete wrench: its moment about the world origin (a plate's own moment output).
+        plate_moment = ft.moment_com_Nm + np.cross(loads.com_m, ft.force_N)
+        force = np.where(on[:, None], ft.force_N, 0.0)
+        cop = np.where(on[:, None], ft.cop_m, np.nan)
+        free = np.where(on, ft.free_moment_Nm, 0.0)
+        moment_o = np.where(on[:, None], plate_moment, 0.0)
         for i, a in enumerate("xyz"):
             cols[f"{foot}_grf_{a}_N"] = force[:, i]
         for i, a in enumerate("xyz"):
@@ -128,7 +151,7 @@ def truth_table(truth: Truth) -> pd.DataFrame:
         cols[f"{foot}_free_moment_Nm"] = free
         for i, a in enumerate("xyz"):
             cols[f"{foot}_plate_moment_{a}_Nm"] = moment_o[:, i]
-        cols[f"{foot}_contact"] = (loads.contact & stance) if on else np.zeros(n, bool)
+        cols[f"{foot}_contact"] = ft.contact.copy()
     for a in "xyz":
         cols[f"grf_{a}_N"] = cols[f"left_grf_{a}_N"] + cols[f"right_grf_{a}_N"]
     for k, coord in enumerate(cv.COORDINATES):
@@ -160,18 +183,26 @@ def heading(truth: Truth) -> tuple[np.ndarray, np.ndarray]:
 
 
 def stance_mask(truth: Truth) -> np.ndarray:
-    t = truth.motion.time_s
-    return (t >= truth.motion.ic_s - 1e-9) & (t <= truth.motion.takeoff_s + 1e-9)
+    """Where the injured foot is in its designed contact (N,) bool."""
+    return truth.motion.in_contact(truth.side)
+
+
+def ends_in_contact(truth: Truth) -> bool:
+    """Whether a foot is still down at the end of the record (a stick landing)."""
+    last = truth.motion.time_s[-1]
+    return any(end >= last - 1e-9 for _, end in truth.motion.contacts.values())
 
 
 def table1_summary(truth: Truth) -> dict:
     """The reference paper's Table 1 quantities over the stance of the injured foot (knee
     angle ranges in degrees, the largest vertical GRF and the AP (anterior +) and ML (medial
-    +) forces at its time), plus the stance's timing, impulse and heading change."""
+    +) forces at its time, the injured foot's own force), plus the stance's timing, impulse
+    and heading change (to the injured foot's take-off, or the record's end), and the other
+    foot's contact times where it has one."""
     side = truth.side
     st = stance_mask(truth)
     t = truth.motion.time_s
-    force = truth.loads.force_N
+    force = truth.loads.feet[side].force_N
     anterior, medial = heading(truth)
     k = int(np.argmax(np.where(st, force[:, 2], -np.inf)))
     mass = truth.mass_kg
@@ -192,6 +223,15 @@ def table1_summary(truth: Truth) -> dict:
         "com_speed_takeoff_m_s": float(np.linalg.norm(v_to[:2])),
         "heading_change_deg": float(np.rad2deg(turn)),
     }
+    other = "left" if side == "right" else "right"
+    if other in truth.motion.contacts:
+        start, end = truth.motion.contacts[other]
+        out["other_foot_touchdown_s"] = float(start)
+        out["other_foot_liftoff_s"] = float(end)
+        out["other_foot_max_vertical_grf_BW"] = float(
+            truth.loads.feet[other].force_N[:, 2].max() / (mass * G_M_S2)
+        )
+    out["ends_in_contact"] = ends_in_contact(truth)
     for axis in ("flexion", "valgus", "int_rotation"):
         angle = np.rad2deg(truth.column(f"{side}_knee_{axis}")[st])
         out[f"knee_{axis}_min_deg"] = float(angle.min())
@@ -219,39 +259,76 @@ def external_moment_peaks(truth: Truth, window_s=(0.0, 0.15)) -> dict:
     }
 
 
-def other_foot_clearance_m(truth: Truth) -> float:
-    """Lowest height (m) of the sole points of the foot without contact over the record."""
+def sole_heights(truth: Truth) -> dict:
+    """Side -> height (N,) of the lowest sole point of each foot over the record (m)."""
     from ..physics.engines import load_model_text
     from ..physics.sole import SOLE_POINTS, sole_trajectories
 
     mj, _, cmap = load_model_text(truth.body.mjcf)
     sole, _, _ = sole_trajectories(mj, cmap, truth.motion.q)
+    return {s: np.min([sole[s][p][:, 2] for p in SOLE_POINTS], axis=0) for s in cv.SIDES}
+
+
+def other_foot_clearance_m(truth: Truth, heights: dict | None = None) -> float:
+    """Lowest height (m) of the sole points of the other foot while no load acts on it: the
+    whole record without a second contact, else more than :data:`CLEARANCE_GUARD_S` from
+    its contact."""
+    heights = sole_heights(truth) if heights is None else heights
     other = "left" if truth.side == "right" else "right"
-    return float(np.min([sole[other][p][:, 2] for p in SOLE_POINTS]))
+    t = truth.motion.time_s
+    free = np.ones(len(t), bool)
+    if other in truth.motion.contacts:
+        start, end = truth.motion.contacts[other]
+        free = (t < start - CLEARANCE_GUARD_S) | (t > end + CLEARANCE_GUARD_S)
+    return float(heights[other][free].min()) if free.any() else np.inf
+
+
+def _contact_values(truth: Truth) -> dict:
+    """Free moment and friction ratios over both feet where loaded, and the end state."""
+    bw = truth.mass_kg * G_M_S2
+    free_ratio, friction = 0.0, 0.0
+    for foot in truth.loads.feet.values():
+        fz = foot.force_N[:, 2]
+        loaded = foot.in_contact & (fz > COP_MIN_FZ_BW * bw)
+        if not loaded.any():
+            continue
+        horizontal = np.hypot(foot.force_N[:, 0], foot.force_N[:, 1])
+        free_ratio = max(
+            free_ratio, float(np.max(np.abs(foot.free_moment_Nm[loaded]) / fz[loaded]))
+        )
+        friction = max(friction, float(np.max(horizontal[loaded] / fz[loaded])))
+    fz_end = sum(f.force_N[-1, 2] for f in truth.loads.feet.values() if f.in_contact[-1])
+    return {
+        "free_moment_per_fz_m": free_ratio,
+        "friction_ratio": friction,
+        "end_com_speed_m_s": float(np.linalg.norm(truth.loads.com_m_s[-1])),
+        "end_vertical_grf_bw": float(abs(fz_end / bw - 1.0)),
+    }
 
 
 def realism_checks(truth: Truth) -> list[dict]:
-    """One row per limit of :data:`LIMITS`: value, limit, pass."""
-    loads = truth.loads
-    st = stance_mask(truth)
-    bw = truth.mass_kg * G_M_S2
-    fz = loads.force_N[:, 2]
-    loaded = st & (fz > COP_MIN_FZ_BW * bw)
-    horizontal = np.hypot(loads.force_N[:, 0], loads.force_N[:, 1])
+    """One row per limit of :data:`LIMITS` that applies to the design (the end-state checks
+    of a landing that ends standing, or the post-take-off time of one that ends in flight):
+    value, limit, pass."""
+    heights = sole_heights(truth)
+    last_off = max(end for _, end in truth.motion.contacts.values())
     values = {
-        "free_moment_per_fz_m": float(np.max(np.abs(loads.free_moment_Nm[loaded]) / fz[loaded])),
-        "friction_ratio": float(np.max(horizontal[loaded] / fz[loaded])),
+        **_contact_values(truth),
         **external_moment_peaks(truth),
         "pre_ic_s": float(truth.motion.ic_s - truth.motion.time_s[0]),
-        "post_takeoff_s": float(truth.motion.time_s[-1] - truth.motion.takeoff_s),
-        "other_foot_clearance_m": other_foot_clearance_m(truth),
+        "post_takeoff_s": float(truth.motion.time_s[-1] - last_off),
+        "other_foot_clearance_m": other_foot_clearance_m(truth, heights),
+        "sole_penetration_m": float(max(0.0, -min(h.min() for h in heights.values()))),
     }
+    skip = _FLIGHT_END if ends_in_contact(truth) else _STANDING_END
     rows = []
     for key, (limit, source) in LIMITS.items():
+        if key in skip:
+            continue
         value = values[key]
         if isinstance(limit, tuple):
             ok = limit[0] <= value <= limit[1]
-        elif key in ("pre_ic_s", "post_takeoff_s", "other_foot_clearance_m"):
+        elif key in _AT_LEAST:
             ok = value >= limit - 1e-9
         else:
             ok = value <= limit

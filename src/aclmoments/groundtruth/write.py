@@ -26,6 +26,7 @@ def write_truth(truth: Truth, out_dir: str | Path) -> dict:
     extra = {
         "ic_time_s": truth.motion.ic_s,
         "contact_end_s": truth.motion.takeoff_s,
+        "contacts_s": {side: list(span) for side, span in truth.motion.contacts.items()},
         "injured_side": design.injured_side,
         "body_mass_kg": truth.mass_kg,
         "height_m": design.height_m,
