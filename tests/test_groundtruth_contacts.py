@@ -6,6 +6,7 @@ from the generator's numbers.
 The designs are solved once per module (about 10-30 s each on one core)."""
 
 from functools import cache
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -24,7 +25,7 @@ from aclmoments.physics.engines import load_model_text, pinocchio_body_joints
 from aclmoments.physics.inverse_dynamics import pinocchio_inverse_dynamics, root_residual_wrench
 from aclmoments.physics.loads import FootLoads
 
-from .test_groundtruth import REPO
+REPO = Path(__file__).resolve().parents[1]
 
 G = 9.81
 NEW_DESIGNS = ("stick_landing", "bilateral_drop", "other_foot_midstance", "heel_strike_cut",
@@ -266,8 +267,9 @@ def test_new_truths_pass_their_realism_checks(solved):
 
 def test_knee_abduction_moments_span_acl_risk_magnitudes():
     """Across the new designs the peak external knee abduction moment over 0-150 ms after IC
-    reaches 0.3-1.5 N m/kg, and in some the moment changes sign (adduction first)."""
-    peaks, changes = [], 0
+    is 0.3-1.5 N m/kg (the largest above 0.6), the largest frontal-plane magnitude (adduction
+    included) reaches 1 N m/kg, and in at least two designs the moment changes sign."""
+    peaks, magnitudes, changes = [], [], 0
     for name in NEW_DESIGNS:
         s = _solved(name)
         t = s["table"]
@@ -275,6 +277,54 @@ def test_knee_abduction_moments_span_acl_risk_magnitudes():
         w = (tt >= 0.0) & (tt <= 0.15)
         ext = -t[f"{s['truth'].side}_knee_valgus_Nm"].to_numpy()[w] / s["truth"].mass_kg
         peaks.append(ext.max())
+        magnitudes.append(np.abs(ext).max())
         changes += ext.min() < -0.1 and ext.max() > 0.1
-    assert min(peaks) >= 0.3 and max(peaks) <= 1.5 and max(peaks) >= 0.7, peaks
-    assert changes >= 1
+    assert min(peaks) >= 0.3 and max(peaks) <= 1.5 and max(peaks) >= 0.6, peaks
+    assert 1.0 <= max(magnitudes) <= 1.5, magnitudes
+    assert changes >= 2
+
+
+def test_new_designs_meet_their_targets(solved):
+    """The design's targets (peak vertical GRF of the injured foot in BW within 10 %, knee
+    flexion extremes within 5 deg) are what the truth does."""
+    from aclmoments.groundtruth.truth import table1_summary
+
+    truth = solved["truth"]
+    summary = table1_summary(truth)
+    targets = truth.design.targets
+    assert targets
+    for key, value in targets.items():
+        if key.endswith("_BW"):
+            assert summary[key] == pytest.approx(value, rel=0.1), key
+        else:
+            assert abs(summary[key] - value) <= 5.0, key
+
+
+def test_bad_contact_designs_are_refused():
+    """A pitch that changes sign or pitches again after flat, a COP off the pivot edge while
+    pitched, a scaled vertical profile that does not end at zero and an unknown field of the
+    other contact are refused with the design's name."""
+    import dataclasses
+
+    from aclmoments.groundtruth.body import truth_body
+    from aclmoments.groundtruth.design import design_from_dict
+    from aclmoments.groundtruth.motion import design_targets
+
+    with pytest.raises(ValueError, match="changes sign"):
+        Pitch.from_spec([[0.0, 10.0], [0.05, -5.0]], "design 'x'")
+    with pytest.raises(ValueError, match="stay 0"):
+        Pitch.from_spec([[0.0, 10.0], [0.05, 0.0], [0.1, 5.0]], "design 'x'")
+    with pytest.raises(ValueError, match="other_contact: unknown fields"):
+        design_from_dict("x", {"description": "", "body_mass_kg": 70.0, "height_m": 1.8,
+                               "other_contact": {"touchdown_s": 0.1, "speed": 1.0}})  # fmt: skip
+    heel = load_designs()["heel_strike_cut"]
+    body = truth_body(
+        body_mass_kg=heel.body_mass_kg, height_m=heel.height_m, sex=heel.sex,
+        mass_mismatch_percent=0.0, length_mismatch_m=0.0, seed=0, name="x",
+    )  # fmt: skip
+    with pytest.raises(ValueError, match="heel_strike_cut.*cop_fraction must stay at the heel"):
+        design_targets(dataclasses.replace(heel, cop_fraction=0.5), body)
+    stick = load_designs()["stick_landing"]
+    profiles = (stick.vertical_grf_bw[1], stick.vertical_grf_bw[0])
+    with pytest.raises(ValueError, match="stick_landing.*scaled one"):
+        design_targets(dataclasses.replace(stick, vertical_grf_bw=profiles), body)

@@ -3,8 +3,8 @@ TRUTH_DESIGNS = sorted({c["design"] for c in GROUNDTRUTH["cases"]})
 
 
 rule groundtruth:
-    """Ground-truth cases with known GRF, COP and moments (only gravity and the contact act
-    on the body), as BVH files at lab and video quality. Not part of the default target:
+    """Ground-truth cases with known GRF, COP and moments (only gravity and the feet's
+    contacts act on the body), as BVH files at lab and video quality. Not part of the default target:
     snakemake --cores 2 groundtruth. Writes into results/groundtruth/; the shipped copies are
     in data/raw/."""
     input:

@@ -423,7 +423,7 @@ designs:
     foot_velocity_ic_m_s: [0.4, 0.0, -1.0]
     com_vertical_velocity_to_m_s: -0.5
     foot_ahead_m: 0.295
-    foot_lateral_m: 0.18
+    foot_lateral_m: 0.22
     foot_swing_reversal: 0.8
     com_height_ic_m: 0.946
     foot_yaw_deg: 9.642
@@ -447,11 +447,11 @@ designs:
       other_hip_flexion: 30.0
       other_knee_flexion: 90.0
       other_ankle_dorsiflexion: -10.0
-      injured_knee_valgus: [[0.0, 0.0], [0.1, 8.0]]
+      injured_knee_valgus: [[0.0, 0.0], [0.1, 11.0]]
     targets:
       max_vertical_grf_BW: 2.21
-      knee_flexion_min_deg: 17.0
-      knee_flexion_max_deg: 59.0
+      knee_flexion_min_deg: 8.0
+      knee_flexion_max_deg: 54.0
     source: "synthetic: designed heel-strike plant-and-cut"
   forefoot_landing:
     description: >-

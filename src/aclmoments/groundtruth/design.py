@@ -100,11 +100,13 @@ class Design:
     foot_swing_reversal: float = 0.5
     #: Height gained by the foot over the flight after take-off relative to its natural path, m.
     foot_lift_m: float = 0.06
-    #: Vertical GRF in body weights over the stance (profiles in time from IC); their sum is
-    #: the vertical force. Every knot must lie within [0, stance_s] and the profiles must start
-    #: and end at zero.
+    #: The injured foot's vertical GRF in body weights over the stance (profiles in time from
+    #: IC); their sum is the vertical force. Every knot must lie within [0, stance_s] and the
+    #: profiles must start and end at zero (or end at any value when the foot stays down to
+    #: the end of the record, except the last, scaled, one).
     vertical_grf_bw: tuple = ()
-    #: Vertical COM velocity at take-off (m/s): the last vertical profile is scaled to it.
+    #: Vertical COM velocity at the end of the last contact (m/s; take-off, or the record's
+    #: end when a foot stays down): the last vertical profile is scaled to it.
     com_vertical_velocity_to_m_s: float = 0.3
     #: Horizontal GRF as ratios of the vertical force: anterior (x) and left (y).
     grf_ratio_x: object = 0.0

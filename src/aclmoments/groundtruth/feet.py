@@ -135,7 +135,9 @@ class FootContact:
     """One foot's designed contact (see the module docstring): ``side``; the absolute times
     ``start_s`` (touchdown) and ``end_s`` (lift-off; the record's end when it stays down);
     ``stays`` (no lift-off); the ``sole`` at rest; ``pitch``; the nominal COP profiles
-    (heel-to-toe and lateral fractions of time from IC); ``ic_s``: the record time of IC."""
+    (heel-to-toe and lateral fractions of time from IC); ``ic_s``: the record time of IC;
+    ``slide``: for a foot that lands pitched, the settle quintic of its pivot (the nominal COP
+    follows the edge's horizontal motion while it settles, so it stays on the edge)."""
 
     side: str
     start_s: float
@@ -147,6 +149,7 @@ class FootContact:
     cop_fraction: Profile
     cop_lateral_fraction: Profile
     ic_s: float
+    slide: Quintic | None = None
 
     @property
     def pitched(self) -> bool:
@@ -162,17 +165,31 @@ class FootContact:
     def in_contact(self, t: float) -> bool:
         return self.start_s - 1e-9 <= t <= self.end_s + 1e-9
 
+    def _slide(self, tau: float) -> np.ndarray:
+        """Horizontal offset (3,) of a pitched foot's pivot from its rest while it settles."""
+        q = self.slide
+        t = tau + self.ic_s
+        if q is None or not q.t0_s <= t < q.t0_s + q.duration_s:
+            return np.zeros(3)
+        offset = q(t)[0] - q(q.t0_s + q.duration_s)[0]
+        return offset * np.array([1.0, 1.0, 0.0])
+
     def nominal_cop(self, tau: float) -> np.ndarray:
         """The nominal COP (3,) on the ground at ``tau`` (s from IC)."""
         frac = float(self.cop_fraction(tau)[0][()])
         lat = float(self.cop_lateral_fraction(tau)[0][()])
-        return self.sole.point(frac, lat)
+        if self.slide is None:
+            return self.sole.point(frac, lat)
+        return self.sole.point(frac, lat) + self._slide(tau)
 
     def nominal_cops(self, tau: np.ndarray) -> np.ndarray:
         """The nominal COP (n, 3) at the times ``tau`` (n,)."""
         frac = self.cop_fraction(tau)[0]
         lat = self.cop_lateral_fraction(tau)[0]
-        return np.array([self.sole.point(f, s) for f, s in zip(frac, lat, strict=True)])
+        out = np.array([self.sole.point(f, s) for f, s in zip(frac, lat, strict=True)])
+        if self.slide is not None:
+            out = out + np.array([self._slide(float(x)) for x in np.atleast_1d(tau)])
+        return out
 
     def engage(self, tau: float) -> float:
         """How far the balance feedback has taken hold of this foot's COP (0 to 1): over

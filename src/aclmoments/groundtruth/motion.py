@@ -51,7 +51,7 @@ Design of the constrained quantities
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -199,6 +199,20 @@ def _rest_and_landing(contact: FootContact, velocity: np.ndarray, settle_s: floa
     return rest, rest - 0.5 * velocity * settle_s
 
 
+def _settle(contact: FootContact, velocity: np.ndarray, settle_s: float) -> Quintic:
+    """The pivot's arrest from its landing velocity to rest over ``settle_s``."""
+    rest, landing = _rest_and_landing(contact, velocity, settle_s)
+    return Quintic.between(contact.start_s, settle_s, (landing, velocity, np.zeros(3)),
+                           (rest, np.zeros(3), np.zeros(3)))  # fmt: skip
+
+
+def _sliding(contact: FootContact, velocity: np.ndarray, settle_s: float) -> FootContact:
+    """A pitched contact with its pivot's settle (see :class:`.feet.FootContact`)."""
+    if not contact.pitched:
+        return contact
+    return replace(contact, slide=_settle(contact, velocity, settle_s))
+
+
 def _hold(design: Design, mass_kg: float, rest: np.ndarray) -> Hold | None:
     if design.com_hold_hz <= 0.0:
         return None
@@ -214,12 +228,11 @@ def _other_path(design: Design, stance: Stance, com) -> FootPath:
     contact = stance.loads[1].contact
     v_f = np.array(oc.foot_velocity_td_m_s) * [1.0, mirror, 1.0]
     rest, landing = _rest_and_landing(contact, v_f, oc.settle_s)
+    settle = _settle(contact, v_f, oc.settle_s)
     t_td = contact.start_s
     c, v, a = com(t_td)
     offset = np.array(oc.foot_start_offset_m) * [1.0, mirror, 1.0]
     approach = approach_quintic(t_td, (landing - c, v_f - v, -a), oc.foot_swing_reversal, offset)
-    settle = Quintic.between(t_td, oc.settle_s, (landing, v_f, np.zeros(3)),
-                             (rest, np.zeros(3), np.zeros(3)))  # fmt: skip
     swing = None
     if not contact.stays:
         c, v, a = com(contact.end_s)
@@ -237,11 +250,12 @@ def design_targets(design: Design, body: TruthBody) -> Targets:
     t_ic = design.pre_ic_s
     t_off = t_ic + design.stance_s
     yaw = np.deg2rad(design.foot_yaw_deg) * mirror
-    injured = _contact(design, body, side, (t_ic, t_off, not design.take_off), yaw,
-                       np.zeros(3), design)  # fmt: skip
     lateral = -1.0 if side == "right" else 1.0  # world y of "toward the side"
     v_c = np.array(design.com_velocity_ic_m_s) * [1.0, mirror, 1.0]
     v_f = np.array(design.foot_velocity_ic_m_s) * [1.0, mirror, 1.0]
+    injured = _contact(design, body, side, (t_ic, t_off, not design.take_off), yaw,
+                       np.zeros(3), design)  # fmt: skip
+    injured = _sliding(injured, v_f, design.settle_s)
     mid = injured.sole.centre
     mid_ic = mid - 0.5 * v_f * design.settle_s
     com_ic = mid_ic + np.array(
@@ -256,6 +270,8 @@ def design_targets(design: Design, body: TruthBody) -> Targets:
         end = design.record_s if oc.liftoff_s is None else t_ic + oc.liftoff_s
         other = _contact(design, body, _other(side), (t_ic + oc.touchdown_s, end,
                          oc.liftoff_s is None), o_yaw, centre, oc)  # fmt: skip
+        o_v = np.array(oc.foot_velocity_td_m_s) * [1.0, mirror, 1.0]
+        other = _sliding(other, o_v, oc.settle_s)
         o_ratios = (Profile.from_spec(oc.grf_ratio_x), Profile.from_spec(oc.grf_ratio_y))
         loads.append(FootLoad(other, other_vertical_force(design, mass_kg), *o_ratios, mirror))
     stance = design_stance(design, mass_kg, loads, _hold(design, mass_kg, mid), com_ic, v_c)
