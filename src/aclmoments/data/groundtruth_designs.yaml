@@ -278,6 +278,7 @@ designs:
     com_hold_hz: 1.2
     com_hold_m: [0.01, 0.02]
     com_hold_engage_s: 0.12
+    balance_hz: 2.0
     other_contact:
       touchdown_s: 0.45
       position_m: [-0.05, 0.22]
