@@ -91,11 +91,12 @@ def cop_from_wrench(force, moment_com, com, ground_z: float):
     return cop, free
 
 
-def _split(motion: Motion, k: int, force, moment, com, side: str) -> dict:
-    """The wrenches (force, moment about the COM) of the feet at sample ``k`` (module doc)."""
+def _split(motion: Motion, k: int, force, moment, com, side: str, masks: dict) -> dict:
+    """The wrenches (force, moment about the COM) of the feet at sample ``k`` (module doc);
+    ``masks``: side -> designed contact (N,) bool."""
     zero = (np.zeros(3), np.zeros(3))
     other = "left" if side == "right" else "right"
-    down = {s: bool(motion.in_contact(s)[k]) for s in motion.contacts}
+    down = {s: bool(masks[s][k]) for s in motion.contacts}
     if other not in motion.contacts or not down[other]:
         return {side: (force, moment), other: zero}
     if not down[side]:
@@ -128,9 +129,8 @@ def truth_loads(motion: Motion, body: TruthBody, side: str) -> TruthLoads:
     tau = np.zeros((n, len(cv.COORDINATES)))
     feet = {s: {"force": np.zeros((n, 3)), "moment": np.zeros((n, 3)), "mid": np.zeros((n, 3))}
             for s in cv.SIDES}  # fmt: skip
-    in_any = np.zeros(n, bool)
-    for s in motion.contacts:
-        in_any |= motion.in_contact(s)
+    masks = {s: motion.in_contact(s) for s in cv.SIDES}
+    in_any = masks["left"] | masks["right"]
     for k in range(n):
         q, v, a = (np.empty(m.nq) for _ in range(3))
         q[idx], v[idx], a[idx] = motion.q[k], motion.v[k], motion.a[k]
@@ -143,7 +143,7 @@ def truth_loads(motion: Motion, body: TruthBody, side: str) -> TruthLoads:
         pin.computeJointJacobians(m, d, q)
         pin.updateFramePlacements(m, d)
         external = np.zeros(m.nv)
-        for s, (f, m_c) in _split(motion, k, force[k], moment[k], com[k], side).items():
+        for s, (f, m_c) in _split(motion, k, force[k], moment[k], com[k], side, masks).items():
             feet[s]["force"][k], feet[s]["moment"][k] = f, m_c
             feet[s]["mid"][k] = d.oMf[body.sole_frame[s]].translation
             if s != side and not f.any() and not m_c.any():
@@ -156,7 +156,7 @@ def truth_loads(motion: Motion, body: TruthBody, side: str) -> TruthLoads:
         tau[k] = (full - external)[idx]
     out = {}
     for s in cv.SIDES:
-        out[s] = _foot_truth(feet[s], com, mass, motion.in_contact(s))
+        out[s] = _foot_truth(feet[s], com, mass, masks[s])
     return TruthLoads(force, moment, com, vcom, acom, tau, out)
 
 

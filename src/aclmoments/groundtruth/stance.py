@@ -248,7 +248,7 @@ class Stance:
         return [f + (d[0] / fz_total) * residual for f, d in zip(forces, designed, strict=True)]
 
 
-def _accel_function(design: Design, mass_kg: float, loads, hold, tau_fine):
+def _accel_function(mass_kg: float, loads, hold, tau_fine):
     """The COM's acceleration ``a(k, c, v)`` at the ``k``-th time of ``tau_fine``."""
     cops = [ld.contact.nominal_cops(tau_fine) for ld in loads]
     fz = [ld.vertical_N(tau_fine) for ld in loads]
@@ -278,7 +278,7 @@ def design_stance(design: Design, mass_kg: float, loads, hold, com_ic, com_veloc
     h = STEP_S / 2
     n = int(round(T / h))
     tau_fine = np.arange(2 * n + 1) * (h / 2)
-    accel = _accel_function(design, mass_kg, loads, hold, tau_fine)
+    accel = _accel_function(mass_kg, loads, hold, tau_fine)
     c = np.asarray(com_ic, float).copy()
     v = np.asarray(com_velocity_ic, float).copy()
     path = [c.copy()]
