@@ -10,6 +10,15 @@ preset_dirs: []
 import:
   # Warn when folded BVH joints move a point of a rigid segment by more than this (m).
   fold_warn_m: 0.02
+  # Inverse kinematics of trc and keypoints cases (config/README.md, "Keypoints and markers").
+  keypoints:
+    max_gap_s: 0.1              # longest gap of a keypoint filled by interpolation (s)
+    ik_max_iterations: 50       # Levenberg-Marquardt iterations per frame
+    ik_tolerance: 0.001         # largest coordinate change of a converged frame (rad or m)
+    regularisation_m_per_rad: 0.01  # pull of unobserved coordinates to neutral (m/rad)
+    observability_tolerance: 0.01   # relative singular value below which a direction is unobserved
+    residual_warn_mm: 30        # QC gate ik_residual: warn above this RMS residual (mm)
+    residual_fail_mm: 100       # ... and fail the import above this (mm)
 
 kinematics:
   # Sample rate of kinematics.parquet and every later stage (Hz).

@@ -191,7 +191,7 @@ def load_cases(
         if case in seen:
             raise ConfigError(f"{sheet_path}: case {case!r}, column 'case_id': duplicate id")
         seen.add(case)
-        _check_case(row, sheet_path, base_dir, presets)
+        _check_case(row, sheet_path, base_dir, presets, tuple(preset_dirs))
         rows.append(row)
     cases = pd.DataFrame(rows).set_index("case_id", drop=False)
     for column in props:
@@ -227,7 +227,13 @@ def complete_case_row(
             f"{_schema_error_message(errors[0], schema)}"
         )
     given |= {c: p["default"] for c, p in props.items() if c not in given and "default" in p}
-    _check_case(given, Path("<row>"), Path(base_dir), available_presets(tuple(preset_dirs)))
+    _check_case(
+        given,
+        Path("<row>"),
+        Path(base_dir),
+        available_presets(tuple(preset_dirs)),
+        tuple(preset_dirs),
+    )
     return {c: given.get(c) for c in props}
 
 
@@ -237,7 +243,9 @@ def _column_of(error: jsonschema.ValidationError) -> str:
     return ".".join(map(str, error.absolute_path)) or "?"
 
 
-def _check_case(row: dict, sheet_path: Path, base_dir: Path, presets: dict) -> None:
+def _check_case(
+    row: dict, sheet_path: Path, base_dir: Path, presets: dict, preset_dirs: tuple = ()
+) -> None:
     case = row["case_id"]
     where = f"{sheet_path}: case {case!r}"
     pose = base_dir / row["pose_file"]
@@ -256,6 +264,15 @@ def _check_case(row: dict, sheet_path: Path, base_dir: Path, presets: dict) -> N
             f"{where}, column 'skeleton_preset': {preset!r} is not a known "
             f"preset; allowed: {AUTO_PRESET}, {', '.join(sorted(presets))}"
         )
+    if row["format"] in ("trc", "keypoints") and preset != AUTO_PRESET:
+        from .formats.keypoints import available_keypoint_sets
+
+        sets = available_keypoint_sets(tuple(preset_dirs))
+        if preset not in sets:
+            raise ConfigError(
+                f"{where}, column 'skeleton_preset': {preset!r} is not a known keypoint set; "
+                f"allowed: {AUTO_PRESET}, {', '.join(sorted(sets))}"
+            )
     if row["format"] == "bvh":
         _check_times_in_track(row, where, pose)
     files = ["model_file"] if row["format"] == "opensim" else []

@@ -6,6 +6,7 @@ import pandas as pd
 from aclmoments.fingerprint import script_fingerprint
 from aclmoments.groundtruth.draws import validation_cases
 from aclmoments.pipeline import settings as stage_settings
+from aclmoments.formats.keypoints import available_keypoint_sets
 from aclmoments.formats.pose import AUTO_PRESET, available_presets
 from aclmoments.workflow_config import ConfigError, load_cases, validate_config
 
@@ -96,11 +97,16 @@ def pose_file(wildcards):
 
 
 def preset_file(wildcards):
-    """The skeleton preset a BVH case is read with (none for CSV and OpenSim cases; every
-    preset for ``auto``, which chooses among them)."""
-    if LOOKUP.loc[wildcards.case, "format"] != "bvh":
+    """The skeleton preset a BVH case is read with, or the keypoint set of a trc or
+    keypoints case (none for CSV and OpenSim cases; every preset or set for ``auto``, which
+    chooses among them)."""
+    fmt = LOOKUP.loc[wildcards.case, "format"]
+    if fmt in ("trc", "keypoints"):
+        presets = available_keypoint_sets(tuple(config["preset_dirs"]))
+    elif fmt == "bvh":
+        presets = available_presets(tuple(config["preset_dirs"]))
+    else:
         return []
-    presets = available_presets(tuple(config["preset_dirs"]))
     name = LOOKUP.loc[wildcards.case, "skeleton_preset"]
     if name == AUTO_PRESET:
         return sorted(str(p) for p in presets.values())

@@ -1,7 +1,7 @@
 rule kinematics:
-    """Read the case's pose file (BVH through a skeleton preset, CSV, or an OpenSim model's
-    inverse-kinematics motion) into model coordinates, then smooth it and differentiate it on
-    the analysis grid."""
+    """Read the case's pose file (BVH through a skeleton preset, CSV, an OpenSim model's
+    inverse-kinematics motion, or 3-D keypoints and markers fitted by inverse kinematics) into
+    model coordinates, then smooth it and differentiate it on the analysis grid."""
     input:
         pose=pose_file,
         preset=preset_file,
@@ -20,6 +20,7 @@ rule kinematics:
         case=stage_params("kinematics", "case"),
         preset_dirs=stage_params("kinematics", "preset_dirs"),
         fold_warn_m=stage_params("kinematics", "fold_warn_m"),
+        keypoints=stage_params("kinematics", "keypoints"),
         analysis_rate_hz=stage_params("kinematics", "analysis_rate_hz"),
         smoothing=stage_params("kinematics", "smoothing"),
     script:

@@ -14,11 +14,11 @@ properties:
     description: Pose track, relative to the working directory (usually under data/raw/).
   format:
     type: string
-    description: Format of the pose file (opensim - an IK motion .mot of the model in model_file).
-    enum: [bvh, csv, opensim]
+    description: Format of the pose file (opensim - an IK motion .mot of the model in model_file; trc - an OpenSim marker file; keypoints - a CSV or .npz of 3-D keypoints; trc and keypoints are fitted by inverse kinematics).
+    enum: [bvh, csv, opensim, trc, keypoints]
   skeleton_preset:
     type: string
-    description: Skeleton preset naming the BVH joints (a file in the presets directories), or auto to pick it from the hierarchy; ignored for csv and opensim.
+    description: Skeleton preset naming the BVH joints (a file in the presets directories), or for trc and keypoints cases the keypoint set (smpl24, halpe26, coco17, h36m17, opencap_video, bmc_running or a user set), or auto to pick it from the hierarchy or the keypoint names; ignored for csv and opensim.
     default: auto
   model_file:
     type: string
@@ -41,13 +41,13 @@ properties:
     description: OpenSim inverse-dynamics result (.sto) to compare the measured-load moments with.
   metres_per_unit:
     type: number
-    description: Length of one file unit in metres (bvh).
+    description: Length of one file unit in metres (bvh, keypoints; a trc file's header Units decide).
     exclusiveMinimum: 0
     maximum: 100
     default: 1.0
   up_axis:
     type: string
-    description: Vertical axis of the file (bvh).
+    description: Vertical axis of the file (bvh, trc, keypoints).
     enum: ["+x", "-x", "+y", "-y", "+z", "-z"]
     default: "+y"
   frame_rate_hz:

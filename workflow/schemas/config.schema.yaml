@@ -9,7 +9,7 @@ properties:
     default: config/cases.tsv
   preset_dirs:
     type: array
-    description: Extra directories searched for skeleton presets (*.yaml) before the packaged ones.
+    description: Extra directories searched for skeleton presets and keypoint sets (*.yaml) before the packaged ones.
     items: {type: string}
     default: []
   import:
@@ -23,6 +23,48 @@ properties:
         description: Warn when folded BVH joints move a joint centre or end point of a rigid segment by more than this (m).
         exclusiveMinimum: 0
         default: 0.02
+      keypoints:
+        type: object
+        description: Inverse kinematics of trc and keypoints cases (aclmoments.estimation.keypoint_import).
+        additionalProperties: false
+        default: {}
+        properties:
+          max_gap_s:
+            type: number
+            description: Longest run of missing samples of a keypoint that is filled by interpolation (s); a longer run stops the case.
+            minimum: 0
+            default: 0.1
+          ik_max_iterations:
+            type: integer
+            description: Levenberg-Marquardt iterations per frame at most (the first frame of a pass gets four times as many).
+            minimum: 1
+            default: 50
+          ik_tolerance:
+            type: number
+            description: A frame has converged when no coordinate changes by more than this in an iteration (rad or m).
+            exclusiveMinimum: 0
+            default: 0.001
+          regularisation_m_per_rad:
+            type: number
+            description: Weight of the pull of unobserved coordinates to neutral (m/rad - one radian costs as much as a keypoint this far from its place).
+            exclusiveMinimum: 0
+            default: 0.01
+          observability_tolerance:
+            type: number
+            description: A direction of the coordinates whose singular value of the column-scaled keypoint Jacobian is below this fraction of the largest counts as unobserved (its coordinates are regularised).
+            exclusiveMinimum: 0
+            maximum: 1
+            default: 0.01
+          residual_warn_mm:
+            type: number
+            description: QC gate ik_residual warns when the RMS fit residual of the worst keypoint exceeds this (mm).
+            exclusiveMinimum: 0
+            default: 30
+          residual_fail_mm:
+            type: number
+            description: QC gate ik_residual fails the import beyond this (mm).
+            exclusiveMinimum: 0
+            default: 100
   kinematics:
     type: object
     description: Smoothing and differentiation of the pose track.

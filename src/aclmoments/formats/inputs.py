@@ -29,11 +29,15 @@ def read_case_pose(
     base_dir: str | Path = ".",
     preset_dirs: tuple = (),
     fold_warn_m: float,
+    keypoints: dict | None = None,
 ) -> PoseTrack:
     """The case's pose track by its ``format``: ``bvh`` (``skeleton_preset``, ``auto`` by
     default; ``metres_per_unit``, ``up_axis``, ``frame_rate_hz``, ``drop_first_frame``),
-    ``csv`` (``frame_rate_hz``) or ``opensim`` (``model_file``, ``body_map``, ``height_m``,
-    ``frame_rate_hz``)."""
+    ``csv`` (``frame_rate_hz``), ``opensim`` (``model_file``, ``body_map``, ``height_m``,
+    ``frame_rate_hz``), or ``trc`` and ``keypoints`` (``skeleton_preset`` naming the keypoint
+    set, ``metres_per_unit`` (keypoints), ``up_axis``, ``frame_rate_hz``, ``height_m``,
+    ``sex``; fitted by inverse kinematics with the ``import.keypoints`` section
+    ``keypoints``)."""
     base = Path(base_dir)
     pose_file = base / case["pose_file"]
     rate = _given(case, "frame_rate_hz")
@@ -66,6 +70,16 @@ def read_case_pose(
             height_m=float(height) if height is not None else None,
             frame_rate_hz=rate,
             fold_warn_m=fold_warn_m,
+        )
+    if fmt in ("trc", "keypoints"):
+        from ..estimation.keypoint_import import KeypointSettings, import_keypoints
+
+        fields = {k: _given(case, k) for k in case}
+        return import_keypoints(
+            fields,
+            pose_file,
+            settings=KeypointSettings.from_config(keypoints or {}),
+            preset_dirs=tuple(preset_dirs),
         )
     raise ValueError(f"case {case.get('case_id')!r}: unknown format {fmt!r}")
 

@@ -54,6 +54,11 @@ Thresholds and their sources
       the friction cone: warning beyond 10 %, failure beyond 50 %.
     - Gimbal-lock proximity: frames with a middle Cardan angle within 10 degrees of 90: a
       warning for any knee, ankle or hip (angles near there are unreliable), none for others.
+    - Inverse-kinematics residual (trc and keypoints cases): the RMS over the frames of the
+      worst keypoint's distance from its fitted place, against ``import.keypoints``'
+      ``residual_warn_mm`` (30 mm: 3-D video keypoints are typically 2-5 cm from the joint
+      centres, lab markers within 1-2 cm after the fit) and ``residual_fail_mm`` (100 mm: a
+      keypoint of the wrong body part, a wrong set or a wrong unit).
 """
 
 from __future__ import annotations
@@ -512,6 +517,37 @@ def gimbal_gate(case_id: str, gimbal_frames: dict | None) -> dict:
     )
 
 
+def ik_residual_gate(case_id: str, quality: dict) -> dict | None:
+    """The fit residual of a trc or keypoints case (None for other formats): the RMS over the
+    frames of the worst keypoint's distance from its fitted place (mm), against the
+    ``import.keypoints`` thresholds kept in the quality block."""
+    rms = quality.get("ik_residual_rms_mm")
+    if not rms:
+        return None
+    limits = quality["ik_residual_gate_mm"]
+    worst = max(rms, key=rms.get)
+    value = float(rms[worst])
+    status = _grade(value, float(limits["warn"]), float(limits["fail"]))
+    median = float(np.median(list(rms.values())))
+    message = (
+        f"RMS fit residual over the frames: worst keypoint {worst} {value:.3g} mm, median of "
+        f"the {len(rms)} keypoints {median:.3g} mm (keypoint set {quality.get('keypoint_set')})"
+    )
+    if status != "pass":
+        message += "; check that keypoint's column, the keypoint set or the sheet's height_m"
+    return gate_row(
+        case_id,
+        "import",
+        "ik_residual",
+        status,
+        value,
+        warn_at=float(limits["warn"]),
+        fail_at=float(limits["fail"]),
+        unit="mm",
+        message=message,
+    )
+
+
 def import_gates(case: dict, track) -> list[dict]:
     """Every import gate of an imported pose track (a :class:`aclmoments.formats.pose.PoseTrack`).
 
@@ -529,6 +565,9 @@ def import_gates(case: dict, track) -> list[dict]:
     rows += track_bound_gates(cid, data, dt)
     rows += time_gates(cid, data["time_s"].to_numpy(float), case)
     rows.append(gimbal_gate(cid, quality.get("gimbal_frames")))
+    residual = ik_residual_gate(cid, quality)
+    if residual is not None:
+        rows.append(residual)
     return rows
 
 

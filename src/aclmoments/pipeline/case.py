@@ -117,7 +117,9 @@ def run_case(
     if row["format"] == "opensim":
         files["model_file"] = row["model_file"]
     imports = st.ImportSettings(
-        tuple(str(base / d) for d in kp["preset_dirs"]), float(kp["fold_warn_m"])
+        tuple(str(base / d) for d in kp["preset_dirs"]),
+        float(kp["fold_warn_m"]),
+        kp.get("keypoints"),
     )
     pose = import_pose(kp["case"], files, imports, base_dir=str(base))
     kin = kinematics(pose, kp["case"], st.KinematicsSettings.from_params(kp))

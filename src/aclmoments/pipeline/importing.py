@@ -33,6 +33,7 @@ def import_pose(
         base_dir=base_dir,
         preset_dirs=settings.preset_dirs,
         fold_warn_m=settings.fold_warn_m,
+        keypoints=settings.keypoints,
     )
     track.quality["gates"] = check_import(case, track, source=source, before=gates)
     import_fields = [k for k in case if k not in ("case_id", *KINEMATICS_FIELDS)]
@@ -40,7 +41,11 @@ def import_pose(
         track.data,
         "import",
         io.WORLD_FRAME,
-        params={**{k: case[k] for k in import_fields}, "fold_warn_m": settings.fold_warn_m},
+        params={
+            **{k: case[k] for k in import_fields},
+            "fold_warn_m": settings.fold_warn_m,
+            **({"keypoints": settings.keypoints} if settings.keypoints else {}),
+        },
         extra={"skeleton": track.skeleton, "quality": track.quality},
     )
 

@@ -25,7 +25,12 @@ IMPORT_FIELDS = {
     "csv": ("format", "skeleton_preset", "metres_per_unit", "up_axis", "frame_rate_hz",
             "drop_first_frame"),
     "opensim": ("format", "body_map", "height_m", "frame_rate_hz"),
+    "trc": ("format", "skeleton_preset", "up_axis", "frame_rate_hz", "sex"),
+    "keypoints": ("format", "skeleton_preset", "metres_per_unit", "up_axis", "frame_rate_hz",
+                  "sex"),
 }  # fmt: skip
+#: Formats fitted by inverse kinematics (they read the ``import.keypoints`` section).
+KEYPOINT_FORMATS = ("trc", "keypoints")
 #: The cases-sheet columns the smoothing and the import gates read (every format).
 KINEMATICS_FIELDS = (
     "smoothing_cutoff_hz", "window_start_s", "window_end_s", "height_m", "ic_time_s",
@@ -165,11 +170,13 @@ def rule_params(config: dict, row) -> dict:
     }
     if measured:
         dynamics["measured"] = measured_params(config, row)
+    keypoints = plain(row["format"]) in KEYPOINT_FORMATS
     return {
         "kinematics": {
             "case": import_params(row),
             "preset_dirs": config["preset_dirs"],
             "fold_warn_m": config["import"]["fold_warn_m"],
+            "keypoints": dict(config["import"]["keypoints"]) if keypoints else None,
             "analysis_rate_hz": config["kinematics"]["analysis_rate_hz"],
             "smoothing": smoothing_params(config, row),
         },
@@ -189,14 +196,21 @@ def rule_params(config: dict, row) -> dict:
 
 @dataclass(frozen=True)
 class ImportSettings:
-    """Pose import: extra skeleton-preset directories and the fold warning (m)."""
+    """Pose import: extra skeleton-preset (and keypoint-set) directories, the fold warning (m)
+    and, for a trc or keypoints case, the ``import.keypoints`` section (else None)."""
 
     preset_dirs: tuple[str, ...]
     fold_warn_m: float
+    keypoints: dict | None = None
 
     @classmethod
     def from_params(cls, params) -> ImportSettings:
-        return cls(tuple(params["preset_dirs"]), float(params["fold_warn_m"]))
+        keypoints = params.get("keypoints")
+        return cls(
+            tuple(params["preset_dirs"]),
+            float(params["fold_warn_m"]),
+            dict(keypoints) if keypoints else None,
+        )
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,300 @@
+"""A keypoint or marker file as a pose track: read, checked, gaps filled, the model scaled and
+fitted by inverse kinematics.
+
+Steps (:func:`import_keypoints`)
+    1. Read the file (:mod:`aclmoments.formats.keypoints`) and choose its keypoint set (the
+       sheet's ``skeleton_preset``, ``auto`` by the names).
+    2. Fill missing runs of at most ``max_gap_s`` (flagged per keypoint and frame); a longer
+       run stops the case naming the keypoint and the frames. Derive the keypoints the set
+       computes from others (mid-points, regression hip centres).
+    3. Check the sides (:func:`aclmoments.estimation.keypoint_scaling.check_sides`), scale the
+       model (:func:`~aclmoments.estimation.keypoint_scaling.scale_skeleton`, which also checks
+       the units) and build the body model of the later stages from the same skeleton.
+    4. Find the coordinates the keypoints cannot observe (regularised to neutral, logged).
+    5. Fit every frame (:func:`aclmoments.estimation.inverse_kinematics.solve_ik`); when the
+       set has keypoints to place from the motion (``calibrate``), a first pass without them
+       gives the segment poses, their place on the segment is the median over the frames, and a
+       second pass fits all keypoints, started from the first.
+    6. Residual distance of every keypoint and frame (mm) as columns of the track, and the
+       summary in the quality block (the QC gate ``ik_residual``).
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .. import conventions as cv
+from ..formats.keypoints import (
+    KeypointError,
+    KeypointSet,
+    KeypointTrack,
+    choose_keypoint_set,
+    derive_means,
+    fill_gaps,
+    read_keypoint_file,
+)
+from ..formats.pose import GIMBAL_WARN_RAD, PoseTrack, coordinate_columns
+from .inverse_kinematics import (
+    IkSettings,
+    KeypointModel,
+    initial_pose,
+    solve_ik,
+    unobservable_coordinates,
+)
+from .keypoint_scaling import check_sides, scale_skeleton
+
+log = logging.getLogger(__name__)
+
+#: Body mass of the IK model (kg): inertia plays no part in the fit.
+_IK_MASS_KG = 70.0
+
+
+@dataclass(frozen=True)
+class KeypointSettings:
+    """The ``import.keypoints`` config section: longest gap filled (s), the fit's settings and
+    the residual gate's thresholds (mm, RMS over the frames of the worst keypoint)."""
+
+    max_gap_s: float
+    ik: IkSettings
+    residual_warn_mm: float
+    residual_fail_mm: float
+    observability_tolerance: float
+
+    @classmethod
+    def from_config(cls, section: dict) -> KeypointSettings:
+        return cls(
+            float(section["max_gap_s"]),
+            IkSettings(
+                int(section["ik_max_iterations"]),
+                float(section["ik_tolerance"]),
+                float(section["regularisation_m_per_rad"]),
+            ),
+            float(section["residual_warn_mm"]),
+            float(section["residual_fail_mm"]),
+            float(section["observability_tolerance"]),
+        )
+
+
+def keypoint_locals(geometry, kset: KeypointSet) -> tuple[list[str], np.ndarray]:
+    """Each keypoint's segment and its place (K, 3) in the segment's frame (m) on the model
+    ``geometry`` (:class:`aclmoments.physics.bodymodel.BodyGeometry`); a keypoint to calibrate
+    starts at its segment's origin plus its offset."""
+    segments, places = [], []
+    for kp in kset.keypoints.values():
+        base = np.zeros(3)
+        if kp.point == "pelvis_origin":
+            # The mid-hip point (the pelvis origin of the model; a truth body may differ).
+            base = 0.5 * (geometry.joint_centres["left_hip"] + geometry.joint_centres["right_hip"])
+        elif kp.point == "head_vertex":
+            base = geometry.segment_axes["head"]
+        elif kp.point and kp.point.endswith("_hand_tip"):
+            base = geometry.segment_axes[kp.segment]
+        elif kp.point and kp.point in geometry.foot_points:
+            base = geometry.foot_points[kp.point]
+        length = float(geometry.lengths_m[kp.segment])
+        segments.append(kp.segment)
+        places.append(np.asarray(base, float) + length * np.asarray(kp.offset))
+    return segments, np.array(places)
+
+
+def keypoint_model(geometry, kset: KeypointSet, *, sex: str, height_m: float) -> KeypointModel:
+    """The IK model: the MJCF of the body model on ``geometry`` in Pinocchio, with the set's
+    keypoints (:func:`keypoint_locals`)."""
+    from ..physics import bodymodel, engines
+
+    table = bodymodel.anthropometry_table(_IK_MASS_KG, float(height_m), sex, geometry)
+    xml = bodymodel.build_mjcf(table, geometry, model_name="ik")
+    mj, pm, cmap = engines.load_model_text(xml)
+    segments, places = keypoint_locals(geometry, kset)
+    return KeypointModel(pm, cmap, engines.pinocchio_body_joints(mj, pm), segments, places)
+
+
+def calibrate_places(
+    model: KeypointModel, q: np.ndarray, track: KeypointTrack, which: list[int]
+) -> np.ndarray:
+    """The places (K, 3) with those of keypoints ``which`` measured: the median over the frames
+    (with confidence) of the keypoint in its segment's frame at the fitted coordinates ``q``
+    (F, n)."""
+    places = model.locals_m.copy()
+    local = np.full((len(q), len(which), 3), np.nan)
+    for f in range(len(q)):
+        rot, pos = model.segment_poses(q[f])
+        for i, k in enumerate(which):
+            s = model.kp_slot[k]
+            if track.confidence[f, k] > 0:
+                local[f, i] = rot[s].T @ (track.positions_m[f, k] - pos[s])
+    places[which] = np.nanmedian(local, axis=0)
+    return places
+
+
+def _regularised(model, weights, kset, where, tolerance) -> dict:
+    declared, detected = unobservable_coordinates(
+        model, weights, kset.unobserved, relative_tolerance=tolerance
+    )
+    every = declared + detected
+    if every:
+        log.warning(
+            "%s: the keypoints of set %s do not observe %s: regularised to neutral",
+            where,
+            kset.name,
+            ", ".join(every),
+        )
+    return {"declared": declared, "detected": detected, "all": every}
+
+
+def fit_track(
+    track: KeypointTrack,
+    kset: KeypointSet,
+    model: KeypointModel,
+    ik: IkSettings,
+    *,
+    where: str,
+    observability_tolerance: float,
+) -> tuple[np.ndarray, np.ndarray, dict]:
+    """The coordinates (F, n), residual distances (F, K) m and the fit's report of a track
+    (steps 4-5 of the module docstring; ``observability_tolerance``: see
+    :func:`~aclmoments.estimation.inverse_kinematics.unobservable_coordinates`)."""
+    names = list(kset.keypoints)
+    defs = list(kset.keypoints.values())
+    weights = track.confidence * np.array([kp.weight for kp in defs])[None]
+    pos = np.nan_to_num(track.positions_m)
+    joints = kset.by_joint()
+    hips = (pos[0, names.index(joints["left_hip"])], pos[0, names.index(joints["right_hip"])])
+    first = initial_pose(hips, None)
+    calib = [k for k, kp in enumerate(defs) if kp.calibrate]
+    report = {"passes": 1}
+    q_start = None
+    if calib:
+        w1 = weights.copy()
+        w1[:, calib] = 0.0
+        seen1 = (w1.max(axis=0) > 0).astype(float)
+        reg1 = _regularised(model, seen1, kset, where + " (pass 1)", observability_tolerance)
+        q1, _, stats1 = solve_ik(model, pos, w1, reg1["all"], ik, first=first)
+        places = calibrate_places(model, q1, track, calib)
+        model = model.with_locals(places)
+        report.update(
+            passes=2,
+            pass1={"regularised": reg1, "stats": stats1},
+            calibrated_places_m={names[k]: places[k].tolist() for k in calib},
+        )
+        q_start = q1
+    seen = (weights.max(axis=0) > 0).astype(float)
+    reg = _regularised(model, seen, kset, where, observability_tolerance)
+    q, resid, stats = solve_ik(model, pos, weights, reg["all"], ik, q_start=q_start, first=first)
+    report.update(regularised=reg, stats=stats)
+    log.info(
+        "%s: IK of %d frames, %.1f iterations per frame, %.0f frames/s",
+        where, stats["frames"], stats["iterations_mean"], stats["frames_per_s"] or 0,
+    )  # fmt: skip
+    return q, resid, report
+
+
+def _gimbal(q: np.ndarray) -> dict[str, int]:
+    index = {c: k for k, c in enumerate(cv.COORDINATES)}
+    out = {}
+    for joint in cv.JOINTS:
+        middle = cv.JOINT_HINGES[joint][1][0]
+        n = int(np.sum(np.abs(q[:, index[middle]]) > GIMBAL_WARN_RAD))
+        if n:
+            out[joint] = n
+    return out
+
+
+def _table(track, q, resid_mm, filled) -> pd.DataFrame:
+    """pose.parquet's table: time, coordinates, and the fit's residual columns (mm)."""
+    columns = {"time_s": track.time_s}
+    for col, values in zip(coordinate_columns(), q.T, strict=True):
+        columns[col] = np.unwrap(values) if col.endswith("_rad") else values
+    columns["ik_rms_residual_mm"] = np.sqrt(np.mean(resid_mm**2, axis=1))
+    columns["ik_max_residual_mm"] = resid_mm.max(axis=1)
+    for k, name in enumerate(track.names):
+        columns[f"ik_residual_{name}_mm"] = resid_mm[:, k]
+    count = np.zeros(len(track.time_s))
+    for runs in filled.values():
+        for a, b in runs:
+            count[a : b + 1] += 1
+    columns["ik_filled_keypoints_count"] = count
+    data = pd.DataFrame(columns)
+    return data
+
+
+def import_keypoints(
+    case: dict,
+    pose_file: str | Path,
+    *,
+    settings: KeypointSettings,
+    preset_dirs: tuple = (),
+) -> PoseTrack:
+    """The pose track of a ``trc`` or ``keypoints`` case (see the module docstring). ``case``:
+    the import's sheet fields (format, skeleton_preset, metres_per_unit, up_axis,
+    frame_rate_hz, height_m, sex)."""
+    from ..physics.bodymodel import geometry_from_skeleton
+
+    cid = case.get("case_id")
+    where = f"case {cid}: {pose_file}"
+    raw = read_keypoint_file(
+        pose_file,
+        case["format"],
+        up_axis=case.get("up_axis") or ("+y" if case["format"] == "trc" else "+z"),
+        metres_per_unit=None if case["format"] == "trc" else case.get("metres_per_unit"),
+        frame_rate_hz=case.get("frame_rate_hz"),
+        case_id=cid,
+    )
+    kset, choice = choose_keypoint_set(
+        raw.names, case.get("skeleton_preset"), tuple(preset_dirs), where=where
+    )
+    rate = 1.0 / float(np.median(np.diff(raw.time_s)))
+    max_gap = int(np.floor(settings.max_gap_s * rate + 1e-9))
+    filled = fill_gaps(raw, kset.file_keypoints(), max_gap, where=where)
+    track = derive_means(raw, kset, where=where)
+    sides = check_sides(track, kset, where=where)
+    sex = case.get("sex") or "male"
+    height = case.get("height_m")
+    if not height:
+        raise KeypointError(f"{where}: a keypoint case needs height_m in the sheet")
+    skeleton, scaling = scale_skeleton(track, kset, float(height), sex, where=where)
+    geometry = geometry_from_skeleton(skeleton, float(height))
+    model = keypoint_model(geometry, kset, sex=sex, height_m=float(height))
+    q, resid, fit = fit_track(
+        track,
+        kset,
+        model,
+        settings.ik,
+        where=where,
+        observability_tolerance=settings.observability_tolerance,
+    )
+    resid_mm = 1000.0 * resid
+    data = _table(track, q, resid_mm, filled)
+    rms = np.sqrt(np.mean(resid_mm**2, axis=0))
+    gaps = {n: runs for n, runs in filled.items()}
+    quality = {
+        "format": case["format"],
+        "pose_file": str(pose_file),
+        "keypoint_set": kset.name,
+        "keypoint_set_file": kset.source,
+        "keypoint_set_choice": choice,
+        "file": raw.info,
+        "source_frame_time_s": raw.info.get("source_frame_time_s"),
+        "frame_time_s": 1.0 / rate,
+        "n_frames": len(track.time_s),
+        "scaling": scaling,
+        "side_check": sides,
+        "gaps_filled_frames": gaps,
+        "max_gap_frames": max_gap,
+        "regularised_coordinates": fit["regularised"]["all"],
+        "ik": fit,
+        "ik_residual_rms_mm": {n: float(v) for n, v in zip(track.names, rms, strict=True)},
+        "ik_residual_gate_mm": {
+            "warn": settings.residual_warn_mm,
+            "fail": settings.residual_fail_mm,
+        },
+        "gimbal_frames": _gimbal(q),
+        "estimated_landmarks": {},
+        "landmarks_estimated": False,
+    }
+    return PoseTrack(data=data, skeleton=skeleton, quality=quality)
