@@ -17,6 +17,8 @@ import:
     ik_tolerance: 0.001         # largest coordinate change of a converged frame (rad or m)
     regularisation_m_per_rad: 0.01  # pull of unobserved coordinates to neutral (m/rad)
     observability_tolerance: 0.01   # relative singular value below which a direction is unobserved
+    outlier_factor: 4           # a keypoint this many times its median residual in a frame is left out
+    outlier_min_mm: 30          # ... and at least this far from its place (mm)
     residual_warn_mm: 30        # QC gate ik_residual: warn above this RMS residual (mm)
     residual_fail_mm: 100       # ... and fail the import above this (mm)
 

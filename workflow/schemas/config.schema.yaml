@@ -55,6 +55,16 @@ properties:
             exclusiveMinimum: 0
             maximum: 1
             default: 0.01
+          outlier_factor:
+            type: number
+            description: A keypoint whose fit residual in a frame exceeds this many times its median over the frames (and outlier_min_mm) is left out of that frame's fit (logged and flagged).
+            exclusiveMinimum: 1
+            default: 4
+          outlier_min_mm:
+            type: number
+            description: Smallest residual that counts as an outlier (mm).
+            exclusiveMinimum: 0
+            default: 30
           residual_warn_mm:
             type: number
             description: QC gate ik_residual warns when the RMS fit residual of the worst keypoint exceeds this (mm).

@@ -40,6 +40,12 @@ from .. import conventions as cv
 log = logging.getLogger(__name__)
 
 LIMITS_FILE = Path(__file__).resolve().parents[1] / "data" / "ik_joint_limits.yaml"
+#: Largest change of any coordinate in one iteration (rad or m).
+MAX_STEP = 0.1
+#: Weight of a frame's start (m/rad): a direction the keypoints leave free in one frame (a
+#: keypoint left out) stays where the start put it instead of drifting; one radian from the
+#: start costs as much as a keypoint 1 mm from its place.
+STAY_M_PER_RAD = 1e-3
 
 #: Coordinates regularised first when the keypoints leave a direction of the coordinates
 #: unobserved: distal and secondary rotations before proximal and primary ones.
@@ -223,9 +229,15 @@ def _solve_frame(model, y, w, q, reg, lam, lo, hi, max_iter, tol):
     """LM iterations of one frame: returns the coordinates (n,), the iterations used and the
     positions (K, 3) at the solution."""
     sw = np.sqrt(w)[:, None]
+    q0 = q.copy()
+    lam0 = STAY_M_PER_RAD**2
+
+    def penalty(x):
+        return lam * np.sum(x[reg] ** 2) + lam0 * np.sum((x - q0) ** 2)
+
     p, jac = model.positions_and_jacobian(q)
     r = (sw * (p - y)).ravel()
-    cost = r @ r + lam * np.sum(q[reg] ** 2)
+    cost = r @ r + penalty(q)
     mu = 1e-6
     it = 0
     for it in range(1, max_iter + 1):
@@ -234,14 +246,28 @@ def _solve_frame(model, y, w, q, reg, lam, lo, hi, max_iter, tol):
         g = jw.T @ r
         h[reg, reg] += lam
         g[reg] += lam * q[reg]
+        h[np.diag_indices_from(h)] += lam0
+        g += lam0 * (q - q0)
         diag = np.diag(h).copy() + 1e-9
+        # Coordinates at a limit that the gradient pushes outward stay there this iteration
+        # (a projected step: the others move freely).
+        held = ((q <= lo) & (g > 0)) | ((q >= hi) & (g < 0))
+        free = ~held
         accepted = False
         for _ in range(10):
-            step = np.linalg.solve(h + mu * np.diag(diag), -g)
+            step = np.zeros_like(q)
+            step[free] = np.linalg.solve(
+                (h + mu * np.diag(diag))[np.ix_(free, free)], -g[free]
+            )
+            # A trust region: no coordinate moves by more than MAX_STEP in one iteration (a
+            # long Gauss-Newton step jumps into another basin, e.g. a foot rolled over).
+            largest = np.max(np.abs(step))
+            if largest > MAX_STEP:
+                step *= MAX_STEP / largest
             trial = np.clip(q + step, lo, hi)
             p_t = model.positions(trial)
             r_t = (sw * (p_t - y)).ravel()
-            cost_t = r_t @ r_t + lam * np.sum(trial[reg] ** 2)
+            cost_t = r_t @ r_t + penalty(trial)
             if cost_t <= cost:
                 accepted = True
                 break
@@ -255,7 +281,7 @@ def _solve_frame(model, y, w, q, reg, lam, lo, hi, max_iter, tol):
             break
         p, jac = model.positions_and_jacobian(q)
         r = (sw * (p - y)).ravel()
-    return q, it, model.positions(q)
+    return q, it, model.positions(q), cost
 
 
 def solve_ik(
@@ -285,6 +311,7 @@ def solve_ik(
     iters = np.zeros(n_frames, int)
     q = np.clip(first if first is not None else np.zeros(len(names)), lo, hi)
     clock = time.perf_counter()
+    retries, last_cost = 0, np.inf
     for f in range(n_frames):
         if q_start is not None:
             start = q_start[f]
@@ -294,10 +321,17 @@ def solve_ik(
         else:
             start = q
         budget = settings.max_iterations * (4 if f == 0 and q_start is None else 1)
-        q, iters[f], p = _solve_frame(
-            model, positions_m[f], weights[f], start.copy(), reg, lam, lo, hi, budget,
-            settings.tolerance,
-        )  # fmt: skip
+        args = (positions_m[f], weights[f])
+        rest = (reg, lam, lo, hi, budget, settings.tolerance)
+        q, iters[f], p, cost = _solve_frame(model, *args, start.copy(), *rest)
+        if f and cost > 1.5 * last_cost:
+            # A poor fit (a worse basin from the extrapolated start): try the previous frame's
+            # solution as the start and keep the better fit.
+            retry = _solve_frame(model, *args, out[f - 1].copy(), *rest)
+            retries += 1
+            if retry[3] < cost:
+                q, iters[f], p, cost = retry
+        last_cost = cost
         out[f] = q
         resid[f] = np.linalg.norm(p - positions_m[f], axis=1)
     elapsed = time.perf_counter() - clock
@@ -306,6 +340,7 @@ def solve_ik(
         "frames": int(n_frames),
         "iterations_mean": float(iters.mean()),
         "iterations_max": int(iters.max()),
+        "restarts": int(retries),
         "frames_per_s": float(n_frames / elapsed) if elapsed > 0 else None,
         "frames_at_joint_limit": {
             names[k]: int(at_limit[:, k].sum()) for k in np.flatnonzero(at_limit.any(axis=0))

@@ -5,8 +5,9 @@ Steps (:func:`import_keypoints`)
     1. Read the file (:mod:`aclmoments.formats.keypoints`) and choose its keypoint set (the
        sheet's ``skeleton_preset``, ``auto`` by the names).
     2. Fill missing runs of at most ``max_gap_s`` (flagged per keypoint and frame); a longer
-       run stops the case naming the keypoint and the frames. Derive the keypoints the set
-       computes from others (mid-points, regression hip centres).
+       run stops the case naming the keypoint and the frames. Undo label swaps of nearby
+       keypoints (:func:`aclmoments.formats.keypoints.unswap_labels`, flagged). Derive the
+       keypoints the set computes from others (mid-points, regression hip centres).
     3. Check the sides (:func:`aclmoments.estimation.keypoint_scaling.check_sides`), scale the
        model (:func:`~aclmoments.estimation.keypoint_scaling.scale_skeleton`, which also checks
        the units) and build the body model of the later stages from the same skeleton.
@@ -15,8 +16,12 @@ Steps (:func:`import_keypoints`)
        set has keypoints to place from the motion (``calibrate``), a first pass without them
        gives the segment poses, their place on the segment is the median over the frames, and a
        second pass fits all keypoints, started from the first.
-    6. Residual distance of every keypoint and frame (mm) as columns of the track, and the
-       summary in the quality block (the QC gate ``ik_residual``).
+    6. Outliers: a keypoint whose residual in a frame exceeds ``outlier_factor`` times its
+       median over the frames and ``outlier_min_mm`` (a mislabelled marker, a keypoint on the
+       wrong body part) is left out of that frame, which is fitted again from the nearest clean frame's solution (logged,
+       listed in the metadata and counted per frame in ``ik_outlier_keypoints_count``).
+    7. Residual distance of every keypoint and frame (mm) as columns of the track (an
+       outlier's too), and the summary in the quality block (the QC gate ``ik_residual``).
 """
 
 from __future__ import annotations
@@ -37,6 +42,7 @@ from ..formats.keypoints import (
     derive_means,
     fill_gaps,
     read_keypoint_file,
+    unswap_labels,
 )
 from ..formats.pose import GIMBAL_WARN_RAD, PoseTrack, coordinate_columns
 from .inverse_kinematics import (
@@ -64,6 +70,8 @@ class KeypointSettings:
     residual_warn_mm: float
     residual_fail_mm: float
     observability_tolerance: float
+    outlier_factor: float
+    outlier_min_mm: float
 
     @classmethod
     def from_config(cls, section: dict) -> KeypointSettings:
@@ -77,6 +85,8 @@ class KeypointSettings:
             float(section["residual_warn_mm"]),
             float(section["residual_fail_mm"]),
             float(section["observability_tolerance"]),
+            float(section["outlier_factor"]),
+            float(section["outlier_min_mm"]),
         )
 
 
@@ -155,10 +165,12 @@ def fit_track(
     *,
     where: str,
     observability_tolerance: float,
+    outlier: tuple[float, float],
 ) -> tuple[np.ndarray, np.ndarray, dict]:
     """The coordinates (F, n), residual distances (F, K) m and the fit's report of a track
     (steps 4-5 of the module docstring; ``observability_tolerance``: see
-    :func:`~aclmoments.estimation.inverse_kinematics.unobservable_coordinates`)."""
+    :func:`~aclmoments.estimation.inverse_kinematics.unobservable_coordinates`; ``outlier``:
+    (factor, metres) of :func:`_outliers`)."""
     names = list(kset.keypoints)
     defs = list(kset.keypoints.values())
     weights = track.confidence * np.array([kp.weight for kp in defs])[None]
@@ -186,12 +198,40 @@ def fit_track(
     seen = (weights.max(axis=0) > 0).astype(float)
     reg = _regularised(model, seen, kset, where, observability_tolerance)
     q, resid, stats = solve_ik(model, pos, weights, reg["all"], ik, q_start=q_start, first=first)
-    report.update(regularised=reg, stats=stats)
+    outliers = _outliers(resid, weights, outlier)
+    if outliers.any():
+        # Refit the frames with outliers without them (a mislabelled or swapped marker, a
+        # keypoint of the wrong body part in a frame), each from its own first solution.
+        frames = np.flatnonzero(outliers.any(axis=1))
+        clean = np.flatnonzero(~outliers.any(axis=1))
+        # Each from the solution of the nearest frame without outliers.
+        near = clean[np.abs(clean[None, :] - frames[:, None]).argmin(axis=1)] if len(clean) else frames
+        w2 = np.where(outliers, 0.0, weights)
+        q2, r2, _ = solve_ik(model, pos[frames], w2[frames], reg["all"], ik, q_start=q[near])
+        q[frames] = q2
+        resid[frames] = r2
+        flagged = {names[k]: np.flatnonzero(outliers[:, k]).tolist()
+                   for k in np.flatnonzero(outliers.any(axis=0))}  # fmt: skip
+        log.warning(
+            "%s: keypoints left out of the fit in frames where they lie far from the rest "
+            "(residual above %g times their median and %g mm): %s",
+            where, outlier[0], 1000 * outlier[1], flagged,
+        )  # fmt: skip
+        report["outlier_frames"] = flagged
+    report.update(regularised=reg, stats=stats, outlier_mask=outliers)
     log.info(
         "%s: IK of %d frames, %.1f iterations per frame, %.0f frames/s",
         where, stats["frames"], stats["iterations_mean"], stats["frames_per_s"] or 0,
     )  # fmt: skip
     return q, resid, report
+
+
+def _outliers(resid: np.ndarray, weights: np.ndarray, outlier: tuple[float, float]) -> np.ndarray:
+    """(F, K) True where a keypoint's residual exceeds both ``outlier[0]`` times its median
+    over the frames and ``outlier[1]`` metres (a keypoint already without weight is not one)."""
+    factor, floor = outlier
+    typical = np.median(resid, axis=0)
+    return (resid > np.maximum(factor * typical, floor)[None]) & (weights > 0)
 
 
 def _gimbal(q: np.ndarray) -> dict[str, int]:
@@ -205,7 +245,7 @@ def _gimbal(q: np.ndarray) -> dict[str, int]:
     return out
 
 
-def _table(track, q, resid_mm, filled) -> pd.DataFrame:
+def _table(track, q, resid_mm, filled, outliers) -> pd.DataFrame:
     """pose.parquet's table: time, coordinates, and the fit's residual columns (mm)."""
     columns = {"time_s": track.time_s}
     for col, values in zip(coordinate_columns(), q.T, strict=True):
@@ -219,6 +259,7 @@ def _table(track, q, resid_mm, filled) -> pd.DataFrame:
         for a, b in runs:
             count[a : b + 1] += 1
     columns["ik_filled_keypoints_count"] = count
+    columns["ik_outlier_keypoints_count"] = outliers.sum(axis=1).astype(float)
     data = pd.DataFrame(columns)
     return data
 
@@ -251,6 +292,7 @@ def import_keypoints(
     rate = 1.0 / float(np.median(np.diff(raw.time_s)))
     max_gap = int(np.floor(settings.max_gap_s * rate + 1e-9))
     filled = fill_gaps(raw, kset.file_keypoints(), max_gap, where=where)
+    swapped = unswap_labels(raw, kset.file_keypoints(), where=where)
     track = derive_means(raw, kset, where=where)
     sides = check_sides(track, kset, where=where)
     sex = case.get("sex") or "male"
@@ -267,9 +309,11 @@ def import_keypoints(
         settings.ik,
         where=where,
         observability_tolerance=settings.observability_tolerance,
+        outlier=(settings.outlier_factor, settings.outlier_min_mm / 1000.0),
     )
     resid_mm = 1000.0 * resid
-    data = _table(track, q, resid_mm, filled)
+    outliers = fit.pop("outlier_mask")
+    data = _table(track, q, resid_mm, filled, outliers)
     rms = np.sqrt(np.mean(resid_mm**2, axis=0))
     gaps = {n: runs for n, runs in filled.items()}
     quality = {
@@ -285,6 +329,7 @@ def import_keypoints(
         "scaling": scaling,
         "side_check": sides,
         "gaps_filled_frames": gaps,
+        "label_swaps_undone_frames": swapped,
         "max_gap_frames": max_gap,
         "regularised_coordinates": fit["regularised"]["all"],
         "ik": fit,

@@ -19,11 +19,12 @@ Checks (one-line errors naming case, file and keypoints)
       the sheet's height; their median ratio beyond a factor ``UNIT_FACTOR`` means a wrong
       ``metres_per_unit`` (the nearest length unit is suggested); one segment beyond
       ``SEGMENT_FACTOR`` is an implausible length of its two keypoints.
-    - Sides: in the frames where the mid-hip point moves faster than ``SIDE_SPEED_M_S`` the
-      left hip must lie to the left of the right hip relative to the direction of travel; when
-      it lies to the right in more than ``SIDE_SWAP_FRACTION`` of them the file's left and
-      right are swapped (without such frames: relative to the direction the toes point, when
-      the set has toe points).
+    - Sides: the left hip must lie to the left of the right hip relative to the direction the
+      body faces: the feet's (ankles to the keypoints ahead of them on the feet), else the
+      face's (neck to the keypoints ahead on the head), else the direction of travel (frames
+      where the mid-hip point moves faster than ``SIDE_SPEED_M_S``); when it lies to the right
+      in more than ``SIDE_SWAP_FRACTION`` of the frames the file's left and right are
+      swapped.
 """
 
 from __future__ import annotations
@@ -254,6 +255,37 @@ def check_lengths(lengths: dict, source: dict, expected: dict, where: str) -> No
             )
 
 
+def _ahead(kset: KeypointSet, segment: str) -> list[str]:
+    """Keypoints of a segment that lie ahead of its origin: toe points, or offsets more than a
+    fifth of the segment's length forward (a nose, a toe marker)."""
+    return [
+        k.name
+        for k in kset.keypoints.values()
+        if k.segment == segment
+        and not k.calibrate
+        and (k.point and k.point.endswith("_toe") or k.offset[0] > 0.2)
+    ]
+
+
+def _facing(track: KeypointTrack, kset: KeypointSet) -> tuple[np.ndarray | None, str]:
+    """The body's forward direction per frame (F, 3), horizontal: from the ankles to the
+    keypoints ahead of them on the feet, else from the neck to those ahead on the head."""
+    idx, joints, pos = track.index(), kset.by_joint(), track.positions_m
+    pairs = [(joints.get(f"{s}_ankle"), _ahead(kset, f"{s}_foot")) for s in cv.SIDES]
+    basis = "direction the feet point"
+    if not all(a and ahead for a, ahead in pairs):
+        pairs = [(joints.get("neck"), _ahead(kset, "head"))]
+        basis = "direction the face points"
+        if not (pairs[0][0] and pairs[0][1]):
+            return None, ""
+    forward = sum(
+        pos[:, [idx[n] for n in ahead]].mean(axis=1) - pos[:, idx[origin]]
+        for origin, ahead in pairs
+    )
+    forward[:, 2] = 0.0
+    return forward, basis
+
+
 def check_sides(track: KeypointTrack, kset: KeypointSet, *, where: str) -> dict:
     """The left/right check of the module docstring; raises a KeypointError when the file's
     sides are swapped, else returns what was seen."""
@@ -262,41 +294,32 @@ def check_sides(track: KeypointTrack, kset: KeypointSet, *, where: str) -> dict:
     left = track.positions_m[:, idx[joints["left_hip"]]]
     right = track.positions_m[:, idx[joints["right_hip"]]]
     lateral = left - right
-    mid = 0.5 * (left + right)
-    vel = np.gradient(mid, track.time_s, axis=0)
-    vel[:, 2] = 0.0
-    speed = np.linalg.norm(vel, axis=1)
-    moving = speed > SIDE_SPEED_M_S
-    basis = "direction of travel"
-    forward = vel
-    if moving.sum() < 3:
-        toes = [
-            next((k.name for k in kset.keypoints.values() if k.point == f"{s}_toe"), None)
-            for s in cv.SIDES
-        ]
-        ankles = [joints.get(f"{s}_ankle") for s in cv.SIDES]
-        if not all(toes):
-            return {"checked": False, "reason": "no frames in motion and no toe keypoints"}
-        forward = sum(
-            track.positions_m[:, idx[t]] - track.positions_m[:, idx[a]]
-            for t, a in zip(toes, ankles, strict=True)
-        )
+    forward, basis = _facing(track, kset)
+    if forward is not None:
+        valid = np.linalg.norm(forward, axis=1) > 1e-3
+    else:
+        mid = 0.5 * (left + right)
+        forward = np.gradient(mid, track.time_s, axis=0)
         forward[:, 2] = 0.0
-        moving = np.linalg.norm(forward, axis=1) > 1e-3
-        basis = "direction of the toes"
+        valid = np.linalg.norm(forward, axis=1) > SIDE_SPEED_M_S
+        basis = "direction of travel"
+    if valid.sum() < 3:
+        return {"checked": False, "reason": "no facing keypoints and no frames in motion"}
     side = np.cross(forward, lateral)[:, 2]
-    wrong = float(np.mean(side[moving] < 0))
+    wrong = float(np.mean(side[valid] < 0))
     if wrong > SIDE_SWAP_FRACTION:
         raise KeypointError(
             f"{where}: keypoint {joints['left_hip']}: the left hip lies to the right of the right "
             f"hip ({joints['right_hip']}) relative to the {basis} in {100 * wrong:.0f}% of "
-            f"{int(moving.sum())} frames: the file's left and right are swapped (or the up axis "
+            f"{int(valid.sum())} frames: the file's left and right are swapped (or the up axis "
             "points down)"
         )
     if wrong > 0.2:
         log.warning(
-            "%s: the left hip lies right of the right hip in %.0f%% of the frames in motion",
+            "%s: the left hip lies right of the right hip (relative to the %s) in %.0f%% of "
+            "the frames",
             where,
+            basis,
             100 * wrong,
         )
-    return {"checked": True, "basis": basis, "frames": int(moving.sum()), "swapped_fraction": wrong}
+    return {"checked": True, "basis": basis, "frames": int(valid.sum()), "swapped_fraction": wrong}

@@ -526,6 +526,8 @@ def fill_gaps(
     idx = track.index()
     n = len(track.time_s)
     for name in used:
+        if name not in idx:
+            continue  # derive_means names a keypoint the file lacks
         k = idx[name]
         missing = np.isnan(track.positions_m[:, k]).any(axis=1)
         runs = nan_runs(missing)
@@ -558,6 +560,65 @@ def fill_gaps(
         filled[name] = [[a, b] for a, b in runs]
         log.warning("%s: keypoint %s: gaps filled in frames %s", where, name, filled[name])
     return filled
+
+
+#: Label swaps: keypoints nearer than this to each other (m, at the predicted positions) may
+#: have swapped labels; a swap is undone when it leaves them at most this fraction of the
+#: distance from their predicted places, which must be at least SWAP_MIN_JUMP_M.
+SWAP_NEAR_M = 0.15
+SWAP_GAIN = 0.3
+SWAP_MIN_JUMP_M = 0.02
+
+
+def unswap_labels(track: KeypointTrack, used: list[str], *, where: str) -> dict[str, list[int]]:
+    """Undo label swaps of nearby keypoints (a marker labelled as its neighbour in some
+    frames), in place: frame by frame, each keypoint's place predicted from the two frames
+    before (constant velocity); two keypoints nearer than ``SWAP_NEAR_M`` whose labels,
+    exchanged, bring both much nearer their predicted places (``SWAP_GAIN``) are exchanged in
+    that frame. Where the exchanged labelling holds in most frames the first frames were the
+    swapped ones and the exchange is reversed. Returns keypoint -> frames changed (logged)."""
+    idx = [track.index()[n] for n in used if n in track.index()]
+    used = [n for n in used if n in track.index()]
+    pos = track.positions_m[:, idx].copy()
+    conf = track.confidence[:, idx].copy()
+    n, k = pos.shape[:2]
+    state = np.tile(np.arange(k), (n, 1))  # state[f, i]: the file column that is keypoint i
+    for f in range(1, n):
+        pred = pos[f - 1] if f == 1 else 2.0 * pos[f - 1] - pos[f - 2]
+        cur = pos[f]
+        if np.isnan(cur).any() or np.isnan(pred).any():
+            continue
+        jump = np.linalg.norm(cur - pred, axis=1)
+        cross = np.linalg.norm(cur[None, :, :] - pred[:, None, :], axis=2)  # [i, j]: j at i
+        near = np.linalg.norm(pred[:, None] - pred[None, :], axis=2) < SWAP_NEAR_M
+        keep = jump[:, None] + jump[None, :]
+        swap = cross + cross.T
+        good = near & (swap < SWAP_GAIN * keep) & (keep > 2 * SWAP_MIN_JUMP_M)
+        np.fill_diagonal(good, False)
+        done = set()
+        for i, j in zip(*np.nonzero(np.triu(good)), strict=True):
+            if i in done or j in done:
+                continue
+            done |= {i, j}
+            pos[f, [i, j]] = pos[f, [j, i]]
+            conf[f, [i, j]] = conf[f, [j, i]]
+            state[f, [i, j]] = state[f, [j, i]]
+    changed = state != np.arange(k)[None]
+    for i in np.flatnonzero(changed.mean(axis=0) > 0.5):
+        # The first frames were the swapped ones: the majority labelling is the file's own.
+        partner = np.bincount(state[changed[:, i], i]).argmax()
+        state[:, i] = np.where(state[:, i] != i, i, partner)
+    if (changed.mean(axis=0) > 0.5).any():
+        rows = np.arange(n)[:, None]
+        pos = track.positions_m[:, idx][rows, state]
+        conf = track.confidence[:, idx][rows, state]
+        changed = state != np.arange(k)[None]
+    track.positions_m[:, idx] = pos
+    track.confidence[:, idx] = conf
+    out = {used[i]: np.flatnonzero(changed[:, i]).tolist() for i in range(k) if changed[:, i].any()}
+    if out:
+        log.warning("%s: swapped labels undone (keypoint: frames): %s", where, out)
+    return out
 
 
 def derive_means(track: KeypointTrack, kset: KeypointSet, *, where: str) -> KeypointTrack:
