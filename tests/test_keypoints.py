@@ -31,9 +31,16 @@ REPO = Path(__file__).resolve().parents[1]
 TRC = REPO / "data/raw/bmc_running/motion_capture_run.trc"
 SETTINGS = KeypointSettings.from_config(schema_defaults()["import"]["keypoints"])
 INDEX = {c: k for k, c in enumerate(cv.COORDINATES)}
-L1_CASE = {"case_id": "kp", "format": "keypoints", "skeleton_preset": "auto",
-           "metres_per_unit": 1.0, "up_axis": "+z", "frame_rate_hz": None, "height_m": 1.85,
-           "sex": "male"}  # fmt: skip
+L1_CASE = {
+    "case_id": "kp",
+    "format": "keypoints",
+    "skeleton_preset": "auto",
+    "metres_per_unit": 1.0,
+    "up_axis": "+z",
+    "frame_rate_hz": None,
+    "height_m": 1.85,
+    "sex": "male",
+}
 
 
 @pytest.fixture(scope="module")
@@ -81,20 +88,32 @@ def test_csv_with_frame_numbers_and_npz_read_the_same(tmp_path, l1_exact):
     csv = kf.read_keypoint_csv(l1_exact, up_axis="+z")
     raw = pd.read_csv(l1_exact)
     framed = tmp_path / "framed.csv"
-    pd.concat([pd.DataFrame({"frame": np.arange(len(raw))}), raw.drop(columns="time_s")],
-              axis=1).to_csv(framed, index=False)  # fmt: skip
+    pd.concat(
+        [pd.DataFrame({"frame": np.arange(len(raw))}), raw.drop(columns="time_s")], axis=1
+    ).to_csv(framed, index=False)
     by_frame = kf.read_keypoint_csv(framed, up_axis="+z", frame_rate_hz=50.0)
-    assert np.allclose(by_frame.time_s, csv.time_s) and np.allclose(by_frame.positions_m, csv.positions_m)
+    assert np.allclose(by_frame.time_s, csv.time_s) and np.allclose(
+        by_frame.positions_m, csv.positions_m
+    )
     npz = tmp_path / "k.npz"
-    np.savez(npz, positions=csv.positions_m, joint_names=np.array(csv.names), fps=50.0,
-             confidence=csv.confidence)  # fmt: skip
+    np.savez(
+        npz,
+        positions=csv.positions_m,
+        joint_names=np.array(csv.names),
+        fps=50.0,
+        confidence=csv.confidence,
+    )
     loaded = kf.read_keypoint_npz(npz, up_axis="+z")
     assert loaded.names == csv.names and np.allclose(loaded.positions_m, csv.positions_m)
     # y up in the file: the same world positions.
     yup = tmp_path / "yup.npz"
     a = kf.file_to_world_axes("+y")
-    np.savez(yup, positions=np.einsum("ji,fkj->fki", a, csv.positions_m),
-             joint_names=np.array(csv.names), fps=50.0)  # fmt: skip
+    np.savez(
+        yup,
+        positions=np.einsum("ji,fkj->fki", a, csv.positions_m),
+        joint_names=np.array(csv.names),
+        fps=50.0,
+    )
     assert np.allclose(kf.read_keypoint_npz(yup, up_axis="+y").positions_m, csv.positions_m)
 
 
@@ -114,8 +133,12 @@ def test_every_packaged_set_loads_and_auto_picks_the_largest_complete_set():
 
 
 def test_a_user_set_in_a_preset_dir_is_found(tmp_path):
-    spec = {"name": "mine", "keypoints": {f"{s}_{j}": {"joint": f"{s}_{j}"}
-            for s in cv.SIDES for j in ("hip", "knee", "ankle")}}  # fmt: skip
+    spec = {
+        "name": "mine",
+        "keypoints": {
+            f"{s}_{j}": {"joint": f"{s}_{j}"} for s in cv.SIDES for j in ("hip", "knee", "ankle")
+        },
+    }
     (tmp_path / "mine.yaml").write_text(yaml.safe_dump(spec))
     assert "mine" in kf.available_keypoint_sets((tmp_path,))
     assert len(kf.load_keypoint_set("mine", (tmp_path,)).keypoints) == 6
@@ -127,8 +150,12 @@ def test_a_user_set_in_a_preset_dir_is_found(tmp_path):
 
 def test_harrington_hip_centre_of_a_known_pelvis():
     # ASIS 0.25 m apart, PSIS 0.15 m behind them (pelvis depth 0.15 m), z up.
-    m = {"left_asis": np.array([[0.0, 0.125, 1.0]]), "right_asis": np.array([[0.0, -0.125, 1.0]]),
-         "left_psis": np.array([[-0.15, 0.04, 1.0]]), "right_psis": np.array([[-0.15, -0.04, 1.0]])}  # fmt: skip
+    m = {
+        "left_asis": np.array([[0.0, 0.125, 1.0]]),
+        "right_asis": np.array([[0.0, -0.125, 1.0]]),
+        "left_psis": np.array([[-0.15, 0.04, 1.0]]),
+        "right_psis": np.array([[-0.15, -0.04, 1.0]]),
+    }
     left = kf.harrington_hip(m, "left")[0]
     expected = [-0.24 * 0.15 - 0.0099, 0.33 * 0.25 + 0.0073, 1.0 - 0.30 * 0.25 - 0.0109]
     np.testing.assert_allclose(left, expected, atol=1e-12)
@@ -213,22 +240,32 @@ def test_a_lab_marker_set_recovers_all_knee_and_ankle_angles(tmp_path):
     ankle's three angles: every one within 2 deg RMS of the truth (drop landing)."""
     kps = {}
     for s, y in (("left", 1.0), ("right", -1.0)):
-        kps.update({
-            f"{s}_hip": {"joint": f"{s}_hip"}, f"{s}_knee": {"joint": f"{s}_knee"},
-            f"{s}_ankle": {"joint": f"{s}_ankle"},
-            f"{s}_lat_epi": {"segment": f"{s}_thigh", "offset": [0, 0.12 * y, -1.0]},
-            f"{s}_med_epi": {"segment": f"{s}_thigh", "offset": [0, -0.12 * y, -1.0]},
-            f"{s}_lat_mal": {"segment": f"{s}_shank", "offset": [0, 0.09 * y, -1.0]},
-            f"{s}_thigh_front": {"segment": f"{s}_thigh", "offset": [0.2, 0, -0.5]},
-            f"{s}_shin": {"segment": f"{s}_shank", "offset": [0.15, 0, -0.4]},
-            f"{s}_heel": {"point": f"{s}_heel"}, f"{s}_toe": {"point": f"{s}_toe"},
-            f"{s}_mt5": {"point": f"{s}_forefoot_lateral"},
-            f"{s}_shoulder": {"joint": f"{s}_shoulder"}, f"{s}_elbow": {"joint": f"{s}_elbow"},
-            f"{s}_wrist": {"joint": f"{s}_wrist"}, f"{s}_asis": {"segment": "pelvis",
-                                                            "offset": [0.4, 0.6 * y, 0.5]},
-        })  # fmt: skip
-    kps.update({"neck": {"joint": "neck"}, "c7": {"segment": "upper_trunk",
-                "offset": [-0.4, 0, 1.1]}, "head": {"point": "head_vertex"}})  # fmt: skip
+        kps.update(
+            {
+                f"{s}_hip": {"joint": f"{s}_hip"},
+                f"{s}_knee": {"joint": f"{s}_knee"},
+                f"{s}_ankle": {"joint": f"{s}_ankle"},
+                f"{s}_lat_epi": {"segment": f"{s}_thigh", "offset": [0, 0.12 * y, -1.0]},
+                f"{s}_med_epi": {"segment": f"{s}_thigh", "offset": [0, -0.12 * y, -1.0]},
+                f"{s}_lat_mal": {"segment": f"{s}_shank", "offset": [0, 0.09 * y, -1.0]},
+                f"{s}_thigh_front": {"segment": f"{s}_thigh", "offset": [0.2, 0, -0.5]},
+                f"{s}_shin": {"segment": f"{s}_shank", "offset": [0.15, 0, -0.4]},
+                f"{s}_heel": {"point": f"{s}_heel"},
+                f"{s}_toe": {"point": f"{s}_toe"},
+                f"{s}_mt5": {"point": f"{s}_forefoot_lateral"},
+                f"{s}_shoulder": {"joint": f"{s}_shoulder"},
+                f"{s}_elbow": {"joint": f"{s}_elbow"},
+                f"{s}_wrist": {"joint": f"{s}_wrist"},
+                f"{s}_asis": {"segment": "pelvis", "offset": [0.4, 0.6 * y, 0.5]},
+            }
+        )
+    kps.update(
+        {
+            "neck": {"joint": "neck"},
+            "c7": {"segment": "upper_trunk", "offset": [-0.4, 0, 1.1]},
+            "head": {"point": "head_vertex"},
+        }
+    )
     (tmp_path / "lab.yaml").write_text(yaml.safe_dump({"name": "lab", "keypoints": kps}))
     kset = kf.load_keypoint_set("lab", (tmp_path,))
     csv = tmp_path / "drop.csv"
@@ -238,9 +275,15 @@ def test_a_lab_marker_set_recovers_all_knee_and_ankle_angles(tmp_path):
     truth = pd.read_parquet(REPO / "data/raw/drop_landing/truth.parquet")
     errors = {
         f"right_{c}": _rms_deg(track, truth, f"right_{c}")
-        for c in ("knee_flexion", "knee_valgus", "knee_int_rotation", "ankle_dorsiflexion",
-                  "ankle_inversion", "ankle_int_rotation")
-    }  # fmt: skip
+        for c in (
+            "knee_flexion",
+            "knee_valgus",
+            "knee_int_rotation",
+            "ankle_dorsiflexion",
+            "ankle_inversion",
+            "ankle_int_rotation",
+        )
+    }
     assert max(errors.values()) < 2.0, errors
     assert not {c for c in track.quality["regularised_coordinates"] if "knee" in c or "ankle" in c}
 
@@ -255,16 +298,25 @@ def test_bmc_running_markers_against_opensim_ik():
     file; the swaps are undone."""
     from aclmoments.formats.opensim_io import read_storage_file
 
-    case = {**L1_CASE, "format": "trc", "skeleton_preset": "auto", "up_axis": "+y",
-            "height_m": 1.70, "metres_per_unit": None}  # fmt: skip
+    case = {
+        **L1_CASE,
+        "format": "trc",
+        "skeleton_preset": "auto",
+        "up_axis": "+y",
+        "height_m": 1.70,
+        "metres_per_unit": None,
+    }
     track = import_keypoints(case, TRC, settings=SETTINGS)
     assert track.quality["keypoint_set"] == "bmc_running"
     assert len(track.quality["label_swaps_undone_frames"]["RTOE"]) > 30
     _, mot = read_storage_file(REPO / "data/raw/bmc_running/ik_output_run.mot")
     t = track.data["time_s"].to_numpy()
     keep = t <= mot["time"].iloc[-1]
-    limits = {"knee_flexion": ("knee_angle", 3.0), "hip_flexion": ("hip_flexion", 5.0),
-              "ankle_dorsiflexion": ("ankle_angle", 5.5)}  # fmt: skip
+    limits = {
+        "knee_flexion": ("knee_angle", 3.0),
+        "hip_flexion": ("hip_flexion", 5.0),
+        "ankle_dorsiflexion": ("ankle_angle", 5.5),
+    }
     for ours, (theirs, limit) in limits.items():
         for side in ("r", "l"):
             mine = np.rad2deg(track.data[f"{'right' if side == 'r' else 'left'}_{ours}_rad"])
@@ -314,8 +366,11 @@ def test_long_nan_run_stops_the_case(tmp_path, l1_exact):
 
 def test_swapped_left_and_right_are_refused(tmp_path, l1_exact):
     raw = pd.read_csv(l1_exact)
-    swapped = raw.rename(columns=lambda c: c.replace("left_", "tmp_").replace(
-        "right_", "left_").replace("tmp_", "right_"))  # fmt: skip
+    swapped = raw.rename(
+        columns=lambda c: (
+            c.replace("left_", "tmp_").replace("right_", "left_").replace("tmp_", "right_")
+        )
+    )
     bad = tmp_path / "swapped.csv"
     swapped.to_csv(bad, index=False)
     with pytest.raises(kf.KeypointError) as err:

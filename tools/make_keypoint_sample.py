@@ -24,7 +24,9 @@ def main(argv: list[str]) -> int:
         print(__doc__)
         return 2
     design, name, rate, out = argv[:4]
-    drift, noise, seed = (float(argv[4]), float(argv[5]), int(argv[6])) if len(argv) == 7 else (0, 0, 0)
+    drift, noise, seed = (
+        (float(argv[4]), float(argv[5]), int(argv[6])) if len(argv) == 7 else (0, 0, 0)
+    )
     table = truth_keypoint_table(
         f"data/raw/{design}",
         load_keypoint_set(name),

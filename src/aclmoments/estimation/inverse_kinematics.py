@@ -50,14 +50,34 @@ STAY_M_PER_RAD = 1e-3
 #: Coordinates regularised first when the keypoints leave a direction of the coordinates
 #: unobserved: distal and secondary rotations before proximal and primary ones.
 _PRIORITY_SUFFIXES = (
-    "wrist_int_rotation", "wrist_adduction", "wrist_flexion", "elbow_int_rotation",
-    "elbow_adduction", "knee_int_rotation", "knee_valgus", "ankle_int_rotation",
-    "ankle_inversion", "ankle_dorsiflexion", "neck_axial_rotation", "neck_lateral_bending",
-    "neck_flexion", "thoracic_axial_rotation", "thoracic_lateral_bending", "thoracic_flexion",
-    "lumbar_axial_rotation", "lumbar_lateral_bending", "lumbar_flexion",
-    "shoulder_int_rotation", "hip_int_rotation", "elbow_flexion", "shoulder_adduction",
-    "shoulder_flexion", "hip_adduction", "hip_flexion", "knee_flexion",
-)  # fmt: skip
+    "wrist_int_rotation",
+    "wrist_adduction",
+    "wrist_flexion",
+    "elbow_int_rotation",
+    "elbow_adduction",
+    "knee_int_rotation",
+    "knee_valgus",
+    "ankle_int_rotation",
+    "ankle_inversion",
+    "ankle_dorsiflexion",
+    "neck_axial_rotation",
+    "neck_lateral_bending",
+    "neck_flexion",
+    "thoracic_axial_rotation",
+    "thoracic_lateral_bending",
+    "thoracic_flexion",
+    "lumbar_axial_rotation",
+    "lumbar_lateral_bending",
+    "lumbar_flexion",
+    "shoulder_int_rotation",
+    "hip_int_rotation",
+    "elbow_flexion",
+    "shoulder_adduction",
+    "shoulder_flexion",
+    "hip_adduction",
+    "hip_flexion",
+    "knee_flexion",
+)
 PRIORITY = tuple(
     c
     for suffix in _PRIORITY_SUFFIXES
@@ -160,9 +180,16 @@ def reference_pose() -> np.ndarray:
     elbows 40 deg flexed, trunk and wrists 10 deg flexed."""
     q = np.zeros(len(cv.COORDINATES))
     index = {c: k for k, c in enumerate(cv.COORDINATES)}
-    values = {"hip_flexion": 25, "hip_adduction": -5, "knee_flexion": 35,
-              "ankle_dorsiflexion": 5, "shoulder_flexion": 20, "shoulder_adduction": -20,
-              "elbow_flexion": 40, "wrist_flexion": 10}  # fmt: skip
+    values = {
+        "hip_flexion": 25,
+        "hip_adduction": -5,
+        "knee_flexion": 35,
+        "ankle_dorsiflexion": 5,
+        "shoulder_flexion": 20,
+        "shoulder_adduction": -20,
+        "elbow_flexion": 40,
+        "wrist_flexion": 10,
+    }
     for side in cv.SIDES:
         for name, deg in values.items():
             q[index[f"{side}_{name}"]] = np.deg2rad(deg)
@@ -226,8 +253,10 @@ def initial_pose(hips: tuple[np.ndarray, np.ndarray], up_hint: np.ndarray | None
 
 
 def _solve_frame(model, y, w, q, reg, lam, lo, hi, max_iter, tol):
-    """LM iterations of one frame: returns the coordinates (n,), the iterations used and the
-    positions (K, 3) at the solution."""
+    """LM iterations of one frame from the start ``q`` (n,): keypoints ``y`` (K, 3) with
+    weights ``w`` (K,), regularised coordinate indices ``reg`` with weight ``lam`` (m^2),
+    bounds ``lo``, ``hi`` (n,). Returns the coordinates (n,), the iterations used, the
+    positions (K, 3) at the solution and its cost (m^2)."""
     sw = np.sqrt(w)[:, None]
     q0 = q.copy()
     lam0 = STAY_M_PER_RAD**2
@@ -240,7 +269,8 @@ def _solve_frame(model, y, w, q, reg, lam, lo, hi, max_iter, tol):
     cost = r @ r + penalty(q)
     mu = 1e-6
     it = 0
-    for it in range(1, max_iter + 1):
+    while it < max_iter:
+        it += 1
         jw = (jac * sw[:, :, None]).reshape(-1, len(q))
         h = jw.T @ jw
         g = jw.T @ r
@@ -256,9 +286,7 @@ def _solve_frame(model, y, w, q, reg, lam, lo, hi, max_iter, tol):
         accepted = False
         for _ in range(10):
             step = np.zeros_like(q)
-            step[free] = np.linalg.solve(
-                (h + mu * np.diag(diag))[np.ix_(free, free)], -g[free]
-            )
+            step[free] = np.linalg.solve((h + mu * np.diag(diag))[np.ix_(free, free)], -g[free])
             # A trust region: no coordinate moves by more than MAX_STEP in one iteration (a
             # long Gauss-Newton step jumps into another basin, e.g. a foot rolled over).
             largest = np.max(np.abs(step))

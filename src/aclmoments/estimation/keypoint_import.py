@@ -18,8 +18,9 @@ Steps (:func:`import_keypoints`)
        second pass fits all keypoints, started from the first.
     6. Outliers: a keypoint whose residual in a frame exceeds ``outlier_factor`` times its
        median over the frames and ``outlier_min_mm`` (a mislabelled marker, a keypoint on the
-       wrong body part) is left out of that frame, which is fitted again from the nearest clean frame's solution (logged,
-       listed in the metadata and counted per frame in ``ik_outlier_keypoints_count``).
+       wrong body part) is left out of that frame, which is fitted again from the nearest
+       clean frame's solution (logged, listed in the metadata and counted per frame in
+       ``ik_outlier_keypoints_count``).
     7. Residual distance of every keypoint and frame (mm) as columns of the track (an
        outlier's too), and the summary in the quality block (the QC gate ``ik_residual``).
 """
@@ -205,24 +206,34 @@ def fit_track(
         frames = np.flatnonzero(outliers.any(axis=1))
         clean = np.flatnonzero(~outliers.any(axis=1))
         # Each from the solution of the nearest frame without outliers.
-        near = clean[np.abs(clean[None, :] - frames[:, None]).argmin(axis=1)] if len(clean) else frames
+        near = (
+            clean[np.abs(clean[None, :] - frames[:, None]).argmin(axis=1)] if len(clean) else frames
+        )
         w2 = np.where(outliers, 0.0, weights)
         q2, r2, _ = solve_ik(model, pos[frames], w2[frames], reg["all"], ik, q_start=q[near])
         q[frames] = q2
         resid[frames] = r2
-        flagged = {names[k]: np.flatnonzero(outliers[:, k]).tolist()
-                   for k in np.flatnonzero(outliers.any(axis=0))}  # fmt: skip
+        flagged = {
+            names[k]: np.flatnonzero(outliers[:, k]).tolist()
+            for k in np.flatnonzero(outliers.any(axis=0))
+        }
         log.warning(
             "%s: keypoints left out of the fit in frames where they lie far from the rest "
             "(residual above %g times their median and %g mm): %s",
-            where, outlier[0], 1000 * outlier[1], flagged,
-        )  # fmt: skip
+            where,
+            outlier[0],
+            1000 * outlier[1],
+            flagged,
+        )
         report["outlier_frames"] = flagged
     report.update(regularised=reg, stats=stats, outlier_mask=outliers)
     log.info(
         "%s: IK of %d frames, %.1f iterations per frame, %.0f frames/s",
-        where, stats["frames"], stats["iterations_mean"], stats["frames_per_s"] or 0,
-    )  # fmt: skip
+        where,
+        stats["frames"],
+        stats["iterations_mean"],
+        stats["frames_per_s"] or 0,
+    )
     return q, resid, report
 
 

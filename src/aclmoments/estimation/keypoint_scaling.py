@@ -137,7 +137,9 @@ def scale_skeleton(
         else:
             ankle_height[side] = h_default
         toe_tips[side] = [
-            (1.0 - HEEL_OFFSET_FRACTION) * lengths[f"{side}_foot"], 0.0, -ankle_height[side]
+            (1.0 - HEEL_OFFSET_FRACTION) * lengths[f"{side}_foot"],
+            0.0,
+            -ankle_height[side],
         ]
     skeleton = _skeleton(lengths, hw, sw, shoulder_dz, toe_tips)
     report = {
@@ -208,14 +210,22 @@ def _skeleton(lengths, hw, sw, shoulder_dz, toe_tips) -> dict:
             "upper_trunk",
             np.array([0.0, s * sw, lengths["upper_trunk"] + shoulder_dz]),
         )
-        for j, seg in (("knee", "thigh"), ("ankle", "shank"), ("elbow", "upper_arm"),
-                       ("wrist", "forearm")):  # fmt: skip
+        for j, seg in (
+            ("knee", "thigh"),
+            ("ankle", "shank"),
+            ("elbow", "upper_arm"),
+            ("wrist", "forearm"),
+        ):
             centres[f"{side}_{j}"] = (f"{side}_{seg}", -lengths[f"{side}_{seg}"] * up)
         landmarks[f"{side}_hand_tip"] = (f"{side}_hand", -lengths[f"{side}_hand"] * up)
         landmarks[f"{side}_toe_tip"] = (f"{side}_foot", np.array(toe_tips[side], float))
     return {
-        "joint_centres": {j: {"segment": s, "position_m": p.tolist()} for j, (s, p) in centres.items()},
-        "landmarks": {k: {"segment": s, "position_m": p.tolist()} for k, (s, p) in landmarks.items()},
+        "joint_centres": {
+            j: {"segment": s, "position_m": p.tolist()} for j, (s, p) in centres.items()
+        },
+        "landmarks": {
+            k: {"segment": s, "position_m": p.tolist()} for k, (s, p) in landmarks.items()
+        },
         "segment_lengths_m": {k: float(v) for k, v in lengths.items()},
         "rest_frames": {s: np.eye(3).tolist() for s in cv.SEGMENTS},
     }

@@ -185,19 +185,31 @@ def load_keypoint_set(name: str, extra_dirs: tuple = ()) -> KeypointSet:
     if unknown:
         raise KeypointError(f"{path}: unknown keys {sorted(unknown)}")
     keypoints = {}
-    allowed = {"joint", "point", "segment", "offset", "calibrate", "mean", "weight",
-               "hip_regression"}  # fmt: skip
+    allowed = {
+        "joint",
+        "point",
+        "segment",
+        "offset",
+        "calibrate",
+        "mean",
+        "weight",
+        "hip_regression",
+    }
     for kp, spec in (raw.get("keypoints") or {}).items():
         spec = spec or {}
         if set(spec) - allowed:
-            raise KeypointError(f"{path}: keypoint {kp}: unknown keys {sorted(set(spec) - allowed)}")
+            raise KeypointError(
+                f"{path}: keypoint {kp}: unknown keys {sorted(set(spec) - allowed)}"
+            )
         segment = _segment_of(kp, spec, path)
         if "segment" in spec and spec["segment"] != segment:
             raise KeypointError(f"{path}: keypoint {kp}: segment {spec['segment']!r} disagrees")
         offset = tuple(float(v) for v in spec.get("offset", (0.0, 0.0, 0.0)))
         regression = spec.get("hip_regression") or {}
-        if regression and (sorted(regression) != sorted(HIP_REGRESSION_KEYS)
-                           or not str(spec.get("joint", "")).endswith("_hip")):  # fmt: skip
+        if regression and (
+            sorted(regression) != sorted(HIP_REGRESSION_KEYS)
+            or not str(spec.get("joint", "")).endswith("_hip")
+        ):
             raise KeypointError(
                 f"{path}: keypoint {kp}: hip_regression marks a hip centre (joint: <side>_hip) "
                 f"and names the markers {list(HIP_REGRESSION_KEYS)}"
@@ -383,8 +395,13 @@ def read_trc(
         file_step = 1.0 / rate
     pos = _to_world(raw[:, keep], scale, up_axis)
     conf = np.where(np.isnan(pos).any(axis=2), 0.0, 1.0)
-    info = {"units": units, "metres_per_unit": scale, "header_rate_hz": header.get("DataRate"),
-            "empty_markers": empty, "source_frame_time_s": file_step}  # fmt: skip
+    info = {
+        "units": units,
+        "metres_per_unit": scale,
+        "header_rate_hz": header.get("DataRate"),
+        "empty_markers": empty,
+        "source_frame_time_s": file_step,
+    }
     return KeypointTrack(time, [names[k] for k in keep], pos, conf, str(path), info)
 
 
