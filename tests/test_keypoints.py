@@ -403,3 +403,34 @@ def test_a_set_without_feet_regularises_the_ankle(l1_exact, tmp_path):
     assert {f"right_ankle_{c}" for c in ("dorsiflexion", "inversion", "int_rotation")} <= reg
     truth = pd.read_parquet(REPO / "data/raw/L1/truth.parquet")
     assert _rms_deg(track, truth, "right_knee_flexion") < 2.0
+
+
+def test_noisy_keypoints_give_moments_like_the_angle_route():
+    """The shipped video-like keypoint case L1_halpe26 against the angle route's L1 (a
+    video-quality BVH of the same truth): RMS error of the injured side's six external knee and
+    ankle moments against the truth's over 0.12-0.30 s. Measured, N m (keypoints / BVH): knee
+    flexion 65 / 45, valgus 44 / 55, rotation 35 / 27, ankle dorsiflexion 44 / 91, inversion
+    82 / 59, rotation 27 / 10; means 49 / 48."""
+    from aclmoments.pipeline.case import run_case
+
+    truth = pd.read_parquet(REPO / "data/raw/L1/truth.parquet")
+    errors = {}
+    for cid in ("L1", "L1_halpe26"):
+        ne = run_case(cid, REPO / "config/config.yaml", simulate=False).tables["newton_euler"]
+        ne = getattr(ne, "data", ne)
+        t = ne["time_s"].to_numpy()
+        keep = (t >= 0.12) & (t <= 0.30)
+        errors[cid] = {}
+        for joint, axes in (
+            ("knee", ("flexion", "valgus", "int_rotation")),
+            ("ankle", ("dorsiflexion", "inversion", "int_rotation")),
+        ):
+            for axis in axes:
+                coord = f"right_{joint}_{axis}"
+                ref = -np.interp(t[keep], truth["time_s"], truth[f"{coord}_Nm"])
+                diff = ne[f"{coord}_ext_Nm"].to_numpy()[keep] - ref
+                errors[cid][coord] = float(np.sqrt(np.mean(diff**2)))
+    for coord, bvh in errors["L1"].items():
+        assert errors["L1_halpe26"][coord] <= 2.0 * bvh + 20.0, (coord, errors)
+    mean = {cid: np.mean(list(e.values())) for cid, e in errors.items()}
+    assert mean["L1_halpe26"] <= 1.5 * mean["L1"], mean

@@ -42,6 +42,8 @@ log = logging.getLogger(__name__)
 LIMITS_FILE = Path(__file__).resolve().parents[1] / "data" / "ik_joint_limits.yaml"
 #: Largest change of any coordinate in one iteration (rad or m).
 MAX_STEP = 0.1
+#: A frame has also converged when an iteration lowers its cost by less than this fraction.
+COST_RTOL = 1e-6
 #: Weight of a frame's start (m/rad): a direction the keypoints leave free in one frame (a
 #: keypoint left out) stays where the start put it instead of drifting; one radian from the
 #: start costs as much as a keypoint 1 mm from its place.
@@ -240,7 +242,7 @@ def unobservable_coordinates(
     return [c for c in declared if c in names], detected
 
 
-def initial_pose(hips: tuple[np.ndarray, np.ndarray], up_hint: np.ndarray | None) -> np.ndarray:
+def initial_pose(hips: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
     """Coordinates (n,) of a first frame: the pelvis at the mid-hip point (``hips``: left and
     right hip centres (3,)), its yaw from the hips' lateral direction, every angle zero."""
     left, right = hips
@@ -284,14 +286,15 @@ def _solve_frame(model, y, w, q, reg, lam, lo, hi, max_iter, tol):
         held = ((q <= lo) & (g > 0)) | ((q >= hi) & (g < 0))
         free = ~held
         accepted = False
-        for _ in range(10):
+        for _ in range(30):
             step = np.zeros_like(q)
             step[free] = np.linalg.solve((h + mu * np.diag(diag))[np.ix_(free, free)], -g[free])
             # A trust region: no coordinate moves by more than MAX_STEP in one iteration (a
-            # long Gauss-Newton step jumps into another basin, e.g. a foot rolled over).
-            largest = np.max(np.abs(step))
-            if largest > MAX_STEP:
-                step *= MAX_STEP / largest
+            # long Gauss-Newton step along a weakly observed direction jumps into another
+            # basin, e.g. a foot rolled over): more damping until the step fits.
+            if np.max(np.abs(step)) > MAX_STEP:
+                mu *= 10.0
+                continue
             trial = np.clip(q + step, lo, hi)
             p_t = model.positions(trial)
             r_t = (sw * (p_t - y)).ravel()
@@ -302,7 +305,7 @@ def _solve_frame(model, y, w, q, reg, lam, lo, hi, max_iter, tol):
             mu *= 10.0
         if not accepted:
             break
-        done = np.max(np.abs(trial - q)) < tol or cost - cost_t <= 1e-9 * cost + 1e-14
+        done = np.max(np.abs(trial - q)) < tol or cost - cost_t <= COST_RTOL * cost + 1e-14
         q, cost = trial, cost_t
         mu = max(mu / 10.0, 1e-9)
         if done:

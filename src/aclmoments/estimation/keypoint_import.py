@@ -178,7 +178,7 @@ def fit_track(
     pos = np.nan_to_num(track.positions_m)
     joints = kset.by_joint()
     hips = (pos[0, names.index(joints["left_hip"])], pos[0, names.index(joints["right_hip"])])
-    first = initial_pose(hips, None)
+    first = initial_pose(hips)
     calib = [k for k, kp in enumerate(defs) if kp.calibrate]
     report = {"passes": 1}
     q_start = None

@@ -125,7 +125,6 @@ class KeypointSet:
     keypoints: dict[str, KeypointDef]
     unobserved: tuple[str, ...] = ()
     source: str = ""
-    file_names: dict[str, str] = field(default_factory=dict)
 
     def file_keypoints(self) -> list[str]:
         """Names the file must hold (every keypoint not derived as a mean)."""
