@@ -58,16 +58,19 @@ grf:
   min_vertical_force_bw: 0.1 # angular_momentum: fall back to foot_point below this force (BW)
   free_moment_limit_m: 0.01  # angular_momentum: |free moment| <= this x F_z (m); clipped samples are flagged
   cop_prior_sd_m: 0.1        # angular_momentum: SD of the foot-point COP prior (m); 0: the angular-momentum COP alone
-  double_support: lever      # lever (weights by contact and distance to the COM) | ramp (linear transfer)
+  double_support: contact_points # contact_points (split over both soles' points by height and angular momentum) | lever (weights by contact and distance to the COM) | ramp (linear transfer)
   share_ramp_s: 0.02         # lever: a foot's weight ramps in and out over this long (s)
+  contact_height_scale_m: 0.01 # contact_points: a sole point this much above the lowest one in contact has its load's prior SD cut by e (m)
   ic_lead_frames: 1.0        # the stance starts this many pose frames before IC (the contact began after the last flight frame)
   estimator: consistent      # consistent (fit of the COM path under the laws of motion) | newton_filtered (the paper's M (a - g))
   consistent_knot_s: 0.005   # consistent: force knot spacing (s)
-  consistent_smoothing: 1.0e-2 # consistent: weight of the force roughness penalty (m^2 per BW^2 per fitted pose frame), or gcv (config/README.md)
+  consistent_smoothing: 1.0e-2 # consistent: weight of the force roughness penalty (m^2 per BW^2 per fitted pose frame), or gcv, or discrepancy (config/README.md)
+  consistent_smoothing_fallback: 1.0e-2 # consistent, discrepancy: the weight where the record has too little flight
   consistent_impact_s: 0.04  # consistent: the roughness penalty is relieved over this long after each contact starts (s) ...
   consistent_impact_relief: 0.01 # ... by this factor (the impact transient)
   lean_weight: 1.0e-3        # consistent: weight of the lean prior on the horizontal force (m^2 per BW^2 per fitted pose frame; 0: none)
   takeoff: force             # consistent: stance end by force and height, refined on the fit (force) | where the COM turns ballistic (fit; config/README.md)
+  takeoff_rise_s: 0.1        # consistent: with the other foot down, a stance ends only where the foot leaves the contact band within this long (s)
   stance_end_force_bw: 0.05  # stance ends where the averaged Newton vertical force stays below this (BW) ...
   stance_force_window_s: 0.05 # ... averaged over this centred window (s) ...
   stance_rise_m: 0.15        # ... or where the foot's lowest sole point rises this far above the ground (m)
@@ -78,6 +81,15 @@ grf:
 
 qc:
   strict: false              # true: stop the run at the first failed quality gate (README, "Quality gates")
+
+gates:                       # consistency gates and glitch repair (README, "Quality gates")
+  ic_sole_height_m: 0.1      # at IC the injured foot's lowest sole point is at most this above the ground (m)
+  ic_speed_ratio_max: 1.0    # ... and slowing: its speed after IC over its speed before stays below this
+  plate_cop_distance_m: 0.05 # a plate's COP lies within this of the sole of the foot it loads (m)
+  impulse_warn_fraction: 0.1 # measured impulse against the momentum change: warn beyond this fraction ...
+  impulse_fail_fraction: 0.3 # ... and refuse beyond this
+  glitch_max_frames: 3       # a jump beyond the angular-velocity bound that returns within this many frames is a glitch ...
+  glitch_max_effect_pct_bwh: 1.0 # ... repaired (interpolated) when its effect on knee and ankle moments is below this (% BW x height)
 
 newton_euler:
   engine_tolerance: 1.0e-6   # Pinocchio vs MuJoCo joint moments: relative, and N m

@@ -201,7 +201,7 @@ properties:
       cop_method:
         type: string
         description: Default centre-of-pressure method; a case can choose its own.
-        enum: [foot_point, angular_momentum, sole_weighted]
+        enum: [foot_point, angular_momentum, sole_weighted, contact_points]
         default: angular_momentum
       cop_start_fraction:
         type: number
@@ -232,8 +232,13 @@ properties:
         default: 0.005
       consistent_smoothing:
         type: [number, string]
-        description: consistent estimator, weight of the force roughness penalty (m^2 per BW^2 per fitted pose frame), or "gcv" (chosen per case by generalised cross-validation).
-        pattern: "^gcv$"
+        description: consistent estimator, weight of the force roughness penalty (m^2 per BW^2 per fitted pose frame), or "gcv" (chosen per case by generalised cross-validation), or "discrepancy" (chosen per case so that the fit leaves residuals at the COM noise measured in flight).
+        pattern: "^(gcv|discrepancy)$"
+        minimum: 0
+        default: 1.0e-2
+      consistent_smoothing_fallback:
+        type: number
+        description: consistent estimator with consistent_smoothing discrepancy, the weight of a case whose record has too little flight to measure the noise (m^2 per BW^2 per fitted pose frame; flagged in the GRF metadata).
         minimum: 0
         default: 1.0e-2
       lean_weight:
@@ -254,9 +259,14 @@ properties:
         default: 0.01
       double_support:
         type: string
-        description: How double support shares the total force - lever (each foot's contact weight over its horizontal distance to the COM, ramped in and out over share_ramp_s) or ramp (a linear transfer over the double-support interval).
-        enum: [lever, ramp]
-        default: lever
+        description: How double support shares the total force - contact_points (a non-negative least-squares split over the sole points of both feet, each inside its friction cone, weighted by the point's height above the lowest sole point and balancing the rate of angular momentum to its flight noise), lever (each foot's contact weight over its horizontal distance to the COM, ramped in and out over share_ramp_s) or ramp (a linear transfer over the double-support interval).
+        enum: [contact_points, lever, ramp]
+        default: contact_points
+      contact_height_scale_m:
+        type: number
+        description: contact_points split (and COP method), a sole point this much higher than the lowest sole point in contact has its load's prior SD cut by a factor e (m).
+        exclusiveMinimum: 0
+        default: 0.01
       share_ramp_s:
         type: number
         description: lever rule, a foot's weight rises over this long after its contact starts and falls over this long before it ends (s).
@@ -288,6 +298,11 @@ properties:
         description: consistent estimator, how the injured foot's stance ends - force (the force and height rule, refined on the fitted force) or fit (the candidate end with the best generalised cross-validation score of the fit).
         enum: [force, fit]
         default: force
+      takeoff_rise_s:
+        type: number
+        description: While the other foot is down, the injured foot's stance ends only where its lowest sole point leaves the contact band (height_threshold_m) within this long after the end (s); a foot that stays on the ground stays in stance.
+        exclusiveMinimum: 0
+        default: 0.1
       stance_end_force_bw:
         type: number
         description: The injured foot's stance ends where the averaged Newton vertical force stays below this (body weights).
@@ -338,6 +353,47 @@ properties:
         type: boolean
         description: Stop the run at the first case with a failed physics gate (off - flag the case in qc.md and on its figures, and go on).
         default: false
+  gates:
+    type: object
+    description: Consistency gates of the initial contact and of a measured force (loads stage), and the repair of glitches of light segments (import); README "Quality gates".
+    additionalProperties: false
+    default: {}
+    properties:
+      ic_sole_height_m:
+        type: number
+        description: At the initial contact the injured foot's lowest sole point lies at most this far above the ground (the 5th percentile of both feet's lowest sole point), else the case is refused (m; shipped cases 0.00-0.07 m).
+        exclusiveMinimum: 0
+        default: 0.1
+      ic_speed_ratio_max:
+        type: number
+        description: At the initial contact the foot is slowing - the mean speed of its lowest sole point over the 50 ms after IC over that over the 50 ms before stays below this, else the case is refused (ratio; shipped cases 0.16-0.83).
+        exclusiveMinimum: 0
+        default: 1.0
+      plate_cop_distance_m:
+        type: number
+        description: A measured foot's centre of pressure lies within this of that foot's sole outline while loaded (force-weighted mean), else the case is refused (m; bmc_running 0.0003 m, swapped 0.45 m).
+        exclusiveMinimum: 0
+        default: 0.05
+      impulse_warn_fraction:
+        type: number
+        description: Warn when the measured impulse with gravity differs from the motion's momentum change over the injured foot's measured stance by more than this fraction of the measured impulse (bmc_running 0.02).
+        exclusiveMinimum: 0
+        default: 0.1
+      impulse_fail_fraction:
+        type: number
+        description: Refuse the case beyond this fraction (see impulse_warn_fraction).
+        exclusiveMinimum: 0
+        default: 0.3
+      glitch_max_frames:
+        type: integer
+        description: A jump beyond the angular-velocity bound that returns within this many pose frames is a glitch; glitches of a segment whose effect on the knee and ankle moments stays below glitch_max_effect_pct_bwh are interpolated (frames).
+        minimum: 0
+        default: 3
+      glitch_max_effect_pct_bwh:
+        type: number
+        description: Largest bound on a glitch's effect on the knee and ankle moments for which it is repaired - the displaced segments' weight times their displacement, over body weight times height (% BW x height); heavier glitches and glitches of segments below a knee or ankle refuse the case.
+        minimum: 0
+        default: 1.0
   newton_euler:
     type: object
     description: Inverse-dynamics cross-check.

@@ -22,15 +22,22 @@ Contact phases
     on the toe); contact intervals shorter than ``min_contact_s`` are dropped, gaps shorter than
     ``min_gap_s`` filled. The ground height is ``ground_height_m`` or, when not given, the
     ``GROUND_PERCENTILE`` th percentile over the trial of the lowest sole point of both feet.
-    For the injured foot, a given initial contact (IC) time starts its first contact and a
-    given end time ends it (else the end is detected). IC is the start of the injured foot's
-    first contact. IC is known to a pose frame (the first frame with the foot down), so the
-    stance starts ``ic_lead_frames`` pose frames before it: the contact began after the last
+    For the injured foot, a given initial contact (IC) time starts its first contact and a given end
+    time ends it (else the end is detected: while the other foot is down, only where the injured
+    foot leaves the ground, :func:`takeoff_candidates`). IC is the start of the injured foot's first
+    contact. IC is known to a pose frame (the first frame with the foot down), so the stance starts
+    ``ic_lead_frames`` pose frames before it: the contact began after the last
     frame seen in flight, and the consistent fit places the onset of force inside that
     interval. Times after IC stay relative to the given IC.
 
 Double support
-    ``double_support: lever`` (the workflow's default): each foot's weight is its contact
+    ``double_support: contact_points`` (the workflow's default): the total force is split per
+    instant over the sole points of both feet by non-negative least squares, each point's
+    force inside its friction pyramid, balancing the rate of angular momentum to its flight
+    noise, a point taking load by its height above the lowest sole point in contact
+    (:func:`aclmoments.estimation.contact_points.split_over_sole_points`); each foot's COP and
+    free moment come from its points' forces.
+    ``double_support: lever``: each foot's weight is its contact
     envelope (rising and falling over ``share_ramp_s`` at the ends of its contact) over its
     horizontal distance to the COM, and its share of the total force is its weight over the
     sum: the lever rule of a body on two supports, entered and left without a step. A swing
@@ -59,7 +66,9 @@ Centre of pressure and free moment (per case)
     :func:`flight_hdot_noise`) over ``F_z``, so a noisy pose leans on the foot point and a
     clean one on the balance of angular momentum. The free moment is recomputed with that
     COP and kept within ``free_moment_limit_m F_z`` (the torsional friction of a sole; flag
-    ``free_moment_clipped``). Double support uses ``foot_point`` for each foot.
+    ``free_moment_clipped``). Double support uses ``foot_point`` for each foot (with the
+    ``lever`` and ``ramp`` rules; ``contact_points`` solves the COPs with the split).
+    ``contact_points``: the split over the sole points in single support too.
     ``sole_weighted``: the mean of the sole points weighted by nearness to the ground and
     rest (:func:`cop_sole_weighted`); no free moment.
 
@@ -105,6 +114,7 @@ from .cop import (  # noqa: F401 (the COP methods' names, importable from here)
     cop_foot_point,
     cop_sole_weighted,
     flight_hdot_noise,
+    flight_hdot_noise_axes,
     fuse_cop,
 )
 from .force_sharing import (  # noqa: F401 (the force sharing's names, importable from here)
@@ -116,17 +126,24 @@ from .force_sharing import (  # noqa: F401 (the force sharing's names, importabl
     support_point,
 )
 from .grf_settings import GrfSettings
+from .stance import (  # noqa: F401 (the stance's names, importable from here)
+    NEXT_STEP_GAP_S,
+    TAKEOFF_COARSE,
+    consistent_total,
+    lead_stance,
+    takeoff_candidates,
+)
 
 GRAVITY = cv.GRAVITY_M_S2
-#: A detected contact of the injured foot that starts this long after its stance's force and
-#: height end is its next step; closer, it is the same stance broken by pose noise (s).
-NEXT_STEP_GAP_S = 0.05
 #: GRF estimators: the paper's M (a_G - g) of the filtered kinematics, and the dynamically
 #: consistent fit of the COM trajectory (:func:`consistent_grf`).
 ESTIMATORS = ("newton_filtered", "consistent")
-COP_METHODS = ("foot_point", "angular_momentum", "sole_weighted")
+COP_METHODS = ("foot_point", "angular_momentum", "sole_weighted", "contact_points")
 #: How double support shares the total force (:func:`share_forces`).
-DOUBLE_SUPPORT_RULES = ("lever", "ramp")
+DOUBLE_SUPPORT_RULES = ("contact_points", "lever", "ramp")
+#: The split over the sole points flags a sample as friction-limited where it leaves more
+#: than this much of the total force (body weights) uncarried.
+FRICTION_RESIDUAL_BW = 1e-3
 
 
 # --------------------------------------------------------------------------------------------
@@ -137,13 +154,6 @@ DOUBLE_SUPPORT_RULES = ("lever", "ramp")
 def total_grf(mass_kg: float, com_acc_m_s2: np.ndarray) -> np.ndarray:
     """``M (a_G - g)`` (N, 3), newtons, world frame."""
     return mass_kg * (np.asarray(com_acc_m_s2, float) - GRAVITY)
-
-
-#: The take-off search of :func:`compute_grf` scores every this-many-th candidate end first
-#: (:func:`consistent_takeoff`), then the candidates around the best of them: fewer than
-#: half of the candidates are scored, and the end is the exhaustive search's where the score
-#: falls smoothly toward its minimum.
-TAKEOFF_COARSE = 4
 
 
 def heading_frame(
@@ -206,178 +216,6 @@ def flight_check(
 # --------------------------------------------------------------------------------------------
 
 
-def _lead_stance(
-    time_s: np.ndarray,
-    contact: dict[str, np.ndarray],
-    info: dict,
-    injured_side: str,
-    dt: float,
-    frame_s: float,
-    ic_lead_frames: float,
-) -> None:
-    """Start the injured foot's stance ``ic_lead_frames`` pose frames (``frame_s`` s each)
-    before IC, on the samples (``dt`` s apart) of ``time_s``, but never into an earlier
-    contact. Updates ``contact[injured_side]`` (N,) bool and the stance entries of ``info``
-    (``stance_indices``, ``stance_lead_s``, ``contact_intervals_s``) in place.
-
-    IC is the first pose frame with the foot down: the contact itself began after the frame
-    before. The stance (and the fit's loaded interval) starts there, so the fit is free to
-    place the onset of force inside that frame interval."""
-    i0, i1 = info["stance_indices"]
-    lead = int(round(ic_lead_frames * frame_s / dt))
-    earlier = [b for a, b in intervals(contact[injured_side]) if b <= i0 - 1]
-    start = max(0, i0 - lead, earlier[-1] + 1 if earlier else 0)
-    contact[injured_side][start:i0] = True
-    info["stance_indices"] = [int(start), int(i1)]
-    info["stance_lead_s"] = float((i0 - start) * dt)
-    info["contact_intervals_s"][injured_side] = [
-        [float(time_s[a]), float(time_s[b - 1])] for a, b in intervals(contact[injured_side])
-    ]
-
-
-def _fit_loads(
-    time_s: np.ndarray,
-    pos: np.ndarray,
-    mass_kg: float,
-    sole: dict[str, dict[str, np.ndarray]],
-    contact: dict[str, np.ndarray],
-    ground_m: float,
-    settings: GrfSettings,
-    raw_com: tuple[np.ndarray, np.ndarray] | None,
-) -> tuple[np.ndarray, dict]:
-    """The consistent total force (N, 3), N, and its diagnostics (:func:`consistent_grf`)
-    for the contacts ``contact[side]`` (N,) bool as they stand: loaded where a foot is down,
-    the lean prior through the support point on the ground at ``ground_m`` (m), fitted to the
-    raw pose frames' COM ``raw_com`` (else the smoothed COM ``pos`` (N, 3), m)."""
-    return consistent_grf(
-        time_s,
-        pos,
-        mass_kg,
-        contact["left"] | contact["right"],
-        settings.consistent_knot_s,
-        settings.consistent_smoothing,
-        *(raw_com if raw_com is not None else (None, None)),
-        support_point_m=support_point(sole, contact, pos, ground_m),
-        lean_weight=settings.lean_weight,
-        impact=(settings.consistent_impact_s, settings.consistent_impact_relief),
-    )
-
-
-def _search_takeoff(
-    time_s: np.ndarray,
-    pos: np.ndarray,
-    mass_kg: float,
-    contact: dict[str, np.ndarray],
-    info: dict,
-    injured_side: str,
-    settings: GrfSettings,
-    raw_com: tuple[np.ndarray, np.ndarray] | None,
-    dt: float,
-) -> None:
-    """End the injured foot's stance where the laws of motion put it: the COM (``pos``
-    (N, 3), m; fitted on ``raw_com`` where given) is ballistic after take-off
-    (:func:`consistent_takeoff`); the force and height rule only bounds the search from
-    below. Updates ``contact[injured_side]`` (N,) bool and the stance entries of ``info``
-    (``stance_indices``, ``contact_end_source``, ``stance_rule``, the take-off diagnostics,
-    ``contact_intervals_s``) in place."""
-    i0, i1 = info["stance_indices"]
-    other = "left" if injured_side == "right" else "right"
-    first = i0 + max(1, int(round(settings.min_contact_s / dt)))
-    # The search ends where the injured foot's next step begins: a detected contact
-    # that starts more than NEXT_STEP_GAP_S after the force-and-height end (a contact
-    # closer than that is the same stance, broken by pose noise).
-    gap = int(round(NEXT_STEP_GAP_S / dt))
-    later = [a for a, _ in intervals(contact[injured_side]) if a > i1 + gap]
-    last = later[0] if later else len(time_s)
-    i_end, takeoff = consistent_takeoff(
-        time_s,
-        pos,
-        mass_kg,
-        contact[other],
-        i0,
-        first,
-        last,
-        settings.consistent_knot_s,
-        *(raw_com if raw_com is not None else (None, None)),
-        smoothing=settings.consistent_smoothing,
-        impact=(settings.consistent_impact_s, settings.consistent_impact_relief),
-        coarse=TAKEOFF_COARSE,
-    )
-    contact[injured_side][i0:last] = False
-    contact[injured_side][i0:i_end] = True
-    info["stance_indices"] = [int(i0), int(i_end)]
-    info["contact_end_source"] = (
-        "detected: the take-off that best explains the COM path (generalised "
-        "cross-validation of the consistent fit over candidate ends)"
-        if i_end < len(time_s)
-        else "end of the trial (the consistent fit finds no take-off)"
-    )
-    info["stance_rule"] = (
-        "one interval from IC; ends at the take-off after which the COM path is "
-        "ballistic (consistent fit)"
-        + ("" if settings.takeoff == "fit" else ", where force and height did not end it")
-    )
-    info.update(takeoff)
-    info["contact_intervals_s"][injured_side] = [
-        [float(time_s[a]), float(time_s[b - 1])] for a, b in intervals(contact[injured_side])
-    ]
-
-
-def _consistent_total(
-    time_s: np.ndarray,
-    pos: np.ndarray,
-    mass_kg: float,
-    sole: dict[str, dict[str, np.ndarray]],
-    contact: dict[str, np.ndarray],
-    info: dict,
-    injured_side: str,
-    settings: GrfSettings,
-    contact_end_s: float | None,
-    raw_com: tuple[np.ndarray, np.ndarray] | None,
-    dt: float,
-) -> np.ndarray:
-    """The total force (N, 3), N, of ``estimator: consistent`` (:func:`_fit_loads`), with the
-    injured foot's stance end searched on the fit (``takeoff: fit``, or a stance that force
-    and height leave open to the end of the record: :func:`_search_takeoff`) or refined on the
-    fitted force (``takeoff: force``). Updates ``contact`` and ``info`` (the stance and the
-    fit's diagnostics) in place."""
-    # With takeoff "force", a stance that the force and height rule runs to the end of
-    # the record (the filtered force is biased toward body weight at the record's end,
-    # so the rule cannot see a take-off in a short tail) ends where the fit does.
-    open_end = bool(info.get("stance_indices")) and info["stance_indices"][1] >= len(time_s)
-    searched = (
-        contact_end_s is None
-        and bool(info.get("stance_rule"))
-        and (settings.takeoff == "fit" or open_end)
-    )
-    if searched:
-        _search_takeoff(time_s, pos, mass_kg, contact, info, injured_side, settings, raw_com, dt)
-    ground_m = info["ground_height_m"]
-    total, fit = _fit_loads(time_s, pos, mass_kg, sole, contact, ground_m, settings, raw_com)
-    refine = contact_end_s is None and info.get("stance_rule") and not searched
-    if refine and settings.takeoff == "force":
-        # The stance end found on the averaged Newton force, refined on the fitted force:
-        # with the COM ballistic after it, the fit's own vertical force shows take-off.
-        i0, i1 = info["stance_indices"]
-        stance = np.zeros(len(time_s), bool)
-        stance[i0:i1] = True
-        bw = mass_kg * G_M_S2
-        i_end = refine_stance_end(stance, total[:, 2], settings.stance_end_force_bw * bw)
-        if i_end is not None:
-            contact[injured_side][i_end:i1] = False
-            info["stance_indices"] = [int(i0), int(i_end)]
-            stop = intervals(contact[injured_side])
-            info["contact_end_source"] += "; refined on the consistent fit's force"
-            info["contact_intervals_s"][injured_side] = [
-                [float(time_s[a]), float(time_s[b - 1])] for a, b in stop
-            ]
-            total, fit = _fit_loads(
-                time_s, pos, mass_kg, sole, contact, ground_m, settings, raw_com
-            )
-    info.update(fit)
-    return total
-
-
 def _foot_forces(
     total: np.ndarray,
     contact: dict[str, np.ndarray],
@@ -391,15 +229,67 @@ def _foot_forces(
     ``pos`` (N, 3), m) and kept inside the friction cone (:func:`friction_clip`). Returns the
     forces by side, the double-support flags (N,) and the flags (N,) of the samples the
     friction cone changed in contact."""
-    lever = None
-    if settings.double_support == "lever":
-        lever = {s: dist for s, (_, dist) in foot_midpoints(sole, pos).items()}
-    forces, double = share_forces(total, contact, lever, int(round(settings.share_ramp_s / dt)))
+    if settings.double_support == "contact_points":
+        # Single support: the foot down carries the total force; double support is split
+        # over the sole points afterwards (:func:`_contact_point_loads`).
+        double = contact["left"] & contact["right"]
+        forces = {s: total * (contact[s] & ~double)[:, None] for s in SIDES}
+    else:
+        lever = None
+        if settings.double_support == "lever":
+            lever = {s: dist for s, (_, dist) in foot_midpoints(sole, pos).items()}
+        ramp = int(round(settings.share_ramp_s / dt)) if lever is not None else 1
+        forces, double = share_forces(total, contact, lever, ramp)
     friction = np.zeros(len(total), bool)
     for s in SIDES:
         forces[s], clipped = friction_clip(forces[s], settings.friction_mu)
         friction |= clipped & contact[s]
     return forces, double, friction
+
+
+def _contact_point_loads(
+    total: np.ndarray,
+    hdot: np.ndarray,
+    pos: np.ndarray,
+    sole: dict[str, dict[str, np.ndarray]],
+    contact: dict[str, np.ndarray],
+    double: np.ndarray,
+    forces: dict[str, np.ndarray],
+    cop: dict[str, np.ndarray],
+    free: dict[str, np.ndarray],
+    mass_kg: float,
+    settings: GrfSettings,
+    info: dict,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The loads of the split over the sole points (:func:`split_over_sole_points`): on
+    every contact sample for ``cop_method: contact_points``, else on the double-support
+    samples ``double`` (N,) of ``double_support: contact_points``. Writes each foot's force,
+    COP and free moment into ``forces``, ``cop`` and ``free`` (by side) in place and the
+    split's diagnostics into ``info``; returns the flags (N,) of the samples it solved and of
+    those where the friction cone kept part of the total force ``total`` (N, 3), N, from the
+    feet."""
+    from .contact_points import split_over_sole_points
+
+    bw = mass_kg * G_M_S2
+    flight = ~(contact["left"] | contact["right"])
+    noise = flight_hdot_noise_axes(hdot, flight)
+    lowest = {s: np.min(np.stack([sole[s][p][:, 2] for p in SOLE_POINTS]), axis=0) for s in SIDES}
+    floor = {s: contact_ground_heights(contact[s], lowest[s]) for s in SIDES}
+    everywhere = settings.cop_method == "contact_points"
+    samples = ~flight if everywhere else np.asarray(double, bool)
+    split = split_over_sole_points(
+        total, hdot, pos, sole, contact, floor, bw, settings.friction_mu,
+        settings.contact_height_scale_m, noise, samples=samples,
+    )  # fmt: skip
+    for s in SIDES:
+        forces[s][samples] = split["force"][s][samples]
+        cop[s][samples] = split["cop"][s][samples]
+        free[s][samples] = split["free_moment"][s][samples]
+    residual = split["residual_force_N"]
+    info["contact_points_samples"] = int(samples.sum())
+    info["contact_points_hdot_noise_Nm"] = None if noise is None else noise.tolist()
+    info["contact_points_max_residual_force_N"] = float(residual.max(initial=0.0))
+    return samples, samples & (residual > FRICTION_RESIDUAL_BW * bw)
 
 
 def _foot_point_cops(
@@ -501,11 +391,14 @@ def _cops_and_free_moments(
     with the flight noise of the rate of angular momentum ``hdot`` (N, 3), N m, in
     ``info["flight_hdot_noise_Nm"]`` when the COP prior is on), and the flags (N,) bool
     ``cop_bound_active``, ``cop_fallback`` and ``free_moment_clipped``."""
-    cop, floor = _foot_point_cops(time_s, contact, sole, settings)
     free = {s: np.zeros(len(time_s)) for s in SIDES}
     bound = np.zeros(len(time_s), bool)
     fallback = np.zeros(len(time_s), bool)
     free_clipped = np.zeros(len(time_s), bool)
+    if settings.cop_method == "contact_points":  # solved with the split over the sole points
+        cop = {s: np.zeros((len(time_s), 3)) for s in SIDES}
+        return cop, free, bound, fallback, free_clipped
+    cop, floor = _foot_point_cops(time_s, contact, sole, settings)
     hdot_noise = None
     if settings.cop_method == "angular_momentum" and settings.cop_prior_sd_m > 0:
         hdot_noise = flight_hdot_noise(hdot, ~(contact["left"] | contact["right"]))
@@ -569,6 +462,38 @@ def _grf_table(
     ):
         table[name] = flags[name]
     return pd.DataFrame(table), anterior, medial, heading_source
+
+
+def momentum_consistency(
+    time_s: np.ndarray,
+    applied_z_N: np.ndarray,
+    com_vel_z_m_s: np.ndarray,
+    mass_kg: float,
+    loaded: np.ndarray,
+) -> list[dict]:
+    """Per loaded interval (``loaded`` (N,) bool): the mean of ``F_z - M g`` of the applied
+    vertical force ``applied_z_N`` (N,), and ``M`` times the change of the vertical COM
+    velocity ``com_vel_z_m_s`` (N,) of com.parquet over the interval, both per second of the
+    interval in body weights, and their difference: whether the published force and COM agree
+    with Newton's second law (0 for a consistent pair)."""
+    bw = mass_kg * G_M_S2
+    out = []
+    for a, b in intervals(loaded):
+        lo, hi = max(a - 1, 0), min(b, len(time_s) - 1)
+        span = float(time_s[hi] - time_s[lo])
+        if span <= 0:
+            continue
+        f = applied_z_N[lo : hi + 1] - bw
+        impulse = float(np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(time_s[lo : hi + 1])))
+        change = mass_kg * float(com_vel_z_m_s[hi] - com_vel_z_m_s[lo])
+        out.append({
+            "start_s": float(time_s[lo]),
+            "end_s": float(time_s[hi]),
+            "mean_force_less_weight_BW": impulse / span / bw,
+            "com_momentum_change_BW": change / span / bw,
+            "difference_BW": (impulse - change) / span / bw,
+        })  # fmt: skip
+    return out
 
 
 def _flight_diagnostics(
@@ -671,9 +596,9 @@ def compute_grf(
     else:
         frame_s = float(np.median(np.diff(raw_com[0]))) if raw_com is not None else dt
     if info.get("stance_indices") and settings.ic_lead_frames > 0:
-        _lead_stance(time_s, contact, info, injured_side, dt, frame_s, settings.ic_lead_frames)
+        lead_stance(time_s, contact, info, injured_side, dt, frame_s, settings.ic_lead_frames)
     if settings.estimator == "consistent":
-        total = _consistent_total(
+        total = consistent_total(
             time_s,
             pos,
             mass_kg,
@@ -693,6 +618,11 @@ def compute_grf(
     cop, free, bound, fallback, free_clipped = _cops_and_free_moments(
         time_s, contact, double, forces, sole, pos, hdot, mass_kg, settings, info
     )
+    if "contact_points" in (settings.cop_method, settings.double_support):
+        solved, limited = _contact_point_loads(
+            total, hdot, pos, sole, contact, double, forces, cop, free, mass_kg, settings, info
+        )
+        friction = (friction & ~solved) | limited
     for s in SIDES:  # no load without contact
         forces[s][~contact[s]] = 0.0
     flags = {
@@ -721,4 +651,8 @@ def compute_grf(
     # ground.
     _flight_diagnostics(time_s, flight, sole, acc, mass_kg, info, settings)
     info.update(_summary(settings, anterior, medial, heading_source, total, flags))
+    applied_z = forces["left"][:, 2] + forces["right"][:, 2]
+    info["momentum_consistency"] = momentum_consistency(
+        time_s, applied_z, vel[:, 2], mass_kg, ~flight
+    )
     return table, info

@@ -31,10 +31,13 @@ class GrfSettings:
     estimator: str | None
     consistent_knot_s: float | None
     consistent_smoothing: float | str | None
+    consistent_smoothing_fallback: float | None
     ic_peak_window_s: float | None
     takeoff: str | None
+    takeoff_rise_s: float | None
     double_support: str | None
     share_ramp_s: float | None
+    contact_height_scale_m: float | None
     ic_lead_frames: float | None
     free_moment_limit_m: float | None
     cop_prior_sd_m: float | None

@@ -119,6 +119,7 @@ def run_case(
     imports = st.ImportSettings(
         tuple(str(base / d) for d in kp["preset_dirs"]),
         float(kp["fold_warn_m"]),
+        kp["gates"],
         kp.get("keypoints"),
     )
     pose = import_pose(kp["case"], files, imports, base_dir=str(base))

@@ -49,7 +49,8 @@ SIMULATION_FIELDS = ("injured_side", "body_mass_kg", "height_m")
 MEASURED_GRF_KEYS = ("method", "measured_cutoff_hz", "contact_threshold_N")
 #: The consistent estimator's own keys.
 CONSISTENT_GRF_KEYS = (
-    "consistent_knot_s", "consistent_smoothing", "takeoff", "lean_weight",
+    "consistent_knot_s", "consistent_smoothing", "consistent_smoothing_fallback", "takeoff",
+    "takeoff_rise_s", "lean_weight",
     "consistent_impact_s", "consistent_impact_relief",
 )  # fmt: skip
 #: Largest relative difference between the MuJoCo and Pinocchio models of a case (a check
@@ -121,14 +122,18 @@ def grf_params(config: dict, row) -> dict:
         drop |= {"min_vertical_force_bw", "free_moment_limit_m"}
     drop.update(MEASURED_GRF_KEYS)
     # angular_momentum falls back to the foot point and leans on it (cop_prior_sd_m)
-    if method == "sole_weighted":
+    if method in ("sole_weighted", "contact_points"):
         drop |= {"cop_start_fraction", "cop_end_fraction", "cop_prior_sd_m"}
     elif method == "foot_point":
         drop.add("cop_prior_sd_m")
     if grf["estimator"] != "consistent":
         drop.update(CONSISTENT_GRF_KEYS)
+    if grf.get("consistent_smoothing") != "discrepancy":
+        drop.add("consistent_smoothing_fallback")
     if grf["double_support"] != "lever":
         drop.add("share_ramp_s")
+    if "contact_points" not in (grf["double_support"], method):
+        drop.add("contact_height_scale_m")
     drop.add("ic_peak_window_s")  # read by the tables, not by the dynamics
     return {k: v for k, v in grf.items() if k not in drop}
 
@@ -170,12 +175,17 @@ def rule_params(config: dict, row) -> dict:
     }
     if measured:
         dynamics["measured"] = measured_params(config, row)
+    gates = config["gates"]
+    dynamics["gates"] = {k: v for k, v in gates.items() if not k.startswith("glitch_")}
+    if not measured:
+        dynamics["gates"] = {k: v for k, v in dynamics["gates"].items() if k.startswith("ic_")}
     keypoints = plain(row["format"]) in KEYPOINT_FORMATS
     return {
         "kinematics": {
             "case": import_params(row),
             "preset_dirs": config["preset_dirs"],
             "fold_warn_m": config["import"]["fold_warn_m"],
+            "gates": {k: v for k, v in gates.items() if k.startswith("glitch_")},
             "keypoints": dict(config["import"]["keypoints"]) if keypoints else None,
             "analysis_rate_hz": config["kinematics"]["analysis_rate_hz"],
             "smoothing": smoothing_params(config, row),
@@ -196,11 +206,13 @@ def rule_params(config: dict, row) -> dict:
 
 @dataclass(frozen=True)
 class ImportSettings:
-    """Pose import: extra skeleton-preset (and keypoint-set) directories, the fold warning (m)
-    and, for a trc or keypoints case, the ``import.keypoints`` section (else None)."""
+    """Pose import: extra skeleton-preset (and keypoint-set) directories, the fold warning (m),
+    the glitch repair's keys of ``gates`` (``glitch_*``) and, for a trc or keypoints case, the
+    ``import.keypoints`` section (else None)."""
 
     preset_dirs: tuple[str, ...]
     fold_warn_m: float
+    glitch: dict
     keypoints: dict | None = None
 
     @classmethod
@@ -209,6 +221,7 @@ class ImportSettings:
         return cls(
             tuple(params["preset_dirs"]),
             float(params["fold_warn_m"]),
+            dict(params["gates"]),
             dict(keypoints) if keypoints else None,
         )
 
@@ -250,16 +263,19 @@ class BodySettings:
 
 @dataclass(frozen=True)
 class LoadSettings:
-    """Loads: the used ``grf`` keys (:func:`grf_params`) and, for a case whose moments use
-    its measured force, what reading that force takes (:func:`measured_params`, else None)."""
+    """Loads: the used ``grf`` keys (:func:`grf_params`), for a case whose moments use
+    its measured force what reading that force takes (:func:`measured_params`, else None), and
+    the consistency gates' keys of ``gates`` (the ``ic_*`` ones, and the force plate's for a
+    measured force)."""
 
     grf: dict
     measured: dict | None
+    gates: dict
 
     @classmethod
     def from_params(cls, params) -> LoadSettings:
         measured = params.get("measured")
-        return cls(dict(params["grf"]), dict(measured) if measured else None)
+        return cls(dict(params["grf"]), dict(measured) if measured else None, dict(params["gates"]))
 
 
 @dataclass(frozen=True)
