@@ -202,7 +202,7 @@ def fit_track(
     outliers = _outliers(resid, weights, outlier)
     if outliers.any():
         # Refit the frames with outliers without them (a mislabelled or swapped marker, a
-        # keypoint of the wrong body part in a frame), each from its own first solution.
+        # keypoint of the wrong body part in a frame).
         frames = np.flatnonzero(outliers.any(axis=1))
         clean = np.flatnonzero(~outliers.any(axis=1))
         # Each from the solution of the nearest frame without outliers.
