@@ -36,6 +36,7 @@ def import_pose(
         base_dir=base_dir,
         preset_dirs=settings.preset_dirs,
         fold_warn_m=settings.fold_warn_m,
+        keypoints=settings.keypoints,
     )
     gates = repair_track(case, track, settings, gates, motion)
     track.quality["gates"] = check_import(case, track, source=source, before=gates)
@@ -44,7 +45,11 @@ def import_pose(
         track.data,
         "import",
         io.WORLD_FRAME,
-        params={**{k: case[k] for k in import_fields}, "fold_warn_m": settings.fold_warn_m},
+        params={
+            **{k: case[k] for k in import_fields},
+            "fold_warn_m": settings.fold_warn_m,
+            **({"keypoints": settings.keypoints} if settings.keypoints else {}),
+        },
         extra={"skeleton": track.skeleton, "quality": track.quality},
     )
 

@@ -25,7 +25,12 @@ IMPORT_FIELDS = {
     "csv": ("format", "skeleton_preset", "metres_per_unit", "up_axis", "frame_rate_hz",
             "drop_first_frame"),
     "opensim": ("format", "body_map", "height_m", "frame_rate_hz"),
+    "trc": ("format", "skeleton_preset", "up_axis", "frame_rate_hz", "sex"),
+    "keypoints": ("format", "skeleton_preset", "metres_per_unit", "up_axis", "frame_rate_hz",
+                  "sex"),
 }  # fmt: skip
+#: Formats fitted by inverse kinematics (they read the ``import.keypoints`` section).
+KEYPOINT_FORMATS = ("trc", "keypoints")
 #: The cases-sheet columns the smoothing and the import gates read (every format).
 KINEMATICS_FIELDS = (
     "smoothing_cutoff_hz", "window_start_s", "window_end_s", "height_m", "ic_time_s",
@@ -174,12 +179,14 @@ def rule_params(config: dict, row) -> dict:
     dynamics["gates"] = {k: v for k, v in gates.items() if not k.startswith("glitch_")}
     if not measured:
         dynamics["gates"] = {k: v for k, v in dynamics["gates"].items() if k.startswith("ic_")}
+    keypoints = plain(row["format"]) in KEYPOINT_FORMATS
     return {
         "kinematics": {
             "case": import_params(row),
             "preset_dirs": config["preset_dirs"],
             "fold_warn_m": config["import"]["fold_warn_m"],
             "gates": {k: v for k, v in gates.items() if k.startswith("glitch_")},
+            "keypoints": dict(config["import"]["keypoints"]) if keypoints else None,
             "analysis_rate_hz": config["kinematics"]["analysis_rate_hz"],
             "smoothing": smoothing_params(config, row),
         },
@@ -199,17 +206,23 @@ def rule_params(config: dict, row) -> dict:
 
 @dataclass(frozen=True)
 class ImportSettings:
-    """Pose import: extra skeleton-preset directories, the fold warning (m) and the glitch
-    repair's keys of ``gates`` (``glitch_*``)."""
+    """Pose import: extra skeleton-preset (and keypoint-set) directories, the fold warning (m),
+    the glitch repair's keys of ``gates`` (``glitch_*``) and, for a trc or keypoints case, the
+    ``import.keypoints`` section (else None)."""
 
     preset_dirs: tuple[str, ...]
     fold_warn_m: float
     glitch: dict
+    keypoints: dict | None = None
 
     @classmethod
     def from_params(cls, params) -> ImportSettings:
+        keypoints = params.get("keypoints")
         return cls(
-            tuple(params["preset_dirs"]), float(params["fold_warn_m"]), dict(params["gates"])
+            tuple(params["preset_dirs"]),
+            float(params["fold_warn_m"]),
+            dict(params["gates"]),
+            dict(keypoints) if keypoints else None,
         )
 
 
