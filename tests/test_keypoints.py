@@ -323,7 +323,6 @@ def test_bmc_running_markers_against_opensim_ik():
             ref = np.interp(t, mot["time"], mot[f"{theirs}_{side}"])
             diff = (mine.to_numpy() - ref)[keep]
             assert np.sqrt(np.mean((diff - diff.mean()) ** 2)) < limit, (ours, side)
-    assert track.quality["ik"]["stats"]["frames_per_s"] > 20
 
 
 # --------------------------------------------------------------------------------------------

@@ -372,9 +372,11 @@ def solve_ik(
         "iterations_mean": float(iters.mean()),
         "iterations_max": int(iters.max()),
         "restarts": int(retries),
-        "frames_per_s": float(n_frames / elapsed) if elapsed > 0 else None,
         "frames_at_joint_limit": {
             names[k]: int(at_limit[:, k].sum()) for k in np.flatnonzero(at_limit.any(axis=0))
         },
     }
+    # The solver's speed goes to the log only: the track's metadata stays deterministic.
+    log.info("IK: %d frames in %.2f s (%.0f frames/s)", n_frames, elapsed,
+             n_frames / elapsed if elapsed > 0 else 0.0)  # fmt: skip
     return out, resid, stats

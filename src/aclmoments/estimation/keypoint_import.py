@@ -228,11 +228,10 @@ def fit_track(
         report["outlier_frames"] = flagged
     report.update(regularised=reg, stats=stats, outlier_mask=outliers)
     log.info(
-        "%s: IK of %d frames, %.1f iterations per frame, %.0f frames/s",
+        "%s: IK of %d frames, %.1f iterations per frame",
         where,
         stats["frames"],
         stats["iterations_mean"],
-        stats["frames_per_s"] or 0,
     )
     return q, resid, report
 
