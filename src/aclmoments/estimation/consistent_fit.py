@@ -4,7 +4,8 @@ best explains the COM path (:func:`consistent_takeoff`).
 
 See "Total force" in the docstring of :mod:`aclmoments.estimation.grf`. The force is piecewise
 linear
-on knots inside every loaded interval (:func:`_consistent_design`), the roughness weight
+on knots inside every loaded interval (:func:`_knot_model`, a banded model of cost linear
+in the trial's length), the roughness weight
 configured or chosen by generalised cross-validation (:func:`gcv_smoothing`), ``F_z >= 0``
 by bounded least squares (:func:`_penalised_solve`).
 """
@@ -16,97 +17,72 @@ import numpy as np
 from .. import conventions as cv
 from ..conventions import G_M_S2
 from ..physics.loads import intervals
+from .banded_solve import (
+    banded_factor,
+    banded_fits,
+    banded_solve,
+    bounded_least_squares,
+    normal_matrix,
+    sparse_problem,
+)
+from .knot_model import KnotModel
 
 GRAVITY = cv.GRAVITY_M_S2
 
 
-def _hat_basis(time_s: np.ndarray, knots_s: np.ndarray) -> np.ndarray:
-    """Piecewise-linear (hat) functions of the (increasing) knots evaluated on ``time_s``
-    inside ``[knots_s[0], knots_s[-1]]``: (N, K)."""
-    knots = np.asarray(knots_s, float)
-    t = np.asarray(time_s, float)
-    basis = np.zeros((len(t), len(knots)))
-    i = np.clip(np.searchsorted(knots, t, side="right") - 1, 0, len(knots) - 2)
-    w = (t - knots[i]) / (knots[i + 1] - knots[i])
-    rows = np.arange(len(t))
-    basis[rows, i] = 1.0 - w
-    basis[rows, i + 1] = w
-    return basis
-
-
-def _interp_rows(x_new: np.ndarray, x: np.ndarray, values: np.ndarray) -> np.ndarray:
-    """``np.interp`` of every column of ``values`` (N, K) from ``x`` (N,) to ``x_new``."""
-    i = np.clip(np.searchsorted(x, x_new, side="right") - 1, 0, len(x) - 2)
-    w = np.clip((x_new - x[i]) / (x[i + 1] - x[i]), 0.0, 1.0)[:, None]
-    return values[i] * (1.0 - w) + values[i + 1] * w
-
-
-def _double_integral(time_s: np.ndarray, f: np.ndarray) -> np.ndarray:
-    """Double cumulative trapezoid integral of the columns of ``f`` (N, K) from time_s[0]."""
-    dt = np.diff(time_s)[:, None]
-    first = np.vstack([np.zeros((1, f.shape[1])), np.cumsum(0.5 * (f[1:] + f[:-1]) * dt, axis=0)])
-    return np.vstack(
-        [np.zeros((1, f.shape[1])), np.cumsum(0.5 * (first[1:] + first[:-1]) * dt, axis=0)]
-    )
-
-
-#: Below this penalty weight per fitted sample the bounded fit is not solved through its
-#: normal equations (squaring the design's condition number), only by bounded least squares.
+#: Below this penalty weight per fitted sample the unconstrained step of
+#: :func:`_penalised_solve` is solved as least squares, not through its normal equations
+#: (which square the design's condition number).
 NORMAL_EQUATIONS_MIN_WEIGHT = 1e-6
 
 
 def _penalised_solve(design, d2, target, lam, lower):
-    """argmin |design x - target|^2 + lam |d2 x|^2 subject to x >= lower (elementwise).
+    """argmin |design x - target|^2 + lam |d2 x|^2 subject to x >= lower (elementwise), for
+    an explicit (dense or sparse) design and penalty.
 
-    Without bounds ``target`` may hold several right-hand sides (columns); with a penalty
-    (``lam > 0``, which makes them regular) the normal equations are solved, else (or where
-    they are singular) the least-squares problem. With bounds, the unconstrained minimum is
-    the answer where it satisfies them (the problem is convex), the common case of a stance
-    force: it is taken from the normal equations where the penalty is at least
-    :data:`NORMAL_EQUATIONS_MIN_WEIGHT` per fitted sample (well conditioned there); otherwise,
-    and wherever a bound is active, SciPy's bounded least squares (BVLS) solves it."""
-    a_mat = np.vstack([design, np.sqrt(lam) * d2])
+    Without bounds ``target`` may hold several right-hand sides (columns); with a penalty of
+    at least :data:`NORMAL_EQUATIONS_MIN_WEIGHT` per fitted sample the normal equations are
+    solved, else the least-squares problem. With bounds, the unconstrained minimum is the
+    answer where it satisfies them (the problem is convex); otherwise the exact bounded
+    least-squares answer by block principal pivoting (:func:`bounded_least_squares`), each
+    step a sparse solve."""
+    import scipy.sparse as sp
+
+    design, d2 = sp.csr_matrix(design), sp.csr_matrix(d2)
     target = np.asarray(target, float)
-    rhs = np.concatenate([target, np.zeros((len(d2),) + target.shape[1:])])
-    if np.all(np.isneginf(lower)):
-        if lam > 0:  # without the penalty the model may be rank deficient: least squares
-            try:
-                return np.linalg.solve(a_mat.T @ a_mat, a_mat.T @ rhs)
-            except np.linalg.LinAlgError:
-                pass
-        return np.linalg.lstsq(a_mat, rhs, rcond=None)[0]
-    if lam >= NORMAL_EQUATIONS_MIN_WEIGHT * len(design):
-        try:
-            x = np.linalg.solve(a_mat.T @ a_mat, a_mat.T @ rhs)
-        except np.linalg.LinAlgError:
-            x = None
-        if x is not None and np.all(x >= lower):
-            return x
-    from scipy.optimize import lsq_linear
-
-    upper = np.full(len(lower), np.inf)
-    return lsq_linear(a_mat, rhs, bounds=(lower, upper), method="bvls").x
+    lower = np.asarray(lower, float)
+    if lam >= NORMAL_EQUATIONS_MIN_WEIGHT * design.shape[0]:
+        x = banded_solve(normal_matrix(design, d2, lam), design.T @ target)
+    else:
+        a_mat = sp.vstack([design, np.sqrt(lam) * d2]).toarray()
+        rhs = np.concatenate([target, np.zeros((d2.shape[0],) + target.shape[1:])])
+        x = np.linalg.lstsq(a_mat, rhs, rcond=None)[0]
+    if np.all(np.isneginf(lower)) or np.all(x >= lower):
+        return x
+    solve_fixed, gradient, bounded, shift, scales = sparse_problem(design, d2, target, lam, lower)
+    scales = (max(scales[0], float(np.max(np.abs(x)))), scales[1])
+    x, _ = bounded_least_squares(solve_fixed, gradient, bounded, scales)
+    return x + shift
 
 
-def gcv_smoothing(design: np.ndarray, d2: np.ndarray, targets: np.ndarray, grid) -> tuple:
+def _weight_fits(chain, targets, grid):
+    """The unconstrained fits of ``targets`` (n, 3) for every weight of ``grid``, their
+    residuals' sum of squares (over samples and axes) and hat traces (:func:`banded_fits`)."""
+    fitted, traces = banded_fits(chain.design, chain.penalty, targets, grid)
+    sq = np.sum((targets[None] - fitted) ** 2, axis=(1, 2))
+    return sq, traces
+
+
+def gcv_smoothing(chain, targets: np.ndarray, grid) -> tuple:
     """The roughness weight that minimises the generalised cross-validation score
-    ``n |r|^2 / (n - tr H)^2`` of the unconstrained penalised fit, summed over the columns of
-    ``targets`` (n, 3) (one weight for the three axes: they share the noise of the pose).
-    Returns the weight and the scores over ``grid``."""
-    n = design.shape[0]
-    xtx, dtd = design.T @ design, d2.T @ d2
-    rhs = np.hstack([xtx, design.T @ targets])  # [X'X, X'y]
-    p = xtx.shape[1]
-    scores = []
-    for lam in grid:
-        system = xtx + lam * dtd
-        try:  # (X'X + lam D'D)^-1 [X'X, X'y]; the pseudo-inverse where it is singular
-            solved = np.linalg.solve(system, rhs)
-        except np.linalg.LinAlgError:
-            solved = np.linalg.pinv(system) @ rhs
-        hat_trace = float(np.trace(solved[:, :p]))  # trace(X inv X') = trace(inv X'X)
-        resid = targets - design @ solved[:, p:]
-        scores.append(n * float(np.sum(resid**2)) / max(n - hat_trace, 1e-9) ** 2)
+    ``n |r|^2 / (n - tr H)^2`` of the unconstrained penalised fit of the model ``chain``
+    (:meth:`KnotModel.chain`), summed over the columns of ``targets`` (n, 3) (one weight for
+    the three axes: they share the noise of the pose). The trace of the hat matrix is exact:
+    the selected inverse of the banded normal matrix (:func:`banded_fits`). Returns the
+    weight and the scores over ``grid``."""
+    n = chain.design.shape[0]
+    sq, traces = _weight_fits(chain, targets, grid)
+    scores = n * sq / np.maximum(n - traces, 1e-9) ** 2
     return float(grid[int(np.argmin(scores))]), np.asarray(scores)
 
 
@@ -145,77 +121,31 @@ def flight_noise_m(fit_t: np.ndarray, targets: np.ndarray, loaded_at_fit: np.nda
     return float(np.sqrt(sq / dof)), frames
 
 
-def discrepancy_smoothing(design, d2, targets, grid, noise_m: float) -> tuple:
-    """The largest roughness weight of ``grid`` whose unconstrained penalised fit leaves
-    residuals (RMS over the samples and axes of ``targets`` (n, 3)) no larger than the
-    measured noise ``noise_m`` (m, :func:`flight_noise_m`), with the fit's effective degrees
-    of freedom taken off (Morozov's discrepancy principle): the force explains the COM
-    path down to its noise and no further. Returns the weight and the residual RMS (m) over
-    ``grid``."""
-    xtx, dtd = design.T @ design, d2.T @ d2
-    rhs = np.hstack([xtx, design.T @ targets])
-    p = xtx.shape[1]
-    rms = []
-    for lam in grid:
-        system = xtx + lam * dtd
-        try:
-            solved = np.linalg.solve(system, rhs)
-        except np.linalg.LinAlgError:
-            solved = np.linalg.pinv(system) @ rhs
-        hat_trace = float(np.trace(solved[:, :p]))
-        resid = targets - design @ solved[:, p:]
-        rms.append(np.sqrt(float(np.sum(resid**2)) / max(targets.size - 3 * hat_trace, 1.0)))
-    rms = np.asarray(rms)
+def discrepancy_smoothing(chain, targets, grid, noise_m: float) -> tuple:
+    """The largest roughness weight of ``grid`` whose unconstrained penalised fit of the
+    model ``chain`` leaves residuals (RMS over the samples and axes of ``targets`` (n, 3)) no
+    larger than the measured noise ``noise_m`` (m, :func:`flight_noise_m`), with the fit's
+    effective degrees of freedom taken off (Morozov's discrepancy principle): the force
+    explains the COM path down to its noise and no further. Returns the weight and the
+    residual RMS (m) over ``grid``."""
+    sq, traces = _weight_fits(chain, targets, grid)
+    rms = np.sqrt(sq / np.maximum(targets.size - 3 * traces, 1.0))
     ok = np.flatnonzero(rms <= noise_m)
     k = int(ok[-1]) if ok.size else 0
     return float(grid[k]), rms
 
 
-def _consistent_design(t, fit_t, loaded, knot_s, bw, mass_kg, impact=(0.0, 1.0)):
-    """The linear model of :func:`consistent_grf` for one contact mask: the force basis on
-    ``t`` (n, F), the design matrix at ``fit_t`` (K, 2 + F) and the second-difference
-    penalty (R, 2 + F) and the free knots' times; None if nothing is loaded.
+def _knot_model(t, fit_t, loaded, knot_s, bw, mass_kg, impact=(0.0, 1.0)):
+    """The linear model of :func:`consistent_grf` for one contact mask
+    (:class:`KnotModel`, knot forces in body weights), None if nothing is loaded.
 
     The penalty runs over every knot of each loaded interval, the zero knots at its ends
     included (so a force that jumps from zero at contact is as rough as one that jumps
     inside the stance), and never across two intervals. ``impact`` (duration s, factor):
     the rows centred within that long after the start of an interval weigh ``factor``
     (the impact transient of a landing rises and falls within tens of milliseconds)."""
-    n = len(t)
-    knots, fixed_zero = [], []
-    for a, b in intervals(loaded):
-        ta, tb = t[a], t[min(b, n - 1)] if b < n else t[n - 1]
-        if a > 0:
-            ta = t[a - 1]  # the last flight sample: force zero there
-        m = max(2, int(np.ceil((tb - ta) / knot_s)) + 1)
-        fixed_zero.append(np.array([a > 0] + [False] * (m - 2) + [b < n]))
-        knots.append(np.linspace(ta, tb, m))
-    if not knots:
-        return None
-    free = ~np.concatenate(fixed_zero)
-    n_all = sum(len(k) for k in knots)
-    basis = np.zeros((n, n_all))
-    n_rows = sum(len(k) - 2 for k in knots)
-    d2_all = np.zeros((n_rows, n_all))
-    offset = row = 0
-    for k in knots:
-        inside = (t >= k[0]) & (t <= k[-1])
-        basis[inside, offset : offset + len(k)] = _hat_basis(t[inside], k)
-        m = len(k) - 2
-        if m > 0:
-            weight = np.sqrt(np.where(k[1:-1] - k[0] < impact[0], impact[1], 1.0))
-            r = np.arange(row, row + m)
-            first = offset + np.arange(m)
-            for j, c in enumerate((1.0, -2.0, 1.0)):
-                d2_all[r, first + j] = c * weight
-        offset += len(k)
-        row += m
-    basis = basis[:, free]
-    integral = _double_integral(t, basis) * (bw / mass_kg)  # knot values in body weights
-    at_fit = _interp_rows(fit_t, t, integral)
-    design = np.hstack([np.ones((len(fit_t), 1)), fit_t[:, None], at_fit])
-    d2 = np.hstack([np.zeros((n_rows, 2)), d2_all[:, free]])
-    return basis, design, d2, np.concatenate(knots)[free]
+    model = KnotModel(t, fit_t, loaded, knot_s, bw / mass_kg, impact)
+    return None if model.empty else model
 
 
 def _fit_samples(time_s, com_m, fit_time_s, fit_com_m):
@@ -273,43 +203,30 @@ def consistent_grf(
     t, fit_t, pos = _fit_samples(time_s, com_m, fit_time_s, fit_com_m)
     n = len(t)
     bw = mass_kg * G_M_S2
-    model = _consistent_design(t, fit_t, loaded, knot_s, bw, mass_kg, impact)
+    model = _knot_model(t, fit_t, loaded, knot_s, bw, mass_kg, impact)
     if model is None:
         return np.zeros((n, 3)), {"consistent_knots": 0}
-    basis, design, d2, knot_t = model
-    n_f = basis.shape[1]
+    chain = model.chain()
     targets = _ballistic_targets(fit_t, pos)
     k_fit = len(fit_t)
-    extra = {}
-    if smoothing == "gcv":
-        lam, _ = gcv_smoothing(design, d2, targets, GCV_GRID * k_fit)
-        weight, source = lam / k_fit, "generalised cross-validation"
-    elif smoothing == "discrepancy":
-        fallback = smoothing_fallback
-        loaded_fit = _interp_rows(fit_t, t, np.asarray(loaded, float)[:, None])[:, 0] > 0
-        noise, frames = flight_noise_m(fit_t, targets, loaded_fit)
-        extra = {"consistent_flight_noise_m": noise, "consistent_flight_frames": int(frames)}
-        if noise is not None:
-            lam, rms = discrepancy_smoothing(design, d2, targets, GCV_GRID * k_fit, noise)
-            weight = lam / k_fit
-            source = "discrepancy principle: fit residual at the COM noise measured in flight"
-            extra["consistent_fit_rms_at_weight_m"] = float(
-                rms[np.argmin(np.abs(GCV_GRID - weight))]
-            )
-        elif fallback is not None:
-            weight = fallback
-            source = f"configured fallback: {frames} flight frames, too few to measure the noise"
-        else:
-            raise ValueError(f"no flight to measure the COM noise in ({frames} frames)")
-    else:
-        weight, source = float(smoothing), "configured"
+    loaded_fit = np.interp(fit_t, t, np.asarray(loaded, float)) > 0
+    weight, source, extra = _choose_weight(
+        chain, targets, smoothing, smoothing_fallback, fit_t, loaded_fit
+    )
+    lam = weight * k_fit
     force = np.zeros((n, 3))
     rms = [0.0, 0.0, 0.0]
-    lean = support_point_m is not None and lean_weight > 0
-    if lean:
+    # The vertical axis first (F_z >= 0; the lean prior needs it), then both horizontal axes
+    # in one solve: they share the design, the penalty and the prior's rows.
+    u, fitted = _bounded_vertical(model, chain, targets[:, 2], lam)
+    force[:, 2] = model.grid_force @ u[2:] * bw
+    rms[2] = float(np.sqrt(np.mean((fitted - targets[:, 2]) ** 2)))
+    prior = None
+    if support_point_m is not None and lean_weight > 0:
         # The lean prior: the force points from the support point to the COM (no rate of
         # angular momentum about the COM), F_h = F_z (G - p)_h / (G - p)_z, at each knot
         # with the fitted vertical force (so the vertical axis is solved first).
+        knot_t = model.knot_t
         lever_k = np.stack(
             [
                 np.interp(knot_t, t, com_m[:, k] - np.asarray(support_point_m)[:, k])
@@ -317,32 +234,105 @@ def consistent_grf(
             ],
             axis=1,
         )
-        scale = np.sqrt(lean_weight * k_fit / n_f)
-        lean_rows = np.vstack([design, np.hstack([np.zeros((n_f, 2)), np.eye(n_f)]) * scale])
-    # The vertical axis first (F_z >= 0; the lean prior needs it), then both horizontal axes
-    # in one solve: they share the design, the penalty and the prior's rows.
-    lower = np.full(2 + n_f, -np.inf)
-    lower[2:] = 0.0
-    x = _penalised_solve(design, d2, targets[:, 2], weight * k_fit, lower)
-    force[:, 2] = basis @ x[2:] * bw
-    rms[2] = float(np.sqrt(np.mean((design @ x - targets[:, 2]) ** 2)))
-    a_mat, rhs = design, targets[:, :2]
-    if lean:
+        scale = np.sqrt(lean_weight * k_fit / model.n_free)
         fz_k = np.interp(knot_t, t, force[:, 2]) / bw
-        prior = fz_k[:, None] * lever_k[:, :2] / np.maximum(lever_k[:, 2:], 0.3)
-        a_mat, rhs = lean_rows, np.concatenate([rhs, prior * scale])
-    x = _penalised_solve(a_mat, d2, rhs, weight * k_fit, np.full(2 + n_f, -np.inf))
+        prior = (scale, fz_k[:, None] * lever_k[:, :2] / np.maximum(lever_k[:, 2:], 0.3))
+    u, fitted = _chain_solve(model, chain, targets[:, :2], lam, prior)
     for axis in (0, 1):
-        force[:, axis] = basis @ x[2:, axis] * bw
-        rms[axis] = float(np.sqrt(np.mean((design @ x[:, axis] - targets[:, axis]) ** 2)))
+        force[:, axis] = model.grid_force @ u[2:, axis] * bw
+        rms[axis] = float(np.sqrt(np.mean((fitted[:, axis] - targets[:, axis]) ** 2)))
     return force, {
-        "consistent_knots": int(n_f),
+        "consistent_knots": int(model.n_free),
         "consistent_fit_samples": int(k_fit),
         "consistent_smoothing": weight,
         "consistent_smoothing_source": source,
         "consistent_fit_rms_m": float(np.sqrt(np.mean(np.square(rms)))),
         **extra,
     }
+
+
+def _choose_weight(chain, targets, smoothing, fallback, fit_t, loaded_fit):
+    """The roughness weight per fitted sample of :func:`consistent_grf`, its source and the
+    diagnostics of its choice: configured, by GCV (:func:`gcv_smoothing`) or by the
+    discrepancy principle (:func:`discrepancy_smoothing`, ``fallback`` where the record has
+    too little flight to measure the noise; ``loaded_fit`` (K,) bool at the frames)."""
+    k_fit = len(fit_t)
+    if smoothing == "gcv":
+        lam, _ = gcv_smoothing(chain, targets, GCV_GRID * k_fit)
+        return lam / k_fit, "generalised cross-validation", {}
+    if smoothing != "discrepancy":
+        return float(smoothing), "configured", {}
+    noise, frames = flight_noise_m(fit_t, targets, loaded_fit)
+    extra = {"consistent_flight_noise_m": noise, "consistent_flight_frames": int(frames)}
+    if noise is not None:
+        lam, rms = discrepancy_smoothing(chain, targets, GCV_GRID * k_fit, noise)
+        weight = lam / k_fit
+        extra["consistent_fit_rms_at_weight_m"] = float(rms[np.argmin(np.abs(GCV_GRID - weight))])
+        source = "discrepancy principle: fit residual at the COM noise measured in flight"
+        return weight, source, extra
+    if fallback is not None:
+        source = f"configured fallback: {frames} flight frames, too few to measure the noise"
+        return fallback, source, extra
+    raise ValueError(f"no flight to measure the COM noise in ({frames} frames)")
+
+
+#: Steps of iterative refinement of a solve in the local basis (each recovers the digits of
+#: the knot forces that the basis change loses: about five).
+REFINE_STEPS = 3
+
+
+def _chain_solve(model, chain, target, lam, prior=None):
+    """The unconstrained penalised fit of the model ``chain`` (:meth:`KnotModel.chain`) to
+    ``target`` (K,) or (K, r), with the lean prior's rows ``prior`` (scale, prior knot forces
+    (F,) or (F, r)) on the knot forces where given: the unknowns ``u`` (2 + F, ...) and the
+    fitted COM.
+
+    Solved in the local basis (banded), then refined in ``u`` (iterative refinement: the
+    gradient of the objective in ``u`` from :meth:`KnotModel.predict` and
+    :meth:`KnotModel.design_t_times`, the correction from the same factorisation), which
+    makes the knot forces as accurate as a solve in ``u`` itself."""
+    target = np.asarray(target, float)
+    rows = None
+    rhs = chain.design.T @ target
+    if prior is not None:
+        scale, values = prior
+        rows = scale * chain.to_u[2:]
+        rhs = rhs + rows.T @ (scale * values)
+    solve = banded_factor(normal_matrix(chain.design, chain.penalty, lam, rows))
+    u = chain.to_u @ solve(rhs)
+    penalty_u = model.d2.T @ model.d2
+    for _ in range(REFINE_STEPS):
+        grad = model.design_t_times(target - model.predict(u)) - lam * (penalty_u @ u)
+        if prior is not None:
+            grad[2:] -= scale**2 * (u[2:] - values)
+        step = chain.to_u @ solve(chain.to_u.T @ grad)
+        u = u + step
+        if np.max(np.abs(step[2:]), initial=0.0) <= 1e-14 * np.max(np.abs(u[2:]), initial=0.0):
+            break
+    return u, model.predict(u)
+
+
+def _bounded_vertical(model, chain, target, lam):
+    """The vertical fit with ``F_z >= 0`` at every knot: the unconstrained minimum where it
+    satisfies the bounds (the problem is convex), else the exact bounded least-squares
+    answer (:func:`bounded_least_squares`: each step the model without the knots held at
+    zero, :meth:`KnotModel.chain`; the multipliers the gradient of the full model,
+    :meth:`KnotModel.design_t_times`). Returns ``u`` (2 + F,) and the fitted COM (K,)."""
+    u, fitted = _chain_solve(model, chain, target, lam)
+    if np.all(u[2:] >= 0.0):
+        return u, fitted
+    penalty_u = model.d2.T @ model.d2
+
+    def solve_fixed(fixed):
+        return _chain_solve(model, model.chain(~fixed), target, lam)[0]
+
+    def gradient(x):
+        return model.design_t_times(model.predict(x) - target) + lam * (penalty_u @ x)
+
+    # Round-off scales: one body weight, and the gradient at zero force.
+    scales = (1.0, float(np.max(np.abs(model.design_t_times(target)[2:]))))
+    u, _ = bounded_least_squares(solve_fixed, gradient, np.arange(2, 2 + model.n_free), scales)
+    return u, model.predict(u)
 
 
 def consistent_takeoff(
@@ -395,8 +385,8 @@ def consistent_takeoff(
         if k not in scores:
             loaded = np.asarray(other_loaded, bool).copy()
             loaded[i0 : candidates[k]] = True
-            model = _consistent_design(t, fit_t, loaded, knot_s, bw, mass_kg, impact)
-            _, grid_scores = gcv_smoothing(model[1], model[2], targets, grid * k_fit)
+            model = _knot_model(t, fit_t, loaded, knot_s, bw, mass_kg, impact)
+            _, grid_scores = gcv_smoothing(model.chain(), targets, grid * k_fit)
             scores[k] = float(np.min(grid_scores))
         return scores[k]
 
