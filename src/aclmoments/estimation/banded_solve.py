@@ -22,8 +22,10 @@ import scipy.sparse as sp
 #: Smallest block of the block-tridiagonal factorisation (unknowns): larger blocks cost
 #: more flops, smaller ones more Python steps.
 MIN_BLOCK = 16
-#: Penalty weights factorised at once (memory: this many copies of the block band).
-WEIGHT_CHUNK = 8
+#: Steps of iterative refinement of :func:`banded_fits` where it is given the residuals.
+REFINE_STEPS = 2
+#: Memory (bytes) of the block bands factorised at once (as many penalty weights as fit).
+CHUNK_BYTES = 200e6
 
 
 def half_bandwidth(*mats: sp.spmatrix) -> int:
@@ -53,16 +55,17 @@ def _blocks(m: sp.spmatrix, s: int, nb: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _factor(diag: np.ndarray, upper: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Block LDL' of block-tridiagonal SPD matrices (L, nb, s, s) / (L, nb - 1, s, s): the
-    inverses of the Schur complements ``D_i`` and ``G_i = D_i^-1 M_(i,i+1)``."""
+    """Block LDL' of block-tridiagonal symmetric matrices (L, nb, s, s) / (L, nb - 1, s, s):
+    the inverses of the Schur complements ``D_i`` (by LU with partial pivoting, so that a
+    matrix made slightly indefinite by rounding still factorises) and
+    ``G_i = D_i^-1 M_(i,i+1)``. Raises ``numpy.linalg.LinAlgError`` for a singular ``D_i``."""
     nb = diag.shape[1]
     d_inv = np.empty_like(diag)
     g = np.empty_like(upper)
     d = diag[:, 0]
     for i in range(nb):
-        d = 0.5 * (d + np.swapaxes(d, -1, -2))
-        l_inv = np.linalg.inv(np.linalg.cholesky(d))  # raises where not positive definite
-        d_inv[:, i] = np.swapaxes(l_inv, -1, -2) @ l_inv
+        inv = np.linalg.inv(d)
+        d_inv[:, i] = 0.5 * (inv + np.swapaxes(inv, -1, -2))
         if i + 1 < nb:
             g[:, i] = d_inv[:, i] @ upper[:, i]
             d = diag[:, i + 1] - np.swapaxes(upper[:, i], -1, -2) @ g[:, i]
@@ -99,17 +102,28 @@ def _trace_with(d_inv: np.ndarray, g: np.ndarray, diag_w: np.ndarray, upper_w: n
 
 
 def banded_fits(
-    design: sp.spmatrix, penalty: sp.spmatrix, targets: np.ndarray, weights
+    design: sp.spmatrix, penalty: sp.spmatrix, targets: np.ndarray, weights, refine=None
 ) -> tuple[np.ndarray, np.ndarray]:
     """The unconstrained penalised fits ``argmin |design x - t|^2 + lam |penalty x|^2`` of
     every column of ``targets`` (K, r) for every ``lam`` of ``weights`` (L,), and the traces
     of their hat matrices ``tr(design M^-1 design')``. ``design`` (K, P) and ``penalty``
     (R, P) sparse, their normal matrices banded. Returns the fitted values (L, K, r) and the
-    traces (L,). Raises ``numpy.linalg.LinAlgError`` where a normal matrix is singular."""
+    traces (L,). ``refine``: a function of the solutions (L, P, r) and the weights (L,) that
+    returns the residuals of their normal equations (L, P, r), computed more accurately than
+    the banded ones (:data:`REFINE_STEPS` steps of iterative refinement with them). Raises
+    ``numpy.linalg.LinAlgError`` where a normal matrix is singular and too large to solve
+    densely."""
     design, penalty = sp.csr_matrix(design), sp.csr_matrix(penalty)
     targets = np.asarray(targets, float).reshape(design.shape[0], -1)
     p = design.shape[1]
+    # Equilibrated: unit diagonal of the data's normal matrix (the local basis's columns
+    # differ in size by orders of magnitude); the fit and the trace do not change.
     xtx, dtd = (design.T @ design).tocsr(), (penalty.T @ penalty).tocsr()
+    size = np.sqrt(np.maximum(xtx.diagonal(), 0.0) + dtd.diagonal())
+    scale = 1.0 / np.where(size > 0, size, 1.0)
+    size = sp.diags(scale)
+    design_e, penalty_e = (design @ size).tocsr(), (penalty @ size).tocsr()
+    xtx, dtd = (size @ xtx @ size).tocsr(), (size @ dtd @ size).tocsr()
     s = max(MIN_BLOCK, half_bandwidth(xtx, dtd))
     nb = -(-p // s)
     pad = nb * s - p
@@ -121,22 +135,29 @@ def banded_fits(
     e_diag = np.zeros_like(a_diag)  # unit diagonal on the padding
     e_diag[-1, np.arange(s - pad, s), np.arange(s - pad, s)] = 1.0
     rhs = np.zeros((nb * s, targets.shape[1]))
-    rhs[:p] = design.T @ targets
+    rhs[:p] = design_e.T @ targets
     rhs = rhs.reshape(nb, s, -1)
     weights = np.atleast_1d(np.asarray(weights, float))
     fitted = np.empty((len(weights), *targets.shape))
     traces = np.empty(len(weights))
-    for start in range(0, len(weights), WEIGHT_CHUNK):
-        chunk = range(start, min(start + WEIGHT_CHUNK, len(weights)))
+    chunk_size = max(1, int(CHUNK_BYTES // (4 * 8 * nb * s * s)))
+    for start in range(0, len(weights), chunk_size):
+        chunk = range(start, min(start + chunk_size, len(weights)))
         lam = weights[chunk.start : chunk.stop][:, None, None, None]
         try:
             d_inv, g = _factor(a_diag + lam * d_diag + e_diag, a_up + lam * d_up)
         except np.linalg.LinAlgError:  # a singular weight: each on its own
             for k in chunk:
-                fitted[k], traces[k] = _singular_fit(design, penalty, targets, weights[k])
+                fitted[k], traces[k] = _singular_fit(design_e, penalty_e, targets, weights[k])
             continue
-        x = _solve(d_inv, g, rhs).reshape(len(lam), nb * s, -1)[:, :p]
-        fitted[chunk.start : chunk.stop] = np.stack([design @ xi for xi in x])
+        x = _solve(d_inv, g, rhs)
+        for _ in range(REFINE_STEPS if refine is not None else 0):
+            x_p = x.reshape(len(lam), nb * s, -1)[:, :p]
+            resid = np.zeros((len(lam), nb * s, x.shape[-1]))
+            resid[:, :p] = scale[:, None] * refine(scale[:, None] * x_p, lam[:, 0, 0, 0])
+            x = x + _solve(d_inv, g, resid.reshape(x.shape))
+        x = x.reshape(len(lam), nb * s, -1)[:, :p]
+        fitted[chunk.start : chunk.stop] = np.stack([design_e @ xi for xi in x])
         traces[chunk.start : chunk.stop] = _trace_with(d_inv, g, a_diag, a_up)
     return fitted, traces
 

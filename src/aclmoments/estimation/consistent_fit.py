@@ -65,15 +65,26 @@ def _penalised_solve(design, d2, target, lam, lower):
     return x + shift
 
 
-def _weight_fits(chain, targets, grid):
+def _weight_fits(model, chain, targets, grid):
     """The unconstrained fits of ``targets`` (n, 3) for every weight of ``grid``, their
-    residuals' sum of squares (over samples and axes) and hat traces (:func:`banded_fits`)."""
-    fitted, traces = banded_fits(chain.design, chain.penalty, targets, grid)
+    residuals' sum of squares (over samples and axes) and hat traces (:func:`banded_fits`,
+    refined with the normal equations' residuals in ``u``)."""
+    to_u, penalty_u = chain.to_u, model.d2.T @ model.d2
+    n_u, r = to_u.shape[0], targets.shape[1]
+
+    def refine(c, lam):
+        n_l, p = c.shape[:2]
+        u = to_u @ np.moveaxis(c, 0, 1).reshape(p, n_l * r)
+        resid = np.tile(targets, (1, n_l)) - model.predict(u)
+        grad = model.design_t_times(resid) - (penalty_u @ u) * np.repeat(lam, r)
+        return np.moveaxis((to_u.T @ grad).reshape(p, n_l, r), 1, 0)
+
+    fitted, traces = banded_fits(chain.design, chain.penalty, targets, grid, refine)
     sq = np.sum((targets[None] - fitted) ** 2, axis=(1, 2))
     return sq, traces
 
 
-def gcv_smoothing(chain, targets: np.ndarray, grid) -> tuple:
+def gcv_smoothing(model, chain, targets: np.ndarray, grid) -> tuple:
     """The roughness weight that minimises the generalised cross-validation score
     ``n |r|^2 / (n - tr H)^2`` of the unconstrained penalised fit of the model ``chain``
     (:meth:`KnotModel.chain`), summed over the columns of ``targets`` (n, 3) (one weight for
@@ -81,7 +92,7 @@ def gcv_smoothing(chain, targets: np.ndarray, grid) -> tuple:
     the selected inverse of the banded normal matrix (:func:`banded_fits`). Returns the
     weight and the scores over ``grid``."""
     n = chain.design.shape[0]
-    sq, traces = _weight_fits(chain, targets, grid)
+    sq, traces = _weight_fits(model, chain, targets, grid)
     scores = n * sq / np.maximum(n - traces, 1e-9) ** 2
     return float(grid[int(np.argmin(scores))]), np.asarray(scores)
 
@@ -121,14 +132,14 @@ def flight_noise_m(fit_t: np.ndarray, targets: np.ndarray, loaded_at_fit: np.nda
     return float(np.sqrt(sq / dof)), frames
 
 
-def discrepancy_smoothing(chain, targets, grid, noise_m: float) -> tuple:
+def discrepancy_smoothing(model, chain, targets, grid, noise_m: float) -> tuple:
     """The largest roughness weight of ``grid`` whose unconstrained penalised fit of the
     model ``chain`` leaves residuals (RMS over the samples and axes of ``targets`` (n, 3)) no
     larger than the measured noise ``noise_m`` (m, :func:`flight_noise_m`), with the fit's
     effective degrees of freedom taken off (Morozov's discrepancy principle): the force
     explains the COM path down to its noise and no further. Returns the weight and the
     residual RMS (m) over ``grid``."""
-    sq, traces = _weight_fits(chain, targets, grid)
+    sq, traces = _weight_fits(model, chain, targets, grid)
     rms = np.sqrt(sq / np.maximum(targets.size - 3 * traces, 1.0))
     ok = np.flatnonzero(rms <= noise_m)
     k = int(ok[-1]) if ok.size else 0
@@ -211,7 +222,7 @@ def consistent_grf(
     k_fit = len(fit_t)
     loaded_fit = np.interp(fit_t, t, np.asarray(loaded, float)) > 0
     weight, source, extra = _choose_weight(
-        chain, targets, smoothing, smoothing_fallback, fit_t, loaded_fit
+        model, chain, targets, smoothing, smoothing_fallback, fit_t, loaded_fit
     )
     lam = weight * k_fit
     force = np.zeros((n, 3))
@@ -251,21 +262,21 @@ def consistent_grf(
     }
 
 
-def _choose_weight(chain, targets, smoothing, fallback, fit_t, loaded_fit):
+def _choose_weight(model, chain, targets, smoothing, fallback, fit_t, loaded_fit):
     """The roughness weight per fitted sample of :func:`consistent_grf`, its source and the
     diagnostics of its choice: configured, by GCV (:func:`gcv_smoothing`) or by the
     discrepancy principle (:func:`discrepancy_smoothing`, ``fallback`` where the record has
     too little flight to measure the noise; ``loaded_fit`` (K,) bool at the frames)."""
     k_fit = len(fit_t)
     if smoothing == "gcv":
-        lam, _ = gcv_smoothing(chain, targets, GCV_GRID * k_fit)
+        lam, _ = gcv_smoothing(model, chain, targets, GCV_GRID * k_fit)
         return lam / k_fit, "generalised cross-validation", {}
     if smoothing != "discrepancy":
         return float(smoothing), "configured", {}
     noise, frames = flight_noise_m(fit_t, targets, loaded_fit)
     extra = {"consistent_flight_noise_m": noise, "consistent_flight_frames": int(frames)}
     if noise is not None:
-        lam, rms = discrepancy_smoothing(chain, targets, GCV_GRID * k_fit, noise)
+        lam, rms = discrepancy_smoothing(model, chain, targets, GCV_GRID * k_fit, noise)
         weight = lam / k_fit
         extra["consistent_fit_rms_at_weight_m"] = float(rms[np.argmin(np.abs(GCV_GRID - weight))])
         source = "discrepancy principle: fit residual at the COM noise measured in flight"
@@ -386,7 +397,7 @@ def consistent_takeoff(
             loaded = np.asarray(other_loaded, bool).copy()
             loaded[i0 : candidates[k]] = True
             model = _knot_model(t, fit_t, loaded, knot_s, bw, mass_kg, impact)
-            _, grid_scores = gcv_smoothing(model.chain(), targets, grid * k_fit)
+            _, grid_scores = gcv_smoothing(model, model.chain(), targets, grid * k_fit)
             scores[k] = float(np.min(grid_scores))
         return scores[k]
 

@@ -197,44 +197,46 @@ class KnotModel:
     # -- the full model's gradient (the multipliers of the bounds) ------------------------
 
     def predict(self, u: np.ndarray) -> np.ndarray:
-        """``A_u u`` (K,): the model's COM at the pose frames for the unknowns ``u``
-        (2 + F,), without forming ``A_u``: the knots whose hats are over at a frame through
-        prefix sums of their tails, the others from their tables."""
+        """``A_u u`` (K,) or (K, m): the model's COM at the pose frames for the unknowns
+        ``u`` (2 + F,) or (2 + F, m), without forming ``A_u``: the knots whose hats are over
+        at a frame through prefix sums of their tails, the others from their tables."""
         u = np.asarray(u, float)
-        if u.ndim == 2:
-            return np.column_stack([self.predict(col) for col in u.T])
+        flat = u.ndim == 1
+        u = u.reshape(len(u), -1)
         f = u[2:]
         done = np.searchsorted(self.last + 1, self.fi, side="right")
         started = np.searchsorted(self.i0, self.fi, side="right")
-        pa = np.concatenate([[0.0], np.cumsum(f * self.tail_a)])
-        pb = np.concatenate([[0.0], np.cumsum(f * self.tail_b)])
-        out = u[0] + u[1] * self.fit_t + pa[done] + pb[done] * self.ft
+        zero = np.zeros((1, u.shape[1]))
+        pa = np.concatenate([zero, np.cumsum(f * self.tail_a[:, None], axis=0)])
+        pb = np.concatenate([zero, np.cumsum(f * self.tail_b[:, None], axis=0)])
+        out = u[0] + np.outer(self.fit_t, u[1]) + pa[done] + pb[done] * self.ft[:, None]
         count = started - done
         k = np.repeat(np.arange(len(self.fi)), count)
         knots = done[k] + (np.arange(len(k)) - np.repeat(np.cumsum(count) - count, count))
-        np.add.at(out, k, f[knots] * self.column_values(knots + 2, k))
-        return out
+        np.add.at(out, k, f[knots] * self.column_values(knots + 2, k)[:, None])
+        return out[:, 0] if flat else out
 
     def design_t_times(self, resid: np.ndarray) -> np.ndarray:
-        """``A_u' resid`` (2 + F,) for the design ``A_u`` (K, 2 + F) in ``u`` and a residual
-        (K,) at the pose frames, without forming ``A_u``: the local part of each column, and
-        its tail ``a_l + b_l t`` from suffix sums."""
+        """``A_u' resid`` (2 + F,) or (2 + F, m) for the design ``A_u`` (K, 2 + F) in ``u``
+        and residuals (K,) or (K, m) at the pose frames, without forming ``A_u``: the local
+        part of each column, and its tail ``a_l + b_l t`` from suffix sums."""
         resid = np.asarray(resid, float)
-        if resid.ndim == 2:
-            return np.column_stack([self.design_t_times(col) for col in resid.T])
-        out = np.empty(2 + self.n_free)
-        out[0], out[1] = resid.sum(), resid @ self.fit_t
-        s0 = np.concatenate([np.cumsum(resid[::-1])[::-1], [0.0]])
-        s1 = np.concatenate([np.cumsum((self.ft * resid)[::-1])[::-1], [0.0]])
+        flat = resid.ndim == 1
+        resid = resid.reshape(len(resid), -1)
+        out = np.empty((2 + self.n_free, resid.shape[1]))
+        out[0], out[1] = resid.sum(axis=0), self.fit_t @ resid
+        zero = np.zeros((1, resid.shape[1]))
+        s0 = np.concatenate([np.cumsum(resid[::-1], axis=0)[::-1], zero])
+        s1 = np.concatenate([np.cumsum((self.ft[:, None] * resid)[::-1], axis=0)[::-1], zero])
         start = np.searchsorted(self.fi, self.i0, side="left")
         tail = np.searchsorted(self.fi, self.last + 1, side="left")  # frames wholly in tail
-        out[2:] = self.tail_a * s0[tail] + self.tail_b * s1[tail]
+        out[2:] = self.tail_a[:, None] * s0[tail] + self.tail_b[:, None] * s1[tail]
         count = tail - start
         knots = np.repeat(np.arange(self.n_free), count)
         k = start[knots] + (np.arange(len(knots)) - np.repeat(np.cumsum(count) - count, count))
-        local = self.column_values(knots + 2, k) * resid[k]
+        local = self.column_values(knots + 2, k)[:, None] * resid[k]
         np.add.at(out, 2 + knots, local)
-        return out
+        return out[:, 0] if flat else out
 
 
 def _knots(t, loaded, knot_s):
