@@ -125,7 +125,7 @@ def test_gcv_and_discrepancy_choose_the_dense_formulas_weights():
     usable = cf.GCV_GRID >= 1e-6
     assert_allclose(scores[usable], np.array(dense_scores)[usable], rtol=3e-6)
     assert weight == grid[np.argmin(dense_scores)]
-    noise = 0.003
+    noise = float(np.mean(np.sort(dense_rms)[18:20]))  # a level between two weights' RMS
     w_disc, rms = cf.discrepancy_smoothing(model, model.chain(), targets, grid, noise)
     assert_allclose(rms[usable], np.array(dense_rms)[usable], rtol=3e-6)
     assert w_disc == grid[np.flatnonzero(np.array(dense_rms) <= noise)[-1]]
