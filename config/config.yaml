@@ -102,6 +102,9 @@ benchmark:                       # snakemake --cores 2 benchmark (not part of th
   scale_cases: [10, 50, 200]     # scale runs: this many copies of the sample case
   sample_case: cmu_127_13        # copied in the scale runs; its stages are timed
   repeats: 15                    # timings of the stages: the fastest of this many
+  trial_lengths_s: [5, 20, 60]   # the GRF estimate timed on synthetic running trials this long
+  trial_rate_hz: 120             # their pose frame rate
+  trial_search_s: [5, 20]        # also timed with the GCV weight and the take-off search
 
 uncertainty:                     # bands of the knee and ankle moments (aclmoments.studies.uncertainty)
   draws: 20                      # perturbed re-runs per case with every error source (200 for a paper)

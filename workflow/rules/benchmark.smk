@@ -1,7 +1,8 @@
 rule benchmark:
     """How long the workflow takes (full rebuild, no-op rerun, job seconds per rule and per
     case, scale runs with copies of the sample case) and how fast the simulation and the
-    inverse dynamics run against bare mj_step and pin.rnea. Runs in temporary copies of the
+    inverse dynamics run against bare mj_step and pin.rnea, and the time and peak memory of
+    the GRF estimate on long synthetic trials. Runs in temporary copies of the
     repository; not part of the default target: snakemake --cores 2 benchmark"""
     output:
         md="results/tables/benchmark.md",
@@ -19,6 +20,18 @@ rule benchmark:
         sample_case=config["benchmark"]["sample_case"],
         scale=config["benchmark"]["scale_cases"],
         repeats=config["benchmark"]["repeats"],
-        targets={"rebuild_s": 40, "per_case_s": 6, "noop_s": 2, "ratio": 0.5},
+        trials={
+            "lengths_s": config["benchmark"]["trial_lengths_s"],
+            "rate_hz": config["benchmark"]["trial_rate_hz"],
+            "search_s": config["benchmark"]["trial_search_s"],
+        },
+        targets={
+            "rebuild_s": 40,
+            "per_case_s": 6,
+            "noop_s": 2,
+            "ratio": 0.5,
+            "long_trial_s": 60,
+            "long_trial_MB": 1500,
+        },
     script:
         "../scripts/benchmark.py"

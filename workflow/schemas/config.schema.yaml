@@ -395,6 +395,21 @@ properties:
         description: Repeats of each timing of a stage against its engine (the fastest counts).
         minimum: 1
         default: 15
+      trial_lengths_s:
+        type: array
+        description: Lengths (s) of the synthetic running trials on which the GRF estimate is timed.
+        items: {type: number, exclusiveMinimum: 0}
+        default: [5, 20, 60]
+      trial_rate_hz:
+        type: number
+        description: Pose frame rate (Hz) of those trials.
+        exclusiveMinimum: 0
+        default: 120
+      trial_search_s:
+        type: array
+        description: Lengths (s) of the trials also timed with the GCV weight and the take-off search.
+        items: {type: number, exclusiveMinimum: 0}
+        default: [5, 20]
   simulation:
     type: object
     description: MuJoCo tracking simulation with net-muscle-torque motors at knees and ankles.

@@ -13,8 +13,9 @@ sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])
 p = sm.params
 timings = benchmark.run_benchmark(
-    Path(p.repo), cores=p.cores, sample=p.sample_case, scale=p.scale, repeats=p.repeats
-)
+    Path(p.repo), cores=p.cores, sample=p.sample_case, scale=p.scale, repeats=p.repeats,
+    trials=p.trials,
+)  # fmt: skip
 report = benchmark.report(timings, p.targets, cores=p.cores, sample=p.sample_case,
                           repeats=p.repeats)  # fmt: skip
 print(report)

@@ -70,7 +70,7 @@ def _weight_fits(model, chain, targets, grid):
     residuals' sum of squares (over samples and axes) and hat traces (:func:`banded_fits`,
     refined with the normal equations' residuals in ``u``)."""
     to_u, penalty_u = chain.to_u, model.d2.T @ model.d2
-    n_u, r = to_u.shape[0], targets.shape[1]
+    r = targets.shape[1]
 
     def refine(c, lam):
         n_l, p = c.shape[:2]

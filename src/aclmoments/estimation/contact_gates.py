@@ -220,25 +220,24 @@ def flight_parabola(raw_com: tuple | None, grf) -> float | None:
 
     t_raw, com = np.asarray(raw_com[0], float), np.asarray(raw_com[1], float)
     t = grf["time_s"].to_numpy(float)
-    columns, rhs = [], []
-    runs = intervals(grf["flight"].to_numpy(bool))
-    for a, b in runs:
+    # The least-squares fit of the shared curvature with a line per flight, by projecting the
+    # lines out of each flight (Frisch-Waugh-Lovell): the same answer at a cost linear in the
+    # trial, without a design matrix of a column pair per flight.
+    num = den = 0.0
+    found = False
+    for a, b in intervals(grf["flight"].to_numpy(bool)):
         lo, hi = t[a] + FLIGHT_MARGIN_S, t[b - 1] - FLIGHT_MARGIN_S
         inside = (t_raw >= lo) & (t_raw <= hi)
-        if inside.sum() >= FLIGHT_MIN_FRAMES:
-            columns.append(inside)
-            rhs.append(com[inside, 2])
-    if not columns:
-        return None
-    rows = int(sum(c.sum() for c in columns))
-    design = np.zeros((rows, 1 + 2 * len(columns)))
-    start = 0
-    for k, inside in enumerate(columns):
+        if inside.sum() < FLIGHT_MIN_FRAMES:
+            continue
+        found = True
         tk = t_raw[inside] - t_raw[inside].mean()
-        stop = start + len(tk)
-        design[start:stop, 0] = 0.5 * tk**2
-        design[start:stop, 1 + 2 * k] = 1.0
-        design[start:stop, 2 + 2 * k] = tk
-        start = stop
-    solution = np.linalg.lstsq(design, np.concatenate(rhs), rcond=None)[0]
-    return float(solution[0])
+        q, z = 0.5 * tk**2, com[inside, 2]
+        tt = float(tk @ tk)
+        q = q - q.mean() - (tk * (tk @ q) / tt if tt > 0 else 0.0)
+        z = z - z.mean() - (tk * (tk @ z) / tt if tt > 0 else 0.0)
+        num += float(q @ z)
+        den += float(q @ q)
+    if not found:
+        return None
+    return num / den if den > 0 else 0.0

@@ -265,6 +265,7 @@ class Timings:
     simulation: dict  # simulation_speed on the sample case
     inverse_dynamics: dict  # inverse_dynamics_speed on the sample case
     scale: pd.DataFrame  # one row per scale run
+    long_trials: pd.DataFrame | None = None  # long_trials.length_rows: the GRF estimate
 
     @property
     def per_case_s(self) -> float:
@@ -291,12 +292,20 @@ def scale_run(repo: Path, dest: Path, sample: str, n: int, cores: int) -> dict:
 
 
 def run_benchmark(
-    repo: Path, *, cores: int, sample: str, scale: list[int], repeats: int
+    repo: Path,
+    *,
+    cores: int,
+    sample: str,
+    scale: list[int],
+    repeats: int,
+    trials: dict | None = None,
 ) -> Timings:
     """The workflow benchmark in temporary copies of ``repo``: the full rebuild from clean and
     the no-op rerun, the job seconds of the rebuild's jobs, the stage speeds
-    (:func:`case_speeds`) on the rebuild's ``sample`` case, and a scale run per size in
-    ``scale``."""
+    (:func:`case_speeds`) on the rebuild's ``sample`` case, a scale run per size in
+    ``scale``, and the GRF estimate on long synthetic trials
+    (:func:`aclmoments.studies.long_trials.length_rows`; ``trials``: lengths_s, rate_hz,
+    search_s)."""
     from ..formats import io
     from ..physics import engines
 
@@ -317,7 +326,13 @@ def run_benchmark(
         for n in scale:
             rows.append(scale_run(Path(repo), Path(tmp) / f"scale_{n}", sample, n, cores))
             log.info("scale run with %d cases: %s", n, rows[-1])
-    return Timings(rebuild_s, noop_s, jobs, cases, sim, idyn, pd.DataFrame(rows))
+    long = None
+    if trials:
+        from .long_trials import length_rows
+
+        long = length_rows(trials["lengths_s"], trials["rate_hz"], trials.get("search_s", ()))
+        log.info("GRF estimate on long trials:\n%s", long.to_string())
+    return Timings(rebuild_s, noop_s, jobs, cases, sim, idyn, pd.DataFrame(rows), long)
 
 
 def per_rule_table(jobs: pd.DataFrame) -> pd.DataFrame:
@@ -360,8 +375,24 @@ def targets_table(t: Timings, limits: dict) -> pd.DataFrame:
         ("job seconds linear in cases (R^2 of the line)", f"{fit['r2']:.4f}",
          ">= 0.99, three sizes or more", fit["r2"] >= 0.99 and len(t.scale) >= 3),
     ]  # fmt: skip
+    rows += _long_trial_targets(t.long_trials, limits)
     rows = [(m, value, target, _verdict(ok)) for m, value, target, ok in rows]
     return pd.DataFrame(rows, columns=["measure", "value", "target", "verdict"])
+
+
+def _long_trial_targets(long: pd.DataFrame | None, limits: dict) -> list[tuple]:
+    """The time and peak memory of the GRF estimate on the longest configured trial against
+    ``limits["long_trial_s"]`` and ``limits["long_trial_MB"]`` (none without both)."""
+    if long is None or long.empty or "long_trial_s" not in limits:
+        return []
+    row = long[long["settings"] == "configured"].sort_values("duration_s").iloc[-1]
+    what = f"GRF estimate, {row['duration_s']:.0f} s trial at {row['frame_rate_hz']:.0f} Hz"
+    return [
+        (f"{what}: job seconds", f"{row['wall_s']:.1f} s", f"<= {limits['long_trial_s']} s",
+         row["wall_s"] <= limits["long_trial_s"]),
+        (f"{what}: peak memory", f"{row['peak_rss_MB']:.0f} MB",
+         f"<= {limits['long_trial_MB']} MB", row["peak_rss_MB"] <= limits["long_trial_MB"]),
+    ]  # fmt: skip
 
 
 def speeds_table(sim: dict, idyn: dict) -> pd.DataFrame:
@@ -417,4 +448,15 @@ def report(t: Timings, limits: dict, *, cores: int, sample: str, repeats: int) -
         f"(R^2 {fit_wall['r2']:.4f}).",
         "",
     ]
+    if t.long_trials is not None and not t.long_trials.empty:
+        lines += [
+            "## GRF estimate on long trials",
+            "",
+            "compute_grf on synthetic running trials (aclmoments.studies.long_trials), each in "
+            "a fresh process: wall and CPU seconds of the estimate, the process's peak resident "
+            "memory and that before the estimate (imports and the trial's arrays).",
+            "",
+            _markdown(t.long_trials),
+            "",
+        ]
     return "\n".join(lines)
