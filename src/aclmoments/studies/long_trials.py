@@ -36,6 +36,8 @@ STANCE_S, FLIGHT_S, SPEED_M_S, COM_HEIGHT_M, POSE_NOISE_M, SWING_M = (
 )
 #: Targets of a 60 s trial at 120 Hz (the dynamics job's SLURM resources follow them).
 TARGET_S, TARGET_MB = 60.0, 1500.0
+#: This module, run by :func:`measure` in a fresh process.
+MODULE = "aclmoments.studies.long_trials"
 
 
 def running_trial(duration_s: float, frame_rate_hz: float = 120.0, grid_hz: float = 1000.0,
@@ -143,7 +145,7 @@ def measure(duration_s: float, frame_rate_hz: float = 120.0, search: bool = Fals
     """:func:`run_once` in a fresh Python process (so that its peak memory is the
     estimate's own), the package of this process's ``sys.path``."""
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in sys.path if p)}
-    cmd = [sys.executable, "-m", __name__, str(duration_s), "--rate", str(frame_rate_hz)]
+    cmd = [sys.executable, "-m", MODULE, str(duration_s), "--rate", str(frame_rate_hz)]
     cmd += ["--search"] if search else []
     proc = subprocess.run(cmd, capture_output=True, text=True, env=env)
     if proc.returncode:
