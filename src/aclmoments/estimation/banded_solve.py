@@ -15,9 +15,12 @@ of the hat matrix ``tr(A M^-1 A') = sum(M^-1 o A'A)`` needs (``A'A`` lies in the
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import scipy.linalg
-import scipy.sparse as sp
+
+if TYPE_CHECKING:  # SciPy is imported where it is used: a job's start-up stays light
+    import scipy.sparse as sp
 
 #: Smallest block of the block-tridiagonal factorisation (unknowns): larger blocks cost
 #: more flops, smaller ones more Python steps.
@@ -113,6 +116,8 @@ def banded_fits(
     the banded ones (:data:`REFINE_STEPS` steps of iterative refinement with them). Raises
     ``numpy.linalg.LinAlgError`` where a normal matrix is singular and too large to solve
     densely."""
+    import scipy.sparse as sp
+
     design, penalty = sp.csr_matrix(design), sp.csr_matrix(penalty)
     targets = np.asarray(targets, float).reshape(design.shape[0], -1)
     p = design.shape[1]
@@ -184,6 +189,8 @@ def _singular_fit(design, penalty, targets, lam):
 
 def normal_matrix(design, penalty, lam, prior=None):
     """``design' design + lam penalty' penalty (+ prior' prior)`` (sparse)."""
+    import scipy.sparse as sp
+
     m = design.T @ design + lam * (penalty.T @ penalty)
     if prior is not None:
         m = m + prior.T @ prior
@@ -194,6 +201,9 @@ def banded_factor(m: sp.spmatrix):
     """A solver (``rhs -> m^-1 rhs``) for the sparse symmetric positive definite banded
     ``m``: its banded Cholesky factorisation (LAPACK pbtrf), or SciPy's sparse LU where
     ``m`` is singular or indefinite."""
+    import scipy.linalg
+    import scipy.sparse as sp
+
     m = sp.csr_matrix(m)
     b = half_bandwidth(m)
     ab = np.zeros((b + 1, m.shape[0]))
@@ -267,6 +277,8 @@ def sparse_problem(design, penalty, target, lam, lower):
     problem ``argmin |design x - target|^2 + lam |penalty x|^2, x >= lower`` with finite
     ``lower`` of the bounded unknowns shifted to zero: returns (solve_fixed, gradient,
     bounded indices, shift, scales), the answer being ``x + shift``."""
+    import scipy.sparse as sp
+
     a = sp.csr_matrix(design)
     r = sp.csr_matrix(penalty)
     lower = np.asarray(lower, float)
@@ -278,6 +290,8 @@ def sparse_problem(design, penalty, target, lam, lower):
     rhs = a.T @ y + lam * (r.T @ ry)
 
     def solve_fixed(fixed):
+        import scipy.sparse as sp
+
         keep = np.ones(a.shape[1], bool)
         keep[bounded[fixed]] = False
         x = np.zeros(a.shape[1])

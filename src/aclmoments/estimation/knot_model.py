@@ -20,9 +20,12 @@ touches only a few unknowns, the roughness penalty (second differences of the kn
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.sparse as sp
+
+if TYPE_CHECKING:  # SciPy is imported where it is used: a job's start-up stays light
+    import scipy.sparse as sp
 
 from ..physics.loads import intervals
 
@@ -76,6 +79,8 @@ class KnotModel:
         """Per free knot: the first grid index of its local table (``i0``), the last grid
         sample of its hat (``last``), the table of its double integral from ``i0`` to
         ``last + 1`` (times ``scale``) and its tail ``a + b t`` after ``last``."""
+        import scipy.sparse as sp
+
         t, n = self.t, len(self.t)
         bcsc = sp.csc_matrix(self.grid_force)
         bcsc.eliminate_zeros()
@@ -136,6 +141,8 @@ class KnotModel:
     def chain(self, keep: np.ndarray | None = None) -> Chain:
         """The model in the local basis over the free knots ``keep`` (F,) bool (default all;
         the others' force held at zero): see the module docstring."""
+        import scipy.sparse as sp
+
         f_all = self.n_free
         keep = np.ones(f_all, bool) if keep is None else np.asarray(keep, bool)
         q = np.concatenate([[0, 1], 2 + np.flatnonzero(keep)])  # the columns g of u
@@ -167,6 +174,8 @@ class KnotModel:
 
     def _chain_design(self, q, weights):
         """The design (K, F + 2) of the local basis over the columns ``q`` of ``u``."""
+        import scipy.sparse as sp
+
         f = len(q) - 2
         k_fit = len(self.fit_t)
         i = self.fi
@@ -258,6 +267,8 @@ def _penalty(knots, free, impact):
     """The second-difference penalty (R, 2 + F) sparse on ``u``: over every knot of each
     interval (its zero ends included), never across two; the rows centred within
     ``impact[0]`` s of the interval's start weigh ``impact[1]``."""
+    import scipy.sparse as sp
+
     rows, cols, vals = [], [], []
     offset = row = 0
     for k in knots:
@@ -280,6 +291,8 @@ def _penalty(knots, free, impact):
 def _grid_basis(t, knots, free):
     """The hat functions of the free knots on the grid ``t`` (N, F) sparse, each interval's
     on the grid samples inside it."""
+    import scipy.sparse as sp
+
     rows, cols, vals = [], [], []
     offset = 0
     for k in knots:
