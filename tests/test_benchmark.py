@@ -64,3 +64,51 @@ def test_job_records_and_the_report(tmp_path):
     assert "Total 7.0 job seconds, 3.50 s per case." in md
     assert "| inverse dynamics / bare pin.rnea" in md and "NOT met" in md
     assert "+ 2.00 N (R^2 1.0000" in md and "wall = 1.0 + 2.00 N s" in md
+
+
+def test_the_long_trial_rows_and_their_targets_in_the_report():
+    import pandas as pd
+
+    from aclmoments.studies.benchmark import Timings, report, targets_table
+
+    long = pd.DataFrame(
+        {"duration_s": [5.0, 60.0, 60.0], "frame_rate_hz": 120.0,
+         "settings": ["configured", "configured", "GCV weight, take-off search"],
+         "wall_s": [0.5, 70.0, 30.0], "peak_rss_MB": [150.0, 900.0, 2000.0]}
+    )  # fmt: skip
+    scale = pd.DataFrame({"cases": [1, 2, 4], "jobs": [8, 16, 32], "wall_s": [3.0, 5.0, 9.0],
+                          "job_s": [2.0, 4.0, 8.0]})  # fmt: skip
+    sim = {"steps": 10, "simulation_steps_per_s": 900.0, "mj_step_steps_per_s": 1000.0,
+           "ratio": 0.9}  # fmt: skip
+    idyn = {"frames": 5, "inverse_dynamics_frames_per_s": 400.0, "rnea_frames_per_s": 1000.0,
+            "ratio": 0.4, "mujoco_check_frames_per_s": 300.0}  # fmt: skip
+    jobs = pd.DataFrame({"rule": ["a"], "s": [1.0], "max_rss_MB": [100.0]})
+    timings = Timings(30.0, 1.0, jobs, 2, sim, idyn, scale, long)
+    limits = {"rebuild_s": 40, "per_case_s": 6, "noop_s": 2, "ratio": 0.5,
+              "long_trial_s": 60, "long_trial_MB": 1500}  # fmt: skip
+    table = targets_table(timings, limits).set_index("measure")
+    # The longest trial with the configured settings is held to the targets.
+    assert table.loc["GRF estimate, 60 s trial at 120 Hz: job seconds", "verdict"] == "NOT met"
+    assert table.loc["GRF estimate, 60 s trial at 120 Hz: peak memory", "verdict"] == "met"
+    assert "## GRF estimate on long trials" in report(timings, limits, cores=2, sample="c",
+                                                      repeats=3)  # fmt: skip
+
+
+def test_a_synthetic_running_trial_is_estimated_at_body_weight_on_average():
+    from aclmoments.conventions import G_M_S2
+    from aclmoments.studies.long_trials import run_once, running_trial
+
+    trial = running_trial(2.1)  # six whole steps
+    assert len(trial["raw_com"][0]) == 252  # 120 Hz
+    acc_z = trial["com"]["com_z_m_s2"].to_numpy()
+    assert (acc_z.mean() + G_M_S2) / G_M_S2 == pytest.approx(1.0, abs=1e-4)  # by design
+    row = run_once(2.1)
+    assert row["grid_samples"] == 2100 and row["knots"] > 0
+    assert row["peak_rss_MB"] >= row["rss_before_MB"] > 0
+    from aclmoments.defaults import configured
+    from aclmoments.estimation.grf import GrfSettings, compute_grf
+
+    table, _ = compute_grf(**trial, settings=GrfSettings.from_config(configured("grf")))
+    # A run over whole steps: the estimate's mean vertical force is body weight (measured
+    # 1.04: the 3 mm pose noise of the first and last frames and the record's edges).
+    assert table["grf_z_N"].mean() / (70.0 * G_M_S2) == pytest.approx(1.0, abs=0.06)

@@ -87,9 +87,9 @@ def running_trial(duration_s: float, frame_rate_hz: float = 120.0, grid_hz: floa
         data[f"com_{a}_m_s2"] = acc[:, j]
         data[f"angular_momentum_rate_{a}_Nm"] = np.zeros(n)
     rng = np.random.default_rng(seed)
-    every = int(round(grid_hz / frame_rate_hz))
-    frames = np.arange(0, n, every)
-    raw = (t[frames], pos[frames] + rng.normal(0.0, POSE_NOISE_M, (len(frames), 3)))
+    frame_t = np.arange(0.0, t[-1], 1.0 / frame_rate_hz)
+    frame_pos = np.column_stack([np.interp(frame_t, t, pos[:, j]) for j in range(3)])
+    raw = (frame_t, frame_pos + rng.normal(0.0, POSE_NOISE_M, frame_pos.shape))
     right_steps = np.arange(0, int(duration_s / step), 2)
     ic = float(right_steps[np.argmin(np.abs(right_steps * step - duration_s / 2))] * step)
     return {
