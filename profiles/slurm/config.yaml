@@ -30,8 +30,9 @@ default-resources:
 # max_rss) and the run time a few seconds; these leave ample headroom.
 # dynamics grows linearly with the trial's length (the consistent GRF fit is banded): a
 # looped 60 s copy of the sample case (120 Hz) peaked at 973 MB in 17 CPU s (478 MB for 20 s,
-# 0.28 GB for the shipped 1-2 s cases); the GRF estimate alone of a synthetic 60 s run takes
-# 0.2-0.35 GB and 1-41 s (python -m aclmoments.studies.long_trials 5 20 60 [--search]).
+# where the dense fit took 2103 MB; 0.28 GB for the shipped 1-2 s cases); the GRF estimate
+# alone of a synthetic 60 s run takes 0.22-0.34 GB and 0.8-19 s
+# (python -m aclmoments.studies.long_trials 5 20 60 [--search]).
 # 1500 MB holds trials to about 100 s.
 set-resources:
   kinematics:
