@@ -68,6 +68,9 @@ grf:
 qc:
   strict: false              # true: stop the run at the first failed quality gate (README, "Quality gates")
 
+figures:
+  svg: false                 # true: every figure also as SVG beside its PNG (config/README.md)
+
 newton_euler:
   engine_tolerance: 1.0e-6   # Pinocchio vs MuJoCo joint moments: relative, and N m
   cop_shift_m: 0.02          # COP sensitivity band: moments with the COP moved this far AP and ML (m)

@@ -41,7 +41,13 @@ def test_cases_sheets_of_the_scale_runs():
 def test_job_records_and_the_report(tmp_path):
     import pandas as pd
 
-    from aclmoments.studies.benchmark import Timings, job_records, per_rule_table, report
+    from aclmoments.studies.benchmark import (
+        Timings,
+        job_records,
+        per_rule_table,
+        report,
+        targets_table,
+    )
 
     for rule, k, s in (("dynamics", "a", 2.0), ("dynamics", "b", 4.0), ("qc", "a", 1.0)):
         (tmp_path / "benchmarks" / rule).mkdir(parents=True, exist_ok=True)
@@ -57,10 +63,30 @@ def test_job_records_and_the_report(tmp_path):
            "ratio": 0.9}  # fmt: skip
     idyn = {"frames": 5, "inverse_dynamics_frames_per_s": 400.0, "rnea_frames_per_s": 1000.0,
             "ratio": 0.4, "mujoco_check_frames_per_s": 300.0}  # fmt: skip
-    timings = Timings(30.0, 1.0, jobs, 2, sim, idyn, scale)
-    limits = {"rebuild_s": 40, "per_case_s": 6, "noop_s": 2, "ratio": 0.5}
+    startup = pd.DataFrame({"job": ["python -c pass", "dynamics.py", "case_figures.py"],
+                            "s": [0.02, 0.5, 1.4], "overhead_s": [0.0, 0.48, 1.38]})  # fmt: skip
+    timings = Timings(30.0, 1.0, jobs, 2, sim, idyn, scale, startup)
+    assert timings.stage_overhead_s == 0.48  # the figure job is not a stage job
+    limits = {"rebuild_s": 40, "per_case_s": 6, "noop_s": 2, "ratio": 0.5, "startup_s": 0.4,
+              "figure_job_s": 3}  # fmt: skip
     md = report(timings, limits, cores=2, sample="c", repeats=3)
     assert "Default run: 2 cases, 3 jobs." in md
     assert "Total 7.0 job seconds, 3.50 s per case." in md
     assert "| inverse dynamics / bare pin.rnea" in md and "NOT met" in md
     assert "+ 2.00 N (R^2 1.0000" in md and "wall = 1.0 + 2.00 N s" in md
+    targets = targets_table(timings, limits).set_index("measure")["met"]
+    assert targets["empty stage job start-up over python -c pass (worst stage)"] == "NOT met"
+    assert targets["no-op rerun, wall (best of 3)"] == "met"
+    assert "| case_figures.py |" in md.replace("  ", " ").replace("  ", " ")
+
+
+def test_startup_times_of_an_empty_job_exceed_a_bare_interpreter():
+    from pathlib import Path
+
+    from aclmoments.studies.benchmark import startup_times
+
+    repo = Path(__file__).resolve().parents[1]
+    times = startup_times(repo, ("qc_table.py",), repeats=1).set_index("job")
+    # The preamble and the script's imports (pandas, pyarrow) cost more than a bare interpreter.
+    assert times.loc["qc_table.py", "s"] > times.loc["python -c pass", "s"] > 0.0
+    assert times.loc["python -c pass", "overhead_s"] == 0.0

@@ -1,5 +1,7 @@
 """Code fingerprints: the modules a rule's script runs, found by parsing, transitively."""
 
+import hashlib
+import json
 from pathlib import Path
 
 import pytest
@@ -102,3 +104,44 @@ def test_the_per_case_jobs_start_without_scipy(script):
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]", out.stdout
+
+
+def _sha(text: str) -> str:
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def test_parse_cache_is_keyed_by_content_and_kept_on_disk(tmp_path):
+    path = tmp_path / "parse_cache.json"
+    source, module = "from .figures import STICK_LINES\n", "aclmoments.outputs.render"
+    cache = fp.ParseCache(path)
+    names = cache.names(_sha(source), source, module, False)
+    assert names == fp.import_names(source, module) and cache.misses == 1
+    assert "aclmoments.outputs.figures" in names
+    cache.save()
+    again = fp.ParseCache(path)
+    assert again.names(_sha(source), source, module, False) == names and again.misses == 0
+    # An edited source is another key: parsed again, its new import found.
+    edited = source + "import aclmoments.formats.io\n"
+    assert "aclmoments.formats.io" in again.names(_sha(edited), edited, module, False)
+    assert again.misses == 1
+    # The same source as another module resolves its relative imports there.
+    other = again.names(_sha(source), source, "aclmoments.studies.benchmark", False)
+    assert "aclmoments.studies.figures" in other and again.misses == 2
+    # Written by another version of this module, or unreadable: dropped whole.
+    path.write_text(json.dumps({"version": "other", "imports": {"k": ["aclmoments"]}}))
+    assert fp.ParseCache(path).entries == {}
+    path.write_text("{not json")
+    assert fp.ParseCache(path).entries == {}
+
+
+def test_script_fingerprints_from_a_warm_cache_equal_those_from_parsing(tmp_path):
+    path = tmp_path / "aclmoments" / "parse_cache.json"
+    scripts = sorted(SCRIPTS.glob("*.py"))
+    try:
+        cold = fp.use_parse_cache(path)
+        first = [fp.script_fingerprint(s) for s in scripts]
+        assert cold.misses > len(scripts) and path.is_file()
+        warm = fp.use_parse_cache(path)
+        assert [fp.script_fingerprint(s) for s in scripts] == first and warm.misses == 0
+    finally:
+        fp.use_parse_cache(None)

@@ -14,6 +14,7 @@ from aclmoments.physics.com import state_arrays
 from aclmoments.physics.sole import sole_trajectories
 from aclmoments.pipeline.body import com_and_sole
 from aclmoments.pipeline.case import run_case
+from aclmoments.studies import band_keys as bk
 from aclmoments.studies import uncertainty as unc
 from aclmoments.studies import uncertainty_bands as ub
 from aclmoments.workflow_config import batch_indices
@@ -178,7 +179,7 @@ def test_percentiles_are_ordered_and_right():
     times = np.linspace(0.0, 0.2, 21)
     values = rng.standard_normal((200, len(times))) * (1.0 + times)
     band = ub.bands(_long(values, times))
-    cols = [unc.percentile_column("x_ext_Nm", p) for p in unc.PERCENTILES]
+    cols = [bk.percentile_column("x_ext_Nm", p) for p in bk.PERCENTILES]
     assert cols[0] == "x_ext_p05_Nm"
     arr = band[cols].to_numpy()
     assert np.all(np.diff(arr, axis=1) >= 0)
@@ -194,9 +195,9 @@ def test_coverage_of_a_known_case():
     truth = {"time_s": times}
     for c in coords:
         col = f"{c}_ext_Nm"
-        band[unc.percentile_column(col, 5)] = -np.ones_like(times)
-        band[unc.percentile_column(col, 50)] = np.zeros_like(times)
-        band[unc.percentile_column(col, 95)] = np.ones_like(times)
+        band[bk.percentile_column(col, 5)] = -np.ones_like(times)
+        band[bk.percentile_column(col, 50)] = np.zeros_like(times)
+        band[bk.percentile_column(col, 95)] = np.ones_like(times)
         truth[col] = np.interp(times, [0.0, 0.15], [-2.0, 2.0])
     rows = ub.coverage_rows(
         "k", pd.DataFrame(band), pd.DataFrame(truth), 0.0, "right", "ext", (0.0, 0.15), 0.8
@@ -309,7 +310,7 @@ def test_case_bands_peaks_and_table1_from_the_batches(batches):
     assert len(peaks) == 6 * 2 * 2 and (peaks["draws"] == 2).all()
     assert table1["draws"].tolist() == [2]
     long = ub.peaks_with_intervals(table1, peaks)
-    assert len(long) == len(unc.TABLE1_KEYS) + len(peaks)
+    assert len(long) == len(bk.TABLE1_KEYS) + len(peaks)
     assert "peak" not in long and long["value"].notna().any()
     # Error curves of 1 % BW x height on the valgus axis: the calibrated median is the
     # deterministic chain less that error.

@@ -128,10 +128,9 @@ def test_sample_case_outputs(each_build):
         0.42, abs=0.03
     )
     assert pose_meta["quality"]["dropped_first_frame"] is True
-    for ext in ("png", "svg"):
-        assert (
-            built / "results" / "figures" / "cmu_127_13" / f"knee_ankle_angles.{ext}"
-        ).stat().st_size > 1000
+    figure = built / "results" / "figures" / "cmu_127_13" / "knee_ankle_angles"
+    assert figure.with_suffix(".png").stat().st_size > 1000
+    assert not figure.with_suffix(".svg").exists()  # figures.svg is off by default
 
 
 def test_new_row_builds_only_that_case(each_build):
@@ -171,6 +170,28 @@ def test_comment_in_figure_module_plans_only_figure_jobs(each_build):
     assert jobs["case_figures"] == len(case_ids(each_build)) and jobs["fig3"] == 1
 
 
+def test_parse_cache_follows_an_edit_of_the_imports(each_build):
+    """The code fingerprints' parses are kept in .snakemake/aclmoments/ by content: a script
+    that starts to import another module is parsed again, so that a change of that module
+    reruns its rule (and nothing else: the module is outside the default run)."""
+    cache = each_build / ".snakemake" / "aclmoments" / "parse_cache.json"
+    assert cache.is_file()
+    script = each_build / "workflow" / "scripts" / "qc_table.py"
+    study = each_build / "src" / "aclmoments" / "studies" / "gain_study.py"
+    old = "from aclmoments.outputs import qc\n"
+    qc_table = [*SNAKEMAKE, "--cores", "2", "results/tables/qc.md"]
+    try:
+        with edited_text(script, old, old + "from aclmoments.studies import gain_study  # noqa\n"):
+            assert planned_jobs(each_build) == {"qc_table": 1, "all": 1}
+            run(qc_table, each_build)
+            with edited_text(study, '"""', '# A comment.\n"""'):
+                assert planned_jobs(each_build) == {"qc_table": 1, "all": 1}
+            assert planned_jobs(each_build) == {}
+    finally:
+        run(qc_table, each_build)  # back to the shipped script's build
+    assert planned_jobs(each_build) == {}
+
+
 def test_source_note_plans_no_numeric_job(each_build):
     source = next(r["source"] for r in sheet_rows(each_build) if r["case_id"] == SAMPLE)
     old, new = "(real lab capture, 120 Hz)", "(real lab capture at 120 Hz)"
@@ -178,6 +199,16 @@ def test_source_note_plans_no_numeric_job(each_build):
     with edited_sheet(each_build, {(SAMPLE, "source"): source.replace(old, new)}):
         jobs = planned_jobs(each_build)
     assert jobs == {"case_figures": 1, "fig3": 1, "all": 1}, jobs
+
+
+def test_svg_switch_plans_only_the_figure_jobs(each_build):
+    assert load_config(each_build)["figures"]["svg"] is False
+    with edited_config(each_build, {"figures.svg": True}):
+        jobs = planned_jobs(each_build)
+    cases = len(case_ids(each_build))
+    assert jobs["case_figures"] == cases and jobs["fig3"] == 1, jobs
+    assert jobs["uncertainty_fig3"] == 1, jobs
+    assert set(jobs) <= FIGURE_RULES, jobs
 
 
 def test_simulation_gain_plans_only_that_stage_and_what_depends_on_it(each_build):
@@ -194,7 +225,7 @@ def test_simulation_gain_plans_only_that_stage_and_what_depends_on_it(each_build
 def test_uncertainty_bands_tables_and_more_draws(each_build):
     """Every case has bands with ordered percentiles, Table 1 and the peaks have intervals,
     the truth cases' coverage is reported; more draws plan only the new batch."""
-    from aclmoments.studies.uncertainty import PERCENTILES, percentile_column
+    from aclmoments.studies.band_keys import PERCENTILES, percentile_column
 
     built = each_build
     cases = case_ids(built)

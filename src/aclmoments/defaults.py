@@ -8,7 +8,7 @@ import copy
 from functools import cache
 from pathlib import Path
 
-import yaml
+from .formats.yamlfile import read_yaml
 
 
 def schema_dir() -> Path:
@@ -28,7 +28,7 @@ def _defaults(node: dict):
 
 @cache
 def _schema_defaults() -> dict:
-    schema = yaml.safe_load((schema_dir() / "config.schema.yaml").read_text())
+    schema = read_yaml(schema_dir() / "config.schema.yaml")
     return _defaults(schema)
 
 

@@ -1,7 +1,8 @@
 """Loading and checking the workflow configuration and the cases sheet.
 
 Both are validated against the JSON schemas in ``workflow/schemas`` with
-``snakemake.utils.validate`` (which also fills in the schema defaults). Errors are raised as
+``jsonschema`` and completed with the schema's defaults (as ``snakemake.utils.validate`` with
+``set_default=True`` does, on the schema already read). Errors are raised as
 :class:`ConfigError` with one message that names the file, the case, the column and what is
 allowed, so that a bad sheet stops the workflow before any job runs.
 """
@@ -13,10 +14,10 @@ from pathlib import Path
 
 import jsonschema
 import pandas as pd
-import yaml
 
 from .formats.bvh import bvh_header_timing
 from .formats.pose import AUTO_PRESET, available_presets
+from .formats.yamlfile import read_yaml
 
 TRUE_WORDS = {"true", "yes", "1", "y"}
 FALSE_WORDS = {"false", "no", "0", "n"}
@@ -27,8 +28,7 @@ class ConfigError(ValueError):
 
 
 def _load_schema(path: str | Path) -> dict:
-    with open(path) as fh:
-        return yaml.safe_load(fh)
+    return read_yaml(path)
 
 
 def _describe_allowed(schema: dict) -> str:
@@ -65,17 +65,28 @@ def _schema_error_message(error: jsonschema.ValidationError, root_schema: dict) 
     return f"{where}: {error.instance!r} is not allowed; allowed: {_describe_allowed(sub)}"
 
 
+def _with_defaults(validator_class):
+    """``validator_class`` that also sets every missing property that has a ``default`` (the
+    jsonschema FAQ's recipe, which ``snakemake.utils.validate`` uses for ``set_default``)."""
+    validate_properties = validator_class.VALIDATORS["properties"]
+
+    def set_defaults(validator, properties, instance, schema):
+        for name, subschema in properties.items():
+            if "default" in subschema:
+                instance.setdefault(name, subschema["default"])
+        yield from validate_properties(validator, properties, instance, schema)
+
+    return jsonschema.validators.extend(validator_class, {"properties": set_defaults})
+
+
 def validate_config(config: dict, schema_path: str | Path) -> dict:
     """Validate ``config`` in place (defaults filled in); raise ConfigError on the first error."""
-    from snakemake.utils import validate
-
     schema = _load_schema(schema_path)
-    errors = sorted(
-        jsonschema.Draft202012Validator(schema).iter_errors(config), key=lambda e: e.path
-    )
+    validator = jsonschema.Draft202012Validator
+    errors = sorted(validator(schema).iter_errors(config), key=lambda e: e.path)
     if errors:
         raise ConfigError(f"config: {_schema_error_message(errors[0], schema)}")
-    validate(config, str(schema_path), set_default=True)
+    _with_defaults(validator)(schema).validate(config)
     return config
 
 

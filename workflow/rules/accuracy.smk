@@ -44,7 +44,7 @@ rule input_quality:
             category="Validation",
             labels={"figure": "input quality", "movement": "{group}"},
         ),
-        svg="results/figures/input_quality_{group}.svg",
+        **svg_outputs(svg="results/figures/input_quality_{group}.svg"),
         table="results/tables/input_quality_{group}.parquet",
         csv="results/tables/input_quality_{group}.csv",
         md="results/tables/input_quality_{group}.md",

@@ -1,6 +1,6 @@
 rule benchmark:
     """How long the workflow takes (full rebuild, no-op rerun, job seconds per rule and per
-    case, scale runs with copies of the sample case) and how fast the simulation and the
+    case, the start-up of an empty job, scale runs with copies of the sample case) and how fast the simulation and the
     inverse dynamics run against bare mj_step and pin.rnea. Runs in temporary copies of the
     repository; not part of the default target: snakemake --cores 2 benchmark"""
     output:
@@ -19,6 +19,13 @@ rule benchmark:
         sample_case=config["benchmark"]["sample_case"],
         scale=config["benchmark"]["scale_cases"],
         repeats=config["benchmark"]["repeats"],
-        targets={"rebuild_s": 40, "per_case_s": 6, "noop_s": 2, "ratio": 0.5},
+        targets={
+            "rebuild_s": 45,
+            "per_case_s": 8,
+            "noop_s": 1.5,
+            "startup_s": 0.6,
+            "figure_job_s": 3,
+            "ratio": 0.5,
+        },
     script:
         "../scripts/benchmark.py"

@@ -3,7 +3,7 @@ from pathlib import Path
 from types import SimpleNamespace
 
 import pandas as pd
-from aclmoments.fingerprint import script_fingerprint
+from aclmoments.fingerprint import script_fingerprint, use_parse_cache
 from aclmoments.groundtruth.draws import validation_cases
 from aclmoments.pipeline import settings as stage_settings
 from aclmoments.formats.pose import AUTO_PRESET, available_presets
@@ -11,6 +11,9 @@ from aclmoments.workflow_config import ConfigError, load_cases, validate_config
 
 SCHEMAS = Path(workflow.basedir) / "workflow" / "schemas"
 SCRIPTS = Path(workflow.basedir) / "workflow" / "scripts"
+# The parses behind the code fingerprints (keyed by the sources' content), in the working
+# directory's .snakemake/ beside Snakemake's own records: an unchanged module is not parsed again.
+use_parse_cache(Path(".snakemake") / "aclmoments" / "parse_cache.json")
 
 try:
     validate_config(config, SCHEMAS / "config.schema.yaml")
@@ -194,6 +197,13 @@ def case_figure(name, caption, category, label):
         category=category,
         labels={"case": "{case}", "figure": label},
     )
+
+
+def svg_outputs(**files):
+    """The SVG outputs of a figure rule (name -> path), when ``figures.svg`` is on; none by
+    default: every figure is a PNG, and its SVG (editable text) roughly doubles the time of a
+    figure job."""
+    return files if config["figures"]["svg"] else {}
 
 
 def table_set(name, caption, category, label):

@@ -20,15 +20,11 @@ rule case_figures:
             "Kinematics",
             "knee and ankle angles",
         ),
-        angles_svg="results/figures/{case}/knee_ankle_angles.svg",
         stick_png=case_figure(
             "stick_figure", "stick_figure", "Body model", "stick figure and COM"
         ),
-        stick_svg="results/figures/{case}/stick_figure.svg",
         grf_png=case_figure("grf", "grf", "Ground reaction force", "GRF"),
-        grf_svg="results/figures/{case}/grf.svg",
         cop_png=case_figure("cop", "cop", "Ground reaction force", "COP on the foot"),
-        cop_svg="results/figures/{case}/cop.svg",
         frames_png=case_figure(
             "model_frames", "model_frames", "Kinematics", "model frames"
         ),
@@ -38,20 +34,26 @@ rule case_figures:
             "Cross-check",
             "Fig. 2: knee valgus and rotation",
         ),
-        fig2_svg="results/figures/{case}/fig2_knee_sim_vs_id.svg",
         six_png=case_figure(
             "sim_vs_id_knee_ankle",
             "sim_vs_id_six",
             "Cross-check",
             "knee and ankle, all axes",
         ),
-        six_svg="results/figures/{case}/sim_vs_id_knee_ankle.svg",
         overview_png=case_figure("overview", "overview", "Simulation", "overview"),
-        overview_svg="results/figures/{case}/overview.svg",
         bands_png=case_figure(
             "overview_bands", "overview_bands", "Uncertainty", "overview with bands"
         ),
-        bands_svg="results/figures/{case}/overview_bands.svg",
+        **svg_outputs(
+            angles_svg="results/figures/{case}/knee_ankle_angles.svg",
+            stick_svg="results/figures/{case}/stick_figure.svg",
+            grf_svg="results/figures/{case}/grf.svg",
+            cop_svg="results/figures/{case}/cop.svg",
+            fig2_svg="results/figures/{case}/fig2_knee_sim_vs_id.svg",
+            six_svg="results/figures/{case}/sim_vs_id_knee_ankle.svg",
+            overview_svg="results/figures/{case}/overview.svg",
+            bands_svg="results/figures/{case}/overview_bands.svg",
+        ),
     log:
         "logs/case_figures/{case}.log",
     benchmark:
@@ -132,14 +134,16 @@ rule fig3:
             category="Simulation",
             labels={"figure": "Fig. 3 (N m)"},
         ),
-        nm_svg="results/figures/fig3_moments.svg",
         per_kg=report(
             "results/figures/fig3_moments_per_kg.png",
             caption="../report/fig3.rst",
             category="Simulation",
             labels={"figure": "Fig. 3 (N m/kg)"},
         ),
-        per_kg_svg="results/figures/fig3_moments_per_kg.svg",
+        **svg_outputs(
+            nm_svg="results/figures/fig3_moments.svg",
+            per_kg_svg="results/figures/fig3_moments_per_kg.svg",
+        ),
     log:
         "logs/fig3/all.log",
     benchmark:
@@ -239,7 +243,7 @@ rule grf_vs_measured_figure:
             "Ground reaction force",
             "estimated against measured GRF",
         ),
-        svg="results/figures/{case}/grf_vs_measured.svg",
+        **svg_outputs(svg="results/figures/{case}/grf_vs_measured.svg"),
     log:
         "logs/grf_vs_measured_figure/{case}.log",
     benchmark:

@@ -147,7 +147,7 @@ rule uncertainty_fig3:
             category="Uncertainty",
             labels={"figure": "Fig. 3 with bands (N m)"},
         ),
-        nm_svg="results/figures/fig3_moments_bands.svg",
+        **svg_outputs(nm_svg="results/figures/fig3_moments_bands.svg"),
         per_kg=report(
             "results/figures/fig3_moments_bands_per_kg.png",
             caption="../report/fig3_bands.rst",

@@ -286,6 +286,16 @@ properties:
         type: boolean
         description: Stop the run at the first case with a failed physics gate (off - flag the case in qc.md and on its figures, and go on).
         default: false
+  figures:
+    type: object
+    description: Figure files.
+    additionalProperties: false
+    default: {}
+    properties:
+      svg:
+        type: boolean
+        description: Write every figure also as SVG (text kept as text, editable) beside its PNG; off - PNG only, which takes a figure job about half the time.
+        default: false
   newton_euler:
     type: object
     description: Inverse-dynamics cross-check.

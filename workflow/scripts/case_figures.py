@@ -1,6 +1,6 @@
 """Snakemake script of rule case_figures: every figure of one case in one job
 (aclmoments.outputs.case_figures), each saved as {name}_png and, where the rule has it,
-{name}_svg."""
+{name}_svg (with figures.svg)."""
 
 import os
 

@@ -24,10 +24,10 @@ for case, sim_path, grf_path in zip(
         float(case["body_mass_kg"] or grf_meta["body_mass_kg"]),
     )
 for per_kg, paths in (
-    (False, (sm.output.nm, sm.output.nm_svg)),
-    (True, (sm.output.per_kg, sm.output.per_kg_svg)),
+    (False, (sm.output.nm, sm.output.get("nm_svg"))),
+    (True, (sm.output.per_kg, sm.output.get("per_kg_svg"))),
 ):
     fig = figures.plot_fig3(
         curves, per_kg=per_kg, suffix=suffix, convention=convention, frame=frame
     )
-    io.save_figure(fig, *paths)
+    io.save_figure(fig, *filter(None, paths))  # the SVG with figures.svg only

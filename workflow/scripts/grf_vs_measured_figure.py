@@ -24,4 +24,4 @@ fig = figures.plot_grf_vs_measured(
     reference=reference,
     correspondence=quality.get("opensim_coordinates"),
 )
-io.save_figure(fig, out.png, out.svg)
+io.save_figure(fig, *filter(None, (out.png, out.get("svg"))))  # the SVG with figures.svg only

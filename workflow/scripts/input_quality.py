@@ -13,7 +13,8 @@ runlog.configure(sm.log[0])
 truth, _ = io.read_table(sm.input.truth)
 simulations = [io.read_table(path) for path in sm.input.simulation]
 rows, curves, style = input_quality(sm.params.cases, simulations, truth)
-io.save_figure(figures.plot_input_quality(curves, **style), sm.output.png, sm.output.svg)
+svg = sm.output.get("svg")  # with figures.svg only
+io.save_figure(figures.plot_input_quality(curves, **style), *filter(None, (sm.output.png, svg)))
 io.write_table_set(
     rows,
     Path(sm.output.table).with_suffix(""),

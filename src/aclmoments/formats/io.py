@@ -195,6 +195,14 @@ def write_table_set(
     write_text_atomic(f"{caption}\n\n{md}\n", stem.with_suffix(".md"))
 
 
+#: savefig options of an SVG: no date (two runs write the same file).
+SVG_OPTIONS = {"metadata": {"Date": None}}
+#: ... and of a PNG: no software tag, and zlib's fastest level (lossless, the same pixels; the
+#: default level 6 makes the files about 10 % smaller and takes a figure job a third of a
+#: second longer).
+PNG_OPTIONS = {"metadata": {"Software": None}, "pil_kwargs": {"compress_level": 1}}
+
+
 def save_figure(fig, *paths: str | Path) -> None:
     """Save a matplotlib figure atomically to every path (format from the suffix), then close
     it. The layout is computed once, at the first save, and kept for the other formats."""
@@ -206,8 +214,8 @@ def save_figure(fig, *paths: str | Path) -> None:
             fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
             os.close(fd)
             try:
-                metadata = {"Date": None} if path.suffix == ".svg" else {"Software": None}
-                fig.savefig(tmp, bbox_inches="tight", metadata=metadata)
+                options = SVG_OPTIONS if path.suffix == ".svg" else PNG_OPTIONS
+                fig.savefig(tmp, bbox_inches="tight", **options)
                 os.chmod(tmp, 0o644)
                 os.replace(tmp, path)
             except BaseException:

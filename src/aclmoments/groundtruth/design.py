@@ -17,7 +17,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 
-import yaml
+from ..formats.yamlfile import read_yaml
 
 DESIGN_FILE = Path(__file__).resolve().parents[1] / "data" / "groundtruth_designs.yaml"
 
@@ -116,7 +116,7 @@ def design_from_dict(name: str, data: Mapping) -> Design:
 
 def load_designs(path: str | Path = DESIGN_FILE) -> dict[str, Design]:
     """Every design of the file, with its ``defaults`` merged in."""
-    data = yaml.safe_load(Path(path).read_text())
+    data = read_yaml(path)
     defaults = data.get("defaults", {})
     return {
         name: design_from_dict(name, _merge(defaults, spec))

@@ -1,6 +1,7 @@
-"""Speed of the two dynamics stages against their engines' bare calls, and the workflow
-benchmark (``snakemake --cores 2 benchmark``): its runs in temporary copies of the repository
-(:func:`run_benchmark`), its arithmetic and its report (:func:`report`).
+"""Speed of the two dynamics stages against their engines' bare calls, the start-up of a
+job, and the workflow benchmark (``snakemake --cores 2 benchmark``): its runs in temporary
+copies of the repository (:func:`run_benchmark`), its arithmetic and its report
+(:func:`report`).
 
 Each timing repeats a run and keeps the fastest repeat (the one least disturbed by other
 processes), alternating the stage and its bare reference so that both see the same load.
@@ -254,21 +255,76 @@ def scaled_sheet(sheet_text: str, sample: str, n: int) -> str:
     return "\n".join(sheet) + "\n"
 
 
+#: What Snakemake runs before every script job (its preamble unpickles the job's ``snakemake``
+#: object): the imports an empty job pays before its script's own.
+PREAMBLE = (
+    "import pickle; from snakemake.logging import logger; "
+    "from snakemake.iocontainers import Snakemake; import snakemake.io"
+)
+#: The per-case stage jobs (``workflow/scripts``) whose empty start-up is timed against the
+#: target, and the figure job, timed beside them (it imports matplotlib besides).
+STAGE_SCRIPTS = (
+    "kinematics.py", "dynamics.py", "simulate.py", "qc_case.py", "uncertainty_draws.py",
+    "uncertainty.py",
+)  # fmt: skip
+FIGURE_SCRIPT = "case_figures.py"
+
+
+def startup_times(repo: Path, scripts: tuple[str, ...], repeats: int) -> pd.DataFrame:
+    """Start-up of an empty job of each script (best of ``repeats`` wall seconds): a Python
+    process that runs Snakemake's script preamble and imports the package modules the script
+    imports, then exits, against ``python -c pass``. One row per script (and one for
+    ``python -c pass``) with its seconds and its overhead over ``python -c pass``."""
+    from ..fingerprint import script_modules
+
+    env = {**os.environ, "PYTHONPATH": str(repo / "src")}
+    codes = {"python -c pass": "pass"}
+    for script in scripts:
+        modules = script_modules(repo / "workflow" / "scripts" / script)
+        codes[script] = "; ".join([PREAMBLE, *(f"import {m}" for m in modules)])
+    best = dict.fromkeys(codes, float("inf"))
+    for _ in range(repeats):
+        for name, code in codes.items():
+            start = time.perf_counter()
+            subprocess.run([sys.executable, "-c", code], cwd=repo, env=env, check=True)
+            best[name] = min(best[name], time.perf_counter() - start)
+    bare = best["python -c pass"]
+    rows = [{"job": name, "s": s, "overhead_s": s - bare} for name, s in best.items()]
+    return pd.DataFrame(rows)
+
+
 @dataclass
 class Timings:
     """What the workflow benchmark measured."""
 
     rebuild_s: float
-    noop_s: float
+    noop_s: float  # best of NOOP_RUNS
     jobs: pd.DataFrame  # job_records of the full rebuild
     cases: int
     simulation: dict  # simulation_speed on the sample case
     inverse_dynamics: dict  # inverse_dynamics_speed on the sample case
     scale: pd.DataFrame  # one row per scale run
+    startup: pd.DataFrame  # startup_times of the stage scripts and the figure script
 
     @property
     def per_case_s(self) -> float:
         return float(self.jobs["s"].sum()) / self.cases
+
+    @property
+    def stage_overhead_s(self) -> float:
+        """The largest start-up overhead of an empty per-case stage job."""
+        stages = self.startup[self.startup["job"].isin(STAGE_SCRIPTS)]
+        return float(stages["overhead_s"].max())
+
+    @property
+    def figure_job_s(self) -> tuple[float, float]:
+        """Mean and largest seconds of the per-case figure jobs of the rebuild."""
+        figures = self.jobs.loc[self.jobs["rule"] == "case_figures", "s"]
+        return float(figures.mean()), float(figures.max())
+
+
+#: No-op reruns after the rebuild; the fastest counts.
+NOOP_RUNS = 3
 
 
 def scale_run(repo: Path, dest: Path, sample: str, n: int, cores: int) -> dict:
@@ -303,8 +359,10 @@ def run_benchmark(
     with tempfile.TemporaryDirectory(prefix="aclmoments-benchmark-") as tmp:
         default = copy_repo(Path(repo), Path(tmp) / "default")
         rebuild_s = snakemake_wall_s(default, cores)
-        noop_s = snakemake_wall_s(default, cores)
+        noop_s = min(snakemake_wall_s(default, cores) for _ in range(NOOP_RUNS))
         log.info("full rebuild %.1f s, no-op rerun %.2f s", rebuild_s, noop_s)
+        startup = startup_times(default, (*STAGE_SCRIPTS, FIGURE_SCRIPT), repeats)
+        log.info("start-up of empty jobs:\n%s", startup)
         jobs = job_records(default)
         cases = n_cases((default / "config" / "cases.tsv").read_text())
         results = default / "results" / sample
@@ -317,7 +375,7 @@ def run_benchmark(
         for n in scale:
             rows.append(scale_run(Path(repo), Path(tmp) / f"scale_{n}", sample, n, cores))
             log.info("scale run with %d cases: %s", n, rows[-1])
-    return Timings(rebuild_s, noop_s, jobs, cases, sim, idyn, pd.DataFrame(rows))
+    return Timings(rebuild_s, noop_s, jobs, cases, sim, idyn, pd.DataFrame(rows), startup)
 
 
 def per_rule_table(jobs: pd.DataFrame) -> pd.DataFrame:
@@ -340,19 +398,27 @@ def _verdict(ok: bool) -> str:
 
 
 def targets_table(t: Timings, limits: dict) -> pd.DataFrame:
-    """Each measure against its target (``limits``: rebuild_s, per_case_s, noop_s, ratio)."""
+    """Each measure against its target (``limits``: rebuild_s, per_case_s, noop_s,
+    startup_s, figure_job_s, ratio)."""
     sim, idyn, fit = (
         t.simulation,
         t.inverse_dynamics,
         linear_fit(t.scale["cases"], t.scale["job_s"]),
     )
+    figure_mean, figure_max = t.figure_job_s
     rows = [
         ("full rebuild from clean, wall", f"{t.rebuild_s:.1f} s", f"<= {limits['rebuild_s']} s",
          t.rebuild_s <= limits["rebuild_s"]),
         ("job time per case (summed job seconds / cases)", f"{t.per_case_s:.2f} s",
          f"<= {limits['per_case_s']} s", t.per_case_s <= limits["per_case_s"]),
-        ("no-op rerun, wall", f"{t.noop_s:.2f} s", f"<= {limits['noop_s']} s",
-         t.noop_s <= limits["noop_s"]),
+        (f"no-op rerun, wall (best of {NOOP_RUNS})", f"{t.noop_s:.2f} s",
+         f"<= {limits['noop_s']} s", t.noop_s <= limits["noop_s"]),
+        ("empty stage job start-up over python -c pass (worst stage)",
+         f"{t.stage_overhead_s:.2f} s", f"<= {limits['startup_s']} s",
+         t.stage_overhead_s <= limits["startup_s"]),
+        ("figure job of a case, wall (mean; largest)",
+         f"{figure_mean:.2f} s; {figure_max:.2f} s", f"<= {limits['figure_job_s']} s",
+         figure_mean <= limits["figure_job_s"]),
         ("simulation / bare mj_step", f"{sim['ratio']:.2f}", f">= {limits['ratio']}",
          sim["ratio"] >= limits["ratio"]),
         ("inverse dynamics / bare pin.rnea", f"{idyn['ratio']:.2f}", f">= {limits['ratio']}",
@@ -361,7 +427,7 @@ def targets_table(t: Timings, limits: dict) -> pd.DataFrame:
          ">= 0.99, three sizes or more", fit["r2"] >= 0.99 and len(t.scale) >= 3),
     ]  # fmt: skip
     rows = [(m, value, target, _verdict(ok)) for m, value, target, ok in rows]
-    return pd.DataFrame(rows, columns=["measure", "value", "target", "verdict"])
+    return pd.DataFrame(rows, columns=["measure", "value", "target", "met"])
 
 
 def speeds_table(sim: dict, idyn: dict) -> pd.DataFrame:
@@ -402,6 +468,13 @@ def report(t: Timings, limits: dict, *, cores: int, sample: str, repeats: int) -
         _markdown(per_rule_table(t.jobs)),
         "",
         f"Total {t.jobs['s'].sum():.1f} job seconds, {t.per_case_s:.2f} s per case.",
+        "",
+        f"## Start-up of an empty job (best of {repeats})",
+        "",
+        "A Python process that runs Snakemake's script preamble and imports the package "
+        "modules of the job's script, then exits; overhead over `python -c pass`.",
+        "",
+        _markdown(t.startup),
         "",
         f"## Stage speed on `{sample}` (best of {repeats})",
         "",

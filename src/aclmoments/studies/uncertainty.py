@@ -85,7 +85,7 @@ from ..estimation.kinematics import batch_kinematics as kinematics_of_tracks
 from ..formats.pose import coordinate_columns
 from ..groundtruth.body import LENGTH_SEGMENTS, perturbed_geometry
 from ..groundtruth.degrade import gauss_markov
-from ..outputs.tables import TRUTH_SUMMARY_KEYS, kinematics_summary_row
+from ..outputs.tables import kinematics_summary_row
 from ..physics import bodymodel
 from ..physics.loads import FootLoads
 from ..pipeline.body import Body, body_model, com_and_sole
@@ -94,18 +94,11 @@ from ..pipeline.dynamics import joint_moments
 from ..pipeline.loads import estimate_loads
 from ..pipeline.settings import MODEL_TOLERANCE, BodySettings
 from ..pipeline.tables import StageTable
+from .band_keys import SOURCES, TABLE1_KEYS
 from .comparison import window_mask
 
-#: The error sources, in the order of their one-source batches.
-SOURCES = ("pose", "body", "ic", "cop", "cutoff")
-#: Percentiles of the bands.
-PERCENTILES = (5, 25, 50, 75, 95)
-#: Peak windows after IC (s): the paper's 0-100 ms and its "reasonable" 80-150 ms.
-PEAK_WINDOWS = {"0_100ms": (0.0, 0.1), "80_150ms": (0.08, 0.15)}
 #: GRF components of the injured foot (heading frame) that get bands.
 GRF_COLUMNS = ("grf_vertical_N", "grf_ap_N", "grf_ml_N")
-#: Table 1 values (kinematics summary) that get intervals.
-TABLE1_KEYS = (*TRUTH_SUMMARY_KEYS, "contact_duration_s")
 JOINTS = tuple(f"{s}_{j}" for s in cv.SIDES for j in ("knee", "ankle"))
 
 log = logging.getLogger(__name__)
@@ -551,14 +544,6 @@ def summary_table(results: list[DrawResult], source: str) -> pd.DataFrame:
         for r in results
     ]  # fmt: skip
     return pd.DataFrame(rows)
-
-
-def percentile_column(column: str, pct: int) -> str:
-    """``right_knee_valgus_ext_Nm`` -> ``right_knee_valgus_ext_p05_Nm`` (the unit stays last)."""
-    for unit in ("_Nm_kg", "_Nm", "_N"):
-        if column.endswith(unit):
-            return f"{column.removesuffix(unit)}_p{pct:02d}{unit}"
-    raise ValueError(f"no unit in {column!r}")
 
 
 def ic_frames_time(rate_hz: float, frames: int) -> float:

@@ -22,8 +22,8 @@ from .. import conventions as cv
 from ..pipeline.tables import StageTable
 from . import calibration as cal
 from .accuracy import published_truth, truth_ic_time_s
+from .band_keys import PEAK_WINDOWS, PERCENTILES, SOURCES, TABLE1_KEYS, percentile_column
 from .comparison import leg_coordinates, window_mask
-from .uncertainty import PEAK_WINDOWS, PERCENTILES, SOURCES, TABLE1_KEYS, percentile_column
 
 log = logging.getLogger(__name__)
 
