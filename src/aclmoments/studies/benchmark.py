@@ -271,10 +271,11 @@ FIGURE_SCRIPT = "case_figures.py"
 
 
 def startup_times(repo: Path, scripts: tuple[str, ...], repeats: int) -> pd.DataFrame:
-    """Start-up of an empty job of each script (best of ``repeats`` wall seconds): a Python
-    process that runs Snakemake's script preamble and imports the package modules the script
-    imports, then exits, against ``python -c pass``. One row per script (and one for
-    ``python -c pass``) with its seconds and its overhead over ``python -c pass``."""
+    """Start-up of an empty job of each script (best of ``repeats``): a Python process that
+    runs Snakemake's script preamble and imports the package modules the script imports, then
+    exits, against ``python -c pass``. One row per script (and one for ``python -c pass``)
+    with its wall seconds, its overhead over ``python -c pass`` and its CPU (user + system)
+    seconds, which other processes on a shared machine disturb less."""
     from ..fingerprint import script_modules
 
     env = {**os.environ, "PYTHONPATH": str(repo / "src")}
@@ -282,14 +283,20 @@ def startup_times(repo: Path, scripts: tuple[str, ...], repeats: int) -> pd.Data
     for script in scripts:
         modules = script_modules(repo / "workflow" / "scripts" / script)
         codes[script] = "; ".join([PREAMBLE, *(f"import {m}" for m in modules)])
-    best = dict.fromkeys(codes, float("inf"))
+    wall, cpu = dict.fromkeys(codes, float("inf")), dict.fromkeys(codes, float("inf"))
     for _ in range(repeats):
         for name, code in codes.items():
-            start = time.perf_counter()
+            before, start = os.times(), time.perf_counter()
             subprocess.run([sys.executable, "-c", code], cwd=repo, env=env, check=True)
-            best[name] = min(best[name], time.perf_counter() - start)
-    bare = best["python -c pass"]
-    rows = [{"job": name, "s": s, "overhead_s": s - bare} for name, s in best.items()]
+            after = os.times()
+            wall[name] = min(wall[name], time.perf_counter() - start)
+            used = after.children_user - before.children_user
+            cpu[name] = min(cpu[name], used + after.children_system - before.children_system)
+    bare = wall["python -c pass"]
+    rows = [
+        {"job": name, "s": s, "overhead_s": s - bare, "cpu_s": cpu[name]}
+        for name, s in wall.items()
+    ]
     return pd.DataFrame(rows)
 
 
@@ -472,7 +479,8 @@ def report(t: Timings, limits: dict, *, cores: int, sample: str, repeats: int) -
         f"## Start-up of an empty job (best of {repeats})",
         "",
         "A Python process that runs Snakemake's script preamble and imports the package "
-        "modules of the job's script, then exits; overhead over `python -c pass`.",
+        "modules of the job's script, then exits: wall seconds, overhead over "
+        "`python -c pass`, CPU seconds.",
         "",
         _markdown(t.startup),
         "",
