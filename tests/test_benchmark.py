@@ -51,7 +51,9 @@ def test_job_records_and_the_report(tmp_path):
 
     for rule, k, s in (("dynamics", "a", 2.0), ("dynamics", "b", 4.0), ("qc", "a", 1.0)):
         (tmp_path / "benchmarks" / rule).mkdir(parents=True, exist_ok=True)
-        (tmp_path / "benchmarks" / rule / f"{k}.tsv").write_text(f"s\tmax_rss\n{s}\t100.0\n")
+        (tmp_path / "benchmarks" / rule / f"{k}.tsv").write_text(
+            f"s\tmax_rss\tcpu_time\n{s}\t100.0\t{s / 2}\n"
+        )
     jobs = job_records(tmp_path)
     assert sorted(jobs["rule"]) == ["dynamics", "dynamics", "qc"]
     per_rule = per_rule_table(jobs)
@@ -71,7 +73,7 @@ def test_job_records_and_the_report(tmp_path):
               "figure_job_s": 3}  # fmt: skip
     md = report(timings, limits, cores=2, sample="c", repeats=3)
     assert "Default run: 2 cases, 3 jobs." in md
-    assert "Total 7.0 job seconds, 3.50 s per case." in md
+    assert "Total 7.0 job seconds, 3.50 s per case (3.5 CPU seconds, 1.75 s per case)." in md
     assert "| inverse dynamics / bare pin.rnea" in md and "NOT met" in md
     assert "+ 2.00 N (R^2 1.0000" in md and "wall = 1.0 + 2.00 N s" in md
     targets = targets_table(timings, limits).set_index("measure")["met"]

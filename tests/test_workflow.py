@@ -484,9 +484,8 @@ def test_real_running_trial_is_scored_against_its_force_plate(each_build):
     assert meta["diagnostics"]["measured_force"]["source"] == "opensim_external_loads"
     for name in ("grf_estimated", "newton_euler_estimated"):
         assert (built / "results" / "bmc_running" / f"{name}.parquet").is_file()
-    for ext in ("png", "svg"):
-        path = built / "results" / "figures" / "bmc_running" / f"grf_vs_measured.{ext}"
-        assert path.stat().st_size > 10_000
+    path = built / "results" / "figures" / "bmc_running" / "grf_vs_measured.png"
+    assert path.stat().st_size > 10_000
 
 
 @pytest.mark.parametrize(

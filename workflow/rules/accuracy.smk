@@ -38,13 +38,13 @@ rule input_quality:
         ),
         truth=lambda w: CASES.loc[TRUTH_GROUPS[w.group][0], "truth_file"],
     output:
+        **svg_outputs(svg="results/figures/input_quality_{group}.svg"),
         png=report(
             "results/figures/input_quality_{group}.png",
             caption="../report/input_quality.rst",
             category="Validation",
             labels={"figure": "input quality", "movement": "{group}"},
         ),
-        **svg_outputs(svg="results/figures/input_quality_{group}.svg"),
         table="results/tables/input_quality_{group}.parquet",
         csv="results/tables/input_quality_{group}.csv",
         md="results/tables/input_quality_{group}.md",

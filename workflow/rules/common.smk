@@ -71,9 +71,16 @@ def code(script):
 _plain = stage_settings.plain
 
 
+#: Case -> its row of LOOKUP as a dict, made once (a lookup of one cell of the table costs
+#: about as much as the whole row).
+_ROWS = {}
+
+
 def case_fields(case, fields):
     """The case id and the listed columns of one case: all a rule may see of its row."""
-    return {f: _plain(LOOKUP.loc[case, f]) for f in ("case_id", *fields)}
+    if case not in _ROWS:
+        _ROWS[case] = LOOKUP.loc[case].to_dict()
+    return {f: _plain(_ROWS[case][f]) for f in ("case_id", *fields)}
 
 
 def validation_records(*fields):
@@ -201,8 +208,8 @@ def case_figure(name, caption, category, label):
 
 def svg_outputs(**files):
     """The SVG outputs of a figure rule (name -> path), when ``figures.svg`` is on; none by
-    default: every figure is a PNG, and its SVG (editable text) roughly doubles the time of a
-    figure job."""
+    default: every figure is a PNG, and its SVG (editable text) makes a figure job a quarter to a
+    half longer."""
     return files if config["figures"]["svg"] else {}
 
 
@@ -264,6 +271,14 @@ def all_outputs(wildcards):
         outputs.append("results/tables/accuracy_cases.md")
         outputs.append("results/tables/accuracy_shipped.md")
         outputs += [f"results/figures/input_quality_{g}.png" for g in TRUTH_GROUPS]
+    if config["figures"]["svg"]:
+        # Snakemake reruns a job for its missing outputs only where they are asked for: the
+        # SVG beside each figure asked for brings its job's other SVGs along.
+        outputs += [
+            f.removesuffix(".png") + ".svg"
+            for f in outputs
+            if f.startswith("results/figures/") and f.endswith(".png")
+        ]
     return outputs
 
 

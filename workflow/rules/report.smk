@@ -14,6 +14,16 @@ rule case_figures:
         qc="results/{case}/qc.parquet",
         bands="results/{case}/uncertainty.parquet",
     output:
+        **svg_outputs(
+            angles_svg="results/figures/{case}/knee_ankle_angles.svg",
+            stick_svg="results/figures/{case}/stick_figure.svg",
+            grf_svg="results/figures/{case}/grf.svg",
+            cop_svg="results/figures/{case}/cop.svg",
+            fig2_svg="results/figures/{case}/fig2_knee_sim_vs_id.svg",
+            six_svg="results/figures/{case}/sim_vs_id_knee_ankle.svg",
+            overview_svg="results/figures/{case}/overview.svg",
+            bands_svg="results/figures/{case}/overview_bands.svg",
+        ),
         angles_png=case_figure(
             "knee_ankle_angles",
             "knee_ankle_angles",
@@ -43,16 +53,6 @@ rule case_figures:
         overview_png=case_figure("overview", "overview", "Simulation", "overview"),
         bands_png=case_figure(
             "overview_bands", "overview_bands", "Uncertainty", "overview with bands"
-        ),
-        **svg_outputs(
-            angles_svg="results/figures/{case}/knee_ankle_angles.svg",
-            stick_svg="results/figures/{case}/stick_figure.svg",
-            grf_svg="results/figures/{case}/grf.svg",
-            cop_svg="results/figures/{case}/cop.svg",
-            fig2_svg="results/figures/{case}/fig2_knee_sim_vs_id.svg",
-            six_svg="results/figures/{case}/sim_vs_id_knee_ankle.svg",
-            overview_svg="results/figures/{case}/overview.svg",
-            bands_svg="results/figures/{case}/overview_bands.svg",
         ),
     log:
         "logs/case_figures/{case}.log",
@@ -128,6 +128,10 @@ rule fig3:
         simulation=per_case("results/{case}/simulation.parquet"),
         grf=per_case("results/{case}/grf.parquet"),
     output:
+        **svg_outputs(
+            nm_svg="results/figures/fig3_moments.svg",
+            per_kg_svg="results/figures/fig3_moments_per_kg.svg",
+        ),
         nm=report(
             "results/figures/fig3_moments.png",
             caption="../report/fig3.rst",
@@ -139,10 +143,6 @@ rule fig3:
             caption="../report/fig3.rst",
             category="Simulation",
             labels={"figure": "Fig. 3 (N m/kg)"},
-        ),
-        **svg_outputs(
-            nm_svg="results/figures/fig3_moments.svg",
-            per_kg_svg="results/figures/fig3_moments_per_kg.svg",
         ),
     log:
         "logs/fig3/all.log",
@@ -237,13 +237,13 @@ rule grf_vs_measured_figure:
         newton_euler_estimated="results/{case}/newton_euler_estimated.parquet",
         reference=lambda wildcards: reference_files([wildcards.case]),
     output:
+        **svg_outputs(svg="results/figures/{case}/grf_vs_measured.svg"),
         png=case_figure(
             "grf_vs_measured",
             "grf_vs_measured",
             "Ground reaction force",
             "estimated against measured GRF",
         ),
-        **svg_outputs(svg="results/figures/{case}/grf_vs_measured.svg"),
     log:
         "logs/grf_vs_measured_figure/{case}.log",
     benchmark:

@@ -141,13 +141,13 @@ rule uncertainty_fig3:
     input:
         bands=per_case("results/{case}/uncertainty.parquet"),
     output:
+        **svg_outputs(nm_svg="results/figures/fig3_moments_bands.svg"),
         nm=report(
             "results/figures/fig3_moments_bands.png",
             caption="../report/fig3_bands.rst",
             category="Uncertainty",
             labels={"figure": "Fig. 3 with bands (N m)"},
         ),
-        **svg_outputs(nm_svg="results/figures/fig3_moments_bands.svg"),
         per_kg=report(
             "results/figures/fig3_moments_bands_per_kg.png",
             caption="../report/fig3_bands.rst",

@@ -294,7 +294,7 @@ properties:
     properties:
       svg:
         type: boolean
-        description: Write every figure also as SVG (text kept as text, editable) beside its PNG; off - PNG only, which takes a figure job about half the time.
+        description: Write every figure also as SVG (text kept as text, editable) beside its PNG, which makes a figure job a quarter to a half longer; off - PNG only.
         default: false
   newton_euler:
     type: object

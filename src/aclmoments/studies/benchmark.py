@@ -232,11 +232,14 @@ def snakemake_wall_s(repo: Path, cores: int, *args: str) -> float:
 
 
 def job_records(repo: Path) -> pd.DataFrame:
-    """One row per job: rule, seconds, peak resident memory (MB), from benchmarks/."""
+    """One row per job: rule, wall seconds, CPU seconds (user + system; less disturbed by
+    other processes on a shared machine) and peak resident memory (MB), from benchmarks/."""
     rows = []
     for path in sorted((repo / "benchmarks").glob("*/*.tsv")):
         record = pd.read_csv(path, sep="\t").iloc[0]
-        rows.append({"rule": path.parent.name, "s": record["s"], "max_rss_MB": record["max_rss"]})
+        rows.append({"rule": path.parent.name, "s": record["s"],
+                     "cpu_s": record.get("cpu_time", float("nan")),
+                     "max_rss_MB": record["max_rss"]})  # fmt: skip
     return pd.DataFrame(rows)
 
 
@@ -318,6 +321,10 @@ class Timings:
         return float(self.jobs["s"].sum()) / self.cases
 
     @property
+    def per_case_cpu_s(self) -> float:
+        return float(self.jobs["cpu_s"].sum()) / self.cases
+
+    @property
     def stage_overhead_s(self) -> float:
         """The largest start-up overhead of an empty per-case stage job."""
         stages = self.startup[self.startup["job"].isin(STAGE_SCRIPTS)]
@@ -393,6 +400,7 @@ def per_rule_table(jobs: pd.DataFrame) -> pd.DataFrame:
             jobs=("s", "size"),
             job_s=("s", "sum"),
             mean_s=("s", "mean"),
+            cpu_s=("cpu_s", "sum"),
             max_rss_MB=("max_rss_MB", "max"),
         )
         .sort_values("job_s", ascending=False)
@@ -418,6 +426,8 @@ def targets_table(t: Timings, limits: dict) -> pd.DataFrame:
          t.rebuild_s <= limits["rebuild_s"]),
         ("job time per case (summed job seconds / cases)", f"{t.per_case_s:.2f} s",
          f"<= {limits['per_case_s']} s", t.per_case_s <= limits["per_case_s"]),
+        ("... in CPU seconds (summed job CPU seconds / cases)", f"{t.per_case_cpu_s:.2f} s",
+         f"<= {limits['per_case_s']} s", t.per_case_cpu_s <= limits["per_case_s"]),
         (f"no-op rerun, wall (best of {NOOP_RUNS})", f"{t.noop_s:.2f} s",
          f"<= {limits['noop_s']} s", t.noop_s <= limits["noop_s"]),
         ("empty stage job start-up over python -c pass (worst stage)",
@@ -474,7 +484,8 @@ def report(t: Timings, limits: dict, *, cores: int, sample: str, repeats: int) -
         "",
         _markdown(per_rule_table(t.jobs)),
         "",
-        f"Total {t.jobs['s'].sum():.1f} job seconds, {t.per_case_s:.2f} s per case.",
+        f"Total {t.jobs['s'].sum():.1f} job seconds, {t.per_case_s:.2f} s per case "
+        f"({t.jobs['cpu_s'].sum():.1f} CPU seconds, {t.per_case_cpu_s:.2f} s per case).",
         "",
         f"## Start-up of an empty job (best of {repeats})",
         "",

@@ -94,7 +94,13 @@ from ..pipeline.dynamics import joint_moments
 from ..pipeline.loads import estimate_loads
 from ..pipeline.settings import MODEL_TOLERANCE, BodySettings
 from ..pipeline.tables import StageTable
-from .band_keys import SOURCES, TABLE1_KEYS
+from .band_keys import (  # noqa: F401 (the names of the bands, importable from here too)
+    PEAK_WINDOWS,
+    PERCENTILES,
+    SOURCES,
+    TABLE1_KEYS,
+    percentile_column,
+)
 from .comparison import window_mask
 
 #: GRF components of the injured foot (heading frame) that get bands.
