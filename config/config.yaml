@@ -90,6 +90,8 @@ gates:                       # consistency gates and glitch repair (README, "Qua
   impulse_fail_fraction: 0.3 # ... and refuse beyond this
   glitch_max_frames: 3       # a jump beyond the angular-velocity bound that returns within this many frames is a glitch ...
   glitch_max_effect_pct_bwh: 1.0 # ... repaired (interpolated) when its effect on knee and ankle moments is below this (% BW x height)
+figures:
+  svg: false                 # true: every figure also as SVG beside its PNG (config/README.md)
 
 newton_euler:
   engine_tolerance: 1.0e-6   # Pinocchio vs MuJoCo joint moments: relative, and N m

@@ -41,11 +41,19 @@ def test_cases_sheets_of_the_scale_runs():
 def test_job_records_and_the_report(tmp_path):
     import pandas as pd
 
-    from aclmoments.studies.benchmark import Timings, job_records, per_rule_table, report
+    from aclmoments.studies.benchmark import (
+        Timings,
+        job_records,
+        per_rule_table,
+        report,
+        targets_table,
+    )
 
     for rule, k, s in (("dynamics", "a", 2.0), ("dynamics", "b", 4.0), ("qc", "a", 1.0)):
         (tmp_path / "benchmarks" / rule).mkdir(parents=True, exist_ok=True)
-        (tmp_path / "benchmarks" / rule / f"{k}.tsv").write_text(f"s\tmax_rss\n{s}\t100.0\n")
+        (tmp_path / "benchmarks" / rule / f"{k}.tsv").write_text(
+            f"s\tmax_rss\tcpu_time\n{s}\t100.0\t{s / 2}\n"
+        )
     jobs = job_records(tmp_path)
     assert sorted(jobs["rule"]) == ["dynamics", "dynamics", "qc"]
     per_rule = per_rule_table(jobs)
@@ -57,13 +65,33 @@ def test_job_records_and_the_report(tmp_path):
            "ratio": 0.9}  # fmt: skip
     idyn = {"frames": 5, "inverse_dynamics_frames_per_s": 400.0, "rnea_frames_per_s": 1000.0,
             "ratio": 0.4, "mujoco_check_frames_per_s": 300.0}  # fmt: skip
-    timings = Timings(30.0, 1.0, jobs, 2, sim, idyn, scale)
-    limits = {"rebuild_s": 40, "per_case_s": 6, "noop_s": 2, "ratio": 0.5}
+    startup = pd.DataFrame({"job": ["python -c pass", "dynamics.py", "case_figures.py"],
+                            "s": [0.02, 0.5, 1.4], "overhead_s": [0.0, 0.48, 1.38]})  # fmt: skip
+    timings = Timings(30.0, 1.0, jobs, 2, sim, idyn, scale, startup)
+    assert timings.stage_overhead_s == 0.48  # the figure job is not a stage job
+    limits = {"rebuild_s": 40, "per_case_s": 6, "noop_s": 2, "ratio": 0.5, "startup_s": 0.4,
+              "figure_job_s": 3}  # fmt: skip
     md = report(timings, limits, cores=2, sample="c", repeats=3)
     assert "Default run: 2 cases, 3 jobs." in md
-    assert "Total 7.0 job seconds, 3.50 s per case." in md
+    assert "Total 7.0 job seconds, 3.50 s per case (3.5 CPU seconds, 1.75 s per case)." in md
     assert "| inverse dynamics / bare pin.rnea" in md and "NOT met" in md
     assert "+ 2.00 N (R^2 1.0000" in md and "wall = 1.0 + 2.00 N s" in md
+    targets = targets_table(timings, limits).set_index("measure")["met"]
+    assert targets["empty stage job start-up over python -c pass (worst stage)"] == "NOT met"
+    assert targets["no-op rerun, wall (best of 3)"] == "met"
+    assert "| case_figures.py |" in md.replace("  ", " ").replace("  ", " ")
+
+
+def test_startup_times_of_an_empty_job_exceed_a_bare_interpreter():
+    from pathlib import Path
+
+    from aclmoments.studies.benchmark import startup_times
+
+    repo = Path(__file__).resolve().parents[1]
+    times = startup_times(repo, ("qc_table.py",), repeats=1).set_index("job")
+    # The preamble and the script's imports (pandas, pyarrow) cost more than a bare interpreter.
+    assert times.loc["qc_table.py", "s"] > times.loc["python -c pass", "s"] > 0.0
+    assert times.loc["python -c pass", "overhead_s"] == 0.0
 
 
 def test_the_long_trial_rows_and_their_targets_in_the_report():
@@ -82,14 +110,16 @@ def test_the_long_trial_rows_and_their_targets_in_the_report():
            "ratio": 0.9}  # fmt: skip
     idyn = {"frames": 5, "inverse_dynamics_frames_per_s": 400.0, "rnea_frames_per_s": 1000.0,
             "ratio": 0.4, "mujoco_check_frames_per_s": 300.0}  # fmt: skip
-    jobs = pd.DataFrame({"rule": ["a"], "s": [1.0], "max_rss_MB": [100.0]})
-    timings = Timings(30.0, 1.0, jobs, 2, sim, idyn, scale, long)
-    limits = {"rebuild_s": 40, "per_case_s": 6, "noop_s": 2, "ratio": 0.5,
-              "long_trial_s": 60, "long_trial_MB": 1500}  # fmt: skip
+    jobs = pd.DataFrame({"rule": ["a"], "s": [1.0], "cpu_s": [0.8], "max_rss_MB": [100.0]})
+    startup = pd.DataFrame({"job": ["python -c pass", "dynamics.py"], "s": [0.02, 0.5],
+                            "overhead_s": [0.0, 0.48]})  # fmt: skip
+    timings = Timings(30.0, 1.0, jobs, 2, sim, idyn, scale, startup, long)
+    limits = {"rebuild_s": 40, "per_case_s": 6, "noop_s": 2, "ratio": 0.5, "startup_s": 0.6,
+              "figure_job_s": 3, "long_trial_s": 60, "long_trial_MB": 1500}  # fmt: skip
     table = targets_table(timings, limits).set_index("measure")
     # The longest trial with the configured settings is held to the targets.
-    assert table.loc["GRF estimate, 60 s trial at 120 Hz: job seconds", "verdict"] == "NOT met"
-    assert table.loc["GRF estimate, 60 s trial at 120 Hz: peak memory", "verdict"] == "met"
+    assert table.loc["GRF estimate, 60 s trial at 120 Hz: job seconds", "met"] == "NOT met"
+    assert table.loc["GRF estimate, 60 s trial at 120 Hz: peak memory", "met"] == "met"
     assert "## GRF estimate on long trials" in report(timings, limits, cores=2, sample="c",
                                                       repeats=3)  # fmt: skip
 

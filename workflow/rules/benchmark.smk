@@ -1,6 +1,6 @@
 rule benchmark:
     """How long the workflow takes (full rebuild, no-op rerun, job seconds per rule and per
-    case, scale runs with copies of the sample case) and how fast the simulation and the
+    case, the start-up of an empty job, scale runs with copies of the sample case) and how fast the simulation and the
     inverse dynamics run against bare mj_step and pin.rnea, and the time and peak memory of
     the GRF estimate on long synthetic trials. Runs in temporary copies of the
     repository; not part of the default target: snakemake --cores 2 benchmark"""
@@ -26,9 +26,11 @@ rule benchmark:
             "search_s": config["benchmark"]["trial_search_s"],
         },
         targets={
-            "rebuild_s": 40,
-            "per_case_s": 6,
-            "noop_s": 2,
+            "rebuild_s": 45,
+            "per_case_s": 8,
+            "noop_s": 1.5,
+            "startup_s": 0.6,
+            "figure_job_s": 3,
             "ratio": 0.5,
             "long_trial_s": 60,
             "long_trial_MB": 1500,

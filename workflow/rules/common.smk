@@ -3,7 +3,7 @@ from pathlib import Path
 from types import SimpleNamespace
 
 import pandas as pd
-from aclmoments.fingerprint import script_fingerprint
+from aclmoments.fingerprint import script_fingerprint, use_parse_cache
 from aclmoments.groundtruth.draws import validation_cases
 from aclmoments.pipeline import settings as stage_settings
 from aclmoments.formats.keypoints import available_keypoint_sets
@@ -12,6 +12,9 @@ from aclmoments.workflow_config import ConfigError, load_cases, validate_config
 
 SCHEMAS = Path(workflow.basedir) / "workflow" / "schemas"
 SCRIPTS = Path(workflow.basedir) / "workflow" / "scripts"
+# The parses behind the code fingerprints (keyed by the sources' content), in the working
+# directory's .snakemake/ beside Snakemake's own records: an unchanged module is not parsed again.
+use_parse_cache(Path(".snakemake") / "aclmoments" / "parse_cache.json")
 
 try:
     validate_config(config, SCHEMAS / "config.schema.yaml")
@@ -69,9 +72,16 @@ def code(script):
 _plain = stage_settings.plain
 
 
+#: Case -> its row of LOOKUP as a dict, made once (a lookup of one cell of the table costs
+#: about as much as the whole row).
+_ROWS = {}
+
+
 def case_fields(case, fields):
     """The case id and the listed columns of one case: all a rule may see of its row."""
-    return {f: _plain(LOOKUP.loc[case, f]) for f in ("case_id", *fields)}
+    if case not in _ROWS:
+        _ROWS[case] = LOOKUP.loc[case].to_dict()
+    return {f: _plain(_ROWS[case][f]) for f in ("case_id", *fields)}
 
 
 def validation_records(*fields):
@@ -202,6 +212,13 @@ def case_figure(name, caption, category, label):
     )
 
 
+def svg_outputs(**files):
+    """The SVG outputs of a figure rule (name -> path), when ``figures.svg`` is on; none by
+    default: every figure is a PNG, and its SVG (editable text) makes a figure job a quarter to a
+    half longer."""
+    return files if config["figures"]["svg"] else {}
+
+
 def table_set(name, caption, category, label):
     """Parquet, CSV (in the report) and Markdown of one table across cases."""
     return {
@@ -260,6 +277,14 @@ def all_outputs(wildcards):
         outputs.append("results/tables/accuracy_cases.md")
         outputs.append("results/tables/accuracy_shipped.md")
         outputs += [f"results/figures/input_quality_{g}.png" for g in TRUTH_GROUPS]
+    if config["figures"]["svg"]:
+        # Snakemake reruns a job for its missing outputs only where they are asked for: the
+        # SVG beside each figure asked for brings its job's other SVGs along.
+        outputs += [
+            f.removesuffix(".png") + ".svg"
+            for f in outputs
+            if f.startswith("results/figures/") and f.endswith(".png")
+        ]
     return outputs
 
 

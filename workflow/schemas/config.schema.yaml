@@ -394,6 +394,16 @@ properties:
         description: Largest bound on a glitch's effect on the knee and ankle moments for which it is repaired - the displaced segments' weight times their displacement, over body weight times height (% BW x height); heavier glitches and glitches of segments below a knee or ankle refuse the case.
         minimum: 0
         default: 1.0
+  figures:
+    type: object
+    description: Figure files.
+    additionalProperties: false
+    default: {}
+    properties:
+      svg:
+        type: boolean
+        description: Write every figure also as SVG (text kept as text, editable) beside its PNG, which makes a figure job a quarter to a half longer; off - PNG only.
+        default: false
   newton_euler:
     type: object
     description: Inverse-dynamics cross-check.

@@ -1,6 +1,7 @@
-"""Speed of the two dynamics stages against their engines' bare calls, and the workflow
-benchmark (``snakemake --cores 2 benchmark``): its runs in temporary copies of the repository
-(:func:`run_benchmark`), its arithmetic and its report (:func:`report`).
+"""Speed of the two dynamics stages against their engines' bare calls, the start-up of a
+job, and the workflow benchmark (``snakemake --cores 2 benchmark``): its runs in temporary
+copies of the repository (:func:`run_benchmark`), its arithmetic and its report
+(:func:`report`).
 
 Each timing repeats a run and keeps the fastest repeat (the one least disturbed by other
 processes), alternating the stage and its bare reference so that both see the same load.
@@ -231,11 +232,14 @@ def snakemake_wall_s(repo: Path, cores: int, *args: str) -> float:
 
 
 def job_records(repo: Path) -> pd.DataFrame:
-    """One row per job: rule, seconds, peak resident memory (MB), from benchmarks/."""
+    """One row per job: rule, wall seconds, CPU seconds (user + system; less disturbed by
+    other processes on a shared machine) and peak resident memory (MB), from benchmarks/."""
     rows = []
     for path in sorted((repo / "benchmarks").glob("*/*.tsv")):
         record = pd.read_csv(path, sep="\t").iloc[0]
-        rows.append({"rule": path.parent.name, "s": record["s"], "max_rss_MB": record["max_rss"]})
+        rows.append({"rule": path.parent.name, "s": record["s"],
+                     "cpu_s": record.get("cpu_time", float("nan")),
+                     "max_rss_MB": record["max_rss"]})  # fmt: skip
     return pd.DataFrame(rows)
 
 
@@ -254,22 +258,88 @@ def scaled_sheet(sheet_text: str, sample: str, n: int) -> str:
     return "\n".join(sheet) + "\n"
 
 
+#: What Snakemake runs before every script job (its preamble unpickles the job's ``snakemake``
+#: object): the imports an empty job pays before its script's own.
+PREAMBLE = (
+    "import pickle; from snakemake.logging import logger; "
+    "from snakemake.iocontainers import Snakemake; import snakemake.io"
+)
+#: The per-case stage jobs (``workflow/scripts``) whose empty start-up is timed against the
+#: target, and the figure job, timed beside them (it imports matplotlib besides).
+STAGE_SCRIPTS = (
+    "kinematics.py", "dynamics.py", "simulate.py", "qc_case.py", "uncertainty_draws.py",
+    "uncertainty.py",
+)  # fmt: skip
+FIGURE_SCRIPT = "case_figures.py"
+
+
+def startup_times(repo: Path, scripts: tuple[str, ...], repeats: int) -> pd.DataFrame:
+    """Start-up of an empty job of each script (best of ``repeats``): a Python process that
+    runs Snakemake's script preamble and imports the package modules the script imports, then
+    exits, against ``python -c pass``. One row per script (and one for ``python -c pass``)
+    with its wall seconds, its overhead over ``python -c pass`` and its CPU (user + system)
+    seconds, which other processes on a shared machine disturb less."""
+    from ..fingerprint import script_modules
+
+    env = {**os.environ, "PYTHONPATH": str(repo / "src")}
+    codes = {"python -c pass": "pass"}
+    for script in scripts:
+        modules = script_modules(repo / "workflow" / "scripts" / script)
+        codes[script] = "; ".join([PREAMBLE, *(f"import {m}" for m in modules)])
+    wall, cpu = dict.fromkeys(codes, float("inf")), dict.fromkeys(codes, float("inf"))
+    for _ in range(repeats):
+        for name, code in codes.items():
+            before, start = os.times(), time.perf_counter()
+            subprocess.run([sys.executable, "-c", code], cwd=repo, env=env, check=True)
+            after = os.times()
+            wall[name] = min(wall[name], time.perf_counter() - start)
+            used = after.children_user - before.children_user
+            cpu[name] = min(cpu[name], used + after.children_system - before.children_system)
+    bare = wall["python -c pass"]
+    rows = [
+        {"job": name, "s": s, "overhead_s": s - bare, "cpu_s": cpu[name]}
+        for name, s in wall.items()
+    ]
+    return pd.DataFrame(rows)
+
+
 @dataclass
 class Timings:
     """What the workflow benchmark measured."""
 
     rebuild_s: float
-    noop_s: float
+    noop_s: float  # best of NOOP_RUNS
     jobs: pd.DataFrame  # job_records of the full rebuild
     cases: int
     simulation: dict  # simulation_speed on the sample case
     inverse_dynamics: dict  # inverse_dynamics_speed on the sample case
     scale: pd.DataFrame  # one row per scale run
+    startup: pd.DataFrame  # startup_times of the stage scripts and the figure script
     long_trials: pd.DataFrame | None = None  # long_trials.length_rows: the GRF estimate
 
     @property
     def per_case_s(self) -> float:
         return float(self.jobs["s"].sum()) / self.cases
+
+    @property
+    def per_case_cpu_s(self) -> float:
+        return float(self.jobs["cpu_s"].sum()) / self.cases
+
+    @property
+    def stage_overhead_s(self) -> float:
+        """The largest start-up overhead of an empty per-case stage job."""
+        stages = self.startup[self.startup["job"].isin(STAGE_SCRIPTS)]
+        return float(stages["overhead_s"].max())
+
+    @property
+    def figure_job_s(self) -> tuple[float, float]:
+        """Mean and largest seconds of the per-case figure jobs of the rebuild."""
+        figures = self.jobs.loc[self.jobs["rule"] == "case_figures", "s"]
+        return float(figures.mean()), float(figures.max())
+
+
+#: No-op reruns after the rebuild; the fastest counts.
+NOOP_RUNS = 3
 
 
 def scale_run(repo: Path, dest: Path, sample: str, n: int, cores: int) -> dict:
@@ -312,8 +382,10 @@ def run_benchmark(
     with tempfile.TemporaryDirectory(prefix="aclmoments-benchmark-") as tmp:
         default = copy_repo(Path(repo), Path(tmp) / "default")
         rebuild_s = snakemake_wall_s(default, cores)
-        noop_s = snakemake_wall_s(default, cores)
+        noop_s = min(snakemake_wall_s(default, cores) for _ in range(NOOP_RUNS))
         log.info("full rebuild %.1f s, no-op rerun %.2f s", rebuild_s, noop_s)
+        startup = startup_times(default, (*STAGE_SCRIPTS, FIGURE_SCRIPT), repeats)
+        log.info("start-up of empty jobs:\n%s", startup)
         jobs = job_records(default)
         cases = n_cases((default / "config" / "cases.tsv").read_text())
         results = default / "results" / sample
@@ -332,7 +404,7 @@ def run_benchmark(
 
         long = length_rows(trials["lengths_s"], trials["rate_hz"], trials.get("search_s", ()))
         log.info("GRF estimate on long trials:\n%s", long.to_string())
-    return Timings(rebuild_s, noop_s, jobs, cases, sim, idyn, pd.DataFrame(rows), long)
+    return Timings(rebuild_s, noop_s, jobs, cases, sim, idyn, pd.DataFrame(rows), startup, long)
 
 
 def per_rule_table(jobs: pd.DataFrame) -> pd.DataFrame:
@@ -343,6 +415,7 @@ def per_rule_table(jobs: pd.DataFrame) -> pd.DataFrame:
             jobs=("s", "size"),
             job_s=("s", "sum"),
             mean_s=("s", "mean"),
+            cpu_s=("cpu_s", "sum"),
             max_rss_MB=("max_rss_MB", "max"),
         )
         .sort_values("job_s", ascending=False)
@@ -355,19 +428,29 @@ def _verdict(ok: bool) -> str:
 
 
 def targets_table(t: Timings, limits: dict) -> pd.DataFrame:
-    """Each measure against its target (``limits``: rebuild_s, per_case_s, noop_s, ratio)."""
+    """Each measure against its target (``limits``: rebuild_s, per_case_s, noop_s,
+    startup_s, figure_job_s, ratio)."""
     sim, idyn, fit = (
         t.simulation,
         t.inverse_dynamics,
         linear_fit(t.scale["cases"], t.scale["job_s"]),
     )
+    figure_mean, figure_max = t.figure_job_s
     rows = [
         ("full rebuild from clean, wall", f"{t.rebuild_s:.1f} s", f"<= {limits['rebuild_s']} s",
          t.rebuild_s <= limits["rebuild_s"]),
         ("job time per case (summed job seconds / cases)", f"{t.per_case_s:.2f} s",
          f"<= {limits['per_case_s']} s", t.per_case_s <= limits["per_case_s"]),
-        ("no-op rerun, wall", f"{t.noop_s:.2f} s", f"<= {limits['noop_s']} s",
-         t.noop_s <= limits["noop_s"]),
+        ("... in CPU seconds (summed job CPU seconds / cases)", f"{t.per_case_cpu_s:.2f} s",
+         f"<= {limits['per_case_s']} s", t.per_case_cpu_s <= limits["per_case_s"]),
+        (f"no-op rerun, wall (best of {NOOP_RUNS})", f"{t.noop_s:.2f} s",
+         f"<= {limits['noop_s']} s", t.noop_s <= limits["noop_s"]),
+        ("empty stage job start-up over python -c pass (worst stage)",
+         f"{t.stage_overhead_s:.2f} s", f"<= {limits['startup_s']} s",
+         t.stage_overhead_s <= limits["startup_s"]),
+        ("figure job of a case, wall (mean; largest)",
+         f"{figure_mean:.2f} s; {figure_max:.2f} s", f"<= {limits['figure_job_s']} s",
+         figure_mean <= limits["figure_job_s"]),
         ("simulation / bare mj_step", f"{sim['ratio']:.2f}", f">= {limits['ratio']}",
          sim["ratio"] >= limits["ratio"]),
         ("inverse dynamics / bare pin.rnea", f"{idyn['ratio']:.2f}", f">= {limits['ratio']}",
@@ -377,7 +460,7 @@ def targets_table(t: Timings, limits: dict) -> pd.DataFrame:
     ]  # fmt: skip
     rows += _long_trial_targets(t.long_trials, limits)
     rows = [(m, value, target, _verdict(ok)) for m, value, target, ok in rows]
-    return pd.DataFrame(rows, columns=["measure", "value", "target", "verdict"])
+    return pd.DataFrame(rows, columns=["measure", "value", "target", "met"])
 
 
 def _long_trial_targets(long: pd.DataFrame | None, limits: dict) -> list[tuple]:
@@ -432,7 +515,16 @@ def report(t: Timings, limits: dict, *, cores: int, sample: str, repeats: int) -
         "",
         _markdown(per_rule_table(t.jobs)),
         "",
-        f"Total {t.jobs['s'].sum():.1f} job seconds, {t.per_case_s:.2f} s per case.",
+        f"Total {t.jobs['s'].sum():.1f} job seconds, {t.per_case_s:.2f} s per case "
+        f"({t.jobs['cpu_s'].sum():.1f} CPU seconds, {t.per_case_cpu_s:.2f} s per case).",
+        "",
+        f"## Start-up of an empty job (best of {repeats})",
+        "",
+        "A Python process that runs Snakemake's script preamble and imports the package "
+        "modules of the job's script, then exits: wall seconds, overhead over "
+        "`python -c pass`, CPU seconds.",
+        "",
+        _markdown(t.startup),
         "",
         f"## Stage speed on `{sample}` (best of {repeats})",
         "",
