@@ -262,3 +262,20 @@ def test_the_ic_of_a_measured_force_is_the_plates_own_onset():
     assert plate_ic((0.397, 0.66), {"stance_start_s": 0.2})[0] == 0.397  # an earlier contact
     assert plate_ic((0.397, 0.66), {"stance_start_s": None})[0] == 0.397
     assert plate_ic((0.397, 0.66), {})[0] == 0.397
+
+
+def test_a_split_that_does_not_converge_falls_back_to_the_height_prior_and_says_so():
+    from unittest import mock
+
+    import aclmoments.estimation.contact_points as cp
+
+    n = 2
+    sole = _feet(n, (0.0, 0.15), (0.0, -0.15), z_left=0.01, z_right=0.0)
+    total = np.tile([0.0, 0.0, BW], (n, 1))
+    failing = mock.patch.object(cp, "nnls", side_effect=RuntimeError("too many iterations"))
+    with failing:
+        out = _split(total, sole, np.tile([0.0, 0.0, 1.0], (n, 1)))
+    assert out["fallback"].all()
+    # Four points per foot, the left ones 1 cm up: shares exp(-2) : 1 of the squared prior SD.
+    assert_allclose(out["share"]["left"], np.exp(-2.0) / (1.0 + np.exp(-2.0)))
+    assert_allclose(out["force"]["left"] + out["force"]["right"], total, atol=1e-9)

@@ -97,10 +97,11 @@ def split_over_sole_points(
     ``sole[side][point]`` (N, 3): sole points; ``contact[side]`` (N,) bool: the feet that may carry
     load; ``floor_m[side]`` (N,): the ground height under each foot (the points act on it). Returns
     ``force``, ``cop``, ``free_moment`` (dicts by side), ``residual_force_N`` (N,): the norm of
-    total force not carried (the friction cone), and ``share`` (dict by side, (N,): each foot's
-    share of the
-    vertical force). ``samples`` (N,) bool: solve only there (default: wherever a foot is in
-    contact); elsewhere the outputs are zero.
+    total force not carried (the friction cone), ``share`` (dict by side, (N,): each foot's
+    share of the vertical force) and ``fallback`` (N,) bool: samples whose problem did not
+    converge, where the vertical force is split by the prior alone (the availability squared).
+    ``samples`` (N,) bool: solve only there (default: wherever a foot is in contact); elsewhere
+    the outputs are zero.
     """
     n = len(total_N)
     points = [(s, p) for s in SIDES for p in SOLE_POINTS]
@@ -114,6 +115,7 @@ def split_over_sole_points(
     cop = {s: np.zeros((n, 3)) for s in SIDES}
     free = {s: np.zeros(n) for s in SIDES}
     residual = np.zeros(n)
+    fallback = np.zeros(n, bool)
     noise = None if hdot_noise_Nm is None else np.broadcast_to(np.asarray(hdot_noise_Nm, float), 3)
     use_moment = hdot_Nm is not None and noise is not None and bool(np.all(noise > 0))
     f_sd = FORCE_SD_BW * body_weight_N
@@ -138,8 +140,13 @@ def split_over_sole_points(
             sd = np.linalg.norm(f_total) * np.repeat(avail[on, k], n_edges)
             rows.append(np.diag(1.0 / np.maximum(sd, 1e-12 * body_weight_N)))
             rhs.append(np.zeros(len(sd)))
-            beta, _ = nnls(np.vstack(rows), np.concatenate(rhs), maxiter=50 * len(sd))
-            betas = beta.reshape(len(on), n_edges)
+            try:
+                beta, _ = nnls(np.vstack(rows), np.concatenate(rhs), maxiter=50 * len(sd))
+                betas = beta.reshape(len(on), n_edges)
+            except RuntimeError:  # no convergence: the prior's split of the vertical force
+                fallback[k] = True
+                share = avail[on, k] ** 2 / np.sum(avail[on, k] ** 2)
+                betas = np.repeat(share[:, None] * f_total[2] / n_edges, n_edges, axis=1)
         f_pts = betas @ edges  # (M, 3)
         residual[k] = float(np.linalg.norm(f_pts.sum(axis=0) - f_total))
         for s in SIDES:
@@ -172,4 +179,5 @@ def split_over_sole_points(
         "residual_force_N": residual,
         "share": share,
         "points": n_pts,
+        "fallback": fallback,
     }

@@ -81,6 +81,8 @@ Heading frame
 
 from __future__ import annotations
 
+import logging
+
 import numpy as np
 import pandas as pd
 
@@ -135,6 +137,7 @@ from .stance import (  # noqa: F401 (the stance's names, importable from here)
 )
 
 GRAVITY = cv.GRAVITY_M_S2
+log = logging.getLogger(__name__)
 #: GRF estimators: the paper's M (a_G - g) of the filtered kinematics, and the dynamically
 #: consistent fit of the COM trajectory (:func:`consistent_grf`).
 ESTIMATORS = ("newton_filtered", "consistent")
@@ -289,6 +292,13 @@ def _contact_point_loads(
     info["contact_points_samples"] = int(samples.sum())
     info["contact_points_hdot_noise_Nm"] = None if noise is None else noise.tolist()
     info["contact_points_max_residual_force_N"] = float(residual.max(initial=0.0))
+    info["contact_points_fallback_samples"] = int(split["fallback"].sum())
+    if split["fallback"].any():
+        log.warning(
+            "the split over the sole points did not converge at %d samples; their vertical "
+            "force is split by the height prior alone (contact_points_fallback_samples)",
+            int(split["fallback"].sum()),
+        )
     return samples, samples & (residual > FRICTION_RESIDUAL_BW * bw)
 
 
