@@ -22,6 +22,11 @@ GROUND_PERCENTILE = 5.0
 GROUND_STANCE_S = 0.1
 
 
+def interval_times(time_s: np.ndarray, mask: np.ndarray) -> list[list[float]]:
+    """The runs of ``mask`` (N,) bool as [first, last] sample times (s) of ``time_s``."""
+    return [[float(time_s[a]), float(time_s[b - 1])] for a, b in intervals(mask)]
+
+
 def clean_mask(mask: np.ndarray, dt_s: float, min_on_s: float, min_off_s: float) -> np.ndarray:
     """Fill gaps shorter than ``min_off_s``, then drop runs shorter than ``min_on_s``."""
     out = np.asarray(mask, bool).copy()
@@ -155,10 +160,7 @@ def contact_phases(
         if info["ic_time_s"] is not None
         else None
     )
-    info["contact_intervals_s"] = {
-        s: [[float(time_s[a]), float(time_s[b - 1])] for a, b in intervals(contact[s])]
-        for s in SIDES
-    }
+    info["contact_intervals_s"] = {s: interval_times(time_s, contact[s]) for s in SIDES}
     return contact, info
 
 

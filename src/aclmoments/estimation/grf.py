@@ -90,7 +90,7 @@ from .. import conventions as cv
 from ..columns import column_stack
 from ..conventions import G_M_S2
 from ..physics.loads import SIDES, FootLoads, intervals
-from ..physics.sole import SOLE_POINTS
+from ..physics.sole import SOLE_POINTS, lowest_sole_height
 from .consistent_fit import (  # noqa: F401 (the fit's names, importable from here)
     GCV_GRID,
     NORMAL_EQUATIONS_MIN_WEIGHT,
@@ -276,7 +276,7 @@ def _contact_point_loads(
     bw = mass_kg * G_M_S2
     flight = ~(contact["left"] | contact["right"])
     noise = flight_hdot_noise_axes(hdot, flight)
-    lowest = {s: np.min(np.stack([sole[s][p][:, 2] for p in SOLE_POINTS]), axis=0) for s in SIDES}
+    lowest = {s: lowest_sole_height(sole[s]) for s in SIDES}
     floor = {s: contact_ground_heights(contact[s], lowest[s]) for s in SIDES}
     everywhere = settings.cop_method == "contact_points"
     samples = ~flight if everywhere else np.asarray(double, bool)
@@ -311,7 +311,7 @@ def _foot_point_cops(
     """Each foot's COP (N, 3), m, of ``cop_method: foot_point`` (:func:`cop_foot_point`), or of
     ``sole_weighted`` (:func:`cop_sole_weighted`), and the height (N,) of each contact's
     ground (:func:`contact_ground_heights`), m, by side."""
-    lowest = {s: np.min(np.stack([sole[s][p][:, 2] for p in SOLE_POINTS]), axis=0) for s in SIDES}
+    lowest = {s: lowest_sole_height(sole[s]) for s in SIDES}
     floor = {s: contact_ground_heights(contact[s], lowest[s]) for s in SIDES}
     cop = {
         s: cop_foot_point(
@@ -520,7 +520,7 @@ def _flight_diagnostics(
     the ground (every flight sample where there is no such sample)."""
     near_any = np.zeros(len(time_s), bool)
     for s in SIDES:
-        low = np.min(np.stack([sole[s][p][:, 2] for p in SOLE_POINTS]), axis=0)
+        low = lowest_sole_height(sole[s])
         near_any |= low - info["ground_height_m"] < settings.height_threshold_m
     true_flight = flight & ~near_any
     if not true_flight.any():

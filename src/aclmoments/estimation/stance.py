@@ -13,9 +13,9 @@ import numpy as np
 
 from ..conventions import G_M_S2
 from ..physics.loads import intervals
-from ..physics.sole import SOLE_POINTS
+from ..physics.sole import lowest_sole_height
 from .consistent_fit import consistent_grf, consistent_takeoff
-from .contact import refine_stance_end
+from .contact import interval_times, refine_stance_end
 from .force_sharing import support_point
 from .grf_settings import GrfSettings
 
@@ -53,9 +53,7 @@ def lead_stance(
     contact[injured_side][start:i0] = True
     info["stance_indices"] = [int(start), int(i1)]
     info["stance_lead_s"] = float((i0 - start) * dt)
-    info["contact_intervals_s"][injured_side] = [
-        [float(time_s[a]), float(time_s[b - 1])] for a, b in intervals(contact[injured_side])
-    ]
+    info["contact_intervals_s"][injured_side] = interval_times(time_s, contact[injured_side])
 
 
 def _fit_loads(
@@ -101,7 +99,7 @@ def takeoff_candidates(
     ``ground_m``) within ``takeoff_rise_s`` after the candidate. A foot that stays on the
     ground stays in stance, whatever the other foot does: with both feet down the COM path
     cannot tell which foot carries the load."""
-    lowest = np.min(np.stack([np.asarray(sole_points[p])[:, 2] for p in SOLE_POINTS]), axis=0)
+    lowest = lowest_sole_height(sole_points)
     above = (lowest - ground_m) >= settings.height_threshold_m
     n = len(lowest)
     rise = max(1, int(round(settings.takeoff_rise_s / dt_s)))
@@ -173,9 +171,7 @@ def _search_takeoff(
         + ("" if settings.takeoff == "fit" else ", where force and height did not end it")
     )
     info.update(takeoff)
-    info["contact_intervals_s"][injured_side] = [
-        [float(time_s[a]), float(time_s[b - 1])] for a, b in intervals(contact[injured_side])
-    ]
+    info["contact_intervals_s"][injured_side] = interval_times(time_s, contact[injured_side])
 
 
 def consistent_total(
@@ -223,11 +219,10 @@ def consistent_total(
         if i_end is not None:
             contact[injured_side][i_end:i1] = False
             info["stance_indices"] = [int(i0), int(i_end)]
-            stop = intervals(contact[injured_side])
             info["contact_end_source"] += "; refined on the consistent fit's force"
-            info["contact_intervals_s"][injured_side] = [
-                [float(time_s[a]), float(time_s[b - 1])] for a, b in stop
-            ]
+            info["contact_intervals_s"][injured_side] = interval_times(
+                time_s, contact[injured_side]
+            )
             total, fit = _fit_loads(
                 time_s, pos, mass_kg, sole, contact, ground_m, settings, raw_com
             )

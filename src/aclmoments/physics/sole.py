@@ -47,3 +47,9 @@ def sole_points(mj, placements: dict[str, tuple[np.ndarray, np.ndarray]]) -> dic
             local = np.asarray(mj.site_pos[site], float)
             sole[s][point] = origin + np.einsum("kij,j->ki", rotation, local)
     return sole
+
+
+def lowest_sole_height(points: dict[str, np.ndarray]) -> np.ndarray:
+    """Height (N,) of the lowest of a foot's sole points ``points[name]`` (N, 3) at each
+    sample."""
+    return np.min(np.stack([np.asarray(points[p])[:, 2] for p in SOLE_POINTS]), axis=0)

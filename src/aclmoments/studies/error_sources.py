@@ -375,6 +375,21 @@ def markdown(rows: pd.DataFrame) -> str:
     return caption() + "\n\n" + "\n".join(lines) + "\n"
 
 
+def case_inputs(inputs, count: int):
+    """The tables of :func:`error_sources_table` per case, read one case at a time from a
+    rule's ``inputs`` (``model``, ``kinematics``, ``grf``, ``truth``, ``newton_euler``: one
+    path per case, ``count`` cases)."""
+    from ..formats import io
+    from ..physics import engines
+
+    for k in range(count):
+        yield {
+            "model": engines.load_model(inputs["model"][k]),
+            "kinematics": io.read_table(inputs["kinematics"][k]),
+            **{key: io.read_table(inputs[key][k])[0] for key in ("grf", "truth", "newton_euler")},
+        }
+
+
 def error_sources_table(
     cases: list[dict],
     grf_params: list[dict],
