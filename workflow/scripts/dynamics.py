@@ -24,7 +24,7 @@ if load_settings.measured:
     files = {"force_file": sm.input.force, "external_loads_file": sm.input.get("external_loads")}
     measured = loads.read_force(case, files, model, kin, load_settings)
 applied = loads.loads(case, model, kin, com, pose, load_settings, id_settings, measured=measured)
-tables = {"anthropometry": model.anthropometry, "com": com.table, "grf": applied.grf}
+tables = {"anthropometry": model.anthropometry, "com": applied.com, "grf": applied.grf}
 tables.update(applied.estimated)
 tables.update(dynamics.inverse_dynamics(case, model, kin, com, applied, id_settings, mass))
 write_all(tables, out, case_id=case["case_id"], code=code)

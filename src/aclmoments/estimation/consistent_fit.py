@@ -231,6 +231,7 @@ def consistent_grf(
     # in one solve: they share the design, the penalty and the prior's rows.
     u, fitted = _bounded_vertical(model, chain, targets[:, 2], lam)
     force[:, 2] = model.grid_force @ u[2:] * bw
+    start_m, start_m_s = [0.0, 0.0, float(u[0])], [0.0, 0.0, float(u[1])]
     rms[2] = float(np.sqrt(np.mean((fitted - targets[:, 2]) ** 2)))
     prior = None
     if support_point_m is not None and lean_weight > 0:
@@ -251,6 +252,7 @@ def consistent_grf(
     u, fitted = _chain_solve(model, chain, targets[:, :2], lam, prior)
     for axis in (0, 1):
         force[:, axis] = model.grid_force @ u[2:, axis] * bw
+        start_m[axis], start_m_s[axis] = float(u[0, axis]), float(u[1, axis])
         rms[axis] = float(np.sqrt(np.mean((fitted[:, axis] - targets[:, axis]) ** 2)))
     return force, {
         "consistent_knots": int(model.n_free),
@@ -258,6 +260,8 @@ def consistent_grf(
         "consistent_smoothing": weight,
         "consistent_smoothing_source": source,
         "consistent_fit_rms_m": float(np.sqrt(np.mean(np.square(rms)))),
+        "consistent_start_com_m": start_m,
+        "consistent_start_com_m_s": start_m_s,
         **extra,
     }
 

@@ -474,6 +474,102 @@ def _grf_table(
     return pd.DataFrame(table), anterior, medial, heading_source
 
 
+def load_com_path(
+    time_s: np.ndarray,
+    force_N: np.ndarray,
+    mass_kg: float,
+    start_m: np.ndarray,
+    start_m_s: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The COM path (N, 3) position (m), velocity (m/s) and acceleration (m/s^2) that the
+    applied ground force ``force_N`` (N, 3) on ``time_s`` (N,) drives from the state
+    ``start_m``, ``start_m_s`` (3,) at ``time_s[0]``: ``M a = F + M g``, integrated by the
+    trapezoidal rule (the rule of :func:`momentum_consistency`, so the path's momentum change
+    over a contact is its impulse to round-off)."""
+    t = np.asarray(time_s, float)
+    acc = np.asarray(force_N, float) / mass_kg + GRAVITY[None, :]
+    step = np.diff(t)[:, None]
+    vel = np.empty_like(acc)
+    vel[0] = start_m_s
+    vel[1:] = start_m_s + np.cumsum(0.5 * (acc[1:] + acc[:-1]) * step, axis=0)
+    pos = np.empty_like(acc)
+    pos[0] = start_m
+    pos[1:] = start_m + np.cumsum(0.5 * (vel[1:] + vel[:-1]) * step, axis=0)
+    return pos, vel, acc
+
+
+def start_state_fit(
+    time_s: np.ndarray, force_N: np.ndarray, mass_kg: float, com_m: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """The COM state (position m, velocity m/s, (3,) each) at ``time_s[0]`` from which the
+    force ``force_N`` (N, 3) drives the path (:func:`load_com_path`) nearest the COM positions
+    ``com_m`` (N, 3) in least squares: the two constants of integration per axis."""
+    zero = np.zeros(3)
+    drift, _, _ = load_com_path(time_s, force_N, mass_kg, zero, zero)
+    t = np.asarray(time_s, float) - float(time_s[0])
+    basis = np.column_stack([np.ones_like(t), t])
+    coef, *_ = np.linalg.lstsq(basis, np.asarray(com_m, float) - drift, rcond=None)
+    return coef[0], coef[1]
+
+
+def fit_start_state(info: dict) -> tuple[np.ndarray, np.ndarray] | None:
+    """The COM state at the first sample that the consistent fit found with its force
+    (position m, velocity m/s, (3,) each, from the GRF diagnostics ``info``), None for an
+    estimate without that fit."""
+    if "consistent_start_com_m" not in info:
+        return None
+    return (
+        np.asarray(info["consistent_start_com_m"], float),
+        np.asarray(info["consistent_start_com_m_s"], float),
+    )
+
+
+#: The columns of com.parquet that hold the COM path of the published ground force.
+LOAD_COM_COLUMNS = [f"load_com_{a}_{u}" for u in ("m", "m_s", "m_s2") for a in "xyz"]
+#: What com.parquet's metadata says of them.
+LOAD_COM_NOTE = (
+    "load_com_*: the COM path that grf.parquet's total force drives (M a = F + M g, "
+    "trapezoidal rule) from the consistent fit's start state (estimated force) or from the "
+    "state nearest the pose COM (measured force or Newton estimate); com_*: the pose's COM. "
+    "The GRF diagnostics' momentum_consistency compares the force's impulse over each "
+    "contact with both."
+)
+
+
+def load_com_table(
+    time_s: np.ndarray,
+    grf: pd.DataFrame,
+    mass_kg: float,
+    com: pd.DataFrame,
+    start: tuple[np.ndarray, np.ndarray] | None = None,
+) -> tuple[pd.DataFrame, list[dict]]:
+    """The COM path that the published ground force drives (:data:`LOAD_COM_COLUMNS`, on
+    ``time_s``) and its momentum balance over each loaded interval against that path and
+    against the pose's COM (:func:`momentum_consistency`).
+
+    ``grf``: the grf.parquet table (``grf_{x,y,z}_N``, ``flight``); ``com``: com.parquet's
+    pose COM (``com_{x,y,z}_m``, ``com_z_m_s``). The path starts from ``start`` (position m,
+    velocity m/s at ``time_s[0]``: the consistent fit's, :func:`fit_start_state`, where the
+    force is that fit's: force and path were fitted together to the raw pose frames), else
+    from the state that puts it nearest the pose COM (:func:`start_state_fit`)."""
+    force = column_stack(grf, [f"grf_{a}_N" for a in "xyz"])
+    if start is None:
+        start = start_state_fit(
+            time_s, force, mass_kg, column_stack(com, [f"com_{a}_m" for a in "xyz"])
+        )
+    pos, vel, acc = load_com_path(time_s, force, mass_kg, *start)
+    loaded = ~grf["flight"].to_numpy(bool)
+    rows = momentum_consistency(time_s, force[:, 2], vel[:, 2], mass_kg, loaded)
+    pose_rows = momentum_consistency(
+        time_s, force[:, 2], com["com_z_m_s"].to_numpy(float), mass_kg, loaded
+    )
+    for row, pose_row in zip(rows, pose_rows, strict=True):
+        row["pose_com_momentum_change_BW"] = pose_row["com_momentum_change_BW"]
+        row["pose_difference_BW"] = pose_row["difference_BW"]
+    table = pd.DataFrame(np.hstack([pos, vel, acc]), columns=LOAD_COM_COLUMNS)
+    return table, rows
+
+
 def momentum_consistency(
     time_s: np.ndarray,
     applied_z_N: np.ndarray,
@@ -661,8 +757,4 @@ def compute_grf(
     # ground.
     _flight_diagnostics(time_s, flight, sole, acc, mass_kg, info, settings)
     info.update(_summary(settings, anterior, medial, heading_source, total, flags))
-    applied_z = forces["left"][:, 2] + forces["right"][:, 2]
-    info["momentum_consistency"] = momentum_consistency(
-        time_s, applied_z, vel[:, 2], mass_kg, ~flight
-    )
     return table, info

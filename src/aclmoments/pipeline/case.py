@@ -138,7 +138,7 @@ def run_case(
         measured = read_force(case, force, body, kin, load_settings, base_dir=str(base))
     loads = loads_stage(case, body, kin, com, pose, load_settings, dynamics, measured=measured)
     tables = {"pose": pose, "kinematics": kin, "anthropometry": body.anthropometry,
-              "com": com.table, "grf": loads.grf, **loads.estimated}  # fmt: skip
+              "com": loads.com, "grf": loads.grf, **loads.estimated}  # fmt: skip
     tables.update(inverse_dynamics(case, body, kin, com, loads, dynamics, mass))
     opensim = {}
     if simulate:

@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 
 from .. import conventions as cv
-from ..estimation.grf import GrfSettings
+from ..estimation.grf import LOAD_COM_NOTE, GrfSettings, fit_start_state, load_com_table
 from ..formats import io
 from ..physics import engines
 from ..physics.loads import FootLoads, load_bandwidth, matched_load_table, matched_loads
@@ -242,6 +242,7 @@ def loads(
         raw_com=raw,
     )
     log.info("case %s: GRF diagnostics %s", cid, info)
+    start = fit_start_state(info)
     gate_rows = []
     if measured is not None:
         from ..estimation.plate_gates import plate_gates
@@ -263,6 +264,9 @@ def loads(
     if measured is not None:
         if case["ic_time_s"] is None and stance is not None:
             info["ic_source"] = ic_source
+        _, info["momentum_consistency"] = load_com_table(
+            time_s, grf, body.mass_kg, com.table.data, start
+        )
         estimate_bandwidth = load_bandwidth(smoothing_info)
         matched = matched_load_table(grf, estimate_bandwidth, body.weight_N)
         moments, agreement = moments_table(body, kin, FootLoads.from_table(matched), dynamics)
@@ -281,9 +285,20 @@ def loads(
         grf, info = measured_grf_table(
             grf, info, measured.plate, mass_kg=body.mass_kg, injured_side=side
         )
+        start = None  # the measured force's path: from the state nearest the pose COM
         info["measured_force"] = measured.info
         log.info("case %s: grf.parquet from the measured force", cid)
     info = {**info, **consistency(case, kin, com, body, raw, grf, info, settings, gate_rows)}
+    path, info["momentum_consistency"] = load_com_table(
+        time_s, grf, body.mass_kg, com.table.data, start
+    )
+    com_table = StageTable(
+        pd.concat([com.table.data, path], axis=1),
+        com.table.stage,
+        com.table.frame,
+        com.table.params,
+        {**com.table.extra, "load_com": LOAD_COM_NOTE},
+    )
     table = StageTable(
         grf,
         "grf",
@@ -293,4 +308,6 @@ def loads(
     )
     # The loads as every later stage applies them (pipeline.tables.applied_loads of grf).
     applied_table = applied_loads(table)
-    return Loads(table, FootLoads.from_table(applied_table), applied_table, bandwidth, estimated)
+    return Loads(
+        table, FootLoads.from_table(applied_table), applied_table, bandwidth, estimated, com_table
+    )

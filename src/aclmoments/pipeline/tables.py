@@ -101,6 +101,9 @@ class Loads:
     applied_table: pd.DataFrame
     bandwidth: dict
     estimated: dict = field(default_factory=dict)
+    #: com.parquet: the COM stage's table with the COM path of ``grf``'s force beside the
+    #: pose's COM (:func:`aclmoments.estimation.grf.load_com_table`).
+    com: StageTable | None = None
 
     @property
     def diagnostics(self) -> dict:
