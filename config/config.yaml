@@ -61,6 +61,7 @@ grf:
   double_support: contact_points # contact_points (split over both soles' points by height and angular momentum) | lever (weights by contact and distance to the COM) | ramp (linear transfer)
   share_ramp_s: 0.02         # lever: a foot's weight ramps in and out over this long (s)
   contact_height_scale_m: 0.01 # contact_points: a sole point this much above the lowest one in contact has its load's prior SD cut by e (m)
+  contact_cop_prior_sd_m: 0.03 # contact_points: SD of a foot's COP about the foot_point progression where the angular momentum does not decide (m; 0: off)
   ic_lead_frames: 1.0        # the stance starts this many pose frames before IC (the contact began after the last flight frame)
   estimator: consistent      # consistent (fit of the COM path under the laws of motion) | newton_filtered (the paper's M (a - g))
   consistent_knot_s: 0.005   # consistent: force knot spacing (s)

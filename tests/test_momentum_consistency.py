@@ -127,3 +127,33 @@ def test_published_grf_and_com_agree_over_every_contact(built):
         # And the path is the pose's COM within centimetres: the same motion.
         gap = np.abs(com[["load_com_z_m"]].to_numpy() - com[["com_z_m"]].to_numpy())
         assert float(np.max(gap)) < 0.1, case.name
+
+
+def test_the_splits_cop_prior_places_each_foots_cop_where_the_momentum_does_not_decide():
+    """Two level feet under a centred COM, no angular-momentum rows (a noisy pose): without a
+    COP prior each foot's COP is its sole points' centroid; with the prior (the heel-to-toe
+    progression, here a point 4 cm behind the centroid, SD 5 mm) each COP comes within a
+    few millimetres of it, inside the sole, with the vertical force still shared half and
+    half and the total carried."""
+    from test_grf_priors import _feet
+
+    from aclmoments.estimation.contact_points import split_over_sole_points
+
+    n = 2
+    sole = _feet(n, (0.0, 0.12), (0.0, -0.12))
+    total = np.tile([0.0, 0.0, BW], (n, 1))
+    com = np.tile([0.06, 0.0, 1.0], (n, 1))
+    contact = {s: np.ones(n, bool) for s in ("left", "right")}
+    floor = {s: np.zeros(n) for s in ("left", "right")}
+    args = (total, None, com, sole, contact, floor, BW, 1.0, 0.01, None)
+    centroid = {s: np.mean([sole[s][p][0] for p in sole[s]], axis=0) for s in sole}  # (3,)
+    plain = split_over_sole_points(*args)
+    prior = {s: np.tile(centroid[s] - [0.04, 0.0, 0.0], (n, 1)) for s in sole}
+    placed = split_over_sole_points(*args, cop_prior_m=prior, cop_prior_sd_m=0.005)
+    for s in ("left", "right"):
+        np.testing.assert_allclose(
+            plain["cop"][s][:, :2], np.tile(centroid[s][:2], (n, 1)), atol=2e-3
+        )
+        np.testing.assert_allclose(placed["cop"][s][:, :2], prior[s][:, :2], atol=5e-3)
+        np.testing.assert_allclose(placed["force"][s][:, 2], 0.5 * BW, rtol=1e-2)
+    np.testing.assert_allclose(placed["residual_force_N"], 0.0, atol=0.1)

@@ -267,6 +267,11 @@ properties:
         description: contact_points split (and COP method), a sole point this much higher than the lowest sole point in contact has its load's prior SD cut by a factor e (m).
         exclusiveMinimum: 0
         default: 0.01
+      contact_cop_prior_sd_m:
+        type: number
+        description: contact_points split (and COP method), the SD of each loaded foot's COP about the heel-to-toe progression of the foot_point method (cop_start_fraction to cop_end_fraction over the contact) where the rate of angular momentum does not decide it (m); 0 leaves the COP to the heights of the sole points alone.
+        minimum: 0
+        default: 0.03
       share_ramp_s:
         type: number
         description: lever rule, a foot's weight rises over this long after its contact starts and falls over this long before it ends (s).

@@ -88,6 +88,8 @@ def split_over_sole_points(
     height_scale_m: float,
     hdot_noise_Nm: float | None,
     samples: np.ndarray | None = None,
+    cop_prior_m: dict[str, np.ndarray] | None = None,
+    cop_prior_sd_m: float = 0.0,
 ) -> dict:
     """Each foot's force (N, 3), COP (N, 3) and free moment (N,) from the total force
     ``total_N`` (N, 3), shared over the sole points (see the module docstring).
@@ -101,7 +103,11 @@ def split_over_sole_points(
     share of the vertical force) and ``fallback`` (N,) bool: samples whose problem did not
     converge, where the vertical force is split by the prior alone (the availability squared).
     ``samples`` (N,) bool: solve only there (default: wherever a foot is in contact); elsewhere
-    the outputs are zero.
+    the outputs are zero. ``cop_prior_m[side]`` (N, 3) with ``cop_prior_sd_m`` > 0: a prior
+    COP of each foot (e.g. the heel-to-toe progression of ``cop_method: foot_point``): two
+    rows per loaded foot, the moment of its points' vertical forces about that point,
+    ``sum_i f_iz (p_i - c)_h = 0`` with SD ``cop_prior_sd_m |F|`` (the foot's COP within
+    about ``cop_prior_sd_m`` of the prior where nothing else decides).
     """
     n = len(total_N)
     points = [(s, p) for s in SIDES for p in SOLE_POINTS]
@@ -137,6 +143,17 @@ def split_over_sole_points(
                 block_m = np.concatenate([arms[j] @ edges.T for j in range(len(on))], axis=1)
                 rows.append(block_m / noise[:, None])
                 rhs.append(np.asarray(hdot_Nm[k], float) / noise)
+            if cop_prior_m is not None and cop_prior_sd_m > 0:
+                scale = cop_prior_sd_m * np.linalg.norm(f_total)
+                for side in SIDES:
+                    mine = side_of[on] == side
+                    if not mine.any():
+                        continue
+                    lever = np.where(
+                        mine[:, None], ground_pts[:, :2] - cop_prior_m[side][k, :2], 0.0
+                    )  # (M, 2)
+                    rows.append(np.repeat(lever.T, n_edges, axis=1) / scale)
+                    rhs.append(np.zeros(2))
             sd = np.linalg.norm(f_total) * np.repeat(avail[on, k], n_edges)
             rows.append(np.diag(1.0 / np.maximum(sd, 1e-12 * body_weight_N)))
             rhs.append(np.zeros(len(sd)))

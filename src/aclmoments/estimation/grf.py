@@ -251,6 +251,7 @@ def _foot_forces(
 
 
 def _contact_point_loads(
+    time_s: np.ndarray,
     total: np.ndarray,
     hdot: np.ndarray,
     pos: np.ndarray,
@@ -280,9 +281,12 @@ def _contact_point_loads(
     floor = {s: contact_ground_heights(contact[s], lowest[s]) for s in SIDES}
     everywhere = settings.cop_method == "contact_points"
     samples = ~flight if everywhere else np.asarray(double, bool)
+    prior_sd = float(settings.contact_cop_prior_sd_m or 0.0)
+    prior = _foot_point_cops(time_s, contact, sole, settings)[0] if prior_sd > 0 else None
     split = split_over_sole_points(
         total, hdot, pos, sole, contact, floor, bw, settings.friction_mu,
-        settings.contact_height_scale_m, noise, samples=samples,
+        settings.contact_height_scale_m, noise, samples=samples, cop_prior_m=prior,
+        cop_prior_sd_m=prior_sd,
     )  # fmt: skip
     for s in SIDES:
         forces[s][samples] = split["force"][s][samples]
@@ -726,7 +730,19 @@ def compute_grf(
     )
     if "contact_points" in (settings.cop_method, settings.double_support):
         solved, limited = _contact_point_loads(
-            total, hdot, pos, sole, contact, double, forces, cop, free, mass_kg, settings, info
+            time_s,
+            total,
+            hdot,
+            pos,
+            sole,
+            contact,
+            double,
+            forces,
+            cop,
+            free,
+            mass_kg,
+            settings,
+            info,
         )
         friction = (friction & ~solved) | limited
     for s in SIDES:  # no load without contact

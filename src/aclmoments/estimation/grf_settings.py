@@ -38,6 +38,7 @@ class GrfSettings:
     double_support: str | None
     share_ramp_s: float | None
     contact_height_scale_m: float | None
+    contact_cop_prior_sd_m: float | None
     ic_lead_frames: float | None
     free_moment_limit_m: float | None
     cop_prior_sd_m: float | None

@@ -122,8 +122,12 @@ def grf_params(config: dict, row) -> dict:
         drop |= {"min_vertical_force_bw", "free_moment_limit_m"}
     drop.update(MEASURED_GRF_KEYS)
     # angular_momentum falls back to the foot point and leans on it (cop_prior_sd_m)
+    split = "contact_points" in (grf["double_support"], method)
+    split_prior = split and float(grf.get("contact_cop_prior_sd_m") or 0.0) > 0
     if method in ("sole_weighted", "contact_points"):
-        drop |= {"cop_start_fraction", "cop_end_fraction", "cop_prior_sd_m"}
+        drop.add("cop_prior_sd_m")
+        if not split_prior:  # the split's COP prior is the foot point's progression
+            drop |= {"cop_start_fraction", "cop_end_fraction"}
     elif method == "foot_point":
         drop.add("cop_prior_sd_m")
     if grf["estimator"] != "consistent":
@@ -132,8 +136,8 @@ def grf_params(config: dict, row) -> dict:
         drop.add("consistent_smoothing_fallback")
     if grf["double_support"] != "lever":
         drop.add("share_ramp_s")
-    if "contact_points" not in (grf["double_support"], method):
-        drop.add("contact_height_scale_m")
+    if not split:
+        drop |= {"contact_height_scale_m", "contact_cop_prior_sd_m"}
     drop.add("ic_peak_window_s")  # read by the tables, not by the dynamics
     return {k: v for k, v in grf.items() if k not in drop}
 
