@@ -47,18 +47,21 @@ def run(case_id, **changes):
     return run_case(case_row(case_id, **changes), CONFIG, base_dir=REPO, simulate=False)
 
 
-def glitched_bvh(tmp_path, joint, frame, degrees, channel="Xrotation") -> Path:
+def glitched_bvh(tmp_path, joint, frame, degrees, channel="Xrotation", to_end=False) -> Path:
     """The sample file with ``degrees`` added to one rotation channel of ``joint`` in one
-    frame."""
+    frame (``to_end``: in that frame and every later one, a step)."""
     lines = SAMPLE.read_text().splitlines()
     motion = read_bvh(SAMPLE)
     spec = next(j for j in motion.joints if j.name == joint)
     column = spec.channel_start + spec.channels.index(channel)
-    k = next(i for i, line in enumerate(lines) if line.startswith("Frame Time")) + 1 + frame
-    values = lines[k].split()
-    values[column] = f"{float(values[column]) + degrees:.4f}"
-    lines[k] = " ".join(values)
-    path = tmp_path / f"{joint}_{frame}.bvh"
+    k0 = next(i for i, line in enumerate(lines) if line.startswith("Frame Time")) + 1 + frame
+    for k in range(k0, len(lines) if to_end else k0 + 1):
+        values = lines[k].split()
+        if not values:
+            continue
+        values[column] = f"{float(values[column]) + degrees:.4f}"
+        lines[k] = " ".join(values)
+    path = tmp_path / f"{joint}_{frame}_{degrees:g}{'_step' if to_end else ''}.bvh"
     path.write_text("\n".join(lines) + "\n")
     return path
 
@@ -300,13 +303,52 @@ def test_effect_bound_is_the_displaced_weight_over_body_weight_times_height():
     assert glitch_repair.DIRECT_SEGMENTS == {"left_shank", "left_foot", "right_shank", "right_foot"}
 
 
-def test_a_jump_that_does_not_come_back_is_not_a_glitch():
+def test_a_jump_that_does_not_come_back_is_a_step_spread_over_a_window_a_joint_can_move_in():
     q = np.zeros((20, 3))
     q[10:, 0] = 3.0
     glitches, complete = glitch_repair.find_glitches(q, 1 / 120, 100.0, 3)
-    assert glitches == [] and not complete
+    assert glitches == [] and not complete  # not a glitch: it does not come back
+    # As a step: the shortest window around the jump whose mean rate is at most half the
+    # bound, widened a frame each side at a time: 3 rad over 9 frame intervals (40 rad/s).
+    (window,), complete = glitch_repair.find_glitches(q, 1 / 120, 100.0, 3, steps=True)
+    assert complete and window == (6, 13)
+    rate = 3.0 / ((window[1] + 1 - (window[0] - 1)) / 120)
+    assert rate <= glitch_repair.STEP_RATE_FRACTION * 100.0
     q[12:, 0] = 0.0  # out at row 10, back at row 12: rows 10-11
     assert glitch_repair.find_glitches(q, 1 / 120, 100.0, 3) == ([(10, 11)], True)
+    assert glitch_repair.find_glitches(q, 1 / 120, 100.0, 3, steps=True) == ([(10, 11)], True)
+    # A fast run longer than glitch_max_frames is motion, not a step: left to the gate.
+    fast = np.zeros((20, 3))
+    fast[8:14, 0] = np.arange(1, 7) * 1.0
+    fast[14:, 0] = 6.0
+    assert glitch_repair.find_glitches(fast, 1 / 120, 100.0, 3, steps=True)[1] is False
+
+
+def test_a_wrist_that_jumps_and_stays_is_spread_warned_and_recorded(tmp_path):
+    """A real converter's fault (a CMU file's right wrist jumps at 114 rad/s once and stays):
+    the sample's right wrist turned by 55 degrees from frame 60 on. The step is spread over a
+    few frames around it, warned, recorded as a step in the pose metadata and the QC row; the
+    frames outside the window keep the stepped file's angles (the hand ends where the file
+    says), and the case goes on."""
+    stepped = glitched_bvh(tmp_path, "RightHand", 60, 55.0, to_end=True)
+    raw = import_sample(glitched_bvh(tmp_path, "RightHand", 60, 0.0, to_end=True)).data
+    pose = import_sample(stepped)
+    (entry,) = pose.extra["quality"]["repaired_glitches"]
+    assert entry["joint"] == "right_wrist" and entry["kind"] == "step"
+    first, last = entry["rows"]
+    assert first <= 59 <= last and last - first <= 6
+    assert entry["effect_bound_pct_bwh"] < 0.1
+    row = {r["gate"]: r for r in pose.extra["quality"]["gates"]}["glitch_repair"]
+    assert row["status"] == "warn" and "a step of right_wrist" in row["message"]
+    wrist = [c for c in pose.data.columns if c.startswith("right_wrist")]
+    # Outside the window: the clean file's angles before, the turned hand's after.
+    np.testing.assert_allclose(pose.data.loc[: first - 1, wrist], raw.loc[: first - 1, wrist])
+    assert not np.allclose(pose.data.loc[last + 1 :, wrist], raw.loc[last + 1 :, wrist])
+    rate = np.abs(np.diff(pose.data[wrist].to_numpy(), axis=0)) * 120.0
+    assert rate.max() < qc.MAX_ANGULAR_VELOCITY_RAD_S
+    # The same step in a knee refuses the case.
+    with pytest.raises(qc.ImportGateError, match="gate glitch_repair"):
+        import_sample(glitched_bvh(tmp_path, "RightLeg", 60, 55.0, to_end=True))
 
 
 # --------------------------------------------------------------------------------------------

@@ -10,7 +10,14 @@ Glitch
     A run of at most ``glitch_max_frames`` frames of one joint (its three angles) entered
     and left by steps beyond the angular-velocity bound, after which the joint is back where
     it was: the mean rate across the run, from the frame before to the frame after, is within
-    the bound. A jump that does not come back is not a glitch (the gate refuses it).
+    the bound.
+
+Step
+    A jump that does not come back: a run of at most ``glitch_max_frames`` consecutive frames
+    entered beyond the bound, after which the joint stays where the jump left it (a converter's
+    or tracker's reset of a hand). It is spread over the shortest window around it, widened a
+    frame on each side at a time, whose mean rate is at most :data:`STEP_RATE_FRACTION` of
+    the bound: the joint gets where the data say at a speed a joint can have.
 
 Effect bound
     Rotating a joint by an angle ``theta`` moves each segment ``i`` of its subtree (mass
@@ -29,8 +36,8 @@ Effect bound
     bound does not cover: such glitches are never repaired.
 
 Repair
-    A glitch whose bound stays below ``glitch_max_effect_pct_bwh`` is replaced by the linear
-    interpolation of the joint's angles between the frames before and after it, logged as a
+    A glitch or step whose bound stays below ``glitch_max_effect_pct_bwh`` is replaced by the
+    linear interpolation of the joint's angles between the frames before and after it, logged as a
     warning, listed in ``repaired_glitches`` of the track's quality (pose.parquet's metadata) and
     reported by the ``glitch_repair`` gate (a warning). Heavier glitches are left to the gates
     and refuse the case, the ``glitch_repair`` row saying why.
@@ -75,9 +82,42 @@ def subtree(joint: str) -> tuple[str, ...]:
     return tuple(out)
 
 
-def find_glitches(angles: np.ndarray, frame_time_s: float, bound_rad_s: float, max_frames: int):
+#: A step is spread over a window whose mean rate is at most this fraction of the bound.
+STEP_RATE_FRACTION = 0.5
+
+
+def _step_window(angles, fast, k, frame_time_s, bound_rad_s, max_frames):
+    """The window (first, last) rows, inclusive, to interpolate over for the step entered at
+    row ``fast[k]`` (the rows ``fast`` entered beyond the bound), and the index in ``fast``
+    of its last fast row; None when the fast run is longer than ``max_frames`` or no window
+    inside the track slows it enough."""
+    j = k
+    while j + 1 < len(fast) and fast[j + 1] == fast[j] + 1 and fast[j + 1] - fast[k] < max_frames:
+        j += 1
+    if j + 1 < len(fast) and fast[j + 1] == fast[j] + 1:
+        return None  # a fast run longer than max_frames: motion, not a step
+    lo, hi, n = int(fast[k]) - 1, int(fast[j]), len(angles)
+    if lo < 0:
+        return None
+    limit = STEP_RATE_FRACTION * bound_rad_s
+    while np.any(np.abs(angles[hi] - angles[lo]) / ((hi - lo) * frame_time_s) > limit):
+        if lo == 0 and hi == n - 1:
+            return None
+        lo, hi = max(lo - 1, 0), min(hi + 1, n - 1)
+    return (lo + 1, hi - 1), j
+
+
+def find_glitches(
+    angles: np.ndarray,
+    frame_time_s: float,
+    bound_rad_s: float,
+    max_frames: int,
+    steps: bool = False,
+):
     """Glitches in one joint's angles ``angles`` (N, 3), rad: a list of (first, last) rows
-    (inclusive), and whether every step beyond the bound belongs to one of them."""
+    (inclusive), and whether every step beyond the bound belongs to one of them. With
+    ``steps``, a jump that does not come back is a glitch too, its rows the window of
+    :func:`_step_window` (the rows to interpolate over)."""
     step = np.abs(np.diff(angles, axis=0)) / frame_time_s
     fast = np.flatnonzero(np.any(~(step <= bound_rad_s), axis=1)) + 1  # rows entered fast
     glitches, k = [], 0
@@ -93,7 +133,17 @@ def find_glitches(angles: np.ndarray, frame_time_s: float, bound_rad_s: float, m
                 found = j
                 break
         if found is None:
-            return glitches, False
+            window = _step_window(angles, fast, k, frame_time_s, bound_rad_s, max_frames)
+            if not steps or window is None:
+                return glitches, False
+            (first, last), j = window
+            if glitches and first <= glitches[-1][1] + 1:
+                return glitches, False  # the window would overlap the previous glitch
+            glitches.append((first, last))
+            k = j + 1
+            while k < len(fast) and fast[k] <= last + 1:  # the window's own fast rows
+                k += 1
+            continue
         glitches.append((start, int(fast[found]) - 1))
         k = found + 1
     return glitches, True
@@ -160,7 +210,7 @@ def repair_glitches(
         if not set(columns) <= set(data.columns):
             continue
         q = data[list(columns)].to_numpy(float)
-        glitches, complete = find_glitches(q, frame_time_s, bound_rad_s, max_frames)
+        glitches, complete = find_glitches(q, frame_time_s, bound_rad_s, max_frames, steps=True)
         if not glitches or not complete:
             continue
         reach = reach or segment_reach(float(height_m), skeleton)
@@ -172,8 +222,12 @@ def repair_glitches(
             theta = float(np.max(np.sum(np.abs(q[rows] - interp), axis=1)))
             effect = effect_bound_pct_bwh(joint, theta, float(height_m), reach)
             direct = sorted(DIRECT_SEGMENTS & set(subtree(joint)))
+            # A step leaves the joint elsewhere: its ends differ by more than one frame's
+            # motion at the bound.
+            moved = np.max(np.abs(q[hi] - q[lo])) > bound_rad_s * frame_time_s
             entry = {
                 "joint": joint,
+                "kind": "step" if moved else "glitch",
                 "rows": [int(first), int(last)],
                 "time_s": [float(time_s[first]), float(time_s[last])],
                 "angle_rad": theta,
@@ -190,8 +244,8 @@ def repair_glitches(
             q[rows] = interp
             repaired.append(entry)
             log.warning(
-                "case %s: glitch of %s at rows %d-%d (%.4g-%.4g s, %.3g rad) interpolated: "
-                "effect bound %.3g %% BW x height", case_id, joint, first, last,
+                "case %s: %s of %s at rows %d-%d (%.4g-%.4g s, %.3g rad) interpolated: "
+                "effect bound %.3g %% BW x height", case_id, entry["kind"], joint, first, last,
                 time_s[first], time_s[last], theta, effect,
             )  # fmt: skip
         out[list(columns)] = q
@@ -204,8 +258,9 @@ def glitch_gate(case_id: str, repaired: list[dict], left: list[dict], limit: flo
     from ..outputs.qc import gate_row
 
     def describe(e):
+        kind = "a step of " if e.get("kind") == "step" else ""
         return (
-            f"{e['joint']} at rows {e['rows'][0]}-{e['rows'][1]} ({e['time_s'][0]:.4g} s, "
+            f"{kind}{e['joint']} at rows {e['rows'][0]}-{e['rows'][1]} ({e['time_s'][0]:.4g} s, "
             f"{e['angle_rad']:.3g} rad, effect bound {e['effect_bound_pct_bwh']:.3g} % BW x height)"
         )
 
