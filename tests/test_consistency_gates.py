@@ -102,6 +102,19 @@ def test_shipped_ic_passes_the_contact_gates_and_they_reach_the_qc_rows():
     assert {"ic_sole_height", "ic_sole_slowing", "ic_not_at_window_start"} <= gates
 
 
+def test_no_initial_contact_stops_the_loads_stage_before_any_moment():
+    """A window that holds only the flight before the landing (drop_landing_lab, 0-0.1 s, no
+    sheet IC): no IC is found, and the case stops in the loads stage with the one-line
+    message of what was searched, before grf.parquet or any moment exists."""
+    from aclmoments.errors import NoContactError
+
+    with pytest.raises(NoContactError) as err:
+        run("drop_landing_lab", ic_time_s=None, window_start_s=0.0, window_end_s=0.1)
+    text = str(err.value)
+    assert text.startswith("case drop_landing_lab: no initial contact of the right")
+    assert "window 0 to 0.1 s" in text and "ic_time_s" in text and "\n" not in text
+
+
 def test_a_swinging_foot_is_not_slowing():
     """A sole point moving at constant speed past the ground: the speed ratio is 1."""
     t = np.arange(0, 0.3, 0.001)

@@ -289,6 +289,12 @@ def loads(
         info["measured_force"] = measured.info
         log.info("case %s: grf.parquet from the measured force", cid)
     info = {**info, **consistency(case, kin, com, body, raw, grf, info, settings, gate_rows)}
+    if info.get("ic_time_s") is None:
+        # Without the injured foot's initial contact the loads have no stance to belong to:
+        # the case stops here, before any moment is written.
+        from ..errors import NoContactError
+
+        raise NoContactError(info["no_ic_message"])
     path, info["momentum_consistency"] = load_com_table(
         time_s, grf, body.mass_kg, com.table.data, start
     )
