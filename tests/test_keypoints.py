@@ -235,9 +235,8 @@ def test_exact_halpe26_keypoints_of_a_truth_recover_knee_and_ankle_angles(l1_exa
     assert gate["status"] == "pass" and gate["unit"] == "mm"
 
 
-def test_a_lab_marker_set_recovers_all_knee_and_ankle_angles(tmp_path):
-    """A user set with epicondyles, malleoli and three foot markers observes the knee's and
-    ankle's three angles: every one within 2 deg RMS of the truth (drop landing)."""
+def _lab_set(tmp_path) -> kf.KeypointSet:
+    """A lab marker set: epicondyles, malleoli, three foot markers, ASIS."""
     kps = {}
     for s, y in (("left", 1.0), ("right", -1.0)):
         kps.update(
@@ -267,7 +266,13 @@ def test_a_lab_marker_set_recovers_all_knee_and_ankle_angles(tmp_path):
         }
     )
     (tmp_path / "lab.yaml").write_text(yaml.safe_dump({"name": "lab", "keypoints": kps}))
-    kset = kf.load_keypoint_set("lab", (tmp_path,))
+    return kf.load_keypoint_set("lab", (tmp_path,))
+
+
+def test_a_lab_marker_set_recovers_all_knee_and_ankle_angles(tmp_path):
+    """A user set with epicondyles, malleoli and three foot markers observes the knee's and
+    ankle's three angles: every one within 2 deg RMS of the truth (drop landing)."""
+    kset = _lab_set(tmp_path)
     csv = tmp_path / "drop.csv"
     truth_keypoint_table(REPO / "data/raw/drop_landing", kset, 100.0).to_csv(csv, index=False)
     case = {**L1_CASE, "skeleton_preset": "lab", "height_m": 1.78}
@@ -286,6 +291,58 @@ def test_a_lab_marker_set_recovers_all_knee_and_ankle_angles(tmp_path):
     }
     assert max(errors.values()) < 2.0, errors
     assert not {c for c in track.quality["regularised_coordinates"] if "knee" in c or "ankle" in c}
+
+
+def _knee_flexion_axes(skeleton_or_truth, q: np.ndarray) -> np.ndarray:
+    """World direction (F, 3) of the right knee's flexion axis (the first hinge, fixed in the
+    thigh) at the coordinates ``q`` (F, n), on the truth model (a Path to its directory) or
+    on the model of a fitted track's skeleton."""
+    from aclmoments.physics import bodymodel, engines
+
+    if isinstance(skeleton_or_truth, Path):
+        mj, _, cmap = engines.load_model(skeleton_or_truth / "truth_model.xml")
+    else:
+        geometry = geometry_from_skeleton(skeleton_or_truth, 1.85)
+        table = bodymodel.anthropometry_table(70.0, 1.85, "male", geometry)
+        mj, _, cmap = engines.load_model_text(bodymodel.build_mjcf(table, geometry, model_name="k"))
+    _, bodies = engines.site_and_body_trajectories(mj, cmap, q, bodies=("right_thigh",))
+    axis = cv.JOINT_HINGES["right_knee"][0][1]
+    return np.einsum("fij,j->fi", bodies["right_thigh"][1], axis)
+
+
+def test_keypoint_sets_flag_the_moment_axes_they_cannot_fix(tmp_path):
+    """The L1 truth's stance (0.16-0.30 s, its knee valgus 6-10 deg) as exact keypoints. With
+    halpe26 (no epicondyles) the fitted knee flexion axis is the hip-knee-ankle plane's normal:
+    measured 10 deg from the truth's (median over the stance; the truth's own moments resolved
+    on the fitted axes move by 7 N m RMS in flexion and 13 in valgus), and the pelvis tilt,
+    fixed by no pelvis keypoint, is 14 deg off; the import says so (observation_limits in the
+    metadata, a warning). A lab set with epicondyles and ASIS fixes the axis (measured 0.3 deg,
+    bound 2) and lists no limit; its pelvis tilt is 6.4 deg off (bound 8): the trunk, scaled to
+    the mid-hip-neck distance of the flexed spine, is straight and pulls the pelvis."""
+    truth = pd.read_parquet(REPO / "data/raw/L1/truth.parquet")
+    cols = [f"{c}_{cv.coordinate_unit(c)}" for c in cv.COORDINATES]
+    results = {}
+    for name in ("halpe26", "lab"):
+        kset = kf.load_keypoint_set("halpe26") if name == "halpe26" else _lab_set(tmp_path)
+        table = truth_keypoint_table(REPO / "data/raw/L1", kset, 50.0)
+        path = tmp_path / f"{name}.csv"
+        table[(table["time_s"] > 0.159) & (table["time_s"] < 0.301)].to_csv(path, index=False)
+        case = {**L1_CASE, "skeleton_preset": name}
+        track = import_keypoints(case, path, settings=SETTINGS, preset_dirs=(tmp_path,))
+        t = track.data["time_s"].to_numpy()
+        q_true = np.stack([np.interp(t, truth["time_s"], truth[c]) for c in cols], axis=1)
+        fitted = _knee_flexion_axes(track.skeleton, track.data[cols].to_numpy())
+        true = _knee_flexion_axes(REPO / "data/raw/L1", q_true)
+        angle = np.rad2deg(np.arccos(np.clip(np.sum(fitted * true, axis=1), -1.0, 1.0)))
+        results[name] = (float(np.median(angle)), _rms_deg(track, truth, "pelvis_tilt"), track)
+    axis_deg, tilt_deg, track = results["halpe26"]
+    assert 6.0 < axis_deg < 14.0 and tilt_deg > 8.0, results
+    limits = track.quality["observation_limits"]
+    assert {"right_knee", "left_knee", "pelvis_tilt"} <= set(limits)
+    assert limits["right_knee"]["regularised"] == ["right_knee_valgus", "right_knee_int_rotation"]
+    axis_deg, tilt_deg, track = results["lab"]
+    assert axis_deg < 2.0 and tilt_deg < 8.0, results
+    assert track.quality["observation_limits"] == {}
 
 
 def test_bmc_running_markers_against_opensim_ik():
@@ -408,15 +465,18 @@ def test_noisy_keypoints_give_moments_like_the_angle_route():
     """The shipped video-like keypoint case L1_halpe26 against the angle route's L1 (a
     video-quality BVH of the same truth): RMS error of the injured side's six external knee and
     ankle moments against the truth's over 0.12-0.30 s. Measured, N m (keypoints / BVH): knee
-    flexion 65 / 45, valgus 44 / 55, rotation 35 / 27, ankle dorsiflexion 44 / 91, inversion
-    82 / 59, rotation 27 / 10; means 49 / 48."""
+    flexion 65 / 31, valgus 44 / 56, rotation 35 / 27, ankle dorsiflexion 44 / 97, inversion
+    82 / 59, rotation 27 / 16; means 49 / 47. The moments' metadata
+    carries the keypoints' observation limits (the knees' axes, the pelvis tilt)."""
     from aclmoments.pipeline.case import run_case
 
     truth = pd.read_parquet(REPO / "data/raw/L1/truth.parquet")
     errors = {}
     for cid in ("L1", "L1_halpe26"):
-        ne = run_case(cid, REPO / "config/config.yaml", simulate=False).tables["newton_euler"]
-        ne = getattr(ne, "data", ne)
+        stage = run_case(cid, REPO / "config/config.yaml", simulate=False).stage_tables
+        ne = stage["newton_euler"].data
+        limits = stage["newton_euler"].extra.get("observation_limits", {})
+        assert ("right_knee" in limits) == (cid == "L1_halpe26"), limits
         t = ne["time_s"].to_numpy()
         keep = (t >= 0.12) & (t <= 0.30)
         errors[cid] = {}

@@ -158,6 +158,67 @@ def _regularised(model, weights, kset, where, tolerance) -> dict:
     return {"declared": declared, "detected": detected, "all": every}
 
 
+#: Off the hip axis (m) for a pelvis keypoint to fix the pelvis' tilt.
+_PELVIS_OFF_AXIS_M = 0.02
+
+
+def observation_limits(kset: KeypointSet, geometry, regularised: list[str]) -> dict:
+    """What the keypoints of a set cannot give the moments (inherent to the set, not to the
+    fit): per knee and ankle whose secondary angles are regularised, the axes its moments are
+    resolved in; and the pelvis tilt when no keypoint fixes it. Empty for a set that sees
+    all of these.
+
+    - Knee (valgus and axial rotation regularised: no epicondyles): the thigh's axial rotation
+      comes from the hip-knee-ankle plane, so the knee's flexion axis is that plane's normal,
+      not the epicondylar axis; it is tilted by about the knee's true valgus (the exact
+      ``halpe26`` keypoints of the L1 truth, whose valgus reaches 10 deg: the flexion axis
+      10 deg off the truth's, the truth's own moments resolved on the fitted axes move by
+      7 (flexion) and 13 N m RMS (valgus)).
+    - Ankle (angles regularised): its moments are resolved on the shank's axes.
+    - Pelvis: without a pelvis keypoint off the hip axis (ASIS, PSIS, a lumbar keypoint) the
+      pelvis tilt is observed only through the trunk, fitted as a chain of the lengths
+      scaled from the mid-hip-neck distance: the spine's flexion falls on the pelvis tilt
+      and the hip flexion (L1: 14 deg). Knee and ankle moments see it only through the COM
+      in the estimated loads."""
+    limits = {}
+    for side in cv.SIDES:
+        for joint in ("knee", "ankle"):
+            name = f"{side}_{joint}"
+            coords = [c for c, _ in cv.JOINT_HINGES[name]]
+            hidden = [c for c in coords if c in regularised]
+            if joint == "knee":
+                hidden = [c for c in hidden if c != coords[0]]
+            if not hidden:
+                continue
+            limits[name] = {
+                "regularised": hidden,
+                "moment_axes": (
+                    "the knee's flexion axis is the normal of the hip-knee-ankle plane "
+                    "(no epicondyles): a valgus or axial rotation the keypoints do not see "
+                    "tilts the axes of the knee moments by about that angle, moving flexion "
+                    "moment into valgus and rotation"
+                    if joint == "knee"
+                    else "the ankle's angles are not seen: its moments are resolved on axes "
+                    "held at neutral from the shank"
+                ),
+            }
+    _, places = keypoint_locals(geometry, kset)
+    fixes_pelvis = any(
+        (kp.segment == "pelvis" and max(abs(p[0]), abs(p[2])) > _PELVIS_OFF_AXIS_M)
+        or kp.joint == "lumbar"
+        or kp.hip_regression
+        for kp, p in zip(kset.keypoints.values(), places, strict=True)
+    )
+    if not fixes_pelvis:
+        limits["pelvis_tilt"] = {
+            "moment_axes": "no keypoint fixes the pelvis off the hip axis: its tilt comes from "
+            "a trunk fitted as a chain scaled to the mid-hip-neck distance, so the spine's "
+            "flexion falls on the pelvis tilt and the hip flexion (hip moments' axes; knee "
+            "and ankle moments only through the COM of the estimated loads)"
+        }
+    return limits
+
+
 def fit_track(
     track: KeypointTrack,
     kset: KeypointSet,
@@ -322,6 +383,15 @@ def import_keypoints(
         outlier=(settings.outlier_factor, settings.outlier_min_mm / 1000.0),
     )
     resid_mm = 1000.0 * resid
+    limits = observation_limits(kset, geometry, fit["regularised"]["all"])
+    if limits:
+        log.warning(
+            "%s: the keypoints of set %s cannot give %s: see observation_limits in the pose "
+            "metadata (the moments are resolved on axes the keypoints do not fix)",
+            where,
+            kset.name,
+            ", ".join(limits),
+        )
     outliers = fit.pop("outlier_mask")
     data = _table(track, q, resid_mm, filled, outliers)
     rms = np.sqrt(np.mean(resid_mm**2, axis=0))
@@ -342,6 +412,7 @@ def import_keypoints(
         "label_swaps_undone_frames": swapped,
         "max_gap_frames": max_gap,
         "regularised_coordinates": fit["regularised"]["all"],
+        "observation_limits": limits,
         "ik": fit,
         "ik_residual_rms_mm": {n: float(v) for n, v in zip(track.names, rms, strict=True)},
         "ik_residual_gate_mm": {

@@ -139,6 +139,8 @@ def inverse_dynamics(
             "residuals": residuals,
             **cv.moment_metadata(conv["moment_convention"], conv["moment_frame"]),
             "cop_band": f"_cop_min/_cop_max: COP moved +-{settings.cop_shift_m} m AP and ML",
+            # A keypoint case's moment axes that its keypoints do not fix (importing).
+            **{k: kin.meta[k] for k in ("observation_limits",) if kin.meta.get(k)},
         },
     )  # fmt: skip
     published_loads = StageTable(

@@ -103,5 +103,16 @@ def kinematics(pose: StageTable, case: dict, settings: KinematicsSettings) -> St
             "case_cutoff_hz": case["smoothing_cutoff_hz"],
             "window_s": list(window) if window else None,
         },
-        extra={"smoothing_info": info, "skeleton": pose.extra["skeleton"]},
+        extra={
+            "smoothing_info": info,
+            "skeleton": pose.extra["skeleton"],
+            # A keypoint case: what its keypoints cannot give (the axes of its moments).
+            **_limits(pose),
+        },
     )
+
+
+def _limits(pose: StageTable) -> dict:
+    """``observation_limits`` of a keypoint case's pose metadata, when it has any."""
+    limits = (pose.extra.get("quality") or {}).get("observation_limits")
+    return {"observation_limits": limits} if limits else {}
