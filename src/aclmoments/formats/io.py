@@ -205,9 +205,14 @@ PNG_OPTIONS = {"metadata": {"Software": None}, "pil_kwargs": {"compress_level": 
 
 def save_figure(fig, *paths: str | Path) -> None:
     """Save a matplotlib figure atomically to every path (format from the suffix), then close
-    it. The layout is computed once, at the first save, and kept for the other formats."""
+    it. The layout is computed once, at the first save, and kept for the other formats.
+
+    A figure with a layout engine (constrained layout: every figure of the workflow) already
+    fits its canvas and is saved as laid out; only one without is cropped to its tight
+    bounding box, which costs a second full draw."""
     import matplotlib.pyplot as plt
 
+    crop = {} if fig.get_layout_engine() is not None else {"bbox_inches": "tight"}
     try:
         for k, path in enumerate(map(Path, paths)):
             path.parent.mkdir(parents=True, exist_ok=True)
@@ -215,7 +220,7 @@ def save_figure(fig, *paths: str | Path) -> None:
             os.close(fd)
             try:
                 options = SVG_OPTIONS if path.suffix == ".svg" else PNG_OPTIONS
-                fig.savefig(tmp, bbox_inches="tight", **options)
+                fig.savefig(tmp, **crop, **options)
                 os.chmod(tmp, 0o644)
                 os.replace(tmp, path)
             except BaseException:
