@@ -5,10 +5,17 @@ The fixtures that build such copies (``built``, the smoke configuration's run, a
 ``built_full``, the default run of every shipped case) are in ``conftest.py``; the setups of
 their copies (``setup_*``) are here."""
 
+import atexit
+import json
 import os
+import queue
+import select
 import shutil
+import signal
 import subprocess
 import sys
+import tempfile
+import threading
 from collections.abc import Iterator, Mapping
 from concurrent.futures import ThreadPoolExecutor
 from contextlib import contextmanager
@@ -39,10 +46,85 @@ def copy_repo(dest: Path) -> Path:
     return dest
 
 
+class SnakemakeServer:
+    """A process of ``snakemake_server.py``: ``python -m snakemake`` with Snakemake already
+    imported, forked for each invocation (one at a time)."""
+
+    def __init__(self):
+        env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+        self.proc = subprocess.Popen(
+            [sys.executable, str(Path(__file__).with_name("snakemake_server.py"))],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            text=True,
+            env=env,
+            process_group=0,  # with its children, to stop them on a timeout
+        )
+        assert json.loads(self.proc.stdout.readline()) == {"ready": True}
+
+    def run(self, args, cwd, env, timeout) -> subprocess.CompletedProcess:
+        with tempfile.TemporaryDirectory() as tmp:
+            out, err = Path(tmp) / "stdout", Path(tmp) / "stderr"
+            request = {"args": [str(a) for a in args], "cwd": str(cwd), "env": env,
+                       "stdout": str(out), "stderr": str(err)}  # fmt: skip
+            self.proc.stdin.write(json.dumps(request) + "\n")
+            self.proc.stdin.flush()
+            ready, _, _ = select.select([self.proc.stdout], [], [], timeout)
+            if not ready:
+                self.stop()
+                raise subprocess.TimeoutExpired(args, timeout)
+            answer = json.loads(self.proc.stdout.readline())
+            return subprocess.CompletedProcess(
+                args, answer["returncode"], out.read_text(errors="replace"),
+                err.read_text(errors="replace"),
+            )  # fmt: skip
+
+    def stop(self) -> None:
+        if self.proc.poll() is None:
+            os.killpg(self.proc.pid, signal.SIGKILL)
+            self.proc.wait()
+
+
+#: Idle servers; at most MAX_SERVERS at once (they run beside each other in run_all).
+_IDLE: queue.LifoQueue = queue.LifoQueue()
+_SERVERS: list[SnakemakeServer] = []
+_SERVERS_LOCK = threading.Lock()
+MAX_SERVERS = 2
+
+
+def _snakemake(args, cwd, env, timeout) -> subprocess.CompletedProcess:
+    """``python -m snakemake *args`` in ``cwd`` with ``env``, by a server."""
+    with _SERVERS_LOCK:
+        if _IDLE.empty() and len(_SERVERS) < MAX_SERVERS:
+            _SERVERS.append(SnakemakeServer())
+            _IDLE.put(_SERVERS[-1])
+    server = _IDLE.get()
+    try:
+        proc = server.run(args[len(SNAKEMAKE) :], cwd, env, timeout)
+    except BaseException:
+        with _SERVERS_LOCK:
+            _SERVERS.remove(server)
+        server.stop()
+        raise
+    _IDLE.put(server)
+    return subprocess.CompletedProcess(args, proc.returncode, proc.stdout, proc.stderr)
+
+
+@atexit.register
+def _stop_servers() -> None:
+    for server in _SERVERS:
+        server.proc.stdin.close()
+        server.proc.wait(timeout=60)
+
+
 def run(args, cwd, check=True):
-    """Run a command in ``cwd``; a copy of the repository runs its own copy of the package."""
+    """Run a command in ``cwd``; a copy of the repository runs its own copy of the package.
+    Snakemake (``SNAKEMAKE``) runs as a fork of a server that has imported it."""
     env = {**os.environ, "PYTHONPATH": str(Path(cwd) / "src")}
-    proc = subprocess.run(args, cwd=cwd, env=env, capture_output=True, text=True, timeout=900)
+    if list(args[: len(SNAKEMAKE)]) == SNAKEMAKE:
+        proc = _snakemake(list(args), cwd, env, timeout=900)
+    else:
+        proc = subprocess.run(args, cwd=cwd, env=env, capture_output=True, text=True, timeout=900)
     if check and proc.returncode != 0:
         raise AssertionError(f"{' '.join(map(str, args))} failed:\n{proc.stdout}\n{proc.stderr}")
     return proc
