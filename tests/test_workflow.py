@@ -172,23 +172,32 @@ def test_comment_in_figure_module_plans_only_figure_jobs(each_build):
 
 def test_parse_cache_follows_an_edit_of_the_imports(each_build):
     """The code fingerprints' parses are kept in .snakemake/aclmoments/ by content: a script
-    that starts to import another module is parsed again, so that a change of that module
-    reruns its rule (and nothing else: the module is outside the default run)."""
+    that starts to import another module is parsed again (its new parse is in the cache), so
+    that a change of that module reruns its rule (and nothing else: the module is outside the
+    default run). ``--touch`` records the edited script's parameters as a run of the job would
+    (the job's output does not depend on the import), and the shipped script's afterwards."""
+    import hashlib
+    import json
+
     cache = each_build / ".snakemake" / "aclmoments" / "parse_cache.json"
     assert cache.is_file()
     script = each_build / "workflow" / "scripts" / "qc_table.py"
     study = each_build / "src" / "aclmoments" / "studies" / "gain_study.py"
     old = "from aclmoments.outputs import qc\n"
-    qc_table = [*SNAKEMAKE, "--cores", "2", "results/tables/qc.md"]
+    record = [*SNAKEMAKE, "--cores", "2", "--touch", "results/tables/qc.md"]
     try:
         with edited_text(script, old, old + "from aclmoments.studies import gain_study  # noqa\n"):
             assert planned_jobs(each_build) == {"qc_table": 1, "all": 1}
-            run(qc_table, each_build)
+            digest = hashlib.sha256(script.read_bytes()).hexdigest()
+            parses = json.loads(cache.read_text())["imports"]
+            edited = [names for key, names in parses.items() if key.startswith(f"{digest}:")]
+            assert edited and "aclmoments.studies.gain_study" in edited[0], edited
+            run(record, each_build)
             with edited_text(study, '"""', '# A comment.\n"""'):
                 assert planned_jobs(each_build) == {"qc_table": 1, "all": 1}
             assert planned_jobs(each_build) == {}
     finally:
-        run(qc_table, each_build)  # back to the shipped script's build
+        run(record, each_build)  # back to the shipped script's parameters
     assert planned_jobs(each_build) == {}
 
 
