@@ -204,19 +204,16 @@ def test_take_off_is_where_the_com_turns_ballistic():
 
     t = np.arange(0.0, 0.5, DT)
     pos, _ = landing(t, t0=0.1, t1=0.35)
-    fit_t, fit_pos = noisy_samples(t, pos)
-    end, info = consistent_takeoff(
-        t, pos, MASS, np.zeros(len(t), bool), 100, 130, len(t),
-        fit_time_s=fit_t, fit_com_m=fit_pos,
-    )  # fmt: skip
-    assert abs(t[min(end, len(t) - 1)] - 0.35) <= 0.015
-    assert info["takeoff_candidates"] > 10
-    # Coarse to fine finds the same end and scores fewer candidates.
+    args = (t, pos, MASS, np.zeros(len(t), bool), 100, 130, len(t))
+    # Coarse to fine finds the same end and scores fewer candidates. The first seed is
+    # noisy_samples' default: its full search is the end checked first.
     for seed in (3, 4, 5):
         fit_t, fit_pos = noisy_samples(t, pos, seed=seed)
-        args = (t, pos, MASS, np.zeros(len(t), bool), 100, 130, len(t))
         kw = dict(fit_time_s=fit_t, fit_com_m=fit_pos)
         every, every_info = consistent_takeoff(*args, **kw)
+        if seed == 3:
+            assert abs(t[min(every, len(t) - 1)] - 0.35) <= 0.015
+            assert every_info["takeoff_candidates"] > 10
         fast, fast_info = consistent_takeoff(*args, coarse=TAKEOFF_COARSE, **kw)
         assert fast == every
         assert every_info["takeoff_candidates_scored"] == every_info["takeoff_candidates"]
