@@ -86,6 +86,8 @@ qc:
 gates:                       # consistency gates and glitch repair (README, "Quality gates")
   ic_sole_height_m: 0.1      # at IC the injured foot's lowest sole point is at most this above the ground (m)
   ic_speed_ratio_max: 1.0    # ... and slowing: its speed after IC over its speed before stays below this
+  by_quality:                # the ic_ gates per input quality (a video track's feet float and sink by centimetres)
+    video: {ic_sole_height_m: 0.2, ic_speed_ratio_max: 2.0}
   plate_cop_distance_m: 0.05 # a plate's COP lies within this of the sole of the foot it loads (m)
   impulse_warn_fraction: 0.1 # measured impulse against the momentum change: warn beyond this fraction ...
   impulse_fail_fraction: 0.3 # ... and refuse beyond this

@@ -90,6 +90,22 @@ def test_sheet_ic_on_a_foot_in_the_air_is_refused_naming_its_height_and_the_othe
     assert "\n" not in text
 
 
+def test_the_ic_gates_follow_the_input_quality_and_a_swapped_side_is_refused_at_both():
+    """A video track's feet float and sink by centimetres (gates.by_quality widens the two IC
+    limits for it), yet the injured side swapped on drop_landing_lab (the left foot 0.34 m up)
+    is still refused when the sheet says the input is video."""
+    from aclmoments.pipeline import settings as st
+    from aclmoments.pipeline.case import load_config
+
+    config = load_config(CONFIG, REPO)
+    video = st.rule_params(config, case_row("lab_cut_video"))["dynamics"]["gates"]
+    lab = st.rule_params(config, case_row("lab_cut_lab"))["dynamics"]["gates"]
+    assert (lab["ic_sole_height_m"], lab["ic_speed_ratio_max"]) == (0.1, 1.0)
+    assert (video["ic_sole_height_m"], video["ic_speed_ratio_max"]) == (0.2, 2.0)
+    with pytest.raises(contact_gates.ContactGateError, match="gate ic_sole_height"):
+        run("drop_landing_lab", injured_side="left", quality="video")
+
+
 def test_shipped_ic_passes_the_contact_gates_and_they_reach_the_qc_rows():
     result = run("drop_landing_lab")
     diagnostics = result.stage_tables["grf"].meta["diagnostics"]

@@ -374,6 +374,20 @@ properties:
         description: At the initial contact the foot is slowing - the mean speed of its lowest sole point over the 50 ms after IC over that over the 50 ms before stays below this, else the case is refused (ratio; shipped cases 0.16-0.83).
         exclusiveMinimum: 0
         default: 1.0
+      by_quality:
+        type: object
+        description: Overrides of the ic_ gates per input quality (the cases sheet's quality column) - a video track's feet float and sink by centimetres and its 50 Hz speeds are noisy (validation draws, 20 per quality - lab heights at IC 0.005-0.05 m and speed ratios 0.25-0.58, video 0.00-0.14 m and 0.24-1.35; the injured side swapped on drop_landing_lab - 0.34 m and 0.93).
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          properties:
+            ic_sole_height_m:
+              type: number
+              exclusiveMinimum: 0
+            ic_speed_ratio_max:
+              type: number
+              exclusiveMinimum: 0
+        default: {video: {ic_sole_height_m: 0.2, ic_speed_ratio_max: 2.0}}
       plate_cop_distance_m:
         type: number
         description: A measured foot's centre of pressure lies within this of that foot's sole outline while loaded (force-weighted mean), else the case is refused (m; bmc_running 0.0003 m, swapped 0.45 m).

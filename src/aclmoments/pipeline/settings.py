@@ -179,7 +179,9 @@ def rule_params(config: dict, row) -> dict:
     }
     if measured:
         dynamics["measured"] = measured_params(config, row)
-    gates = config["gates"]
+    gates = {k: v for k, v in config["gates"].items() if k != "by_quality"}
+    # The IC gates of the case's input quality (gates.by_quality).
+    gates.update((config["gates"].get("by_quality") or {}).get(case_quality(config, row), {}))
     dynamics["gates"] = {k: v for k, v in gates.items() if not k.startswith("glitch_")}
     if not measured:
         dynamics["gates"] = {k: v for k, v in dynamics["gates"].items() if k.startswith("ic_")}
