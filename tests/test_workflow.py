@@ -331,7 +331,10 @@ def test_sample_case_body_model_grf_and_inverse_dynamics(each_build):
     worst = engines.compare_engines(mj, pm, engines.coordinate_map(mj, pm))
     assert max(worst.values()) < 1e-9
     com, _ = read_table(case / "com.parquet")
-    assert list(com.columns) == com_columns()
+    from aclmoments.estimation.grf import LOAD_COM_COLUMNS
+
+    # The pose's COM, then the COM path that grf.parquet's force drives.
+    assert list(com.columns) == com_columns() + LOAD_COM_COLUMNS
     grf, meta = read_table(case / "grf.parquet")
     assert not grf.select_dtypes("number").isna().any().any()
     # Running: the injured (right) foot's peak vertical force is 1.5-4 body weights.

@@ -76,6 +76,18 @@ def availability(heights_m: np.ndarray, usable: np.ndarray, scale_m: float) -> n
     return np.where(usable, np.exp(-np.clip(rel, 0.0, None) / scale_m), 0.0)
 
 
+def _cop_prior_rows(sides: np.ndarray, points_m: np.ndarray, prior_m: dict, n_edges: int):
+    """The COP prior's rows (2, M * n_edges) of each loaded foot at one instant: the moment
+    of its points' vertical forces (the points ``points_m`` (M, 3) of the feet ``sides`` (M,),
+    each force the sum of its ``n_edges`` pyramid edges, all with a unit vertical component)
+    about the foot's prior COP ``prior_m[side]`` (3,), horizontal axes."""
+    for side in SIDES:
+        mine = sides == side
+        if mine.any():
+            lever = np.where(mine[:, None], points_m[:, :2] - prior_m[side][:2], 0.0)  # (M, 2)
+            yield np.repeat(lever.T, n_edges, axis=1)
+
+
 def split_over_sole_points(
     total_N: np.ndarray,
     hdot_Nm: np.ndarray | None,
@@ -144,15 +156,9 @@ def split_over_sole_points(
                 rows.append(block_m / noise[:, None])
                 rhs.append(np.asarray(hdot_Nm[k], float) / noise)
             if cop_prior_m is not None and cop_prior_sd_m > 0:
-                scale = cop_prior_sd_m * np.linalg.norm(f_total)
-                for side in SIDES:
-                    mine = side_of[on] == side
-                    if not mine.any():
-                        continue
-                    lever = np.where(
-                        mine[:, None], ground_pts[:, :2] - cop_prior_m[side][k, :2], 0.0
-                    )  # (M, 2)
-                    rows.append(np.repeat(lever.T, n_edges, axis=1) / scale)
+                prior = {s: c[k] for s, c in cop_prior_m.items()}
+                for row in _cop_prior_rows(side_of[on], ground_pts, prior, n_edges):
+                    rows.append(row / (cop_prior_sd_m * np.linalg.norm(f_total)))
                     rhs.append(np.zeros(2))
             sd = np.linalg.norm(f_total) * np.repeat(avail[on, k], n_edges)
             rows.append(np.diag(1.0 / np.maximum(sd, 1e-12 * body_weight_N)))

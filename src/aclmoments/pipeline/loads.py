@@ -196,6 +196,17 @@ def consistency(
     return out
 
 
+def _with_load_com(com: Com, time_s, grf: pd.DataFrame, body: Body, start) -> tuple:
+    """com.parquet's table with the COM path of ``grf``'s force beside the pose's COM, and the
+    momentum balance of each contact (:func:`aclmoments.estimation.grf.load_com_table`;
+    ``start``: the consistent fit's start state, None for a measured force)."""
+    path, rows = load_com_table(time_s, grf, body.mass_kg, com.table.data, start)
+    table = com.table
+    extra = {**table.extra, "load_com": LOAD_COM_NOTE}
+    data = pd.concat([table.data, path], axis=1)
+    return StageTable(data, table.stage, table.frame, table.params, extra), rows
+
+
 def loads(
     case: dict,
     body: Body,
@@ -295,16 +306,7 @@ def loads(
         from ..errors import NoContactError
 
         raise NoContactError(info["no_ic_message"])
-    path, info["momentum_consistency"] = load_com_table(
-        time_s, grf, body.mass_kg, com.table.data, start
-    )
-    com_table = StageTable(
-        pd.concat([com.table.data, path], axis=1),
-        com.table.stage,
-        com.table.frame,
-        com.table.params,
-        {**com.table.extra, "load_com": LOAD_COM_NOTE},
-    )
+    com_table, info["momentum_consistency"] = _with_load_com(com, time_s, grf, body, start)
     table = StageTable(
         grf,
         "grf",
