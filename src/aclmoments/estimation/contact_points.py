@@ -27,6 +27,10 @@ Equations (weighted least squares)
       planted one (a stick landing's other foot) takes almost nothing, however close its
       contact detection puts it.
 
+    * optionally (``cop_prior_m``) a prior COP per loaded foot: the moment of its points'
+      vertical forces about that point is zero, SD ``cop_prior_sd_m |F|`` (the workflow gives
+      the ``foot_point`` heel-to-toe progression, ``grf.contact_cop_prior_sd_m``).
+
     The prior decides where the angular momentum is noisy (video), the balance of angular
     momentum where it is clean (lab). No step at a foot's touchdown or lift-off: its points'
     availability changes with their height, continuously.

@@ -35,8 +35,10 @@ Double support
     instant over the sole points of both feet by non-negative least squares, each point's
     force inside its friction pyramid, balancing the rate of angular momentum to its flight
     noise, a point taking load by its height above the lowest sole point in contact
-    (:func:`aclmoments.estimation.contact_points.split_over_sole_points`); each foot's COP and
-    free moment come from its points' forces.
+    (:func:`aclmoments.estimation.contact_points.split_over_sole_points`), each loaded foot's
+    COP held to the ``foot_point`` heel-to-toe progression with SD ``contact_cop_prior_sd_m``
+    where the angular momentum does not decide it; each foot's COP and free moment come from
+    its points' forces.
     ``double_support: lever``: each foot's weight is its contact
     envelope (rising and falling over ``share_ramp_s`` at the ends of its contact) over its
     horizontal distance to the COM, and its share of the total force is its weight over the
