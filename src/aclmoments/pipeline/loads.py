@@ -203,7 +203,7 @@ def _with_load_com(com: Com, time_s, grf: pd.DataFrame, body: Body, start) -> tu
     path, rows = load_com_table(time_s, grf, body.mass_kg, com.table.data, start)
     table = com.table
     extra = {**table.extra, "load_com": LOAD_COM_NOTE}
-    data = pd.concat([table.data, path], axis=1)
+    data = pd.concat([table.data, path.set_axis(table.data.index)], axis=1)
     return StageTable(data, table.stage, table.frame, table.params, extra), rows
 
 
