@@ -499,13 +499,21 @@ def rate_hint(angle_rad: np.ndarray, rate_rad_s: np.ndarray) -> str:
     return f"in {n} steps: a wrong frame rate (too high) or noise in the data"
 
 
+def _sheet_time(case: dict, column: str) -> float | None:
+    """A time column of the sheet's row, None where it is empty (None or NaN)."""
+    value = case.get(column)
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return None
+    return float(value)
+
+
 def time_gates(case_id: str, time_s: np.ndarray, case: dict) -> list[dict]:
     """The sheet's ic_time_s, contact_end_s and window inside the track's time span."""
     t0, t1 = float(time_s[0]), float(time_s[-1])
     rows = []
     for column in ("ic_time_s", "contact_end_s", "window_start_s", "window_end_s"):
-        value = case.get(column)
-        if value is None or (isinstance(value, float) and math.isnan(value)):
+        value = _sheet_time(case, column)
+        if value is None:
             continue
         inside = t0 <= float(value) <= t1
         message = f"column {column!r}: {float(value):g} s, the track spans {t0:g} to {t1:g} s"
@@ -535,8 +543,8 @@ def window_gates(case_id: str, t0: float, t1: float, case: dict) -> list[dict]:
     hi = t1 if hi is None else float(hi)
     rows = []
     for column in ("ic_time_s", "contact_end_s"):
-        value = case.get(column)
-        if value is None or (isinstance(value, float) and math.isnan(value)):
+        value = _sheet_time(case, column)
+        if value is None:
             continue
         inside = lo <= float(value) <= hi
         message = f"column {column!r}: {float(value):g} s, the window spans {lo:g} to {hi:g} s"
