@@ -125,14 +125,16 @@ def test_a_stance_cannot_end_while_the_foot_stays_on_the_ground_and_the_other_is
     other = np.zeros(n, bool)
     other[200:] = True
     allowed = takeoff_candidates(sole, other, 0.0, DT, settings)
-    assert allowed[:200].all() and not allowed[200:].any()
-    # The foot rises from sample 350 on: only ends within takeoff_rise_s (100 samples) of
-    # that may end the stance while the other foot is down.
+    # Nor within takeoff_rise_s (100 samples) before the other foot's touchdown: a stance is
+    # never handed over to the other foot as it lands.
+    assert allowed[:100].all() and not allowed[100:].any()
+    # The foot rises from sample 350 on: only ends within takeoff_rise_s of that may end the
+    # stance while the other foot is down.
     lifted = {p: v.copy() for p, v in sole.items()}
     for v in lifted.values():
         v[350:, 2] = 0.1
     allowed = takeoff_candidates(lifted, other, 0.0, DT, settings)
-    assert allowed[:200].all() and not allowed[200:250].any() and allowed[250:-1].all()
+    assert allowed[:100].all() and not allowed[100:250].any() and allowed[250:-1].all()
 
 
 def _stick_landing(t, t0=0.1, tau=0.05, v0=-1.5):
@@ -187,6 +189,41 @@ def test_a_stick_landing_is_one_stance_to_the_end_of_the_record(double_support):
         assert table["left_grf_z_N"].max() < 0.05 * BW
     else:
         assert table["left_grf_z_N"].max() > 0.3 * BW  # the failure the split removes
+
+
+def test_a_stance_the_force_rule_ends_under_a_planted_foot_is_kept_by_the_fit():
+    # A stick landing as a video track gives it: the differentiated COM dips to free fall
+    # for 90 ms (0.33-0.42 s), so the averaged Newton force ends the stance there, and the
+    # track lifts the planted foot 8 cm out of the contact band over 0.34-0.44 s; the other
+    # foot stays in the air to 0.56 s. The raw COM frames (the fit's data) follow the true,
+    # supported path. The foot is detected down again before the other foot lands, so the
+    # take-off search decides: the COM is not ballistic after 0.34 s, and the stance lasts
+    # to the end of the record with the force of the landing (the force rule alone ends it
+    # at the dip and leaves a 70 ms flight under a planted foot).
+    t = np.arange(0.0, 0.9, DT)
+    pos, vel, acc, fz = _stick_landing(t)
+    n = len(t)
+    dip = (t >= 0.33) & (t < 0.42)
+    acc_video = acc.copy()
+    acc_video[dip, 2] = -G_M_S2
+    bump = (t >= 0.34) & (t < 0.44)
+    z_right = np.where(t < 0.1, 1.5 * (0.1 - t), 0.0)
+    z_right = z_right + np.where(bump, 0.08 * np.sin(np.pi * (t - 0.34) / 0.1) ** 2, 0.0)
+    z_left = np.where(t < 0.56, 0.3 * (0.56 - t) / 0.56, 0.0)
+    sole = _feet(n, (0.0, 0.3), (0.0, -0.12), z_left=z_left, z_right=z_right)
+    frames = slice(None, None, 5)
+    rng = np.random.default_rng(7)
+    raw = (t[frames], pos[frames] + rng.normal(0.0, 0.001, pos[frames].shape))
+    settings = GrfSettings.from_config(schema_defaults()["grf"])
+    table, info = compute_grf(
+        t, _com_table(t, pos, vel, acc_video), sole, MASS, "right", settings, raw_com=raw
+    )
+    right = table["right_contact"].to_numpy()
+    assert right[(t >= 0.1)].all(), info["contact_intervals_s"]
+    assert info["contact_end_source"].startswith("end of the trial")
+    single = (t >= 0.1) & (t < 0.56)
+    err = table["right_grf_z_N"].to_numpy() - fz
+    assert np.sqrt(np.mean(err[single] ** 2)) / BW < 0.15
 
 
 def test_the_flight_noise_of_a_ballistic_com_is_the_pose_noise():

@@ -144,6 +144,20 @@ def test_draws_are_deterministic_and_independent_of_batching(case):
     assert not together[0].series.equals(case["nominal"].series)
 
 
+def test_draws_smoothed_in_chunks_equal_the_draws_smoothed_together(case, monkeypatch):
+    # A long trial's draws are smoothed a few at a time (bounded memory); each draw's
+    # result is the same as when the whole batch is smoothed together.
+    perturbations = _perturbations(case, [0, 1, 2])
+    together = unc.run_draws(case["inputs"], perturbations, case["nominal"])
+    monkeypatch.setattr(unc, "CHUNK_SAMPLES", 1)
+    assert unc.draws_per_chunk(case["inputs"]) == 1
+    apart = unc.run_draws(case["inputs"], perturbations, case["nominal"])
+    for a, b in zip(together, apart, strict=True):
+        pd.testing.assert_frame_equal(a.series, b.series)
+    monkeypatch.setattr(unc, "CHUNK_SAMPLES", 10**9)
+    assert unc.draws_per_chunk(case["inputs"]) > len(perturbations)
+
+
 def test_one_source_draws_share_that_source_with_the_all_source_draw(case):
     everything = _perturbations(case, [3])[0]
     cop_only = _perturbations(case, [3], sources=("cop",))[0]

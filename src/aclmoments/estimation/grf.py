@@ -23,11 +23,13 @@ Contact phases
     ``min_gap_s`` filled. The ground height is ``ground_height_m`` or, when not given, the
     ``GROUND_PERCENTILE`` th percentile over the trial of the lowest sole point of both feet.
     For the injured foot, a given initial contact (IC) time starts its first contact and a given end
-    time ends it (else the end is detected: while the other foot is down, only where the injured
-    foot leaves the ground, :func:`takeoff_candidates`). IC is the start of the injured foot's first
-    contact. IC is known to a pose frame (the first frame with the foot down), so the stance starts
-    ``ic_lead_frames`` pose frames before it: the contact began after the last
-    frame seen in flight, and the consistent fit places the onset of force inside that
+    time ends it (else the end is detected: while the other foot is down or about to land, only
+    where the injured foot leaves the ground, :func:`takeoff_candidates`; a force-rule end that
+    the foot's next contact disputes before the other foot lands is searched on the fit,
+    :func:`aclmoments.estimation.stance.force_end_disputed`). IC is the start of the injured
+    foot's first contact. IC is known to a pose frame (the first frame with the foot down), so
+    the stance starts ``ic_lead_frames`` pose frames before it: the contact began after the
+    last frame seen in flight, and the consistent fit places the onset of force inside that
     interval. Times after IC stay relative to the given IC.
 
 Double support

@@ -85,6 +85,33 @@ def _fit_loads(
     )
 
 
+def in_contact_band(
+    sole_points: dict[str, np.ndarray], ground_m: float, settings: GrfSettings
+) -> np.ndarray:
+    """Where (N,) bool the foot's lowest sole point (``sole_points[point]`` (N, 3), m) is
+    inside the contact band: less than ``height_threshold_m`` above ``ground_m``."""
+    return (lowest_sole_height(sole_points) - ground_m) < settings.height_threshold_m
+
+
+def force_end_disputed(contact: dict[str, np.ndarray], injured_side: str, info: dict) -> bool:
+    """Whether the force rule (:func:`~aclmoments.estimation.contact.stance_end`) ended the
+    injured foot's stance ``info["stance_indices"]`` and the foot is detected on the ground
+    again (``contact[injured_side]`` (N,) bool) before the other foot comes down. With the
+    other foot in the air the body has then either hopped on the injured foot or never left
+    it, and the averaged Newton force cannot tell which: the noise of a video COM's second
+    derivative pulls it under the threshold under a foot that stays planted while the track
+    lifts that foot out of the speed criterion. The fit's take-off search tells them apart
+    (after a take-off the COM is ballistic)."""
+    source = str(info.get("contact_end_source", ""))
+    if not source.startswith("detected: the vertical force") or not info.get("stance_indices"):
+        return False
+    other = "left" if injured_side == "right" else "right"
+    i1 = int(info["stance_indices"][1])
+    down = np.flatnonzero(contact[other][i1:])
+    other_down = i1 + int(down[0]) if down.size else len(contact[other])
+    return any(i1 < a < other_down for a, _ in intervals(contact[injured_side]))
+
+
 def takeoff_candidates(
     sole_points: dict[str, np.ndarray],
     other_contact: np.ndarray,
@@ -92,21 +119,28 @@ def takeoff_candidates(
     dt_s: float,
     settings: GrfSettings,
 ) -> np.ndarray:
-    """Where (N,) bool the injured foot's stance may end: wherever the other foot is off the
-    ground (``other_contact`` (N,) bool; the COM is then ballistic after a take-off, which the
-    fit sees), and where the other foot is down only if the injured foot's lowest sole point
-    (``sole_points[point]`` (N, 3)) leaves the contact band (``height_threshold_m`` above
-    ``ground_m``) within ``takeoff_rise_s`` after the candidate. A foot that stays on the
-    ground stays in stance, whatever the other foot does: with both feet down the COM path
-    cannot tell which foot carries the load."""
+    """Where (N,) bool the injured foot's stance may end: where the other foot
+    (``other_contact`` (N,) bool) stays off the ground for ``takeoff_rise_s`` after the
+    candidate (the COM is then ballistic after a take-off for long enough that the fit sees
+    it), and elsewhere only if the injured foot's lowest sole point (``sole_points[point]``
+    (N, 3)) leaves the contact band (``height_threshold_m`` above ``ground_m``) within
+    ``takeoff_rise_s`` after the candidate. A foot that stays on the ground stays in stance,
+    whatever the other foot does: with both feet down the COM path cannot tell which foot
+    carries the load, so a stance is never handed over at the other foot's touchdown."""
     lowest = lowest_sole_height(sole_points)
     above = (lowest - ground_m) >= settings.height_threshold_m
     n = len(lowest)
     rise = max(1, int(round(settings.takeoff_rise_s / dt_s)))
-    count = np.concatenate([[0], np.cumsum(above)])
     idx = np.arange(n)
-    leaves = count[np.minimum(idx + rise + 1, n)] - count[np.minimum(idx + 1, n)] > 0
-    return ~np.asarray(other_contact, bool) | leaves
+    ahead = np.minimum(idx + rise + 1, n)
+
+    def any_within(mask: np.ndarray, start: np.ndarray) -> np.ndarray:
+        count = np.concatenate([[0], np.cumsum(mask)])
+        return count[ahead] - count[np.minimum(start, n)] > 0
+
+    leaves = any_within(above, idx + 1)
+    other_lands = any_within(np.asarray(other_contact, bool), idx)
+    return ~other_lands | leaves
 
 
 def _search_takeoff(
@@ -132,12 +166,30 @@ def _search_takeoff(
     i0, i1 = info["stance_indices"]
     other = "left" if injured_side == "right" else "right"
     first = i0 + max(1, int(round(settings.min_contact_s / dt)))
-    # The search ends where the injured foot's next step begins: a detected contact
-    # that starts more than NEXT_STEP_GAP_S after the force-and-height end (a contact
-    # closer than that is the same stance, broken by pose noise).
+    n = len(time_s)
     gap = int(round(NEXT_STEP_GAP_S / dt))
-    later = [a for a, _ in intervals(contact[injured_side]) if a > i1 + gap]
-    last = later[0] if later else len(time_s)
+    band = in_contact_band(sole[injured_side], info["ground_height_m"], settings)
+    off_band = np.flatnonzero(~band[min(i1, n) :])
+    other_down = np.flatnonzero(contact[other][min(i1, n) :])
+    # The search ends where the injured foot's next step begins: a detected contact that
+    # starts more than NEXT_STEP_GAP_S after the force-and-height end, after the foot has
+    # left the contact band and after the other foot has touched down since that end.
+    # Earlier, a later contact of the injured foot is either a hop on it or the same stance
+    # broken by pose noise (a video track's planted foot drifts by centimetres): the fit
+    # tells them apart, scoring each candidate end with those contacts loaded, and they stay
+    # contacts where the chosen end falls before them.
+    bound = min(i1, n) + max(
+        gap,
+        int(off_band[0]) if off_band.size else n,
+        int(other_down[0]) if other_down.size else n,
+    )
+    runs = [(a, b) for a, b in intervals(contact[injured_side]) if a >= i1]
+    later = [a for a, _ in runs if a > bound]
+    last = later[0] if later else n
+    between = np.zeros(n, bool)
+    for a, b in runs:
+        if a < last:
+            between[a:b] = True
     allowed = takeoff_candidates(
         sole[injured_side], contact[other], info["ground_height_m"], dt, settings
     )
@@ -145,7 +197,7 @@ def _search_takeoff(
         time_s,
         pos,
         mass_kg,
-        contact[other],
+        contact[other] | between,
         i0,
         first,
         last,
@@ -156,7 +208,7 @@ def _search_takeoff(
         coarse=TAKEOFF_COARSE,
         allowed=allowed,
     )
-    contact[injured_side][i0:last] = False
+    contact[injured_side][i0:last] = between[i0:last]
     contact[injured_side][i0:i_end] = True
     info["stance_indices"] = [int(i0), int(i_end)]
     info["contact_end_source"] = (
@@ -199,7 +251,9 @@ def consistent_total(
     searched = (
         contact_end_s is None
         and bool(info.get("stance_rule"))
-        and (settings.takeoff == "fit" or open_end)
+        and (
+            settings.takeoff == "fit" or open_end or force_end_disputed(contact, injured_side, info)
+        )
     )
     if searched:
         _search_takeoff(

@@ -409,23 +409,51 @@ def run_draws(
     COP-only draw reruns the inverse dynamics alone, an IC-only draw the GRF and the inverse
     dynamics. With ``window_s`` (and ``nominal``) the inverse dynamics runs only on the
     frames in that window after the nominal IC (frames are independent in inverse dynamics;
-    the smoothing, COM, contact and GRF always see the whole track)."""
-    need_kin = [
-        p
-        for p in perturbations
-        if nominal is None or p.pose_error is not None or p.cutoff_factor != 1.0
-    ]
-    kin = dict(zip([p.index for p in need_kin], batch_kinematics(inputs, need_kin), strict=True))
+    the smoothing, COM, contact and GRF always see the whole track).
+
+    The draws' kinematics are smoothed together in chunks of at most
+    ``draws_per_chunk(inputs)`` draws, so a batch's memory is bounded whatever the trial's
+    length; a draw's result does not depend on the chunk it is in."""
     bodies: dict[int, Body] = {}
     results = []
-    for p in perturbations:
-        body = None
-        if p.body_changed:
-            if p.body_variant not in bodies:
-                bodies[p.body_variant] = build_body(inputs, p)
-            body = bodies[p.body_variant]
-        results.append(_run_one(inputs, p, kin.get(p.index), nominal, body, window_s))
+    per_chunk = draws_per_chunk(inputs)
+    for start in range(0, len(perturbations), per_chunk):
+        chunk = perturbations[start : start + per_chunk]
+        need_kin = [
+            p
+            for p in chunk
+            if nominal is None or p.pose_error is not None or p.cutoff_factor != 1.0
+        ]
+        kin = dict(
+            zip([p.index for p in need_kin], batch_kinematics(inputs, need_kin), strict=True)
+        )
+        for p in chunk:
+            body = None
+            if p.body_changed:
+                if p.body_variant not in bodies:
+                    bodies[p.body_variant] = build_body(inputs, p)
+                body = bodies[p.body_variant]
+            results.append(_run_one(inputs, p, kin.pop(p.index, None), nominal, body, window_s))
     return results
+
+
+#: The draws smoothed together hold at most this many analysis-grid samples of
+#: kinematics between them (draws x samples): about 120 MB of q, qdot and qddot over the
+#: model's coordinates, so that a batch of a 60 s trial at a 1000 Hz analysis rate stays
+#: well under the 1.5 GB the cluster profile gives a job.
+CHUNK_SAMPLES = 300_000
+
+
+def draws_per_chunk(inputs: CaseInputs) -> int:
+    """How many draws of ``inputs`` are smoothed together (:data:`CHUNK_SAMPLES`): the
+    number of analysis-grid samples follows from the pose's time span (or the analysis
+    window) and the analysis rate."""
+    t = inputs.pose["time_s"].to_numpy(float)
+    span_s = float(t[-1] - t[0]) if len(t) > 1 else 0.0
+    if inputs.window_s is not None:
+        span_s = min(span_s, float(inputs.window_s[1]) - float(inputs.window_s[0]))
+    samples = max(1, int(span_s * inputs.analysis_rate_hz) + 1)
+    return max(1, CHUNK_SAMPLES // samples)
 
 
 def _run_one(
