@@ -121,6 +121,7 @@ benchmark:                       # snakemake --cores 2 benchmark (not part of th
   trial_lengths_s: [5, 20, 60]   # the GRF estimate timed on synthetic running trials this long
   trial_rate_hz: 120             # their pose frame rate
   trial_search_s: [5, 20]        # also timed with the GCV weight and the take-off search
+  long_case_s: 60                # the sample case looped to this long (s) and built whole (0: skip)
 
 uncertainty:                     # bands of the knee and ankle moments (aclmoments.studies.uncertainty)
   draws: 20                      # perturbed re-runs per case with every error source (200 for a paper)

@@ -124,6 +124,60 @@ def test_the_long_trial_rows_and_their_targets_in_the_report():
                                                       repeats=3)  # fmt: skip
 
 
+def test_a_looped_bvh_plays_the_motion_forward_and_back_to_the_length_asked():
+    from pathlib import Path
+
+    from aclmoments.studies.benchmark import looped_bvh
+
+    text = "HIERARCHY\nROOT Hips\n{\n}\nMOTION\nFrames: 4\nFrame Time: 0.25\n0\n1\n2\n3\n"
+    out = looped_bvh(text, 3.0)
+    head, motion = out.split("MOTION\n")
+    assert head == "HIERARCHY\nROOT Hips\n{\n}\n"
+    lines = motion.splitlines()
+    assert lines[:2] == ["Frames: 12", "Frame Time: 0.250000000"]
+    # forward, back without repeating a turning frame, forward again
+    assert lines[2:] == ["0", "1", "2", "3", "2", "1", "0", "1", "2", "3", "2", "1"]
+    # A calibration first frame stays first, outside the loop.
+    apart = looped_bvh(text, 1.0, first_apart=True).split("MOTION\n")[1].splitlines()
+    assert apart == ["Frames: 5", "Frame Time: 0.250000000", "0", "1", "2", "3", "2"]
+    with pytest.raises(ValueError, match="two frames"):
+        looped_bvh("MOTION\nFrames: 1\nFrame Time: 0.1\n0\n", 1.0)
+    # The shipped sample reads back as a BVH of the asked length.
+    from aclmoments.formats.bvh import parse_bvh
+
+    sample = Path("data/raw/cmu_127_13/cmu_127_13_run_sidestep_left.bvh").read_text()
+    original, looped = parse_bvh(sample), parse_bvh(looped_bvh(sample, 10.0, True))
+    frames = int(np.ceil(10.0 / original.frame_time_s - 1e-6))  # 10 s at 0.008333 s
+    assert looped.frames.shape == (1 + frames, original.frames.shape[1]) and frames >= 1200
+    assert looped.frame_time_s == pytest.approx(original.frame_time_s)
+    n = len(original.frames)
+    np.testing.assert_array_equal(looped.frames[:n], original.frames)
+    np.testing.assert_array_equal(looped.frames[n], original.frames[n - 2])
+    # the turn back at the start of the motion skips the calibration frame
+    np.testing.assert_array_equal(looped.frames[2 * n - 2], original.frames[2])
+
+
+def test_the_long_case_build_is_held_to_the_long_trial_targets():
+    import pandas as pd
+
+    from aclmoments.studies.benchmark import _long_case_targets
+
+    jobs = pd.DataFrame({"rule": ["dynamics", "uncertainty_draws", "uncertainty_draws"],
+                         "s": [20.0, 50.0, 48.0], "cpu_s": [15.0, 44.0, 70.0],
+                         "max_rss_MB": [900.0, 1200.0, 1600.0]})  # fmt: skip
+    rows = _long_case_targets({"case": "c_long60s", "jobs": jobs},
+                              {"long_trial_s": 60, "long_trial_MB": 1500})  # fmt: skip
+    (cpu_name, cpu, _, cpu_ok), (rss_name, rss, _, rss_ok) = rows
+    # Each job is held to the targets, not a rule's jobs summed.
+    assert "uncertainty_draws" in cpu_name and cpu == "70.0 s" and not cpu_ok
+    assert "uncertainty_draws" in rss_name and rss == "1600 MB" and not rss_ok
+    jobs.loc[2, ["cpu_s", "max_rss_MB"]] = [30.0, 1000.0]
+    rows = _long_case_targets({"case": "c", "jobs": jobs}, {"long_trial_s": 60,
+                                                            "long_trial_MB": 1500})  # fmt: skip
+    assert [r[1] for r in rows] == ["44.0 s", "1200 MB"] and all(r[3] for r in rows)
+    assert _long_case_targets(None, {"long_trial_s": 60}) == []
+
+
 def test_a_synthetic_running_trial_is_estimated_at_body_weight_on_average():
     from aclmoments.conventions import G_M_S2
     from aclmoments.studies.long_trials import run_once, running_trial

@@ -80,7 +80,11 @@ set-resources:
   groundtruth:
     mem_mb: 4000
     runtime: 240
-  # One batch of uncertainty draws (uncertainty.batch_size of them, about 0.1-0.2 s each).
+  # One batch of uncertainty draws (uncertainty.batch_size of them, about 0.1-0.2 s each on
+  # the shipped cases). Their kinematics are smoothed a few draws at a time, so memory stays
+  # bounded on long trials: a batch of 20 draws of the 60 s looped sample case (120 Hz)
+  # peaked at 1114 MB in 44 CPU s (snakemake --cores 2 benchmark, "Whole build of a long
+  # trial"), where smoothing all 20 at once took 2230 MB.
   uncertainty_draws:
     mem_mb: 1500
     runtime: 20

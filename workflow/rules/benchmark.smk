@@ -24,6 +24,7 @@ rule benchmark:
             "lengths_s": config["benchmark"]["trial_lengths_s"],
             "rate_hz": config["benchmark"]["trial_rate_hz"],
             "search_s": config["benchmark"]["trial_search_s"],
+            "case_s": config["benchmark"]["long_case_s"],
         },
         targets={
             "rebuild_s": 45,

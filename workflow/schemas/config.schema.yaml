@@ -491,6 +491,11 @@ properties:
         description: Lengths (s) of the trials also timed with the GCV weight and the take-off search.
         items: {type: number, exclusiveMinimum: 0}
         default: [5, 20]
+      long_case_s:
+        type: number
+        description: Length (s) to which the sample case (a BVH case) is looped for a whole build of one long trial (0 skips it).
+        minimum: 0
+        default: 60
   simulation:
     type: object
     description: MuJoCo tracking simulation with net-muscle-torque motors at knees and ankles.

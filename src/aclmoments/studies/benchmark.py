@@ -258,6 +258,56 @@ def scaled_sheet(sheet_text: str, sample: str, n: int) -> str:
     return "\n".join(sheet) + "\n"
 
 
+def looped_bvh(text: str, duration_s: float, first_apart: bool = False) -> str:
+    """A BVH file ``duration_s`` long made of the motion of ``text`` (a BVH file's text)
+    played forward and back again, over and over (no frame repeated at a turn, so the
+    motion stays continuous): a trial as long as wanted with the sample's own movement.
+    ``first_apart``: the first frame is not motion (a calibration pose that the sheet's
+    ``drop_first_frame`` drops) and stays the file's first frame, outside the loop."""
+    head, motion = text.split("MOTION", 1)
+    lines = motion.strip().splitlines()
+    frame_s = float(lines[1].split(":", 1)[1])
+    frames = [line for line in lines[2:] if line.strip()]
+    lead, frames = (frames[:1], frames[1:]) if first_apart else ([], frames)
+    if len(frames) < 2:
+        raise ValueError("a looped BVH needs a motion of at least two frames")
+    cycle = frames + frames[-2:0:-1]
+    n = int(np.ceil(duration_s / frame_s - 1e-6))
+    body = lead + [cycle[k % len(cycle)] for k in range(n)]
+    return "".join(
+        [head, "MOTION\n", f"Frames: {len(body)}\n", f"Frame Time: {frame_s:.9f}\n",
+         *(f"{b}\n" for b in body)]
+    )  # fmt: skip
+
+
+def long_case_run(repo: Path, dest: Path, sample: str, duration_s: float, cores: int) -> dict:
+    """The default target run on one case: ``sample`` (a BVH case) looped to ``duration_s``
+    (:func:`looped_bvh`) in a fresh copy of the repository. Its wall time and per-rule job
+    seconds, CPU seconds and peak memory (:func:`per_rule_table`)."""
+    copy = copy_repo(repo, dest)
+    header, *rows = (repo / "config" / "cases.tsv").read_text().splitlines()
+    columns = header.split("\t")
+    values = next(r.split("\t") for r in rows if r.split("\t")[0] == sample)
+    row = dict(zip(columns, values + [""] * (len(columns) - len(values)), strict=True))
+    if row.get("format") != "bvh":
+        raise ValueError(f"benchmark: the long-trial case {sample!r} must be a BVH case")
+    case = f"{sample}_long{duration_s:g}s"
+    pose = Path("data") / "raw" / case / f"{case}.bvh"
+    (copy / pose).parent.mkdir(parents=True)
+    first_apart = row.get("drop_first_frame", "").strip().lower() in ("true", "1", "yes")
+    text = (repo / row["pose_file"]).read_text()
+    (copy / pose).write_text(looped_bvh(text, duration_s, first_apart))
+    row.update(case_id=case, pose_file=str(pose))
+    row["source"] = f"{sample} looped forward and back to {duration_s:g} s (a timing input)"
+    sheet = "\n".join([header, "\t".join(row.get(c, "") for c in columns)]) + "\n"
+    (copy / "config" / "cases_long.tsv").write_text(sheet)
+    wall = snakemake_wall_s(copy, cores, "--config", "cases=config/cases_long.tsv")
+    records = job_records(copy)
+    shutil.rmtree(copy)
+    return {"case": case, "duration_s": duration_s, "wall_s": wall, "jobs": records,
+            "rules": per_rule_table(records)}  # fmt: skip
+
+
 #: What Snakemake runs before every script job (its preamble unpickles the job's ``snakemake``
 #: object): the imports an empty job pays before its script's own.
 PREAMBLE = (
@@ -316,6 +366,7 @@ class Timings:
     scale: pd.DataFrame  # one row per scale run
     startup: pd.DataFrame  # startup_times of the stage scripts and the figure script
     long_trials: pd.DataFrame | None = None  # long_trials.length_rows: the GRF estimate
+    long_case: dict | None = None  # long_case_run: the sample case looped to a long trial
 
     @property
     def per_case_s(self) -> float:
@@ -398,13 +449,21 @@ def run_benchmark(
         for n in scale:
             rows.append(scale_run(Path(repo), Path(tmp) / f"scale_{n}", sample, n, cores))
             log.info("scale run with %d cases: %s", n, rows[-1])
+        long_case = None
+        if trials and trials.get("case_s"):
+            long_case = long_case_run(
+                Path(repo), Path(tmp) / "long_case", sample, float(trials["case_s"]), cores
+            )
+            log.info("long case %s:\n%s", long_case["case"], long_case["rules"].to_string())
     long = None
     if trials:
         from .long_trials import length_rows
 
         long = length_rows(trials["lengths_s"], trials["rate_hz"], trials.get("search_s", ()))
         log.info("GRF estimate on long trials:\n%s", long.to_string())
-    return Timings(rebuild_s, noop_s, jobs, cases, sim, idyn, pd.DataFrame(rows), startup, long)
+    return Timings(
+        rebuild_s, noop_s, jobs, cases, sim, idyn, pd.DataFrame(rows), startup, long, long_case
+    )
 
 
 def per_rule_table(jobs: pd.DataFrame) -> pd.DataFrame:
@@ -459,6 +518,7 @@ def targets_table(t: Timings, limits: dict) -> pd.DataFrame:
          ">= 0.99, three sizes or more", fit["r2"] >= 0.99 and len(t.scale) >= 3),
     ]  # fmt: skip
     rows += _long_trial_targets(t.long_trials, limits)
+    rows += _long_case_targets(t.long_case, limits)
     rows = [(m, value, target, _verdict(ok)) for m, value, target, ok in rows]
     return pd.DataFrame(rows, columns=["measure", "value", "target", "met"])
 
@@ -475,6 +535,24 @@ def _long_trial_targets(long: pd.DataFrame | None, limits: dict) -> list[tuple]:
          row["wall_s"] <= limits["long_trial_s"]),
         (f"{what}: peak memory", f"{row['peak_rss_MB']:.0f} MB",
          f"<= {limits['long_trial_MB']} MB", row["peak_rss_MB"] <= limits["long_trial_MB"]),
+    ]  # fmt: skip
+
+
+def _long_case_targets(long_case: dict | None, limits: dict) -> list[tuple]:
+    """The costliest job of the looped long case in CPU seconds, and its largest in peak
+    memory, against ``limits["long_trial_s"]`` and ``limits["long_trial_MB"]`` (none without
+    a run): every job of a long trial's build is held to them."""
+    if not long_case or "long_trial_s" not in limits:
+        return []
+    jobs = long_case["jobs"]
+    cpu = jobs.loc[jobs["cpu_s"].idxmax()]
+    rss = jobs.loc[jobs["max_rss_MB"].idxmax()]
+    what = f"whole build of `{long_case['case']}`"
+    return [
+        (f"{what}: costliest job ({cpu['rule']}), CPU seconds", f"{cpu['cpu_s']:.1f} s",
+         f"<= {limits['long_trial_s']} s", cpu["cpu_s"] <= limits["long_trial_s"]),
+        (f"{what}: largest job ({rss['rule']}), peak memory", f"{rss['max_rss_MB']:.0f} MB",
+         f"<= {limits['long_trial_MB']} MB", rss["max_rss_MB"] <= limits["long_trial_MB"]),
     ]  # fmt: skip
 
 
@@ -549,6 +627,19 @@ def report(t: Timings, limits: dict, *, cores: int, sample: str, repeats: int) -
             "memory and that before the estimate (imports and the trial's arrays).",
             "",
             _markdown(t.long_trials),
+            "",
+        ]
+    if t.long_case:
+        rules = t.long_case["rules"]
+        lines += [
+            f"## Whole build of a long trial: `{t.long_case['case']}`",
+            "",
+            f"The sample case's motion looped forward and back to {t.long_case['duration_s']:g} s "
+            "(one row in a fresh copy, the default target): job seconds, CPU seconds and peak "
+            f"memory per rule; {t.long_case['wall_s']:.1f} s wall, {rules['job_s'].sum():.1f} "
+            f"job seconds, {rules['cpu_s'].sum():.1f} CPU seconds in all.",
+            "",
+            _markdown(rules),
             "",
         ]
     return "\n".join(lines)
