@@ -382,6 +382,61 @@ def test_bmc_running_markers_against_opensim_ik():
             assert np.sqrt(np.mean((diff - diff.mean()) ** 2)) < limit, (ours, side)
 
 
+#: smpl24 keypoints from the CMU skeleton's joints (BVH names; a joint's position is its
+#: origin, ``/end`` its end site); the head keypoint is the middle of the head's bone.
+CMU_SMPL24 = {
+    "pelvis": "Hips", "spine1": "LowerBack", "spine2": "Spine1", "spine3": "Neck",
+    "neck": "Neck1", "left_collar": "LeftShoulder", "right_collar": "RightShoulder",
+    **{f"{s}_{k}": f"{s.title()}{j}" for s in ("left", "right") for k, j in (
+        ("hip", "UpLeg"), ("knee", "Leg"), ("ankle", "Foot"), ("foot", "ToeBase"),
+        ("shoulder", "Arm"), ("elbow", "ForeArm"), ("wrist", "Hand"), ("hand", "HandIndex1/end"))},
+}  # fmt: skip
+
+
+def test_a_real_capture_as_smpl24_keypoints_gives_the_angle_routes_knee_flexion(tmp_path):
+    """The shipped CMU run (a real lab capture) converted to smpl24 joint positions by the
+    BVH's own forward kinematics, as a body-mesh fit of the capture would give them, through
+    the keypoint route, against the same file's angle route (BVH import). Measured, RMS deg
+    (mean difference): knee flexion right 0.97 (0.94), left 1.0 (0.97), within the 5 deg of
+    the target (the mean: the knee centre of the fitted model against the BVH's). The pelvis
+    frames differ by definition (the BVH's Hips rotation against the plane of the hips and the
+    lumbar joint, the CMU hips lying 4-5 cm in front of the root), so hip flexion differs by
+    a constant -20.3 (right) and -20.5 deg (left), under 0.5 deg after it. Knee valgus is
+    regularised to neutral (smpl24 has no epicondyles): not compared."""
+    from aclmoments.formats.bvh import forward_kinematics, read_bvh
+    from aclmoments.formats.pose import import_bvh
+
+    bvh = REPO / "data/raw/cmu_127_13/cmu_127_13_run_sidestep_left.bvh"
+    motion = read_bvh(bvh)
+    pos, _ = forward_kinematics(motion)
+    at = {j.name: k for k, j in enumerate(motion.joints)}
+    frames = np.arange(1, len(pos))  # frame 0 is the calibration pose; time keeps its numbering
+    cols = {"time_s": frames * motion.frame_time_s}
+    points = {k: pos[frames, at[j]] for k, j in CMU_SMPL24.items()}
+    points["head"] = 0.5 * (pos[frames, at["Head"]] + pos[frames, at["Head/end"]])
+    for name, xyz in points.items():
+        cols.update({f"{name}_{a}": xyz[:, i] for i, a in enumerate("xyz")})
+    path = tmp_path / "cmu_127_13_smpl24.csv"
+    pd.DataFrame(cols).to_csv(path, index=False)
+    mpu = 0.0254 / 0.45
+    case = {**L1_CASE, "skeleton_preset": "smpl24", "up_axis": "+y", "height_m": 1.75,
+            "metres_per_unit": mpu}  # fmt: skip
+    keypoints = import_keypoints(case, path, settings=SETTINGS)
+    angles = import_bvh(motion, "cmu", metres_per_unit=mpu, up_axis="+y", drop_first_frame=True)
+    t, t_ref = keypoints.data["time_s"].to_numpy(), angles.data["time_s"].to_numpy()
+    np.testing.assert_allclose(t, t_ref, atol=1e-9)
+    diff = {}
+    for coord in ("knee_flexion", "hip_flexion"):
+        for side in cv.SIDES:
+            col = f"{side}_{coord}_rad"
+            d = np.rad2deg(keypoints.data[col].to_numpy() - angles.data[col].to_numpy())
+            diff[side, coord] = (float(np.sqrt(np.mean(d**2))), float(d.mean()))
+    for side in cv.SIDES:
+        assert diff[side, "knee_flexion"][0] < 2.0, diff
+        rms, mean = diff[side, "hip_flexion"]
+        assert -25.0 < mean < -15.0 and np.sqrt(max(rms**2 - mean**2, 0.0)) < 2.0, diff
+
+
 # --------------------------------------------------------------------------------------------
 # Bad files: one line naming case, file and keypoint
 # --------------------------------------------------------------------------------------------
