@@ -4,7 +4,12 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from aclmoments.studies.validation import grf_metrics, summarise_draws, summary_markdown
+from aclmoments.studies.validation import (
+    grf_metrics,
+    moment_metrics,
+    summarise_draws,
+    summary_markdown,
+)
 
 MASS = 70.0
 BW = MASS * 9.81
@@ -45,6 +50,39 @@ def test_stance_timing_peak_and_cop_errors_have_their_signs():
     assert (m["stance_start_within_20ms"], m["stance_end_within_20ms"]) == (1.0, 0.0)
     assert m["peak_vertical_grf_error_percent"] == pytest.approx(10.0, rel=1e-3)
     assert m["cop_rms_error_mm"] == pytest.approx(20.0, abs=1e-6)
+
+
+def test_the_knee_abduction_error_is_told_against_the_truths_own_size_and_sign():
+    # A truth moment of 30 N m amplitude over 0-150 ms after IC (0.1 s): an estimate 1.5 times
+    # it has an RMS error of half the truth's own RMS and the peak's sign right; one of the
+    # opposite sign, twice it and the wrong sign; one at zero, exactly its RMS.
+    truth = table(0.1, 0.35)
+    t = truth["time_s"].to_numpy()
+    axes = ("knee_flexion", "knee_valgus", "knee_int_rotation", "ankle_dorsiflexion",
+            "ankle_inversion", "ankle_int_rotation")  # fmt: skip
+    shape = 30.0 * np.sin(2 * np.pi * (t - 0.1) / 0.6) + 5.0
+    for axis in axes:
+        truth[f"right_{axis}_Nm"] = shape
+
+    def scored(factor):
+        est = truth.copy()
+        for axis in axes:
+            est[f"right_{axis}_Nm"] = factor * shape
+        return moment_metrics(est, truth, "right", MASS, 1.8, None)
+
+    own = scored(1.0)["knee_valgus_truth_rms_Nm"]
+    window = (t - 0.1 >= 0.0) & (t - 0.1 <= 0.15)
+    assert own == pytest.approx(np.sqrt(np.mean(shape[window] ** 2)), rel=1e-9)
+    m = scored(1.5)
+    assert m["knee_valgus_rms_error_to_truth_rms"] == pytest.approx(0.5, rel=1e-9)
+    assert m["knee_valgus_peak_sign_right"] == 1.0
+    m = scored(-1.0)
+    assert m["knee_valgus_rms_error_to_truth_rms"] == pytest.approx(2.0, rel=1e-9)
+    assert m["knee_valgus_peak_sign_right"] == 0.0
+    assert scored(0.0)["knee_valgus_rms_error_to_truth_rms"] == pytest.approx(1.0, rel=1e-9)
+    assert m["knee_valgus_truth_rms_pct_BW_h"] == pytest.approx(
+        100.0 * own / (MASS * 9.81 * 1.8), rel=1e-3
+    )
 
 
 def test_no_estimated_contact_gives_no_stance_timing():

@@ -21,7 +21,13 @@ contact for the moments):
 * per knee and ankle axis: ``{axis}_rms_error_{Nm,Nm_kg,pct_BW_h}`` and
   ``{axis}_peak_error_{Nm,Nm_kg,pct_BW_h}`` (signed, at the largest-magnitude sample of each
   curve) and ``{axis}_peak_timing_error_ms``; ``% BW x height`` is the moment divided by body
-  weight times height, x 100 (the normalisation OpenCap reports).
+  weight times height, x 100 (the normalisation OpenCap reports);
+* per axis, what an error means against the moment itself: ``{axis}_truth_rms_{unit}`` (the
+  truth's own RMS over the window), ``{axis}_rms_error_to_truth_rms`` (the RMS error over it:
+  below 1 the estimate resolves the moment at all, the estimator's target for the knee
+  abduction moment at lab quality is 0.5) and ``{axis}_peak_sign_right`` (1 where the
+  estimate's largest-magnitude sample has the truth's sign, else 0; its mean over draws is
+  the fraction of draws whose peak has the right sign).
 
 Each moment metric exists twice: against the raw truth, and (suffix ``_lowpass``) against the
 truth low-passed with the analysis's own zero-lag Butterworth at the case's cutoff, which is
@@ -138,12 +144,18 @@ def moment_metrics(
             axis = coord.removeprefix(f"{side}_")
             e, t = estimate[column(coord)].to_numpy(), ref[column(coord)].to_numpy()
             rms, _ = rms_and_correlation(t_e, e, t_t, t, *MOMENT_WINDOW_S)
+            own, _ = rms_and_correlation(t_e, np.zeros_like(e), t_t, t, *MOMENT_WINDOW_S)
             pe, te = peak(t_e, e, *MOMENT_WINDOW_S)
             pt, tt = peak(t_t, t, *MOMENT_WINDOW_S)
             for unit, scale in scales.items():
                 out[f"{axis}_rms_error_{unit}{suffix}"] = rms * scale
                 out[f"{axis}_peak_error_{unit}{suffix}"] = (pe - pt) * scale
+                out[f"{axis}_truth_rms_{unit}{suffix}"] = own * scale
             out[f"{axis}_peak_timing_error_ms{suffix}"] = 1000.0 * (te - tt)
+            out[f"{axis}_rms_error_to_truth_rms{suffix}"] = rms / own if own > 0 else np.nan
+            out[f"{axis}_peak_sign_right{suffix}"] = (
+                float(np.sign(pe) == np.sign(pt)) if np.isfinite(pe) and np.isfinite(pt) else np.nan
+            )
     return out
 
 
@@ -242,6 +254,8 @@ SUMMARY_METRICS = (
     "ankle_rms_error_pct_BW_h",
     "knee_rms_error_pct_BW_h_lowpass",
     "ankle_rms_error_pct_BW_h_lowpass",
+    "knee_valgus_rms_error_to_truth_rms",
+    "knee_valgus_peak_sign_right",
 )
 
 
@@ -261,7 +275,7 @@ def summary_markdown(summary: pd.DataFrame, metrics=SUMMARY_METRICS) -> str:
                 cells.append("")
                 continue
             m, s = values.loc[metric, "mean"], values.loc[metric, "sd"]
-            if metric.endswith("_within_20ms"):
+            if metric.endswith(("_within_20ms", "_sign_right")):
                 cells.append(f"{100.0 * m:.0f} %")
                 continue
             scale = 100.0 if metric.startswith("vertical_grf_rms_error_BW") else 1.0
@@ -274,7 +288,9 @@ def summary_markdown(summary: pd.DataFrame, metrics=SUMMARY_METRICS) -> str:
         "GRF error (%), vertical GRF RMS error "
         "(% BW), COP RMS error (mm, where the truth's Fz > 0.1 BW), knee and ankle moment RMS "
         "error over 0-150 ms after IC pooled over the three axes (% BW x height), against the "
-        "raw truth and against the truth low-passed at the analysis cutoff. Sources: id = "
+        "raw truth and against the truth low-passed at the analysis cutoff, and for the "
+        "external knee abduction (valgus) moment its RMS error over the truth's own RMS in "
+        "that window and the draws whose peak has the truth's sign (%). Sources: id = "
         "inverse dynamics, sim = tracking simulation. Made by the validation target."
     )
     return caption + "\n\n" + "\n".join(lines) + "\n"
