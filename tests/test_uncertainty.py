@@ -347,6 +347,33 @@ def test_case_bands_peaks_and_table1_from_the_batches(batches):
     expected = band[col] - 0.01 * mass * unc.cv.G_M_S2 * 1.85
     np.testing.assert_allclose(band[unc.cv.calibrated_column(col, 50)], expected, atol=1e-9)
     assert calibrated["bands"].meta["calibration_file"] == "errors.parquet"
+    # Only the valgus axis has error curves: its peaks carry the fraction of their window
+    # whose calibrated band keeps to one side of zero, the other axes none; an axis below
+    # half is listed as not resolved in the metadata.
+    peaks = calibrated["peaks"].data
+    valgus = peaks[peaks["axis"] == "knee_valgus"]
+    assert valgus["sign_resolved_fraction"].between(0.0, 1.0).all()
+    assert peaks.loc[peaks["axis"] != "knee_valgus", "sign_resolved_fraction"].isna().all()
+    expected_unresolved = sorted(
+        f"knee_valgus ({w})"
+        for w in valgus.loc[valgus["sign_resolved_fraction"] < 0.5, "window"].unique()
+    )
+    assert calibrated["peaks"].meta["sign_not_resolved"] == expected_unresolved
+    assert tables["peaks"].data["sign_resolved_fraction"].isna().all()
+
+
+def test_the_sign_of_a_moment_is_resolved_where_its_calibrated_band_excludes_zero():
+    # Ten samples in the window: the band above zero at three, below at two, straddling zero
+    # at five; a sample outside the window and one past the draws' span (NaN) do not count.
+    col = "right_knee_valgus_ext_Nm"
+    t = np.array([-0.05, *np.linspace(0.0, 0.09, 10), 0.095])
+    lo = np.array([5.0, 1, 2, 3, -9, -8, -1, -1, -1, -1, -1, np.nan])
+    hi = np.array([9.0, 4, 5, 6, -2, -1, 1, 1, 1, 1, 1, np.nan])
+    band = pd.DataFrame({"time_from_ic_s": t, unc.cv.calibrated_column(col, 5): lo,
+                         unc.cv.calibrated_column(col, 95): hi})  # fmt: skip
+    assert ub.sign_resolved_fraction(band, col, (0.0, 0.1)) == pytest.approx(0.5)
+    assert np.isnan(ub.sign_resolved_fraction(None, col, (0.0, 0.1)))
+    assert np.isnan(ub.sign_resolved_fraction(band, "right_knee_flexion_ext_Nm", (0.0, 0.1)))
 
 
 def test_coverage_table_without_truth_cases_is_empty():

@@ -72,6 +72,30 @@ def variance_shares(per_source: dict[str, np.ndarray]) -> dict[str, float]:
     return {s: (v / total if total > 0 else float("nan")) for s, v in var.items()}
 
 
+#: A moment's sign is resolved in a window where the calibrated 90 % band excludes zero over
+#: at least this fraction of it (:func:`sign_resolved_fraction`).
+SIGN_RESOLVED_MIN = 0.5
+
+
+def sign_resolved_fraction(band: pd.DataFrame | None, column: str, window_s) -> float:
+    """The fraction of the samples of ``window_s`` (s after IC) at which the calibrated 5-95 %
+    band of ``column`` (a published moment in N m: the estimate minus the validation draws'
+    error curves of its input quality, :mod:`aclmoments.studies.calibration`) lies on one side
+    of zero: where it straddles zero, the estimator's own error at this input quality could
+    flip the moment's sign. NaN without calibrated bands."""
+    if band is None:
+        return float("nan")
+    lo_col, hi_col = cv.calibrated_column(column, 5), cv.calibrated_column(column, 95)
+    if lo_col not in band or hi_col not in band:
+        return float("nan")
+    mask = window_mask(band["time_from_ic_s"].to_numpy(), *window_s)
+    lo, hi = band.loc[mask, lo_col].to_numpy(float), band.loc[mask, hi_col].to_numpy(float)
+    ok = np.isfinite(lo) & np.isfinite(hi)
+    if not ok.any():
+        return float("nan")
+    return float(np.mean((lo[ok] > 0.0) | (hi[ok] < 0.0)))
+
+
 def peak_rows(
     case: dict,
     nominal: pd.DataFrame,
@@ -79,10 +103,13 @@ def peak_rows(
     shares: pd.DataFrame | None,
     side: str,
     tag: str,
+    band: pd.DataFrame | None = None,
 ) -> list[dict]:
     """Peaks of the injured leg's six knee and ankle moments in :data:`PEAK_WINDOWS`: the
     deterministic value, the median and 90 % interval of the draws (N m and N m/kg), the
-    variance share of each source and the dominant one."""
+    variance share of each source and the dominant one, and where ``band`` holds calibrated
+    bands the fraction of the window in which they resolve the moment's sign
+    (:func:`sign_resolved_fraction`)."""
     rows = []
     for coord in leg_coordinates(side):
         for unit in ("Nm", "Nm_kg"):
@@ -106,6 +133,9 @@ def peak_rows(
                     "p50": float(np.percentile(peaks, 50)),
                     "p95": float(np.percentile(peaks, 95)),
                     "draws": len(peaks),
+                    "sign_resolved_fraction": sign_resolved_fraction(
+                        band, f"{coord}_{tag}_Nm", window
+                    ),
                 }
                 if shares is not None and len(shares):
                     per = {
@@ -264,7 +294,11 @@ CAPTIONS = {
     "moments of the injured leg (inverse dynamics, published convention: _ext_ external, "
     "ACL convention) in 0-100 ms and 80-150 ms after IC, each with the 5th and 95th "
     "percentiles of the perturbed re-runs (a 90 % interval), and for the peaks the variance "
-    "share of each error source (one-source batches; shares sum to 1) and the dominant one.",
+    "share of each error source (one-source batches; shares sum to 1) and the dominant one; "
+    "'sign resolved': the fraction of the window in which the calibrated 90 % band (the "
+    "estimate minus the error curves of the validation draws of its input quality) lies on "
+    "one side of zero; under 50 % the estimator's own error could flip the moment's sign, "
+    "and the peak's sign is not resolved.",
     "uncertainty_coverage": "Coverage of the truth by the 90 % bands (5th-95th percentile of "
     "the perturbed re-runs) of the knee and ankle moments of the injured leg (inverse "
     "dynamics, published convention), per truth case and axis, over 0-150 ms after the "
@@ -318,6 +352,11 @@ def peaks_markdown(table1: pd.DataFrame, peaks: pd.DataFrame, caption: str) -> s
             if f"share_{s}" in r:
                 row[s] = f"{r[f'share_{s}']:.2f}" if r[f"share_{s}"] == r[f"share_{s}"] else ""
         row["dominant"] = r.get("dominant_source", "")
+        resolved = r.get("sign_resolved_fraction", float("nan"))
+        if resolved == resolved:
+            row["sign resolved"] = f"{100 * resolved:.0f} %" + (
+                "" if resolved >= SIGN_RESOLVED_MIN else " (not resolved)"
+            )
         rows.append(row)
     return (
         f"{caption}\n\n## Table 1 with 90 % intervals (value [5th, 95th percentile])\n\n"
@@ -417,7 +456,19 @@ def case_bands(
         **calibration,
     }
     params = meta["params"]
-    peaks = peak_rows(case, nominal, draws, share_draws, case["injured_side"], tag)
+    peaks = peak_rows(case, nominal, draws, share_draws, case["injured_side"], tag, band)
+    unresolved = sorted(
+        {f"{r['axis']} ({r['window']})" for r in peaks
+         if r["sign_resolved_fraction"] < SIGN_RESOLVED_MIN}
+    )  # fmt: skip
+    if unresolved:
+        log.warning(
+            "case %s: the calibrated 90 %% bands (the estimator's error at %s input quality) "
+            "include zero over more than half of the window for %s: the sign of these external "
+            "moments is not resolved by the estimate", case["case_id"], quality,
+            ", ".join(unresolved),
+        )  # fmt: skip
+    extra["sign_not_resolved"] = unresolved
     return {
         "bands": StageTable(
             band,
