@@ -115,6 +115,36 @@ def test_calibrated_columns_reach_the_coverage_table():
     assert "Calibrated bands" in note and "6 of 6" in note
 
 
+def test_the_coverage_table_tells_peak_signs_the_calibrated_band_resolves():
+    # The estimate's peaks are +20 N m (knee axes) and -20 N m (ankle axes) at 50 ms; the
+    # truth's are +8 N m everywhere. The calibrated band is +-10 N m about the estimate on
+    # the knee axes (resolved) and +-30 N m on the ankle axes (straddles zero).
+    from aclmoments.studies import uncertainty as unc
+    from aclmoments.studies import uncertainty_bands as ub
+
+    t = np.round(np.arange(-0.05, 0.3001, 0.001), 6)
+    bump = np.exp(-(((t - 0.05) / 0.02) ** 2))
+    band = pd.DataFrame({"time_s": t + 0.1, "time_from_ic_s": t})
+    truth = pd.DataFrame({"time_s": t + 0.1})
+    for coord in leg_coordinates("right"):
+        col = f"{coord}_ext_Nm"
+        knee = "knee" in coord
+        band[col] = (20.0 if knee else -20.0) * bump
+        for p in unc.PERCENTILES:
+            band[unc.percentile_column(col, p)] = band[col]
+        half = 10.0 if knee else 30.0
+        band[cal.calibrated_column(col, 5)] = band[col] - half
+        band[cal.calibrated_column(col, 95)] = band[col] + half
+        truth[col] = 8.0 * bump
+    rows = {r["axis"]: r for r in ub.coverage_rows("c", band, truth, 0.1, "right", "ext")}
+    for axis, r in rows.items():
+        knee = axis.startswith("knee")
+        assert r["peak_sign_right"] == float(knee) and r["peak_sign_resolved"] == float(knee)
+    note = ub.coverage_note(list(rows.values()), 0.8)
+    assert "keeps to one side of zero on 3 case-axis pairs, 3 of them" in note
+    assert "straddles zero on 3, 0 of them" in note
+
+
 def test_leave_one_design_out_coverage_measures_the_band_of_the_other_designs():
     grid = np.round(np.arange(0.0, 0.1001, 0.005), 6)
     rng = np.random.default_rng(0)

@@ -347,19 +347,20 @@ def test_case_bands_peaks_and_table1_from_the_batches(batches):
     expected = band[col] - 0.01 * mass * unc.cv.G_M_S2 * 1.85
     np.testing.assert_allclose(band[unc.cv.calibrated_column(col, 50)], expected, atol=1e-9)
     assert calibrated["bands"].meta["calibration_file"] == "errors.parquet"
-    # Only the valgus axis has error curves: its peaks carry the fraction of their window
-    # whose calibrated band keeps to one side of zero, the other axes none; an axis below
-    # half is listed as not resolved in the metadata.
+    # Only the valgus axis has error curves: its peaks say whether their calibrated band keeps
+    # to one side of zero at the peak, and in how much of the window; the other axes have no
+    # verdict; a peak whose band straddles zero is listed as not resolved in the metadata.
     peaks = calibrated["peaks"].data
     valgus = peaks[peaks["axis"] == "knee_valgus"]
     assert valgus["sign_resolved_fraction"].between(0.0, 1.0).all()
-    assert peaks.loc[peaks["axis"] != "knee_valgus", "sign_resolved_fraction"].isna().all()
+    assert valgus["peak_sign_resolved"].isin([0.0, 1.0]).all()
+    others = peaks[peaks["axis"] != "knee_valgus"]
+    assert others[["sign_resolved_fraction", "peak_sign_resolved"]].isna().all().all()
     expected_unresolved = sorted(
-        f"knee_valgus ({w})"
-        for w in valgus.loc[valgus["sign_resolved_fraction"] < 0.5, "window"].unique()
+        f"knee_valgus ({w})" for w in valgus.loc[valgus["peak_sign_resolved"] == 0.0, "window"]
     )
-    assert calibrated["peaks"].meta["sign_not_resolved"] == expected_unresolved
-    assert tables["peaks"].data["sign_resolved_fraction"].isna().all()
+    assert calibrated["peaks"].meta["peak_sign_not_resolved"] == sorted(set(expected_unresolved))
+    assert tables["peaks"].data["peak_sign_resolved"].isna().all()
 
 
 def test_the_sign_of_a_moment_is_resolved_where_its_calibrated_band_excludes_zero():
@@ -374,6 +375,11 @@ def test_the_sign_of_a_moment_is_resolved_where_its_calibrated_band_excludes_zer
     assert ub.sign_resolved_fraction(band, col, (0.0, 0.1)) == pytest.approx(0.5)
     assert np.isnan(ub.sign_resolved_fraction(None, col, (0.0, 0.1)))
     assert np.isnan(ub.sign_resolved_fraction(band, "right_knee_flexion_ext_Nm", (0.0, 0.1)))
+    # At a peak's time: resolved where the band is above or below zero, not where it spans it.
+    assert ub.peak_sign_resolved(band, col, 0.01) == 1.0
+    assert ub.peak_sign_resolved(band, col, 0.04) == 1.0
+    assert ub.peak_sign_resolved(band, col, 0.07) == 0.0
+    assert np.isnan(ub.peak_sign_resolved(band, col, 0.095))
 
 
 def test_coverage_table_without_truth_cases_is_empty():

@@ -23,7 +23,7 @@ from ..pipeline.tables import StageTable
 from . import calibration as cal
 from .accuracy import published_truth, truth_ic_time_s
 from .band_keys import PEAK_WINDOWS, PERCENTILES, SOURCES, TABLE1_KEYS, percentile_column
-from .comparison import leg_coordinates, window_mask
+from .comparison import leg_coordinates, peak, window_mask
 
 log = logging.getLogger(__name__)
 
@@ -72,11 +72,6 @@ def variance_shares(per_source: dict[str, np.ndarray]) -> dict[str, float]:
     return {s: (v / total if total > 0 else float("nan")) for s, v in var.items()}
 
 
-#: A moment's sign is resolved in a window where the calibrated 90 % band excludes zero over
-#: at least this fraction of it (:func:`sign_resolved_fraction`).
-SIGN_RESOLVED_MIN = 0.5
-
-
 def sign_resolved_fraction(band: pd.DataFrame | None, column: str, window_s) -> float:
     """The fraction of the samples of ``window_s`` (s after IC) at which the calibrated 5-95 %
     band of ``column`` (a published moment in N m: the estimate minus the validation draws'
@@ -96,6 +91,24 @@ def sign_resolved_fraction(band: pd.DataFrame | None, column: str, window_s) -> 
     return float(np.mean((lo[ok] > 0.0) | (hi[ok] < 0.0)))
 
 
+def peak_sign_resolved(band: pd.DataFrame | None, column: str, time_from_ic_s: float) -> float:
+    """1.0 where the calibrated 5-95 % band of ``column`` (see :func:`sign_resolved_fraction`)
+    at the peak's time lies on one side of zero, so the estimator's own error at this input
+    quality cannot flip the peak's sign; 0.0 where it straddles zero; NaN without calibrated
+    bands there."""
+    if band is None:
+        return float("nan")
+    lo_col, hi_col = cv.calibrated_column(column, 5), cv.calibrated_column(column, 95)
+    if lo_col not in band or hi_col not in band:
+        return float("nan")
+    t = band["time_from_ic_s"].to_numpy(float)
+    i = int(np.argmin(np.abs(t - time_from_ic_s)))
+    lo, hi = float(band[lo_col].iloc[i]), float(band[hi_col].iloc[i])
+    if not (np.isfinite(lo) and np.isfinite(hi)):
+        return float("nan")
+    return float(lo > 0.0 or hi < 0.0)
+
+
 def peak_rows(
     case: dict,
     nominal: pd.DataFrame,
@@ -108,8 +121,8 @@ def peak_rows(
     """Peaks of the injured leg's six knee and ankle moments in :data:`PEAK_WINDOWS`: the
     deterministic value, the median and 90 % interval of the draws (N m and N m/kg), the
     variance share of each source and the dominant one, and where ``band`` holds calibrated
-    bands the fraction of the window in which they resolve the moment's sign
-    (:func:`sign_resolved_fraction`)."""
+    bands whether they resolve the peak's sign (:func:`peak_sign_resolved`) and in how much
+    of the window they resolve the moment's (:func:`sign_resolved_fraction`)."""
     rows = []
     for coord in leg_coordinates(side):
         for unit in ("Nm", "Nm_kg"):
@@ -119,7 +132,9 @@ def peak_rows(
                 x = nominal.loc[mask, col].to_numpy(float)
                 if not len(x):
                     continue
-                value = float(x[int(np.argmax(np.abs(x)))])
+                k = int(np.argmax(np.abs(x)))
+                value = float(x[k])
+                t_peak = float(nominal.loc[mask, "time_from_ic_s"].to_numpy(float)[k])
                 sign = 1.0 if value >= 0 else -1.0
                 peaks = peak_values(draws, col, window, sign)
                 row = {
@@ -133,6 +148,7 @@ def peak_rows(
                     "p50": float(np.percentile(peaks, 50)),
                     "p95": float(np.percentile(peaks, 95)),
                     "draws": len(peaks),
+                    "peak_sign_resolved": peak_sign_resolved(band, f"{coord}_{tag}_Nm", t_peak),
                     "sign_resolved_fraction": sign_resolved_fraction(
                         band, f"{coord}_{tag}_Nm", window
                     ),
@@ -218,9 +234,28 @@ def coverage_rows(
                 else "width",
                 "truth_rms_Nm": float(np.sqrt(np.mean(y**2))) if len(y) else float("nan"),
                 **_calibrated_coverage(band, col, tb, tt, y),
+                **_peak_signs(band, col, y, window_s),
             }
         )
     return rows
+
+
+def _peak_signs(band: pd.DataFrame, col: str, truth_y: np.ndarray, window_s) -> dict:
+    """Whether the estimate's peak in ``window_s`` (the largest-magnitude sample of the
+    deterministic chain ``band[col]``, s after its IC) has the sign of the truth's peak
+    (``truth_y``, the truth's samples in the window), and whether the calibrated band resolves
+    that sign (:func:`peak_sign_resolved`; NaN without calibrated bands)."""
+    if col not in band or "time_from_ic_s" not in band:
+        return {"peak_sign_right": float("nan"), "peak_sign_resolved": float("nan")}
+    t = band["time_from_ic_s"].to_numpy(float)
+    value, t_peak = peak(t, band[col].to_numpy(float), *window_s)
+    if not len(truth_y) or not np.isfinite(value):
+        return {"peak_sign_right": float("nan"), "peak_sign_resolved": float("nan")}
+    truth_peak = float(truth_y[int(np.argmax(np.abs(truth_y)))])
+    return {
+        "peak_sign_right": float(np.sign(value) == np.sign(truth_peak)),
+        "peak_sign_resolved": peak_sign_resolved(band, col, t_peak),
+    }
 
 
 def _calibrated_coverage(band, col, tb, tt, y) -> dict:
@@ -240,6 +275,28 @@ def _calibrated_coverage(band, col, tb, tt, y) -> dict:
     }
 
 
+def _peak_sign_note(rows: list[dict]) -> str:
+    """How often the peak's sign is right where the calibrated band resolves it and where it
+    does not (rows with both verdicts)."""
+    judged = [r for r in rows if np.isfinite(r.get("peak_sign_resolved", float("nan")))
+              and np.isfinite(r.get("peak_sign_right", float("nan")))]  # fmt: skip
+    if not judged:
+        return ""
+    resolved = [r for r in judged if r["peak_sign_resolved"] == 1.0]
+    unresolved = [r for r in judged if r["peak_sign_resolved"] == 0.0]
+
+    def right(group):
+        return sum(int(r["peak_sign_right"]) for r in group)
+
+    return (
+        f"**Peak signs** (0-150 ms, the estimate's largest-magnitude sample against the "
+        f"truth's): the calibrated band at the peak keeps to one side of zero on "
+        f"{len(resolved)} case-axis pairs, {right(resolved)} of them with the truth's sign; it "
+        f"straddles zero on {len(unresolved)}, {right(unresolved)} of them with the truth's "
+        f"sign.\n"
+    )
+
+
 def coverage_note(rows: list[dict], target: float) -> str:
     """What the coverage table says, under-coverage first (never left out)."""
     low = [r for r in rows if not r["meets_target"]]
@@ -257,6 +314,7 @@ def coverage_note(rows: list[dict], target: float) -> str:
             f"{100 * float(np.median([r['calibrated_coverage'] for r in cal])):.0f} %; lowest "
             f"{worst['case_id']} {worst['axis']}, {100 * worst['calibrated_coverage']:.0f} %).\n"
         )
+        lines.append(_peak_sign_note(cal))
     if not low:
         lines.append(
             f"Every case and axis reaches the target: the truth lies inside the 90 % band "
@@ -295,10 +353,10 @@ CAPTIONS = {
     "ACL convention) in 0-100 ms and 80-150 ms after IC, each with the 5th and 95th "
     "percentiles of the perturbed re-runs (a 90 % interval), and for the peaks the variance "
     "share of each error source (one-source batches; shares sum to 1) and the dominant one; "
-    "'sign resolved': the fraction of the window in which the calibrated 90 % band (the "
-    "estimate minus the error curves of the validation draws of its input quality) lies on "
-    "one side of zero; under 50 % the estimator's own error could flip the moment's sign, "
-    "and the peak's sign is not resolved.",
+    "'peak sign': whether the calibrated 90 % band (the estimate minus the error curves of the "
+    "validation draws of its input quality) lies on one side of zero at the peak (NOT "
+    "resolved: the estimator's own error could flip the peak's sign), and 'window resolved' "
+    "the fraction of the window in which it does.",
     "uncertainty_coverage": "Coverage of the truth by the 90 % bands (5th-95th percentile of "
     "the perturbed re-runs) of the knee and ankle moments of the injured leg (inverse "
     "dynamics, published convention), per truth case and axis, over 0-150 ms after the "
@@ -352,11 +410,10 @@ def peaks_markdown(table1: pd.DataFrame, peaks: pd.DataFrame, caption: str) -> s
             if f"share_{s}" in r:
                 row[s] = f"{r[f'share_{s}']:.2f}" if r[f"share_{s}"] == r[f"share_{s}"] else ""
         row["dominant"] = r.get("dominant_source", "")
-        resolved = r.get("sign_resolved_fraction", float("nan"))
+        resolved = r.get("peak_sign_resolved", float("nan"))
         if resolved == resolved:
-            row["sign resolved"] = f"{100 * resolved:.0f} %" + (
-                "" if resolved >= SIGN_RESOLVED_MIN else " (not resolved)"
-            )
+            row["peak sign"] = "resolved" if resolved else "NOT resolved"
+            row["window resolved"] = f"{100 * r['sign_resolved_fraction']:.0f} %"
         rows.append(row)
     return (
         f"{caption}\n\n## Table 1 with 90 % intervals (value [5th, 95th percentile])\n\n"
@@ -458,17 +515,15 @@ def case_bands(
     params = meta["params"]
     peaks = peak_rows(case, nominal, draws, share_draws, case["injured_side"], tag, band)
     unresolved = sorted(
-        {f"{r['axis']} ({r['window']})" for r in peaks
-         if r["sign_resolved_fraction"] < SIGN_RESOLVED_MIN}
-    )  # fmt: skip
+        {f"{r['axis']} ({r['window']})" for r in peaks if r["peak_sign_resolved"] == 0.0}
+    )
     if unresolved:
         log.warning(
-            "case %s: the calibrated 90 %% bands (the estimator's error at %s input quality) "
-            "include zero over more than half of the window for %s: the sign of these external "
-            "moments is not resolved by the estimate", case["case_id"], quality,
-            ", ".join(unresolved),
+            "case %s: at the peak, the calibrated 90 %% band (the estimator's error at %s input "
+            "quality) includes zero for %s: the sign of these external moment peaks is not "
+            "resolved by the estimate", case["case_id"], quality, ", ".join(unresolved),
         )  # fmt: skip
-    extra["sign_not_resolved"] = unresolved
+    extra["peak_sign_not_resolved"] = unresolved
     return {
         "bands": StageTable(
             band,
