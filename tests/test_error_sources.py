@@ -305,3 +305,47 @@ def test_error_sources_over_draws_are_the_mean_and_sd_of_each_design_quality_and
     assert "| L1 | lab | estimate |" in text and "L1 lab: 3" in text
     with pytest.raises(ValueError, match="no validation draw"):
         es.error_sources_over_draws(pd.DataFrame(rows), draws[:2])
+
+
+# --------------------------------------------------------------------------------------------
+# On real force plates (aclmoments.studies.measured_error_sources)
+# --------------------------------------------------------------------------------------------
+
+
+def test_the_real_plate_error_sources_go_through_the_pipelines_own_chain():
+    # bmc_running: the plate-load moments recomputed here are the published ones exactly;
+    # the estimate variant's moment differences are those of newton_euler_estimated against
+    # newton_euler over 0-150 ms after the plate's stance start; swapping the plate's force in
+    # leaves no vertical force difference and the plate's COP no COP difference.
+    from aclmoments.estimation.measured import measured_stance
+    from aclmoments.pipeline.case import run_case
+    from aclmoments.studies import measured_error_sources as mes
+
+    result = run_case("bmc_running", REPO / "config/config.yaml", simulate=False)
+    tables, stages, body = result.tables, result.stage_tables, result.body
+    case = {"case_id": "bmc_running", "injured_side": "left", "height_m": result.row["height_m"]}
+    table = mes.measured_error_sources_table(
+        [case],
+        [{"model": (body.mj, body.pm, body.cmap),
+          "kinematics": (tables["kinematics"], stages["kinematics"].meta),
+          **{k: tables[k] for k in ("grf", "grf_estimated", "newton_euler")}}],
+        tolerance=1e-6,
+    )  # fmt: skip
+    assert table.extra["reference_vs_newton_euler_max_abs_Nm"]["bmc_running"] < 1e-9
+    rows = table.data.set_index("variant")
+    start, _ = measured_stance(tables["grf"], "left")
+    ne, est = tables["newton_euler"], tables["newton_euler_estimated"]
+    t = ne["time_s"].to_numpy() - start
+    window = (t >= 0.0 - 1e-9) & (t <= 0.15 + 1e-9)
+    d = (est["left_knee_flexion_Nm"] - ne["left_knee_flexion_Nm"]).to_numpy()[window]
+    assert rows.loc["estimate", "knee_flexion_rms_difference_Nm"] == pytest.approx(
+        np.sqrt(np.mean(d**2)), rel=1e-9
+    )
+    assert rows.loc["measured_force", "vertical_grf_rms_difference_BW"] == 0.0
+    assert rows.loc["measured_cop", "cop_rms_difference_mm"] == 0.0
+    assert rows.loc["estimate", "vertical_grf_rms_difference_BW"] > 0.1
+    # On this running trial the COP holds the ankle error: with the plate's COP the ankle
+    # dorsiflexion difference falls from 4.4 to 0.75 % BW x h (measured), with the plate's
+    # force it does not fall.
+    ankle = rows["ankle_dorsiflexion_rms_difference_pct_BW_h"]
+    assert ankle["measured_cop"] < 0.3 * ankle["estimate"] < ankle["measured_force"]

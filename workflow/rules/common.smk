@@ -261,6 +261,7 @@ def all_outputs(wildcards):
     ]
     if MEASURED_CASES:
         outputs.append("results/tables/grf_vs_measured.md")
+        outputs.append("results/tables/measured_error_sources.md")
         outputs += per_case(
             "results/figures/{case}/grf_vs_measured.png", MEASURED_CASES
         )

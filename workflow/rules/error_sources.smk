@@ -91,3 +91,36 @@ rule validation_error_sources:
         engine_tolerance=config["newton_euler"]["engine_tolerance"],
     script:
         "../scripts/validation_error_sources.py"
+
+
+rule measured_error_sources:
+    """The load error of every case with a measured force by part: the estimate with the
+    plate's COP or the plate's force swapped in, against the plate's loads through the same
+    inverse dynamics (part of the default target)."""
+    input:
+        kinematics=per_case("results/{case}/kinematics.parquet", MEASURED_CASES),
+        grf=per_case("results/{case}/grf.parquet", MEASURED_CASES),
+        grf_estimated=per_case("results/{case}/grf_estimated.parquet", MEASURED_CASES),
+        model=per_case("results/{case}/model.xml", MEASURED_CASES),
+        newton_euler=per_case("results/{case}/newton_euler.parquet", MEASURED_CASES),
+    output:
+        table="results/tables/measured_error_sources.parquet",
+        csv=report(
+            "results/tables/measured_error_sources.csv",
+            caption="../report/measured_error_sources.rst",
+            category="Ground reaction force",
+            labels={"table": "error sources on force plates"},
+        ),
+        md="results/tables/measured_error_sources.md",
+    log:
+        "logs/measured_error_sources/all.log",
+    benchmark:
+        "benchmarks/measured_error_sources/all.tsv"
+    conda:
+        "../envs/aclmoments.yaml"
+    params:
+        code=code("measured_error_sources.py"),
+        cases=all_case_fields(MEASURED_CASES, "injured_side", "height_m"),
+        engine_tolerance=config["newton_euler"]["engine_tolerance"],
+    script:
+        "../scripts/measured_error_sources.py"

@@ -1,0 +1,184 @@
+"""Where the load error of a case with a measured force comes from: the swap analysis of
+:mod:`aclmoments.studies.error_sources` on real force plates.
+
+A case with a force file has two load tables on the same kinematics: the plate's
+(grf.parquet) and the Newton's-law estimate (grf_estimated.parquet). Each *variant* swaps one
+part of the estimate for the plate's and recomputes the inverse dynamics with the pipeline's
+own code (:func:`aclmoments.studies.error_sources.swapped_loads` and
+:func:`aclmoments.studies.error_sources.inverse_dynamics`), both load tables at the kinematics'
+bandwidth as the loads stage applies them (the plate's force filtered when it was read, the
+estimate by :func:`aclmoments.physics.loads.matched_load_table`); the moments of every variant are
+scored against those of the plate's loads through the same code, so the plate's own row is
+zero by construction and a variant's error is what its estimated part alone costs.
+
+Variants (:data:`VARIANTS`): ``estimate`` (nothing swapped), ``measured_cop`` (the plate's COP
+and free moment where the plate loads the foot, the estimated force), ``measured_force`` (the
+plate's force, the estimated COP and free moment).
+
+Scores (:func:`case_rows`): per knee and ankle axis of the injured leg the RMS difference of
+the variant's moments from the plate-load moments over :data:`MOMENT_WINDOW_S` after the
+plate's stance start (N m and % BW x height), pooled over each joint's three axes; the
+vertical force's RMS difference over the plate's stance (% BW) and the horizontal COP's where
+the variant's foot is in contact and the plate loads it above
+:data:`aclmoments.studies.validation.COP_MIN_FZ_BW` body weights (mm), as ``grf_vs_measured``
+scores it.
+"""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+import pandas as pd
+
+from ..conventions import G_M_S2
+from ..estimation.measured import measured_stance
+from ..physics.loads import load_bandwidth, matched_load_table
+from ..pipeline.tables import StageTable
+from .comparison import leg_coordinates, window_mask
+from .error_sources import inverse_dynamics, load_columns, swapped_loads
+from .validation import COP_MIN_FZ_BW
+
+log = logging.getLogger(__name__)
+
+#: Variant -> (the swap of :func:`aclmoments.studies.error_sources.swapped_loads`, caption).
+VARIANTS = {
+    "estimate": ("estimate", "nothing: the Newton's-law estimate (grf_estimated.parquet)"),
+    "measured_cop": (
+        "true_cop",
+        "the plate's COP and free moment where the plate loads the foot; the estimated force",
+    ),
+    "measured_force": ("true_force", "the plate's force; the estimated COP and free moment"),
+}
+#: The moments are scored over this window after the plate's stance start (s): the window
+#: of ACL injury and of the estimator's targets.
+MOMENT_WINDOW_S = (0.0, 0.15)
+
+
+def _rms(x: np.ndarray) -> float:
+    x = np.asarray(x, float)
+    return float(np.sqrt(np.mean(x**2))) if x.size else float("nan")
+
+
+def case_rows(
+    case: dict,
+    model,
+    kinematics: pd.DataFrame,
+    kinematics_meta: dict,
+    measured: pd.DataFrame,
+    estimated: pd.DataFrame,
+    *,
+    tolerance: float,
+) -> tuple[list[dict], float]:
+    """One row per variant of one case (``case``: case_id, injured_side, height_m), and the
+    largest difference (N m) of the plate-load moments recomputed here from the estimate's
+    own chain's reference: the variants' loads through the bandwidth of ``kinematics_meta``
+    and the inverse dynamics of ``model`` (:func:`aclmoments.physics.engines.load_model`)."""
+    side = str(case["injured_side"])
+    weight = float(sum(model[0].body_mass)) * G_M_S2
+    bw_height = weight * float(case["height_m"])
+    # As in the loads stage: the plate's force was filtered to the kinematics' bandwidth when
+    # it was read, the estimate is brought to it here; the parts are swapped at that bandwidth
+    # and go into the inverse dynamics as they are.
+    bandwidth = load_bandwidth(kinematics_meta.get("smoothing_info") or {})
+    as_is = load_bandwidth({}, already_matched="swapped at the kinematics' bandwidth")
+    plate = load_columns(measured)
+    matched = load_columns(matched_load_table(estimated, bandwidth, weight))
+    stance = measured_stance(measured, side)
+    if stance is None:
+        raise ValueError(f"case {case['case_id']}: the plate never loads the {side} foot")
+    reference = inverse_dynamics(model, kinematics, plate, as_is, weight, tolerance)
+    t = reference["time_s"].to_numpy(float)
+    window = window_mask(t - stance[0], *MOMENT_WINDOW_S)
+    on_plate = (t >= stance[0]) & (t <= stance[1])
+    loaded = plate[f"{side}_grf_z_N"].to_numpy(float) > COP_MIN_FZ_BW * weight
+    rows = []
+    for name, (swap, text) in VARIANTS.items():
+        loads = swapped_loads(matched, plate, swap, weight)
+        moments = inverse_dynamics(model, kinematics, loads, as_is, weight, tolerance)
+        row = {"case_id": case["case_id"], "variant": name, "swapped": text}
+        dz = loads[f"{side}_grf_z_N"].to_numpy(float) - plate[f"{side}_grf_z_N"].to_numpy(float)
+        row["vertical_grf_rms_difference_BW"] = _rms(dz[on_plate]) / weight
+        cop = [f"{side}_cop_{a}_m" for a in "xy"]
+        both = loaded & loads[f"{side}_contact"].to_numpy(bool)
+        dc = loads[cop].to_numpy(float)[both] - plate[cop].to_numpy(float)[both]
+        dc = dc[np.isfinite(dc).all(axis=1)]
+        row["cop_rms_difference_mm"] = 1000.0 * _rms(np.linalg.norm(dc, axis=1))
+        pooled: dict[str, list[float]] = {"knee": [], "ankle": []}
+        for coord in leg_coordinates(side):
+            axis = coord.removeprefix(f"{side}_")
+            d = moments[f"{coord}_Nm"].to_numpy(float) - reference[f"{coord}_Nm"].to_numpy(float)
+            rms = _rms(d[window])
+            row[f"{axis}_rms_difference_Nm"] = rms
+            row[f"{axis}_rms_difference_pct_BW_h"] = 100.0 * rms / bw_height
+            pooled[axis.split("_")[0]].append(100.0 * rms / bw_height)
+        for joint, values in pooled.items():
+            row[f"{joint}_rms_difference_pct_BW_h"] = float(np.sqrt(np.mean(np.square(values))))
+        rows.append(row)
+    return rows, reference
+
+
+def caption() -> str:
+    """The caption of the table."""
+    swaps = "; ".join(f"{name}: {text}" for name, (_, text) in VARIANTS.items())
+    return (
+        "Error sources on real force plates: the Newton's-law estimate of each case with a "
+        "measured force, with one part of it swapped for the plate's, through the pipeline's "
+        "bandwidth step and inverse dynamics on the case's own kinematics, against the moments "
+        f"of the plate's loads through the same code. Variants: {swaps}. Columns: vertical GRF "
+        "RMS difference over the plate's stance (% BW), horizontal COP RMS difference where "
+        "the foot is in contact and the plate loads it above 0.1 BW (mm), knee and ankle "
+        "moment RMS difference over 0-150 ms after the plate's stance start, per axis and "
+        "pooled over each joint's three axes (% BW x height); all at the kinematics' "
+        "bandwidth (the estimate filtered as the loads stage filters it)."
+    )
+
+
+#: Columns of the Markdown table: column, header, scale.
+SUMMARY = (
+    ("vertical_grf_rms_difference_BW", "Fz RMS (% BW)", 100.0),
+    ("cop_rms_difference_mm", "COP RMS (mm)", 1.0),
+    ("knee_rms_difference_pct_BW_h", "knee (% BW h)", 1.0),
+    ("ankle_rms_difference_pct_BW_h", "ankle (% BW h)", 1.0),
+    ("knee_flexion_rms_difference_pct_BW_h", "knee flexion", 1.0),
+    ("knee_valgus_rms_difference_pct_BW_h", "knee valgus", 1.0),
+    ("ankle_dorsiflexion_rms_difference_pct_BW_h", "ankle dorsiflexion", 1.0),
+)
+
+
+def markdown(table: pd.DataFrame) -> str:
+    """The caption and a Markdown table of the main columns."""
+    header = ["case", "variant"] + [h for _, h, _ in SUMMARY]
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    for _, row in table.iterrows():
+        cells = [str(row["case_id"]), str(row["variant"])]
+        for col, _, scale in SUMMARY:
+            value = float(row[col]) * scale
+            cells.append(f"{value:.3g}" if np.isfinite(value) else "")
+        lines.append("| " + " | ".join(cells) + " |")
+    return caption() + "\n\n" + "\n".join(lines) + "\n"
+
+
+def measured_error_sources_table(cases: list[dict], per_case, *, tolerance: float) -> StageTable:
+    """measured_error_sources.parquet: the variants (:func:`case_rows`) of every case with a
+    measured force. ``per_case``: each case's ``model``, ``kinematics`` (table, metadata),
+    ``grf`` (the plate's loads) and ``grf_estimated`` tables. The metadata records per case the
+    largest difference of the plate-load moments recomputed here from newton_euler.parquet."""
+    rows, reproduction = [], {}
+    for case, tables in zip(cases, per_case, strict=True):
+        kin, kin_meta = tables["kinematics"]
+        case_table, reference = case_rows(
+            case, tables["model"], kin, kin_meta, tables["grf"], tables["grf_estimated"],
+            tolerance=tolerance,
+        )  # fmt: skip
+        rows += case_table
+        published = tables["newton_euler"]
+        cols = [c for c in reference if c.endswith("_Nm") and c in published]
+        diff = np.abs(reference[cols].to_numpy() - published[cols].to_numpy())
+        reproduction[case["case_id"]] = float(np.nanmax(diff)) if diff.size else float("nan")
+        log.info("case %s: plate-load moments recomputed vs newton_euler.parquet: max |diff| "
+                 "%.3g N m", case["case_id"], reproduction[case["case_id"]])  # fmt: skip
+    extra = {"caption": caption(), "reference_vs_newton_euler_max_abs_Nm": reproduction}
+    return StageTable(
+        pd.DataFrame(rows), "measured_error_sources", "", {"cases": cases}, extra, allow_nan=True
+    )
