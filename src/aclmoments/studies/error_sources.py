@@ -361,18 +361,24 @@ def caption() -> str:
     )
 
 
-def markdown(rows: pd.DataFrame) -> str:
-    """The caption and a Markdown table of the main metrics, one row per case and variant."""
-    header = ["case", "variant"] + [h for _, h, _ in SUMMARY]
+def variants_markdown(rows: pd.DataFrame, summary, text: str) -> str:
+    """``text`` (a caption) and a Markdown table of the columns of ``summary`` ((column,
+    header, scale) each), one row per case and variant of ``rows``."""
+    header = ["case", "variant"] + [h for _, h, _ in summary]
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for _, row in rows.iterrows():
         cells = [str(row["case_id"]), str(row["variant"])]
-        for col, _, scale in SUMMARY:
+        for col, _, scale in summary:
             # Round-off (1e-14 of a swapped input) shows as 0.
             value = round(float(row[col]) * scale, 6) + 0.0
             cells.append(f"{value:.3g}" if np.isfinite(value) else "")
         lines.append("| " + " | ".join(cells) + " |")
-    return caption() + "\n\n" + "\n".join(lines) + "\n"
+    return text + "\n\n" + "\n".join(lines) + "\n"
+
+
+def markdown(rows: pd.DataFrame) -> str:
+    """The caption and a Markdown table of the main metrics, one row per case and variant."""
+    return variants_markdown(rows, SUMMARY, caption())
 
 
 def case_inputs(inputs, count: int):

@@ -36,7 +36,7 @@ from ..estimation.measured import measured_stance
 from ..physics.loads import load_bandwidth, matched_load_table
 from ..pipeline.tables import StageTable
 from .comparison import leg_coordinates, window_mask
-from .error_sources import inverse_dynamics, load_columns, swapped_loads
+from .error_sources import inverse_dynamics, load_columns, swapped_loads, variants_markdown
 from .validation import COP_MIN_FZ_BW
 
 log = logging.getLogger(__name__)
@@ -148,15 +148,7 @@ SUMMARY = (
 
 def markdown(table: pd.DataFrame) -> str:
     """The caption and a Markdown table of the main columns."""
-    header = ["case", "variant"] + [h for _, h, _ in SUMMARY]
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    for _, row in table.iterrows():
-        cells = [str(row["case_id"]), str(row["variant"])]
-        for col, _, scale in SUMMARY:
-            value = float(row[col]) * scale
-            cells.append(f"{value:.3g}" if np.isfinite(value) else "")
-        lines.append("| " + " | ".join(cells) + " |")
-    return caption() + "\n\n" + "\n".join(lines) + "\n"
+    return variants_markdown(table, SUMMARY, caption())
 
 
 def measured_error_sources_table(cases: list[dict], per_case, *, tolerance: float) -> StageTable:
