@@ -72,19 +72,30 @@ def variance_shares(per_source: dict[str, np.ndarray]) -> dict[str, float]:
     return {s: (v / total if total > 0 else float("nan")) for s, v in var.items()}
 
 
-def sign_resolved_fraction(band: pd.DataFrame | None, column: str, window_s) -> float:
-    """The fraction of the samples of ``window_s`` (s after IC) at which the calibrated 5-95 %
-    band of ``column`` (a published moment in N m: the estimate minus the validation draws'
-    error curves of its input quality, :mod:`aclmoments.studies.calibration`) lies on one side
-    of zero: where it straddles zero, the estimator's own error at this input quality could
-    flip the moment's sign. NaN without calibrated bands."""
+def _calibrated_limits(band: pd.DataFrame | None, column: str):
+    """The calibrated 5 and 95 % limits (N,) of ``column`` (a published moment in N m: the
+    estimate minus the validation draws' error curves of its input quality,
+    :mod:`aclmoments.studies.calibration`) and their times after IC, or None without them."""
     if band is None:
-        return float("nan")
+        return None
     lo_col, hi_col = cv.calibrated_column(column, 5), cv.calibrated_column(column, 95)
     if lo_col not in band or hi_col not in band:
+        return None
+    return (band["time_from_ic_s"].to_numpy(float), band[lo_col].to_numpy(float),
+            band[hi_col].to_numpy(float))  # fmt: skip
+
+
+def sign_resolved_fraction(band: pd.DataFrame | None, column: str, window_s) -> float:
+    """The fraction of the samples of ``window_s`` (s after IC) at which the calibrated 5-95 %
+    band of ``column`` (:func:`_calibrated_limits`) lies on one side of zero: where it
+    straddles zero, the estimator's own error at this input quality could flip the moment's
+    sign. NaN without calibrated bands."""
+    limits = _calibrated_limits(band, column)
+    if limits is None:
         return float("nan")
-    mask = window_mask(band["time_from_ic_s"].to_numpy(), *window_s)
-    lo, hi = band.loc[mask, lo_col].to_numpy(float), band.loc[mask, hi_col].to_numpy(float)
+    t, lo, hi = limits
+    mask = window_mask(t, *window_s)
+    lo, hi = lo[mask], hi[mask]
     ok = np.isfinite(lo) & np.isfinite(hi)
     if not ok.any():
         return float("nan")
@@ -92,21 +103,18 @@ def sign_resolved_fraction(band: pd.DataFrame | None, column: str, window_s) -> 
 
 
 def peak_sign_resolved(band: pd.DataFrame | None, column: str, time_from_ic_s: float) -> float:
-    """1.0 where the calibrated 5-95 % band of ``column`` (see :func:`sign_resolved_fraction`)
-    at the peak's time lies on one side of zero, so the estimator's own error at this input
-    quality cannot flip the peak's sign; 0.0 where it straddles zero; NaN without calibrated
-    bands there."""
-    if band is None:
+    """1.0 where the calibrated 5-95 % band of ``column`` (:func:`_calibrated_limits`) at the
+    peak's time lies on one side of zero, so the estimator's own error at this input quality
+    cannot flip the peak's sign; 0.0 where it straddles zero; NaN without calibrated bands
+    there."""
+    limits = _calibrated_limits(band, column)
+    if limits is None:
         return float("nan")
-    lo_col, hi_col = cv.calibrated_column(column, 5), cv.calibrated_column(column, 95)
-    if lo_col not in band or hi_col not in band:
-        return float("nan")
-    t = band["time_from_ic_s"].to_numpy(float)
+    t, lo, hi = limits
     i = int(np.argmin(np.abs(t - time_from_ic_s)))
-    lo, hi = float(band[lo_col].iloc[i]), float(band[hi_col].iloc[i])
-    if not (np.isfinite(lo) and np.isfinite(hi)):
+    if not (np.isfinite(lo[i]) and np.isfinite(hi[i])):
         return float("nan")
-    return float(lo > 0.0 or hi < 0.0)
+    return float(lo[i] > 0.0 or hi[i] < 0.0)
 
 
 def peak_rows(
