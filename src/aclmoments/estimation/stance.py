@@ -93,6 +93,12 @@ def in_contact_band(
     return (lowest_sole_height(sole_points) - ground_m) < settings.height_threshold_m
 
 
+def _first_from(mask: np.ndarray, i: int) -> int:
+    """The first index from ``i`` on where ``mask`` (N,) bool holds, or N."""
+    hits = np.flatnonzero(mask[i:])
+    return i + int(hits[0]) if hits.size else len(mask)
+
+
 def force_end_disputed(contact: dict[str, np.ndarray], injured_side: str, info: dict) -> bool:
     """Whether the force rule (:func:`~aclmoments.estimation.contact.stance_end`) ended the
     injured foot's stance ``info["stance_indices"]`` and the foot is detected on the ground
@@ -107,8 +113,7 @@ def force_end_disputed(contact: dict[str, np.ndarray], injured_side: str, info: 
         return False
     other = "left" if injured_side == "right" else "right"
     i1 = int(info["stance_indices"][1])
-    down = np.flatnonzero(contact[other][i1:])
-    other_down = i1 + int(down[0]) if down.size else len(contact[other])
+    other_down = _first_from(contact[other], i1)
     return any(i1 < a < other_down for a, _ in intervals(contact[injured_side]))
 
 
@@ -169,8 +174,7 @@ def _search_takeoff(
     n = len(time_s)
     gap = int(round(NEXT_STEP_GAP_S / dt))
     band = in_contact_band(sole[injured_side], info["ground_height_m"], settings)
-    off_band = np.flatnonzero(~band[min(i1, n) :])
-    other_down = np.flatnonzero(contact[other][min(i1, n) :])
+    end = min(i1, n)
     # The search ends where the injured foot's next step begins: a detected contact that
     # starts more than NEXT_STEP_GAP_S after the force-and-height end, after the foot has
     # left the contact band and after the other foot has touched down since that end.
@@ -178,11 +182,7 @@ def _search_takeoff(
     # broken by pose noise (a video track's planted foot drifts by centimetres): the fit
     # tells them apart, scoring each candidate end with those contacts loaded, and they stay
     # contacts where the chosen end falls before them.
-    bound = min(i1, n) + max(
-        gap,
-        int(off_band[0]) if off_band.size else n,
-        int(other_down[0]) if other_down.size else n,
-    )
+    bound = max(end + gap, _first_from(~band, end), _first_from(contact[other], end))
     runs = [(a, b) for a, b in intervals(contact[injured_side]) if a >= i1]
     later = [a for a, _ in runs if a > bound]
     last = later[0] if later else n

@@ -31,6 +31,7 @@ from ..physics.engines import CoordinateMap, pinocchio_body_joints
 from ..physics.inverse_dynamics import mujoco_inverse_dynamics, pinocchio_inverse_dynamics
 from ..physics.loads import FootLoads
 from ..physics.simulation import TrackingGains, simulate_tracking
+from ..workflow_config import TRUE_WORDS
 
 log = logging.getLogger(__name__)
 
@@ -249,11 +250,16 @@ def n_cases(sheet_text: str) -> int:
     return sum(1 for line in lines if line.strip() and not line.startswith("#"))
 
 
+def sample_row(sheet_text: str, sample: str) -> tuple[str, list[str]]:
+    """The header line of a cases sheet and the cells of the row of ``sample``, as text."""
+    header, *rows = sheet_text.splitlines()
+    return header, next(r.split("\t") for r in rows if r.split("\t")[0] == sample)
+
+
 def scaled_sheet(sheet_text: str, sample: str, n: int) -> str:
     """The cases sheet of a scale run: ``n`` copies of the row of ``sample`` under the ids
     ``{sample}_copy0000`` ..."""
-    header, *rows = sheet_text.splitlines()
-    row = next(r.split("\t") for r in rows if r.split("\t")[0] == sample)
+    header, row = sample_row(sheet_text, sample)
     sheet = [header] + ["\t".join([f"{sample}_copy{k:04d}", *row[1:]]) for k in range(n)]
     return "\n".join(sheet) + "\n"
 
@@ -285,16 +291,15 @@ def long_case_run(repo: Path, dest: Path, sample: str, duration_s: float, cores:
     (:func:`looped_bvh`) in a fresh copy of the repository. Its wall time and per-rule job
     seconds, CPU seconds and peak memory (:func:`per_rule_table`)."""
     copy = copy_repo(repo, dest)
-    header, *rows = (repo / "config" / "cases.tsv").read_text().splitlines()
+    header, values = sample_row((repo / "config" / "cases.tsv").read_text(), sample)
     columns = header.split("\t")
-    values = next(r.split("\t") for r in rows if r.split("\t")[0] == sample)
     row = dict(zip(columns, values + [""] * (len(columns) - len(values)), strict=True))
     if row.get("format") != "bvh":
         raise ValueError(f"benchmark: the long-trial case {sample!r} must be a BVH case")
     case = f"{sample}_long{duration_s:g}s"
     pose = Path("data") / "raw" / case / f"{case}.bvh"
     (copy / pose).parent.mkdir(parents=True)
-    first_apart = row.get("drop_first_frame", "").strip().lower() in ("true", "1", "yes")
+    first_apart = row.get("drop_first_frame", "").strip().lower() in TRUE_WORDS
     text = (repo / row["pose_file"]).read_text()
     (copy / pose).write_text(looped_bvh(text, duration_s, first_apart))
     row.update(case_id=case, pose_file=str(pose))
