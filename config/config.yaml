@@ -135,9 +135,10 @@ uncertainty:                     # bands of the knee and ankle moments (aclmomen
   cutoff_factor: [0.75, 1.25]    # Butterworth cutoff scaled uniformly in this range
   window_s: [-0.05, 0.3]         # stored window after IC (s)
   coverage_window_s: [0.0, 0.15] # coverage of the truth over this window after IC (s)
-  coverage_target: 0.8           # fraction of the truth's samples inside the 90 % band
+  coverage_target: 0.85          # fraction of the truth's samples inside the 90 % band
   calibration_file: data/calibration/estimator_residuals.parquet # the validation draws' error curves (config/README.md); null: no calibrated bands
   calibration_pool_s: 0.025      # calibrated bands: the error percentiles at a time pool the draws' errors this close to it (s)
+  calibration_widening: transfer # calibrated bands: widened about their median so that every design held out in turn reaches coverage_target (config/README.md), or a factor
 
 groundtruth:                     # snakemake --cores 2 groundtruth (not part of the default run)
   mass_mismatch_percent: 15.0    # truth body's segment masses off de Leva's by up to this (%)

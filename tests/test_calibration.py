@@ -175,6 +175,111 @@ def test_leave_one_design_out_coverage_measures_the_band_of_the_other_designs():
     assert (table["draws"] == 10).all() and (table["training_draws"] == 30).all()
 
 
+def test_the_widening_a_band_needs_is_where_the_errors_reach_the_target():
+    # A band -1, 0, +1 about a zero median; one curve errs by 0.5, 1.5, -2 and 3: spread by
+    # 1.5 it holds two of four errors, by 2 three, by 3 all; a second curve inside the band
+    # counts as much as the first whatever its length.
+    lo, med, hi = np.full(4, -1.0), np.zeros(4), np.ones(4)
+    errors = np.array([[0.5, 1.5, -2.0, 3.0]])
+    assert cal.needed_widening(errors, lo, med, hi, 0.5) == pytest.approx(1.5)
+    assert cal.needed_widening(errors, lo, med, hi, 0.75) == pytest.approx(2.0)
+    assert cal.needed_widening(errors, lo, med, hi, 1.0) == pytest.approx(3.0)
+    two = np.array([[0.5, 1.5, -2.0, 3.0], [0.1, np.nan, np.nan, np.nan]])
+    # Mean coverage: the second curve is covered at any widening, so 0.75 needs the first
+    # curve at one half: 1.5.
+    assert cal.needed_widening(two, lo, med, hi, 0.75) == pytest.approx(1.5)
+    # An asymmetric band spreads each side by the same factor.
+    assert cal.needed_widening(np.array([[-4.0]]), np.array([-2.0]), med[:1], np.array([9.0]),
+                               1.0) == pytest.approx(2.0)  # fmt: skip
+    assert cal.needed_widening(np.array([[1e6]]), lo[:1], med[:1], hi[:1], 1.0) == cal.MAX_WIDENING
+
+
+def _design_curves(offsets: dict, draws: int = 10, seed: int = 0) -> pd.DataFrame:
+    grid = np.round(np.arange(0.0, 0.1001, 0.005), 6)
+    rng = np.random.default_rng(seed)
+    rows = [
+        pd.DataFrame(
+            {
+                "quality": "video",
+                "axis": "knee_valgus",
+                "design": design,
+                "draw_id": f"{design}{k}",
+                "time_from_ic_s": grid,
+                "residual_pct_BWh": offset + rng.normal(0.0, 1.0, grid.size),
+            }
+        )
+        for design, offset in offsets.items()
+        for k in range(draws)
+    ]
+    return pd.concat(rows, ignore_index=True)
+
+
+def test_the_transfer_widening_is_what_a_held_out_design_needed():
+    # Three designs err alike: a band of two holds the third, no widening. A fourth errs by
+    # 2 % BW x h more: held out, it needs the band of the three widened.
+    alike = _design_curves({"A": 0.0, "B": 0.0, "C": 0.0})
+    factor, per_design = cal.transfer_widening(alike, (0.0, 0.1), 0.02, 0.85)
+    assert sorted(per_design) == ["A", "B", "C"]
+    assert factor == pytest.approx(max(1.0, *per_design.values()))
+    assert factor < 1.3
+    odd = _design_curves({"A": 0.0, "B": 0.0, "C": 0.0, "D": 2.0})
+    factor, per_design = cal.transfer_widening(odd, (0.0, 0.1), 0.02, 0.85)
+    assert factor == per_design["D"] > 1.5
+    # Widened by that factor, D's errors lie inside the band of the others at 85 %.
+    table = cal.leave_one_design_out_coverage(odd, (0.0, 0.1), 0.02, 0.85, widening=factor)
+    d = table.set_index("design").loc["D"]
+    assert d["mean_coverage"] >= 0.85 > d["unwidened_coverage"]
+    assert d["widening"] == factor
+    # One design alone: nothing to transfer between.
+    assert cal.transfer_widening(alike[alike["design"] == "A"], (0.0, 0.1), 0.02, 0.85) == (
+        1.0,
+        {},
+    )
+
+
+def test_the_check_chooses_the_widening_without_the_design_it_scores():
+    # With "transfer", each design's band is widened by the factor chosen on the other
+    # designs alone: D, unlike the three others, gets their small factor and stays uncovered
+    # (a design unlike every other is not covered, and the check says so); A, B and C get
+    # the factor that D needed among the others, and more coverage than unwidened.
+    odd = _design_curves({"A": 0.0, "B": 0.0, "C": 0.0, "D": 2.0})
+    table = cal.leave_one_design_out_coverage(
+        odd, (0.0, 0.1), 0.02, 0.85, widening="transfer"
+    ).set_index("design")
+    for design in "ABCD":
+        others = odd[odd["design"] != design]
+        expected, _ = cal.transfer_widening(others, (0.0, 0.1), 0.02, 0.85)
+        assert table.loc[design, "widening"] == pytest.approx(expected)
+    assert table.loc["D", "widening"] < 1.3 and table.loc["D", "mean_coverage"] < 0.85
+    abc = table.loc[["A", "B", "C"]]
+    assert (abc["widening"] > 1.5).all()
+    assert (abc["mean_coverage"] >= abc["unwidened_coverage"]).all()
+    assert (abc["mean_coverage"] > 0.95).all()
+
+
+def test_a_widened_band_spreads_the_percentiles_about_their_median():
+    residuals = _design_curves({"A": 0.0, "B": 1.0})
+    t = np.array([0.02, 0.05])
+    values = np.array([5.0, -5.0])
+    plain = cal.calibrated_percentiles(t, values, residuals, "knee_valgus", 100.0, (5, 50, 95))
+    wide = cal.calibrated_percentiles(
+        t, values, residuals, "knee_valgus", 100.0, (5, 50, 95), 0.0, 2.0
+    )
+    assert_allclose(wide[1], plain[1])
+    assert_allclose(wide[[0, 2]] - wide[1], 2.0 * (plain[[0, 2]] - plain[1]))
+    band = pd.DataFrame({"time_from_ic_s": t})
+    for coord in leg_coordinates("right"):
+        band[f"{coord}_ext_Nm"] = values
+    settings = cal.BandCalibration(pool_s=0.0, widening="transfer", window_s=(0.0, 0.1))
+    out, info = cal.add_calibrated_bands(band, residuals, "right", "ext", 100.0, (5, 95), settings)
+    expected, _ = cal.transfer_widening(residuals, (0.0, 0.1), 0.0, 0.85)
+    assert info["calibration_widening"] == {"knee_valgus": round(expected, 4)}
+    assert info["calibration_widening_rule"] == "transfer"
+    assert cal.BandCalibration.from_config(
+        {"calibration_pool_s": 0.025, "calibration_widening": 1.5, "coverage_target": 0.9}
+    ) == cal.BandCalibration(0.025, 1.5, (0.0, 0.15), 0.9)
+
+
 def test_error_curves_of_the_validation_draws_from_their_moments_and_truth():
     """A draw whose moments are its truth's plus 1 % BW x h errs by 1 everywhere; the two
     draws sharing the truth publish it once."""

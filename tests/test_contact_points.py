@@ -226,6 +226,41 @@ def test_a_stance_the_force_rule_ends_under_a_planted_foot_is_kept_by_the_fit():
     assert np.sqrt(np.mean(err[single] ** 2)) / BW < 0.15
 
 
+def test_a_planted_foot_that_never_leaves_the_contact_band_keeps_its_stance():
+    # The same stick landing, now with the planted foot's track sliding at up to 1.9 m/s
+    # (3 cm at 10 Hz, inside the contact band all along) over 0.32-0.45 s, so the speed
+    # criterion loses it, and the other foot's track touching the ground for 60 ms at
+    # 0.38-0.44 s, before the injured foot is detected down again, while that foot is in the
+    # air to 0.56 s. The force rule ends the stance at the dip; the foot never left the
+    # band before it was seen down again, so the end is searched on the fit: one stance to
+    # the end of the record, and the total force of the landing.
+    t = np.arange(0.0, 0.9, DT)
+    pos, vel, acc, fz = _stick_landing(t)
+    n = len(t)
+    dip = (t >= 0.33) & (t < 0.42)
+    acc_video = acc.copy()
+    acc_video[dip, 2] = -G_M_S2
+    z_right = np.where(t < 0.1, 1.5 * (0.1 - t), 0.0)
+    z_left = np.where(t < 0.56, 0.3 * (0.56 - t) / 0.56, 0.0)
+    z_left = np.where((t >= 0.38) & (t < 0.44), 0.0, z_left)
+    sole = _feet(n, (0.0, 0.3), (0.0, -0.12), z_left=z_left, z_right=z_right)
+    slide = np.where((t >= 0.32) & (t < 0.45), 0.03 * np.sin(2 * np.pi * 10.0 * (t - 0.32)), 0.0)
+    for point in sole["right"].values():
+        point[:, 0] += slide
+    frames = slice(None, None, 5)
+    rng = np.random.default_rng(7)
+    raw = (t[frames], pos[frames] + rng.normal(0.0, 0.001, pos[frames].shape))
+    settings = GrfSettings.from_config(schema_defaults()["grf"])
+    table, info = compute_grf(
+        t, _com_table(t, pos, vel, acc_video), sole, MASS, "right", settings, raw_com=raw
+    )
+    right = table["right_contact"].to_numpy()
+    assert right[(t >= 0.1)].all(), info["contact_intervals_s"]
+    total = table["right_grf_z_N"].to_numpy() + table["left_grf_z_N"].to_numpy()
+    stance = t >= 0.1
+    assert np.sqrt(np.mean((total - fz)[stance] ** 2)) / BW < 0.15
+
+
 def test_the_flight_noise_of_a_ballistic_com_is_the_pose_noise():
     # Two flight runs of a ballistic COM with white noise of 2 mm on every axis: the COM less
     # the fall under gravity is a line per run, and the residuals' RMS with the lines'

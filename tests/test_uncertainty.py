@@ -340,7 +340,7 @@ def test_case_bands_peaks_and_table1_from_the_batches(batches):
     )
     calibrated = ub.case_bands(
         case, [(draws.data, draws.meta)], [summary.data], (shares["draws"].data, {"cost": {}}),
-        residuals, quality="video", design="L1", pool_s=0.0, calibration_file="errors.parquet",
+        residuals, quality="video", design="L1", calibration_file="errors.parquet",
     )  # fmt: skip
     band = calibrated["bands"].data
     mass = float(nominal["body_mass_kg"].iloc[0])

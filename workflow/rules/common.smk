@@ -311,8 +311,14 @@ def shipped_draws():
 
 # Uncertainty bands (workflow/rules/uncertainty.smk)
 UNCERTAINTY = config["uncertainty"]
-#: Keys of the uncertainty section that the tables read, not the draws.
-UNCERTAINTY_TABLE_KEYS = ("coverage_window_s", "coverage_target")
+#: Keys of the uncertainty section that the bands and tables read, not the draws.
+UNCERTAINTY_TABLE_KEYS = (
+    "coverage_window_s",
+    "coverage_target",
+    "calibration_file",
+    "calibration_pool_s",
+    "calibration_widening",
+)
 
 
 def case_quality(case):

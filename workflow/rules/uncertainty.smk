@@ -65,7 +65,15 @@ rule uncertainty:
         case=case_params("injured_side", "height_m"),
         quality=lambda w: case_quality(w.case),
         design=lambda w: case_design(w.case),
-        pool_s=UNCERTAINTY["calibration_pool_s"],
+        calibration={
+            k: UNCERTAINTY[k]
+            for k in (
+                "calibration_pool_s",
+                "calibration_widening",
+                "coverage_window_s",
+                "coverage_target",
+            )
+        },
     script:
         "../scripts/uncertainty.py"
 
@@ -93,6 +101,7 @@ rule calibration_check:
         pool_s=UNCERTAINTY["calibration_pool_s"],
         coverage_window_s=UNCERTAINTY["coverage_window_s"],
         coverage_target=UNCERTAINTY["coverage_target"],
+        widening=UNCERTAINTY["calibration_widening"],
     script:
         "../scripts/calibration_check.py"
 

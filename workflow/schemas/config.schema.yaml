@@ -643,10 +643,10 @@ properties:
         default: [0.0, 0.15]
       coverage_target:
         type: number
-        description: Fraction of the truth's samples that should lie inside the 90 % band.
+        description: Fraction of the truth's samples that should lie inside the 90 % band (the tables count the cases and designs that reach it; calibration_widening transfer widens the calibrated bands to it).
         minimum: 0
         maximum: 1
-        default: 0.8
+        default: 0.85
       calibration_file:
         type: ["string", "null"]
         description: Residual curves of the validation draws (the estimator's measured error, results/tables/estimator_residuals.parquet of the validation target, copied) that give the calibrated bands; null - no calibrated bands.
@@ -656,6 +656,12 @@ properties:
         description: Calibrated bands - the error percentiles at each time after IC pool the validation draws' errors within this many seconds of it (0 - that time only).
         minimum: 0
         default: 0.025
+      calibration_widening:
+        description: Calibrated bands - the factor that spreads the error percentiles about their median, or transfer - the smallest factor (at least 1) with which every design of the calibration file, held out in turn, has the others' band hold coverage_target of its errors over coverage_window_s.
+        type: [number, string]
+        pattern: "^transfer$"
+        minimum: 1
+        default: transfer
   groundtruth:
     type: object
     description: The ground-truth generator (snakemake --cores 2 groundtruth).

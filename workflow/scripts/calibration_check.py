@@ -11,7 +11,12 @@ runlog.configure(sm.log[0])
 p, out = sm.params, sm.output
 residuals, _ = io.read_table(sm.input.calibration)
 table, caption, md = cal.calibration_check(
-    residuals, sm.input.calibration, p.coverage_window_s, p.pool_s, p.coverage_target
+    residuals,
+    sm.input.calibration,
+    p.coverage_window_s,
+    p.pool_s,
+    p.coverage_target,
+    p.widening,
 )
 io.write_table(
     table,
@@ -19,7 +24,12 @@ io.write_table(
     case_id="all",
     stage="calibration_check",
     frame="",
-    params={"caption": caption, "pool_s": p.pool_s, "coverage_target": p.coverage_target},
+    params={
+        "caption": caption,
+        "pool_s": p.pool_s,
+        "coverage_target": p.coverage_target,
+        "widening": p.widening,
+    },
     code=p.code,
 )
 io.write_text_atomic(table.to_csv(index=False, float_format="%.6g"), out.calibration_check_csv)

@@ -5,6 +5,7 @@ with intervals (aclmoments.studies.uncertainty_bands.case_bands)."""
 from aclmoments import runlog
 from aclmoments.formats import io
 from aclmoments.pipeline.tables import write_all
+from aclmoments.studies import calibration as cal
 from aclmoments.studies import uncertainty_bands as ub
 
 sm = snakemake  # noqa: F821
@@ -22,7 +23,7 @@ tables = ub.case_bands(
     residuals,
     quality=p.quality,
     design=p.design,
-    pool_s=p.pool_s,
+    settings=cal.BandCalibration.from_config(p.calibration),
     calibration_file=calibration,
 )
 write_all(tables, sm.output, case_id=p.case["case_id"], code=p.code)

@@ -99,22 +99,32 @@ def _first_from(mask: np.ndarray, i: int) -> int:
     return i + int(hits[0]) if hits.size else len(mask)
 
 
-def force_end_disputed(contact: dict[str, np.ndarray], injured_side: str, info: dict) -> bool:
+def force_end_disputed(
+    contact: dict[str, np.ndarray], injured_side: str, info: dict, band: np.ndarray | None = None
+) -> bool:
     """Whether the force rule (:func:`~aclmoments.estimation.contact.stance_end`) ended the
     injured foot's stance ``info["stance_indices"]`` and the foot is detected on the ground
     again (``contact[injured_side]`` (N,) bool) before the other foot comes down. With the
     other foot in the air the body has then either hopped on the injured foot or never left
     it, and the averaged Newton force cannot tell which: the noise of a video COM's second
     derivative pulls it under the threshold under a foot that stays planted while the track
-    lifts that foot out of the speed criterion. The fit's take-off search tells them apart
-    (after a take-off the COM is ballistic)."""
+    lifts that foot out of the speed criterion. Also where the foot never left the contact
+    band (``band`` (N,) bool, :func:`in_contact_band`) between that end and its next detected
+    contact, whatever the other foot's track did in between (a video track's other foot can
+    touch down early, and the planted foot's slides out of the speed criterion). The fit's
+    take-off search tells them apart (after a take-off the COM is ballistic)."""
     source = str(info.get("contact_end_source", ""))
     if not source.startswith("detected: the vertical force") or not info.get("stance_indices"):
         return False
     other = "left" if injured_side == "right" else "right"
     i1 = int(info["stance_indices"][1])
     other_down = _first_from(contact[other], i1)
-    return any(i1 < a < other_down for a, _ in intervals(contact[injured_side]))
+    later = [a for a, _ in intervals(contact[injured_side]) if a > i1]
+    if any(a < other_down for a in later):
+        return True
+    # The foot never left the contact band (``band`` (N,) bool) before it was detected down
+    # again: the same stance, whatever the other foot's track did in between.
+    return band is not None and bool(later) and bool(np.all(band[i1 : later[0]]))
 
 
 def takeoff_candidates(
@@ -252,7 +262,14 @@ def consistent_total(
         contact_end_s is None
         and bool(info.get("stance_rule"))
         and (
-            settings.takeoff == "fit" or open_end or force_end_disputed(contact, injured_side, info)
+            settings.takeoff == "fit"
+            or open_end
+            or force_end_disputed(
+                contact,
+                injured_side,
+                info,
+                in_contact_band(sole[injured_side], info["ground_height_m"], settings),
+            )
         )
     )
     if searched:

@@ -20,12 +20,23 @@ Calibrated band
     as it erred on the draws. For a truth case, the draws of
     its own design are left out (leave-one-design-out), so its coverage is measured on
     designs the calibration has not seen; a real case uses every design.
+
+Widening for designs not seen
+    The draws of one design err alike, so percentiles pooled over the designs hold the
+    errors of those designs but not always of a new one. With ``calibration_widening:
+    transfer`` the percentiles are spread about their median by the smallest factor (at
+    least 1) with which every design of the calibration, held out in turn, has the band of
+    the others hold ``coverage_target`` of its errors over ``coverage_window_s``
+    (:func:`transfer_widening`); the check of :func:`leave_one_design_out_coverage` chooses
+    it again without the design it scores (nested), so the coverage it reports is that of a
+    design the whole calibration, widening included, has not seen.
 """
 
 from __future__ import annotations
 
 import logging
 from collections.abc import Iterable
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
@@ -38,6 +49,35 @@ log = logging.getLogger(__name__)
 
 #: Grid of the residual curves: time after the given IC (s).
 GRID_STEP_S = 0.005
+#: The band that the widening is chosen for (percentiles of the errors).
+BAND_PERCENTILES = (5.0, 95.0)
+#: Largest widening :func:`transfer_widening` reports (a design no widening reaches).
+MAX_WIDENING = 10.0
+
+
+@dataclass(frozen=True)
+class BandCalibration:
+    """How the error curves make a case's calibrated band (config ``uncertainty``):
+    ``pool_s`` (``calibration_pool_s``), ``widening`` (``calibration_widening``: a factor, or
+    ``"transfer"``, see :func:`transfer_widening`), and the coverage that the widening is
+    chosen for: ``window_s`` after IC (``coverage_window_s``) and ``target``
+    (``coverage_target``)."""
+
+    pool_s: float = 0.0
+    widening: float | str = 1.0
+    window_s: tuple[float, float] = (0.0, 0.15)
+    target: float = 0.85
+
+    @classmethod
+    def from_config(cls, uncertainty: dict) -> BandCalibration:
+        """From the ``uncertainty`` section of the workflow configuration."""
+        widening = uncertainty.get("calibration_widening", 1.0)
+        return cls(
+            pool_s=float(uncertainty.get("calibration_pool_s", 0.0)),
+            widening=widening if widening == "transfer" else float(widening),
+            window_s=tuple(float(v) for v in uncertainty.get("coverage_window_s", (0.0, 0.15))),
+            target=float(uncertainty.get("coverage_target", 0.85)),
+        )
 
 
 def residual_curves(
@@ -86,6 +126,7 @@ def calibrated_percentiles(
     bw_height_Nm: float,
     percentiles,
     pool_s: float = 0.0,
+    widening: float = 1.0,
 ) -> np.ndarray | None:
     """Percentiles (P, T) of the case's moment ``values_Nm`` (T,) minus the residual curves
     (estimate minus truth) of ``axis`` in ``residuals`` (columns draw_id, axis,
@@ -96,15 +137,19 @@ def calibrated_percentiles(
     of it (0: that time only), then are interpolated to ``time_from_ic_s``. Pooling over a
     few tens of milliseconds matters: the curves of one design are alike, so at one instant
     the draws show the spread of only a few error shapes, while another design's error runs
-    a little earlier or later. Outside the residuals' time span the percentiles are NaN.
-    None without residual curves of the axis."""
+    a little earlier or later. ``widening`` spreads the error percentiles about their median
+    by that factor (:func:`transfer_widening`). Outside the residuals' time span the
+    percentiles are NaN. None without residual curves of the axis."""
     sub = residuals[residuals["axis"] == axis]
     if sub.empty:
         return None
     grid, wide = _wide(sub)
     # The truth is the estimate minus its error: its p-th percentile is the estimate minus
     # the error's (100 - p)-th.
-    on_grid = pooled_error_percentiles(grid, wide, [100.0 - p for p in percentiles], pool_s)
+    levels = [100.0 - p for p in percentiles]
+    on_grid = pooled_error_percentiles(grid, wide, [*levels, 50.0], pool_s)
+    median, on_grid = on_grid[-1], on_grid[:-1]
+    on_grid = median + widening * (on_grid - median)
     t = np.asarray(time_from_ic_s, float)
     out = np.full((len(percentiles), len(t)), np.nan)
     ok = np.isfinite(on_grid[0])
@@ -139,44 +184,121 @@ def pooled_error_percentiles(grid, curves, percentiles, pool_s: float) -> np.nda
     return out
 
 
+def _wide_designs(sub: pd.DataFrame) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`_wide` with each curve's design: (grid (G,), curves (D, G), designs (D,))."""
+    grid, wide = _wide(sub)
+    draw_ids = np.sort(sub["draw_id"].unique())
+    design_of = sub.drop_duplicates("draw_id").set_index("draw_id")["design"]
+    return grid, wide, design_of.reindex(draw_ids).to_numpy()
+
+
+def _held_out_band(grid, curves, held_out, window_s, pool_s, band):
+    """The errors (D, W) of the curves ``held_out`` (boolean, D) at the grid times in
+    ``window_s``, and the band of the other curves' pooled percentiles there: lower, median,
+    upper (W,) each, NaN where unknown."""
+    lo, med, hi = pooled_error_percentiles(
+        grid, curves[~held_out], [band[0], 50.0, band[1]], pool_s
+    )
+    inside = (grid >= window_s[0] - 1e-9) & (grid <= window_s[1] + 1e-9)
+    return curves[held_out][:, inside], lo[inside], med[inside], hi[inside]
+
+
+def _coverage(errors, lo, med, hi, widening: float) -> np.ndarray:
+    """Per curve, the fraction of its known samples inside the band widened about its median
+    by ``widening``."""
+    known = np.isfinite(errors) & np.isfinite(lo) & np.isfinite(hi)
+    inside = (errors >= med - widening * (med - lo)) & (errors <= med + widening * (hi - med))
+    return (inside & known).sum(axis=1) / np.maximum(known.sum(axis=1), 1)
+
+
+def needed_widening(errors, lo, med, hi, target: float) -> float:
+    """The smallest factor by which the band (``lo``, ``med``, ``hi``, each (W,)) must be
+    spread about its median so that the curves ``errors`` (D, W) have a mean coverage of
+    ``target`` (the fraction of each curve's known samples inside, averaged over the curves);
+    :data:`MAX_WIDENING` where none up to it does."""
+    known = np.isfinite(errors) & np.isfinite(lo) & np.isfinite(hi)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        half = np.where(errors < med, med - lo, hi - med)
+        need = np.where(errors == med, 0.0, np.abs(errors - med) / half)
+    counts = known.sum(axis=1, keepdims=True)
+    weight = np.where(known, 1.0 / np.maximum(counts, 1), 0.0) / max(int((counts > 0).sum()), 1)
+    order = np.argsort(np.where(known, need, np.inf), axis=None)
+    reached = np.cumsum(weight.ravel()[order]) >= target - 1e-12
+    if not reached.any():
+        return MAX_WIDENING
+    return float(min(need.ravel()[order][np.argmax(reached)], MAX_WIDENING))
+
+
+def transfer_widening(
+    residuals: pd.DataFrame,
+    window_s: tuple[float, float],
+    pool_s: float,
+    target: float,
+    band=BAND_PERCENTILES,
+) -> tuple[float, dict[str, float]]:
+    """The widening of the calibrated band of one input quality and axis (``residuals``: its
+    error curves, several designs) that transfers to a design it has not seen: each design
+    held out in turn, the factor that spreads the others' band to a mean coverage of
+    ``target`` of its errors over ``window_s`` (:func:`needed_widening`);
+    the largest of these, at least 1 (the band is never narrowed), and each design's. 1 with
+    fewer than two designs (nothing to transfer between)."""
+    grid, curves, designs = _wide_designs(residuals)
+    per_design = {}
+    if len(set(designs)) < 2:
+        return 1.0, per_design
+    for design in sorted(set(designs)):
+        held = designs == design
+        errors, lo, med, hi = _held_out_band(grid, curves, held, window_s, pool_s, band)
+        per_design[str(design)] = needed_widening(errors, lo, med, hi, target)
+    return max(1.0, *per_design.values()), per_design
+
+
 def leave_one_design_out_coverage(
     residuals: pd.DataFrame,
     window_s: tuple[float, float],
     pool_s: float,
     target: float,
-    band=(5, 95),
+    band=BAND_PERCENTILES,
+    widening: float | str = 1.0,
 ) -> pd.DataFrame:
     """How well the calibrated band transfers to a design it has not seen, on every
     validation draw: per input quality, axis and design, the band of the other designs'
     error curves (:func:`pooled_error_percentiles`) against each draw of the design. A draw's
     coverage is the fraction of its grid times in ``window_s`` (after IC) whose error lies
     inside the band, which is where its truth lies inside its calibrated band; the table has
-    the draws' mean coverage and the fraction of draws whose coverage reaches ``target``."""
+    the draws' mean coverage and the fraction of draws whose coverage reaches ``target``.
+
+    ``widening``: a factor, or ``"transfer"``: the band is widened as a case's would be
+    (:func:`transfer_widening`), chosen on the other designs alone; ``unwidened_coverage``
+    is the mean coverage of the band as the percentiles give it."""
     rows = []
     for (quality, axis), sub in residuals.groupby(["quality", "axis"], sort=True):
-        for design in sorted(sub["design"].unique()):
-            others = sub[sub["design"] != design]
-            if others.empty:
+        grid, curves, designs = _wide_designs(sub)
+        for design in sorted(set(designs)):
+            held = designs == design
+            if held.all():
                 continue
-            grid, train = _wide(others)
-            test_grid, test = _wide(sub[sub["design"] == design])
-            lo, hi = pooled_error_percentiles(grid, train, band, pool_s)
-            lo, hi = (np.interp(test_grid, grid, v, np.nan, np.nan) for v in (lo, hi))
-            inside = (test_grid >= window_s[0] - 1e-9) & (test_grid <= window_s[1] + 1e-9)
-            known = np.isfinite(test) & np.isfinite(lo) & np.isfinite(hi) & inside
-            covered = (test >= lo) & (test <= hi) & known
-            per_draw = covered.sum(axis=1) / np.maximum(known.sum(axis=1), 1)
+            if widening == "transfer":
+                factor, _ = transfer_widening(
+                    sub[sub["design"] != design], window_s, pool_s, target, band
+                )
+            else:
+                factor = float(widening)
+            errors, lo, med, hi = _held_out_band(grid, curves, held, window_s, pool_s, band)
+            per_draw = _coverage(errors, lo, med, hi, factor)
             rows.append(
                 {
                     "quality": quality,
                     "axis": axis,
                     "design": design,
-                    "draws": int(len(test)),
-                    "training_draws": int(len(train)),
+                    "draws": int(held.sum()),
+                    "training_draws": int((~held).sum()),
+                    "widening": factor,
                     "mean_coverage": float(per_draw.mean()),
                     "min_coverage": float(per_draw.min()),
                     "draws_at_target_fraction": float(np.mean(per_draw >= target - 1e-12)),
-                    "band_width_pct_BWh": float(np.nanmean((hi - lo)[inside])),
+                    "unwidened_coverage": float(_coverage(errors, lo, med, hi, 1.0).mean()),
+                    "band_width_pct_BWh": float(np.nanmean(factor * (hi - lo))),
                 }
             )
     return pd.DataFrame(rows)
@@ -199,26 +321,38 @@ def add_calibrated_bands(
     tag: str,
     bw_height_Nm: float,
     percentiles,
-    pool_s: float = 0.0,
+    settings: BandCalibration = BandCalibration(),
 ) -> tuple[pd.DataFrame, dict]:
     """``band`` (uncertainty.parquet: ``time_from_ic_s`` and the deterministic chain's
     ``{coord}_{tag}_Nm``) with the calibrated percentiles of the injured leg's knee and ankle
-    moments (:func:`calibrated_column`), and what they were made of."""
+    moments (:func:`calibrated_column`), and what they were made of: the draws and the
+    widening per axis (``settings.widening``, or chosen by :func:`transfer_widening`)."""
     out = band.copy()
     t = out["time_from_ic_s"].to_numpy(float)
-    draws = {}
+    draws, widening = {}, {}
     for coord in leg_coordinates(side):
         col = f"{coord}_{tag}_Nm"
         axis = coord.removeprefix(f"{side}_")
-        pct = calibrated_percentiles(
-            t, out[col].to_numpy(float), residuals, axis, bw_height_Nm, percentiles, pool_s
-        )
-        if pct is None:
+        sub = residuals[residuals["axis"] == axis]
+        if sub.empty:
             continue
-        draws[axis] = int(residuals.loc[residuals["axis"] == axis, "draw_id"].nunique())
+        factor = settings.widening
+        if factor == "transfer":
+            factor, _ = transfer_widening(sub, settings.window_s, settings.pool_s, settings.target)
+        pct = calibrated_percentiles(
+            t, out[col].to_numpy(float), sub, axis, bw_height_Nm, percentiles, settings.pool_s,
+            factor,
+        )  # fmt: skip
+        draws[axis] = int(sub["draw_id"].nunique())
+        widening[axis] = round(float(factor), 4)
         for i, p in enumerate(percentiles):
             out[calibrated_column(col, p)] = pct[i]
-    return out, {"calibration_draws": draws, "calibration_pool_s": float(pool_s)}
+    return out, {
+        "calibration_draws": draws,
+        "calibration_pool_s": float(settings.pool_s),
+        "calibration_widening": widening,
+        "calibration_widening_rule": str(settings.widening),
+    }
 
 
 # --------------------------------------------------------------------------------------------
@@ -292,11 +426,14 @@ def calibration_check(
     coverage_window_s: tuple[float, float],
     pool_s: float,
     target: float,
+    widening: float | str = 1.0,
 ) -> tuple[pd.DataFrame, str, str]:
     """The leave-one-design-out check (:func:`leave_one_design_out_coverage`) of the error
     curves ``residuals`` (read from ``source``, named in the caption): the table, its caption
     and its Markdown (caption, table, how many triples reach ``target``, those below)."""
-    table = leave_one_design_out_coverage(residuals, tuple(coverage_window_s), pool_s, target)
+    table = leave_one_design_out_coverage(
+        residuals, tuple(coverage_window_s), pool_s, target, widening=widening
+    )
     w0, w1 = (1000 * t for t in coverage_window_s)
     caption = (
         "Leave-one-design-out check of the calibrated bands (aclmoments.studies.calibration) "
@@ -305,15 +442,26 @@ def calibration_check(
         "design, the 90 % band made of the other designs' error curves (percentiles pooled over "
         f"+-{1000 * pool_s:g} ms, uncertainty.calibration_pool_s) against each draw of the "
         f"design; a draw's coverage is the fraction of its samples {w0:g}-{w1:g} ms after IC "
-        "whose error lies inside the band. Columns: the draws' mean and lowest coverage, the "
-        f"fraction of draws with coverage >= {target:g}, the mean band width "
-        "(% body weight x height)."
+        "whose error lies inside the band. "
+        + (
+            "The band is widened about its median as a case's is (uncertainty."
+            "calibration_widening: transfer): by the smallest factor, at least 1, with which "
+            "every other design, held out in turn, reaches the target; chosen without the "
+            "design scored. "
+            if widening == "transfer"
+            else f"The band is widened about its median by {float(widening):g}. "
+        )
+        + "Columns: the widening, the draws' mean and lowest coverage, the "
+        f"fraction of draws with coverage >= {target:g}, the mean coverage of the band not "
+        "widened, the mean band width (% body weight x height)."
     )
     meets = table["mean_coverage"] >= target
+    unwidened = table["unwidened_coverage"] >= target
     summary = (
         f"**{int(meets.sum())} of {len(table)}** quality-axis-design triples reach a mean "
         f"coverage of {target:g} (median {table['mean_coverage'].median():.0%}; "
-        f"mean band width {table['band_width_pct_BWh'].mean():.2f} % BW x h)."
+        f"mean band width {table['band_width_pct_BWh'].mean():.2f} % BW x h); not widened, "
+        f"{int(unwidened.sum())} (median {table['unwidened_coverage'].median():.0%})."
     )
     log.info("calibration check: %s", summary)
     short = table[~meets].sort_values("mean_coverage")

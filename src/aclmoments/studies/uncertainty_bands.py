@@ -452,18 +452,19 @@ def calibrated(
     *,
     quality: str,
     design: str | None,
-    pool_s: float,
+    settings: cal.BandCalibration,
 ) -> tuple[pd.DataFrame, dict]:
     """``band`` with the calibrated bands
     (:func:`aclmoments.studies.calibration.add_calibrated_bands`)
     made of the error curves ``residuals`` of the validation draws of the case's ``quality``
-    without those of its own ``design`` (a truth case), and what they were made of."""
+    without those of its own ``design`` (a truth case; the widening is then chosen without it
+    too), and what they were made of."""
     subset = cal.calibration_subset(residuals, quality, design)
     # The deterministic chain's body mass (a case with a model file takes the model's).
     mass = float(nominal["body_mass_kg"].iloc[0])
     bw_height = mass * cv.G_M_S2 * float(case["height_m"])
     band, info = cal.add_calibrated_bands(
-        band, subset, case["injured_side"], tag, bw_height, PERCENTILES, pool_s
+        band, subset, case["injured_side"], tag, bw_height, PERCENTILES, settings
     )
     info |= {"calibration_quality": quality, "calibration_left_out_design": design}
     return band, info
@@ -478,15 +479,16 @@ def case_bands(
     *,
     quality: str | None = None,
     design: str | None = None,
-    pool_s: float = 0.0,
+    settings: cal.BandCalibration | None = None,
     calibration_file: str | None = None,
 ) -> dict[str, StageTable]:
     """The tables of one case from its batches of draws (:func:`aclmoments.studies.uncertainty.
     run_batch`: ``batches`` the (draws table, metadata) of each all-source batch, the first
     holding the nominal draw; ``summaries`` their summary tables; ``shares`` the one-source
     batch): the bands (``bands``: :func:`bands`, calibrated with ``residuals`` when given,
-    see :func:`calibrated`), the peaks with intervals and shares (``peaks``) and Table 1 with
-    intervals (``table1``)."""
+    see :func:`calibrated`, made as ``settings`` says, by default the pooled percentiles not
+    widened), the peaks with intervals and shares (``peaks``) and Table 1 with intervals
+    (``table1``)."""
     tables, metas = zip(*batches, strict=True)
     draws = pd.concat([t[t["source"] == "all"] for t in tables], ignore_index=True)
     draws = draws.sort_values(["time_s", "draw"], kind="stable").reset_index(drop=True)
@@ -501,8 +503,9 @@ def case_bands(
     calibration = {"calibration": "none (uncertainty.calibration_file is null)"}
     if residuals is not None:
         band, calibration = calibrated(
-            band, nominal, case, tag, residuals, quality=quality, design=design, pool_s=pool_s
-        )
+            band, nominal, case, tag, residuals, quality=quality, design=design,
+            settings=settings or cal.BandCalibration(),
+        )  # fmt: skip
         calibration["calibration_file"] = str(calibration_file)
         log.info("case %s: calibrated bands %s", case["case_id"], calibration)
     cost = [m["cost"] for m in (*metas, shares[1])]
