@@ -368,11 +368,13 @@ CAPTIONS = {
     "uncertainty_coverage": "Coverage of the truth by the 90 % bands (5th-95th percentile of "
     "the perturbed re-runs) of the knee and ankle moments of the injured leg (inverse "
     "dynamics, published convention), per truth case and axis, over 0-150 ms after the "
-    "truth's IC: the fraction of the truth's samples inside the band (target 0.8), the band's "
-    "mean width, the RMS error and mean bias of the band's median against the truth; and the "
-    "coverage and mean width of the calibrated band (the case's estimate minus the error "
-    "curves of the validation draws of its input quality and of the other designs: "
-    "leave-one-design-out, aclmoments.studies.calibration).",
+    "truth's IC: the fraction of the truth's samples inside the band (column target: "
+    "uncertainty.coverage_target), the band's mean width, the RMS error and mean bias of the "
+    "band's median against the truth; and the coverage and mean width of the calibrated band "
+    "(the case's estimate minus the error curves of the validation draws of its input quality "
+    "and of the other designs: leave-one-design-out, widened for a design not seen as "
+    "uncertainty.calibration_widening says, with its own design left out of that choice too; "
+    "aclmoments.studies.calibration).",
 }
 
 
