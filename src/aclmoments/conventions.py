@@ -212,6 +212,25 @@ def coordinate_unit(coord: str) -> str:
 # --------------------------------------------------------------------------------------------
 
 
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a x b`` over the last axis of (..., 3) arrays: the arithmetic of ``numpy.cross``
+    (each component ``a_i b_j - a_j b_i``, rounded the same) without its axis handling, which
+    costs tens of microseconds per call on single vectors (the truth solver's inner loop)."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    if a.ndim == 1 and b.ndim == 1:
+        return np.array(
+            [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+        )
+    return np.stack(
+        [
+            a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
+            a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
+            a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0],
+        ],
+        axis=-1,
+    )
+
+
 def axis_rotation(axis: np.ndarray, angle_rad: np.ndarray) -> np.ndarray:
     """Rotation matrices about a fixed unit ``axis`` (3,) by ``angle_rad`` (...,): (..., 3, 3)."""
     axis = np.asarray(axis, float)

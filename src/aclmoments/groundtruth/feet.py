@@ -33,7 +33,7 @@ import numpy as np
 from .. import conventions as cv
 from ..physics.bodymodel import FOOT_BREADTH_PER_HEIGHT
 from .body import TruthBody
-from .profiles import Profile, Quintic, smooth_step
+from .profiles import Profile, Quintic, smooth_step, smooth_step_scalar
 
 #: The COP stays this fraction of the sole's length (and breadth) inside its edges (flat foot).
 COP_MARGIN_FRACTION = 0.1
@@ -63,9 +63,11 @@ class Sole:
     def clip(self, point: np.ndarray, margin: float) -> np.ndarray:
         """``point`` moved into the rectangle shrunk by ``margin`` (fraction) of its size."""
         rel = point - self.centre
-        x = np.clip(rel @ self.along, self.heel_m * (1 - margin), self.toe_m * (1 - margin))
+        # Python's min and max: numpy.clip's per-call cost on single numbers is most of the
+        # truth solver's time in a stick landing's hold.
+        x = min(max(float(rel @ self.along), self.heel_m * (1 - margin)), self.toe_m * (1 - margin))
         limit = self.half_breadth_m * (1 - margin)
-        y = np.clip(rel @ self.lateral, -limit, limit)
+        y = min(max(float(rel @ self.lateral), -limit), limit)
         return self.centre + x * self.along + y * self.lateral
 
     def fractions(self, point: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -197,7 +199,7 @@ class FootContact:
         start = max(self.start_s - self.ic_s, self.pitch.flat_s)
         if not np.isfinite(start):
             return 0.0
-        return float(smooth_step(np.array((tau - start) / FEEDBACK_ENGAGE_S))[0])
+        return smooth_step_scalar(float((tau - start) / FEEDBACK_ENGAGE_S))[0]
 
     def engages(self, tau: np.ndarray) -> np.ndarray:
         """:meth:`engage` at the times ``tau`` (n,)."""
@@ -266,8 +268,8 @@ class FootPath:
         rotation, omega, alpha = c.pitch.rotation(c.yaw_rad, t - c.ic_s)
         r = rotation @ np.array([-c.pivot_m, 0.0, 0.0])
         p = p + r
-        v = v + np.cross(omega, r)
-        a = a + np.cross(alpha, r) + np.cross(omega, np.cross(omega, r))
+        v = v + cv.cross(omega, r)
+        a = a + cv.cross(alpha, r) + cv.cross(omega, cv.cross(omega, r))
         return p, v, a, rotation, omega, alpha
 
 

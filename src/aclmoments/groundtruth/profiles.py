@@ -27,6 +27,17 @@ def smooth_step(s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return value, rate, accel
 
 
+def smooth_step_scalar(s: float) -> tuple[float, float, float]:
+    """:func:`smooth_step` of one number, in Python floats (the truth solver's inner loop
+    calls it for scalar times, where NumPy's per-call overhead is most of the cost)."""
+    if s <= 0.0:
+        return 0.0, 0.0, 0.0
+    if s >= 1.0:
+        return 1.0, 0.0, 0.0
+    value = s**3 * (10.0 - 15.0 * s + 6.0 * s**2)
+    return value, 30.0 * s**2 * (1.0 - s) ** 2, 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s)
+
+
 @dataclass(frozen=True)
 class Profile:
     """Knots ``(t_s, value)``, strictly increasing in time, joined by smooth steps.
@@ -53,6 +64,8 @@ class Profile:
     def __call__(self, t_s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Value, rate (per s) and acceleration (per s^2) at ``t_s`` (any shape)."""
         t = np.asarray(t_s, float)
+        if t.ndim == 0:
+            return tuple(np.array(x) for x in self._scalar(float(t)))
         value = np.full(t.shape, self.values[0])
         rate = np.zeros(t.shape)
         accel = np.zeros(t.shape)
@@ -60,6 +73,18 @@ class Profile:
             t0, t1 = self.times_s[k], self.times_s[k + 1]
             dy, dt = self.values[k + 1] - self.values[k], t1 - t0
             s, ds, dds = smooth_step((t - t0) / dt)
+            value = value + dy * s
+            rate = rate + dy * ds / dt
+            accel = accel + dy * dds / dt**2
+        return value, rate, accel
+
+    def _scalar(self, t: float) -> tuple[float, float, float]:
+        """:meth:`__call__` at one time, in Python floats."""
+        value, rate, accel = float(self.values[0]), 0.0, 0.0
+        for k in range(len(self.times_s) - 1):
+            t0, t1 = self.times_s[k], self.times_s[k + 1]
+            dy, dt = self.values[k + 1] - self.values[k], t1 - t0
+            s, ds, dds = smooth_step_scalar((t - t0) / dt)
             value = value + dy * s
             rate = rate + dy * ds / dt
             accel = accel + dy * dds / dt**2
@@ -98,12 +123,15 @@ class Quintic:
             extra, tau = tau - self.duration_s, self.duration_s
         elif tau < 0.0:
             extra, tau = tau, 0.0
-        powers = np.array([tau**k for k in range(6)])
-        value = np.tensordot(powers, c, axes=1)
-        rate = np.tensordot(np.array([k * tau ** max(k - 1, 0) for k in range(6)]), c, axes=1)
-        accel = np.tensordot(
-            np.array([k * (k - 1) * tau ** max(k - 2, 0) for k in range(6)]), c, axes=1
+        basis = np.array(
+            [
+                [tau**k for k in range(6)],
+                [k * tau ** max(k - 1, 0) for k in range(6)],
+                [k * (k - 1) * tau ** max(k - 2, 0) for k in range(6)],
+            ]
         )
+        # One product for the three (a tensordot each costs its axis handling per call).
+        value, rate, accel = (basis @ c.reshape(6, -1)).reshape((3, *c.shape[1:]))
         if extra:
             value = value + rate * extra + 0.5 * accel * extra**2
             rate = rate + accel * extra

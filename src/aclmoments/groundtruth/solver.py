@@ -208,9 +208,9 @@ class Solver:
             forces = stance.split(t, designed)
         cops = self.cops_and_free_moments(t, i, q_named, v_named, forces)
         (cop, free), force = cops[0], forces[0]
-        dh_target = np.cross(cop - com, force) + np.array([0.0, 0.0, free])
+        dh_target = cv.cross(cop - com, force) + np.array([0.0, 0.0, free])
         for (cop, free), force in zip(cops[1:], forces[1:], strict=True):
-            dh_target = dh_target + np.cross(cop - com, force) + np.array([0.0, 0.0, free])
+            dh_target = dh_target + cv.cross(cop - com, force) + np.array([0.0, 0.0, free])
         kp, kd = KP_CONSTRAINT, KD_CONSTRAINT
         a_com = ac_des + kd * (vc_des - vcom) + kp * (c_des - com)
         rhs, errors = [], {"foot_position_m": 0.0, "foot_rotation_rad": 0.0}

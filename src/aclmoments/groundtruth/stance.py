@@ -33,7 +33,7 @@ from scipy.interpolate import make_interp_spline
 from .. import conventions as cv
 from .design import Design
 from .feet import COP_MARGIN_FRACTION, FootContact
-from .profiles import Profile, smooth_step
+from .profiles import Profile, smooth_step_scalar
 
 G = cv.GRAVITY_M_S2
 #: Integration step of the motion (s); the COM is integrated at half of it.
@@ -150,7 +150,7 @@ class Hold:
                   height_m: float) -> np.ndarray:  # fmt: skip
         """The horizontal shift (3,) of the COPs that makes the leg forces add the hold's
         acceleration (over the vertical force, at least one body weight)."""
-        engage = float(smooth_step(np.array(tau / self.engage_s))[0])
+        engage = smooth_step_scalar(float(tau / self.engage_s))[0]
         accel = -engage * (self.kp * (c[:2] - self.goal_m) + self.kd * v[:2])
         shift = -accel * self.mass_kg * height_m / max(fz_total, self.weight_N)
         return np.array([shift[0], shift[1], 0.0])
@@ -214,7 +214,7 @@ class Stance:
     hold: Hold | None = None
 
     def com(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        tau = float(np.clip(t - self.ic_s, 0.0, self.takeoff_s - self.ic_s))
+        tau = min(max(float(t - self.ic_s), 0.0), self.takeoff_s - self.ic_s)
         return tuple(np.asarray(self.com_spline(tau, nu), float) for nu in range(3))
 
     def grf(self, t: float) -> np.ndarray:
