@@ -117,8 +117,9 @@ def test_calibrated_columns_reach_the_coverage_table():
 
 def test_the_coverage_table_tells_peak_signs_the_calibrated_band_resolves():
     # The estimate's peaks are +20 N m (knee axes) and -20 N m (ankle axes) at 50 ms; the
-    # truth's are +8 N m everywhere. The calibrated band is +-10 N m about the estimate on
-    # the knee axes (resolved) and +-30 N m on the ankle axes (straddles zero).
+    # truth's are +8 N m everywhere. The calibrated band is +-5 N m about the estimate on
+    # the knee axes (every path inside it peaks at +15 N m or more, and reaches -5 N m at
+    # most: resolved) and +-30 N m on the ankle axes (straddles zero).
     from aclmoments.studies import uncertainty as unc
     from aclmoments.studies import uncertainty_bands as ub
 
@@ -132,7 +133,7 @@ def test_the_coverage_table_tells_peak_signs_the_calibrated_band_resolves():
         band[col] = (20.0 if knee else -20.0) * bump
         for p in unc.PERCENTILES:
             band[unc.percentile_column(col, p)] = band[col]
-        half = 10.0 if knee else 30.0
+        half = 5.0 if knee else 30.0
         band[cal.calibrated_column(col, 5)] = band[col] - half
         band[cal.calibrated_column(col, 95)] = band[col] + half
         truth[col] = 8.0 * bump
@@ -141,8 +142,11 @@ def test_the_coverage_table_tells_peak_signs_the_calibrated_band_resolves():
         knee = axis.startswith("knee")
         assert r["peak_sign_right"] == float(knee) and r["peak_sign_resolved"] == float(knee)
     note = ub.coverage_note(list(rows.values()), 0.8)
-    assert "keeps to one side of zero on 3 case-axis pairs, 3 of them" in note
-    assert "straddles zero on 3, 0 of them" in note
+    assert (
+        "resolves the peak's sign (every path inside it peaks to the estimate's side) on 3 "
+        "case-axis pairs, 3 of them" in note
+    )
+    assert "it does not on 3, 0 of them" in note
 
 
 def test_leave_one_design_out_coverage_measures_the_band_of_the_other_designs():

@@ -375,11 +375,20 @@ def test_the_sign_of_a_moment_is_resolved_where_its_calibrated_band_excludes_zer
     assert ub.sign_resolved_fraction(band, col, (0.0, 0.1)) == pytest.approx(0.5)
     assert np.isnan(ub.sign_resolved_fraction(None, col, (0.0, 0.1)))
     assert np.isnan(ub.sign_resolved_fraction(band, "right_knee_flexion_ext_Nm", (0.0, 0.1)))
-    # At a peak's time: resolved where the band is above or below zero, not where it spans it.
-    assert ub.peak_sign_resolved(band, col, 0.01) == 1.0
-    assert ub.peak_sign_resolved(band, col, 0.04) == 1.0
-    assert ub.peak_sign_resolved(band, col, 0.07) == 0.0
-    assert np.isnan(ub.peak_sign_resolved(band, col, 0.095))
+    # A peak's sign: resolved where every path inside the band over the window peaks to that
+    # side. Over 0-25 ms the band lies at 1-6 N m: a positive peak is resolved, a negative
+    # one not. Over 0-45 ms it also reaches down to -9 N m, farther than the +3 N m it
+    # surely reaches up: neither sign is resolved, though the band is above zero at 0-20 ms.
+    # Over 30-45 ms it lies at -9 to -1 N m: a negative peak is resolved.
+    assert ub.peak_sign_resolved(band, col, (0.0, 0.025), 1.0) == 1.0
+    assert ub.peak_sign_resolved(band, col, (0.0, 0.025), -1.0) == 0.0
+    assert ub.peak_sign_resolved(band, col, (0.0, 0.045), 1.0) == 0.0
+    assert ub.peak_sign_resolved(band, col, (0.0, 0.045), -1.0) == 0.0
+    assert ub.peak_sign_resolved(band, col, (0.03, 0.045), -1.0) == 1.0
+    # Where the band straddles zero (50-90 ms) nothing is resolved; past the draws' span
+    # (NaN) there is no verdict.
+    assert ub.peak_sign_resolved(band, col, (0.05, 0.09), 1.0) == 0.0
+    assert np.isnan(ub.peak_sign_resolved(band, col, (0.094, 0.096), 1.0))
 
 
 def test_coverage_table_without_truth_cases_is_empty():

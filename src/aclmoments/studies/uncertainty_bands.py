@@ -102,19 +102,28 @@ def sign_resolved_fraction(band: pd.DataFrame | None, column: str, window_s) -> 
     return float(np.mean((lo[ok] > 0.0) | (hi[ok] < 0.0)))
 
 
-def peak_sign_resolved(band: pd.DataFrame | None, column: str, time_from_ic_s: float) -> float:
-    """1.0 where the calibrated 5-95 % band of ``column`` (:func:`_calibrated_limits`) at the
-    peak's time lies on one side of zero, so the estimator's own error at this input quality
-    cannot flip the peak's sign; 0.0 where it straddles zero; NaN without calibrated bands
-    there."""
+def peak_sign_resolved(band: pd.DataFrame | None, column: str, window_s, sign: float) -> float:
+    """1.0 where the calibrated 5-95 % band of ``column`` (:func:`_calibrated_limits`) over
+    ``window_s`` (s after IC) leaves the truth's peak there (its largest-magnitude sample) no
+    sign but ``sign`` (+1 or -1, the estimate's peak's): every path inside the band reaches
+    farther to that side than it can to the other (for +1: the band's largest lower limit is
+    positive and larger than the magnitude of its smallest lower limit). 0.0 where a path
+    inside the band has its peak of the other sign, even if the band keeps to one side of
+    zero at the estimate's peak: the truth's largest sample may fall at another instant. NaN
+    without calibrated bands in the window."""
     limits = _calibrated_limits(band, column)
     if limits is None:
         return float("nan")
     t, lo, hi = limits
-    i = int(np.argmin(np.abs(t - time_from_ic_s)))
-    if not (np.isfinite(lo[i]) and np.isfinite(hi[i])):
+    mask = window_mask(t, *window_s)
+    lo, hi = lo[mask], hi[mask]
+    ok = np.isfinite(lo) & np.isfinite(hi)
+    if not ok.any():
         return float("nan")
-    return float(lo[i] > 0.0 or hi[i] < 0.0)
+    if sign < 0:  # the same test on the mirrored band
+        lo, hi = -hi, -lo
+    surely, possibly_other = float(np.max(lo[ok])), max(0.0, float(-np.min(lo[ok])))
+    return float(surely > 0.0 and surely > possibly_other)
 
 
 def peak_rows(
@@ -142,7 +151,6 @@ def peak_rows(
                     continue
                 k = int(np.argmax(np.abs(x)))
                 value = float(x[k])
-                t_peak = float(nominal.loc[mask, "time_from_ic_s"].to_numpy(float)[k])
                 sign = 1.0 if value >= 0 else -1.0
                 peaks = peak_values(draws, col, window, sign)
                 row = {
@@ -156,7 +164,9 @@ def peak_rows(
                     "p50": float(np.percentile(peaks, 50)),
                     "p95": float(np.percentile(peaks, 95)),
                     "draws": len(peaks),
-                    "peak_sign_resolved": peak_sign_resolved(band, f"{coord}_{tag}_Nm", t_peak),
+                    "peak_sign_resolved": peak_sign_resolved(
+                        band, f"{coord}_{tag}_Nm", window, sign
+                    ),
                     "sign_resolved_fraction": sign_resolved_fraction(
                         band, f"{coord}_{tag}_Nm", window
                     ),
@@ -256,13 +266,13 @@ def _peak_signs(band: pd.DataFrame, col: str, truth_y: np.ndarray, window_s) -> 
     if col not in band or "time_from_ic_s" not in band:
         return {"peak_sign_right": float("nan"), "peak_sign_resolved": float("nan")}
     t = band["time_from_ic_s"].to_numpy(float)
-    value, t_peak = peak(t, band[col].to_numpy(float), *window_s)
+    value, _ = peak(t, band[col].to_numpy(float), *window_s)
     if not len(truth_y) or not np.isfinite(value):
         return {"peak_sign_right": float("nan"), "peak_sign_resolved": float("nan")}
     truth_peak = float(truth_y[int(np.argmax(np.abs(truth_y)))])
     return {
         "peak_sign_right": float(np.sign(value) == np.sign(truth_peak)),
-        "peak_sign_resolved": peak_sign_resolved(band, col, t_peak),
+        "peak_sign_resolved": peak_sign_resolved(band, col, window_s, 1.0 if value >= 0 else -1.0),
     }
 
 
@@ -298,10 +308,10 @@ def _peak_sign_note(rows: list[dict]) -> str:
 
     return (
         f"**Peak signs** (0-150 ms, the estimate's largest-magnitude sample against the "
-        f"truth's): the calibrated band at the peak keeps to one side of zero on "
-        f"{len(resolved)} case-axis pairs, {right(resolved)} of them with the truth's sign; it "
-        f"straddles zero on {len(unresolved)}, {right(unresolved)} of them with the truth's "
-        f"sign.\n"
+        f"truth's): the calibrated band over the window resolves the peak's sign (every path "
+        f"inside it peaks to the estimate's side) on {len(resolved)} case-axis pairs, "
+        f"{right(resolved)} of them with the truth's sign; it does not on {len(unresolved)}, "
+        f"{right(unresolved)} of them with the truth's sign.\n"
     )
 
 
@@ -362,9 +372,11 @@ CAPTIONS = {
     "percentiles of the perturbed re-runs (a 90 % interval), and for the peaks the variance "
     "share of each error source (one-source batches; shares sum to 1) and the dominant one; "
     "'peak sign': whether the calibrated 90 % band (the estimate minus the error curves of the "
-    "validation draws of its input quality) lies on one side of zero at the peak (NOT "
-    "resolved: the estimator's own error could flip the peak's sign), and 'window resolved' "
-    "the fraction of the window in which it does.",
+    "validation draws of its input quality) resolves the sign of the window's peak: every "
+    "path inside the band over the window reaches farther to the estimate's side of zero "
+    "than to the other (NOT resolved: the estimator's own error could give the truth a peak "
+    "of the other sign, at that instant or another), and 'window resolved' the fraction of "
+    "the window in which the band keeps to one side of zero.",
     "uncertainty_coverage": "Coverage of the truth by the 90 % bands (5th-95th percentile of "
     "the perturbed re-runs) of the knee and ankle moments of the injured leg (inverse "
     "dynamics, published convention), per truth case and axis, over 0-150 ms after the "
