@@ -149,27 +149,29 @@ def test_the_coverage_table_tells_peak_signs_the_calibrated_band_resolves():
     assert "it does not on 3, 0 of them" in note
 
 
-def test_leave_one_design_out_coverage_measures_the_band_of_the_other_designs():
+def _design_curves(offsets: dict, draws: int = 10, seed: int = 0) -> pd.DataFrame:
     grid = np.round(np.arange(0.0, 0.1001, 0.005), 6)
-    rng = np.random.default_rng(0)
-    rows = []
-    for design, offset in (("A", 0.0), ("B", 0.0), ("C", 0.0), ("D", 5.0)):
-        for k in range(10):
-            rows.append(
-                pd.DataFrame(
-                    {
-                        "quality": "video",
-                        "axis": "knee_valgus",
-                        "design": design,
-                        "draw_id": f"{design}{k}",
-                        "time_from_ic_s": grid,
-                        "residual_pct_BWh": offset + rng.normal(0.0, 1.0, grid.size),
-                    }
-                )
-            )
-    table = cal.leave_one_design_out_coverage(
-        pd.concat(rows, ignore_index=True), (0.0, 0.1), 0.02, 0.8
-    ).set_index("design")
+    rng = np.random.default_rng(seed)
+    rows = [
+        pd.DataFrame(
+            {
+                "quality": "video",
+                "axis": "knee_valgus",
+                "design": design,
+                "draw_id": f"{design}{k}",
+                "time_from_ic_s": grid,
+                "residual_pct_BWh": offset + rng.normal(0.0, 1.0, grid.size),
+            }
+        )
+        for design, offset in offsets.items()
+        for k in range(draws)
+    ]
+    return pd.concat(rows, ignore_index=True)
+
+
+def test_leave_one_design_out_coverage_measures_the_band_of_the_other_designs():
+    curves = _design_curves({"A": 0.0, "B": 0.0, "C": 0.0, "D": 5.0})
+    table = cal.leave_one_design_out_coverage(curves, (0.0, 0.1), 0.02, 0.8).set_index("design")
     # A, B and C err alike: a 5-95 % band of the others holds about 90 % of their errors
     # (the others' band includes D's offset errors, so a little more).
     assert (table.loc[["A", "B", "C"], "mean_coverage"] > 0.8).all()
@@ -196,26 +198,6 @@ def test_the_widening_a_band_needs_is_where_the_errors_reach_the_target():
     assert cal.needed_widening(np.array([[-4.0]]), np.array([-2.0]), med[:1], np.array([9.0]),
                                1.0) == pytest.approx(2.0)  # fmt: skip
     assert cal.needed_widening(np.array([[1e6]]), lo[:1], med[:1], hi[:1], 1.0) == cal.MAX_WIDENING
-
-
-def _design_curves(offsets: dict, draws: int = 10, seed: int = 0) -> pd.DataFrame:
-    grid = np.round(np.arange(0.0, 0.1001, 0.005), 6)
-    rng = np.random.default_rng(seed)
-    rows = [
-        pd.DataFrame(
-            {
-                "quality": "video",
-                "axis": "knee_valgus",
-                "design": design,
-                "draw_id": f"{design}{k}",
-                "time_from_ic_s": grid,
-                "residual_pct_BWh": offset + rng.normal(0.0, 1.0, grid.size),
-            }
-        )
-        for design, offset in offsets.items()
-        for k in range(draws)
-    ]
-    return pd.concat(rows, ignore_index=True)
 
 
 def test_the_transfer_widening_is_what_a_held_out_design_needed():

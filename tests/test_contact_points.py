@@ -191,26 +191,21 @@ def test_a_stick_landing_is_one_stance_to_the_end_of_the_record(double_support):
         assert table["left_grf_z_N"].max() > 0.3 * BW  # the failure the split removes
 
 
-def test_a_stance_the_force_rule_ends_under_a_planted_foot_is_kept_by_the_fit():
-    # A stick landing as a video track gives it: the differentiated COM dips to free fall
-    # for 90 ms (0.33-0.42 s), so the averaged Newton force ends the stance there, and the
-    # track lifts the planted foot 8 cm out of the contact band over 0.34-0.44 s; the other
-    # foot stays in the air to 0.56 s. The raw COM frames (the fit's data) follow the true,
-    # supported path. The foot is detected down again before the other foot lands, so the
-    # take-off search decides: the COM is not ballistic after 0.34 s, and the stance lasts
-    # to the end of the record with the force of the landing (the force rule alone ends it
-    # at the dip and leaves a 70 ms flight under a planted foot).
+def _video_stick_landing(z_right, z_left, slide=None):
+    """A stick landing as a video track gives it (right foot planted from 0.1 s): the
+    differentiated COM dips to free fall for 90 ms (0.33-0.42 s), so the averaged Newton
+    force ends the stance there, while the raw COM frames (the fit's data) follow the true,
+    supported path. ``z_right``, ``z_left`` (N,): the feet's tracked heights; ``slide``
+    (N,): the right foot's tracked forward drift. Returns t, the true vertical force, the
+    grf table and its diagnostics."""
     t = np.arange(0.0, 0.9, DT)
     pos, vel, acc, fz = _stick_landing(t)
-    n = len(t)
-    dip = (t >= 0.33) & (t < 0.42)
     acc_video = acc.copy()
-    acc_video[dip, 2] = -G_M_S2
-    bump = (t >= 0.34) & (t < 0.44)
-    z_right = np.where(t < 0.1, 1.5 * (0.1 - t), 0.0)
-    z_right = z_right + np.where(bump, 0.08 * np.sin(np.pi * (t - 0.34) / 0.1) ** 2, 0.0)
-    z_left = np.where(t < 0.56, 0.3 * (0.56 - t) / 0.56, 0.0)
-    sole = _feet(n, (0.0, 0.3), (0.0, -0.12), z_left=z_left, z_right=z_right)
+    acc_video[(t >= 0.33) & (t < 0.42), 2] = -G_M_S2
+    sole = _feet(len(t), (0.0, 0.3), (0.0, -0.12), z_left=z_left(t), z_right=z_right(t))
+    if slide is not None:
+        for point in sole["right"].values():
+            point[:, 0] += slide(t)
     frames = slice(None, None, 5)
     rng = np.random.default_rng(7)
     raw = (t[frames], pos[frames] + rng.normal(0.0, 0.001, pos[frames].shape))
@@ -218,6 +213,29 @@ def test_a_stance_the_force_rule_ends_under_a_planted_foot_is_kept_by_the_fit():
     table, info = compute_grf(
         t, _com_table(t, pos, vel, acc_video), sole, MASS, "right", settings, raw_com=raw
     )
+    return t, fz, table, info
+
+
+def _planted(t):
+    return np.where(t < 0.1, 1.5 * (0.1 - t), 0.0)
+
+
+def _lands_at_056(t):
+    return np.where(t < 0.56, 0.3 * (0.56 - t) / 0.56, 0.0)
+
+
+def test_a_stance_the_force_rule_ends_under_a_planted_foot_is_kept_by_the_fit():
+    # The track lifts the planted foot 8 cm out of the contact band over 0.34-0.44 s; the
+    # other foot stays in the air to 0.56 s. The foot is detected down again before the
+    # other foot lands, so the take-off search decides: the COM is not ballistic after
+    # 0.34 s, and the stance lasts to the end of the record with the force of the landing
+    # (the force rule alone ends it at the dip and leaves a 70 ms flight under a planted
+    # foot).
+    def lifted(t):
+        bump = (t >= 0.34) & (t < 0.44)
+        return _planted(t) + np.where(bump, 0.08 * np.sin(np.pi * (t - 0.34) / 0.1) ** 2, 0.0)
+
+    t, fz, table, info = _video_stick_landing(lifted, _lands_at_056)
     right = table["right_contact"].to_numpy()
     assert right[(t >= 0.1)].all(), info["contact_intervals_s"]
     assert info["contact_end_source"].startswith("end of the trial")
@@ -227,33 +245,20 @@ def test_a_stance_the_force_rule_ends_under_a_planted_foot_is_kept_by_the_fit():
 
 
 def test_a_planted_foot_that_never_leaves_the_contact_band_keeps_its_stance():
-    # The same stick landing, now with the planted foot's track sliding at up to 1.9 m/s
-    # (3 cm at 10 Hz, inside the contact band all along) over 0.32-0.45 s, so the speed
-    # criterion loses it, and the other foot's track touching the ground for 60 ms at
-    # 0.38-0.44 s, before the injured foot is detected down again, while that foot is in the
-    # air to 0.56 s. The force rule ends the stance at the dip; the foot never left the
-    # band before it was seen down again, so the end is searched on the fit: one stance to
-    # the end of the record, and the total force of the landing.
-    t = np.arange(0.0, 0.9, DT)
-    pos, vel, acc, fz = _stick_landing(t)
-    n = len(t)
-    dip = (t >= 0.33) & (t < 0.42)
-    acc_video = acc.copy()
-    acc_video[dip, 2] = -G_M_S2
-    z_right = np.where(t < 0.1, 1.5 * (0.1 - t), 0.0)
-    z_left = np.where(t < 0.56, 0.3 * (0.56 - t) / 0.56, 0.0)
-    z_left = np.where((t >= 0.38) & (t < 0.44), 0.0, z_left)
-    sole = _feet(n, (0.0, 0.3), (0.0, -0.12), z_left=z_left, z_right=z_right)
-    slide = np.where((t >= 0.32) & (t < 0.45), 0.03 * np.sin(2 * np.pi * 10.0 * (t - 0.32)), 0.0)
-    for point in sole["right"].values():
-        point[:, 0] += slide
-    frames = slice(None, None, 5)
-    rng = np.random.default_rng(7)
-    raw = (t[frames], pos[frames] + rng.normal(0.0, 0.001, pos[frames].shape))
-    settings = GrfSettings.from_config(schema_defaults()["grf"])
-    table, info = compute_grf(
-        t, _com_table(t, pos, vel, acc_video), sole, MASS, "right", settings, raw_com=raw
-    )
+    # Now the planted foot's track slides at up to 1.9 m/s (3 cm at 10 Hz, inside the
+    # contact band all along) over 0.32-0.45 s, so the speed criterion loses it, and the
+    # other foot's track touches the ground for 60 ms at 0.38-0.44 s, before the injured
+    # foot is detected down again, while that foot is in the air to 0.56 s. The force rule
+    # ends the stance at the dip; the foot never left the band before it was seen down
+    # again, so the end is searched on the fit: one stance to the end of the record, and
+    # the total force of the landing.
+    def early_touch(t):
+        return np.where((t >= 0.38) & (t < 0.44), 0.0, _lands_at_056(t))
+
+    def slide(t):
+        return np.where((t >= 0.32) & (t < 0.45), 0.03 * np.sin(2 * np.pi * 10.0 * (t - 0.32)), 0.0)
+
+    t, fz, table, info = _video_stick_landing(_planted, early_touch, slide)
     right = table["right_contact"].to_numpy()
     assert right[(t >= 0.1)].all(), info["contact_intervals_s"]
     total = table["right_grf_z_N"].to_numpy() + table["left_grf_z_N"].to_numpy()
