@@ -544,9 +544,10 @@ def case_bands(
     )
     if unresolved:
         log.warning(
-            "case %s: at the peak, the calibrated 90 %% band (the estimator's error at %s input "
-            "quality) includes zero for %s: the sign of these external moment peaks is not "
-            "resolved by the estimate", case["case_id"], quality, ", ".join(unresolved),
+            "case %s: the calibrated 90 %% band (the estimator's error at %s input quality) "
+            "admits a peak of the other sign in the window for %s: the sign of these external "
+            "moment peaks is not resolved by the estimate", case["case_id"], quality,
+            ", ".join(unresolved),
         )  # fmt: skip
     extra["peak_sign_not_resolved"] = unresolved
     return {
