@@ -57,7 +57,9 @@ grf:
   cop_end_fraction: 1.0      # foot_point: COP at contact end
   min_vertical_force_bw: 0.1 # angular_momentum: fall back to foot_point below this force (BW)
   free_moment_limit_m: 0.01  # angular_momentum: |free moment| <= this x F_z (m); clipped samples are flagged
-  cop_prior_sd_m: 0.1        # angular_momentum: SD of the foot-point COP prior (m); 0: the angular-momentum COP alone
+  cop_prior_sd_m: 0.1        # angular_momentum with cop_offset_order null: SD of the foot-point COP prior (m); 0: the angular-momentum COP alone
+  cop_offset_order: 2        # angular_momentum: the COP's offset from the foot point, a polynomial of this order in time per contact fitted to the angular-momentum COP (config/README.md); null: cop_prior_sd_m
+  cop_offset_prior_sd_m: 0.015 # ... the prior SD of each of its coefficients (m)
   double_support: contact_points # contact_points (split over both soles' points by height and angular momentum) | lever (weights by contact and distance to the COM) | ramp (linear transfer)
   share_ramp_s: 0.02         # lever: a foot's weight ramps in and out over this long (s)
   contact_height_scale_m: 0.01 # contact_points: a sole point this much above the lowest one in contact has its load's prior SD cut by e (m)

@@ -16,6 +16,7 @@ PLAIN_GRF = {
     "ic_lead_frames": 0.0,
     "free_moment_limit_m": float("inf"),
     "cop_prior_sd_m": 0.0,
+    "cop_offset_order": None,
     "lean_weight": 0.0,
     "consistent_impact_s": 0.0,
     "consistent_impact_relief": 1.0,

@@ -15,6 +15,7 @@ from aclmoments.estimation.grf import (
     compute_grf,
     consistent_grf,
     contact_envelope,
+    fit_cop_offset,
     flight_hdot_noise,
     fuse_cop,
     share_forces,
@@ -268,6 +269,78 @@ def test_fused_cop_weighs_the_two_estimates_by_their_precision():
     assert_allclose(fuse_cop(prior, am, 0.05, np.array([0.05])), [[0.05, -0.05, 0.0]])
     assert_allclose(fuse_cop(prior, am, 0.05, np.array([0.0])), am)
     assert_allclose(fuse_cop(prior, am, 0.05, np.array([5.0])), prior, atol=1e-4)
+
+
+def test_the_cop_offset_fit_recovers_a_smooth_offset_through_noise():
+    # A heel-to-toe prior path and a true COP 1-3 cm off it along a quadratic in time; the
+    # measured COP carries 4 cm of white noise per sample. Fitted over the contact, the
+    # offset comes back to a few millimetres; averaged per sample with the prior (SD 0.1 m),
+    # the noise stays.
+    n = 200
+    tau = np.linspace(-1.0, 1.0, n)
+    prior = np.column_stack([np.linspace(-0.06, 0.18, n), np.zeros(n), np.zeros(n)])
+    offset = np.column_stack([-0.015 + 0.01 * tau, 0.01 + 0.02 * tau**2])
+    truth = prior.copy()
+    truth[:, :2] += offset
+    rng = np.random.default_rng(3)
+    measured = truth.copy()
+    measured[:, :2] += rng.normal(0.0, 0.04, (n, 2))
+    weight = np.full(n, 1.0 / 0.04**2)
+    fitted = fit_cop_offset(prior, measured, weight, [(0, n)], 2, 1.0)
+    fused = fuse_cop(prior, measured, 0.1, np.full(n, 0.04))
+
+    def rms(cop):
+        return np.sqrt(np.mean(np.sum((cop[:, :2] - truth[:, :2]) ** 2, axis=1)))
+
+    assert rms(fitted) < 0.005 and rms(fused) > 0.03
+    assert_allclose(fitted[:, 2], prior[:, 2])  # the height is the prior's
+    # Without noise and with a weak prior the quadratic offset is exact; two runs are fitted
+    # each on its own; a run of two samples keeps the prior.
+    # (The offset restricted to a run is a quadratic in the run's own time too.)
+    exact = fit_cop_offset(prior, truth, np.ones(n), [(0, 100), (100, 198), (198, 200)], 2, 1e3)
+    assert_allclose(exact[:198, :2] - prior[:198, :2], offset[:198], atol=1e-6)
+    assert_allclose(exact[198:], prior[198:])
+    # A strong prior on the coefficients keeps the prior path.
+    assert_allclose(fit_cop_offset(prior, truth, np.ones(n), [(0, n)], 2, 1e-9), prior, atol=1e-9)
+
+
+def test_the_pipeline_fits_the_cop_offset_over_the_contact_with_the_flight_noise():
+    # One right-foot stance (0.1-0.5 s) after a flight, the left foot in the air. The true
+    # COP runs 1-2 cm off the foot point's heel-to-toe progression; the rate of angular
+    # momentum carries 40 N m of noise, in flight too (where the noise is measured). The
+    # offset fit (the default) finds the COP to under 1 cm; the per-sample average with the
+    # foot point leaves several times that.
+    t = np.arange(0.0, 0.5, DT)
+    n = len(t)
+    stance = t >= 0.1
+    sole = _feet(n, (0.0, 0.12), (0.0, -0.12), z_left=0.4, z_right=np.where(stance, 0.0, 0.3))
+    com_pos = np.column_stack([0.05 + 0.4 * (t - 0.1), np.full(n, -0.08), np.full(n, 0.95)])
+    acc = np.zeros((n, 3))
+    acc[~stance, 2] = -G_M_S2
+    s = np.clip((t - 0.1) / 0.4, 0.0, 1.0)
+    acc[stance, 0] = -2.0 + 4.0 * s[stance]
+    acc[stance, 2] = 6.0 * np.sin(np.pi * s[stance])
+    force = MASS * (acc + np.array([0.0, 0.0, G_M_S2]))
+    tau = 2.0 * s - 1.0
+    heel, toe = np.array([-0.06, -0.12]), np.array([0.18, -0.12])
+    cop = np.zeros((n, 3))
+    cop[:, :2] = heel + s[:, None] * (toe - heel)
+    cop[:, 0] += -0.01 + 0.01 * tau
+    cop[:, 1] += 0.02 * tau**2 - 0.005
+    hdot = np.cross(cop - com_pos, force)
+    rng = np.random.default_rng(5)
+    hdot[:, :2] += rng.normal(0.0, 40.0, (n, 2))
+    com = _com_table(t, com_pos, acc=acc, hdot=hdot)
+    errors = {}
+    for order in (2, None):
+        settings = plain_grf(cop_method="angular_momentum", cop_offset_order=order,
+                             cop_prior_sd_m=0.1, free_moment_limit_m=0.01)  # fmt: skip
+        table, info = compute_grf(t, com, sole, MASS, "right", settings)
+        got = table[["right_cop_x_m", "right_cop_y_m"]].to_numpy()
+        inner = stance & (t > 0.12) & (t < 0.48)
+        errors[order] = np.sqrt(np.mean(np.sum((got[inner] - cop[inner, :2]) ** 2, axis=1)))
+    assert info["flight_hdot_noise_Nm"] == pytest.approx(40.0, rel=0.2)
+    assert errors[2] < 0.01 and errors[2] < errors[None] / 2, errors
 
 
 def test_the_free_moment_is_bounded_by_the_sole_and_flagged():

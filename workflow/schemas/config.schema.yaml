@@ -290,9 +290,20 @@ properties:
         default: {video: {lean_weight: 1.0e-2}}
       cop_prior_sd_m:
         type: number
-        description: angular_momentum method, SD of the foot-point COP as a prior (m); the COP is the precision-weighted mean of the foot point and the angular-momentum COP, whose SD is the flight noise of the rate of angular momentum over F_z (0 - the angular-momentum COP alone).
+        description: angular_momentum method with cop_offset_order null, SD of the foot-point COP as a prior (m); the COP is the precision-weighted mean of the foot point and the angular-momentum COP, whose SD is the flight noise of the rate of angular momentum over F_z (0 - the angular-momentum COP alone).
         minimum: 0
         default: 0.1
+      cop_offset_order:
+        type: ["integer", "null"]
+        description: angular_momentum method in single support, the order of the polynomial in time (per contact and horizontal axis) by which the COP departs from the foot-point progression, fitted to the angular-momentum COP over the whole contact (precision F_z^2 over the flight noise of the rate of angular momentum squared); null - the per-sample average with the foot point of cop_prior_sd_m.
+        minimum: 0
+        maximum: 5
+        default: 2
+      cop_offset_prior_sd_m:
+        type: number
+        description: angular_momentum method with cop_offset_order, the prior SD of each coefficient of the COP's offset from the foot-point progression (m).
+        exclusiveMinimum: 0
+        default: 0.015
       free_moment_limit_m:
         type: number
         description: angular_momentum method, the free moment is kept within this many metres times the vertical force (torsional friction of the sole; clipped samples flagged).

@@ -102,6 +102,46 @@ def fuse_cop(
     return prior + w[:, None] * (np.asarray(measured_m, float) - prior)
 
 
+def runs_within(mask: np.ndarray) -> list[tuple[int, int]]:
+    """The runs of ``mask`` (N,) bool as index ranges (a, b) of its True samples alone (the
+    contacts of :func:`fit_cop_offset`, given the samples of ``mask``)."""
+    runs, start = [], 0
+    for a, b in intervals(mask):
+        runs.append((start, start + b - a))
+        start += b - a
+    return runs
+
+
+def fit_cop_offset(
+    prior_m: np.ndarray,
+    measured_m: np.ndarray,
+    weight: np.ndarray,
+    runs: list[tuple[int, int]],
+    order: int,
+    prior_sd_m: float,
+) -> np.ndarray:
+    """The prior COP path (K, 3) plus a smooth horizontal offset fitted in time to the
+    measured one: over each run ``(a, b)`` of the K samples (one contact), a polynomial of
+    ``order`` in the run's time (scaled to -1..1) per horizontal axis, by weighted least
+    squares on ``measured - prior`` (weights (K,), the measured COP's precision, 1/m^2), its
+    coefficients with the prior SD ``prior_sd_m`` (m) about zero. Runs of fewer than three
+    samples keep the prior. A per-sample average (:func:`fuse_cop`) leaves the measured COP's
+    noise in every sample; the fit pools it over the contact, so a noisy rate of angular
+    momentum still moves the COP path where its whole contact says so."""
+    out = np.array(prior_m, float, copy=True)
+    offset = np.asarray(measured_m, float)[:, :2] - out[:, :2]
+    w = np.asarray(weight, float)
+    for a, b in runs:
+        if b - a < 3:
+            continue
+        tau = np.linspace(-1.0, 1.0, b - a)
+        basis = np.stack([tau**k for k in range(order + 1)], axis=1)
+        normal = basis.T @ (basis * w[a:b, None]) + np.eye(order + 1) / prior_sd_m**2
+        coef = np.linalg.solve(normal, basis.T @ (offset[a:b] * w[a:b, None]))
+        out[a:b, :2] += basis @ coef
+    return out
+
+
 #: Fewest flight samples for a noise estimate of the rate of angular momentum.
 MIN_FLIGHT_SAMPLES = 20
 

@@ -64,11 +64,16 @@ Centre of pressure and free moment (per case)
     the method falls back to ``foot_point`` (flag ``cop_fallback``). The COP is then kept
     inside the foot's support region (the quadrilateral of its sole points projected on the
     ground): outside it is moved to the nearest point of the region (flag
-    ``cop_bound_active``). With ``cop_prior_sd_m > 0`` it is then averaged with the
-    ``foot_point`` COP by precision (:func:`fuse_cop`): the foot point has that SD, the
-    angular-momentum COP the noise of ``dH_G/dt`` (measured in flight, where it is zero:
-    :func:`flight_hdot_noise`) over ``F_z``, so a noisy pose leans on the foot point and a
-    clean one on the balance of angular momentum. The free moment is recomputed with that
+    ``cop_bound_active``). With ``cop_offset_order`` (the default, 2) the COP path of each
+    contact is the ``foot_point`` progression plus a polynomial offset in time fitted to the
+    angular-momentum COP over the contact (:func:`fit_cop_offset`; precision ``F_z^2`` over
+    the noise of ``dH_G/dt`` squared, that noise measured in flight, where the rate is zero:
+    :func:`flight_hdot_noise`; prior SD ``cop_offset_prior_sd_m`` on each coefficient), then
+    kept inside the support region. With ``cop_offset_order: null`` and ``cop_prior_sd_m >
+    0`` it is instead averaged per sample with the ``foot_point`` COP by precision
+    (:func:`fuse_cop`). Either way a noisy pose leans on the foot point and a clean one on
+    the balance of angular momentum; without flight samples to measure the noise, the
+    angular-momentum COP stands alone. The free moment is recomputed with that
     COP and kept within ``free_moment_limit_m F_z`` (the torsional friction of a sole; flag
     ``free_moment_clipped``). Double support uses ``foot_point`` for each foot (with the
     ``lever`` and ``ramp`` rules; ``contact_points`` solves the COPs with the split).
@@ -119,9 +124,11 @@ from .cop import (  # noqa: F401 (the COP methods' names, importable from here)
     cop_angular_momentum,
     cop_foot_point,
     cop_sole_weighted,
+    fit_cop_offset,
     flight_hdot_noise,
     flight_hdot_noise_axes,
     fuse_cop,
+    runs_within,
 )
 from .force_sharing import (  # noqa: F401 (the force sharing's names, importable from here)
     LEVER_MIN_DISTANCE_M,
@@ -374,7 +381,17 @@ def _angular_momentum_cops(
         p, t_free = cop_angular_momentum(forces[s][ok], hdot[ok], pos[ok], floor[s][ok])
         polygons = np.stack([sole[s][name][ok][:, :2] for name in SOLE_POINTS], axis=1)
         p_clamped, active = clamp_to_support(p, polygons, np.ones(len(p), bool))
-        if hdot_noise is not None:
+        if settings.cop_offset_order is not None:
+            # The foot point plus an offset fitted over each contact to the angular-momentum
+            # COP; without measured noise, or none (exact kinematics), that COP as it is.
+            if hdot_noise is not None and hdot_noise > 0.0:
+                weight = (forces[s][ok, 2] / hdot_noise) ** 2
+                fitted = fit_cop_offset(
+                    cop[s][ok], p, weight, runs_within(ok), settings.cop_offset_order,
+                    settings.cop_offset_prior_sd_m,
+                )  # fmt: skip
+                p_clamped, active = clamp_to_support(fitted, polygons, np.ones(len(p), bool))
+        elif hdot_noise is not None:
             # Precision-weighted mean of the foot point (prior SD cop_prior_sd_m) and the
             # angular-momentum COP (SD: the flight noise of dH/dt over F_z).
             sd_am = hdot_noise / forces[s][ok, 2]
@@ -418,7 +435,9 @@ def _cops_and_free_moments(
         return cop, free, bound, fallback, free_clipped
     cop, floor = _foot_point_cops(time_s, contact, sole, settings)
     hdot_noise = None
-    if settings.cop_method == "angular_momentum" and settings.cop_prior_sd_m > 0:
+    if settings.cop_method == "angular_momentum" and (
+        settings.cop_offset_order is not None or settings.cop_prior_sd_m > 0
+    ):
         hdot_noise = flight_hdot_noise(hdot, ~(contact["left"] | contact["right"]))
         info["flight_hdot_noise_Nm"] = hdot_noise
     if settings.cop_method == "angular_momentum":

@@ -42,6 +42,8 @@ class GrfSettings:
     ic_lead_frames: float | None
     free_moment_limit_m: float | None
     cop_prior_sd_m: float | None
+    cop_offset_order: int | None
+    cop_offset_prior_sd_m: float | None
     lean_weight: float | None
     consistent_impact_s: float | None
     consistent_impact_relief: float | None

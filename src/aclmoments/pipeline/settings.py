@@ -119,7 +119,12 @@ def grf_params(config: dict, row) -> dict:
     method = own or grf["cop_method"]
     drop = {"cop_method"} if own else set()
     if method != "angular_momentum":
-        drop |= {"min_vertical_force_bw", "free_moment_limit_m"}
+        drop |= {"min_vertical_force_bw", "free_moment_limit_m", "cop_offset_order",
+                 "cop_offset_prior_sd_m"}  # fmt: skip
+    elif grf.get("cop_offset_order") is not None:
+        drop.add("cop_prior_sd_m")  # the offset fit replaces the per-sample average
+    else:
+        drop.add("cop_offset_prior_sd_m")
     drop.update(MEASURED_GRF_KEYS)
     # angular_momentum falls back to the foot point and leans on it (cop_prior_sd_m)
     split = "contact_points" in (grf["double_support"], method)
