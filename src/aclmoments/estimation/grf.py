@@ -361,9 +361,10 @@ def _angular_momentum_cops(
 ) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray, np.ndarray]:
     """The COP and free moment of ``cop_method: angular_momentum`` in single support
     (:func:`cop_angular_momentum` from the rate of angular momentum ``hdot`` (N, 3), N m,
-    and the COM ``pos`` (N, 3), m), kept inside the foot's support region
-    (:func:`clamp_to_support`), fused with the foot point ``cop`` where ``hdot_noise`` (N m)
-    is given (:func:`fuse_cop`), and the free moment bounded by the sole's torsional friction.
+    and the COM ``pos`` (N, 3), m), combined with the foot point ``cop`` where ``hdot_noise``
+    (N m) is given: fitted over each contact (:func:`fit_cop_offset`) or averaged per sample
+    (:func:`fuse_cop`), kept inside the foot's support region (:func:`clamp_to_support`), and
+    the free moment bounded by the sole's torsional friction.
     Writes the COP into ``cop[side]`` (N, 3) in place; returns the free moments (N,), N m, by
     side and the flags (N,) ``cop_bound_active``, ``cop_fallback``, ``free_moment_clipped``."""
     n = len(pos)
