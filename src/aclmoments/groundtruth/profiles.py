@@ -64,27 +64,18 @@ class Profile:
     def __call__(self, t_s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Value, rate (per s) and acceleration (per s^2) at ``t_s`` (any shape)."""
         t = np.asarray(t_s, float)
-        if t.ndim == 0:
-            return tuple(np.array(x) for x in self._scalar(float(t)))
-        value = np.full(t.shape, self.values[0])
-        rate = np.zeros(t.shape)
-        accel = np.zeros(t.shape)
-        for k in range(len(self.times_s) - 1):
-            t0, t1 = self.times_s[k], self.times_s[k + 1]
-            dy, dt = self.values[k + 1] - self.values[k], t1 - t0
-            s, ds, dds = smooth_step((t - t0) / dt)
-            value = value + dy * s
-            rate = rate + dy * ds / dt
-            accel = accel + dy * dds / dt**2
-        return value, rate, accel
+        if t.ndim == 0:  # Python floats: NumPy's per-call cost is most of a scalar's
+            return tuple(np.array(x) for x in self._steps(float(t), smooth_step_scalar))
+        return tuple(np.zeros(t.shape) + x for x in self._steps(t, smooth_step))
 
-    def _scalar(self, t: float) -> tuple[float, float, float]:
-        """:meth:`__call__` at one time, in Python floats."""
+    def _steps(self, t, step) -> tuple:
+        """The first knot's value plus each knot step's ``step`` (the smooth step of floats or
+        arrays) at ``t``: value, rate and acceleration."""
         value, rate, accel = float(self.values[0]), 0.0, 0.0
         for k in range(len(self.times_s) - 1):
             t0, t1 = self.times_s[k], self.times_s[k + 1]
             dy, dt = self.values[k + 1] - self.values[k], t1 - t0
-            s, ds, dds = smooth_step_scalar((t - t0) / dt)
+            s, ds, dds = step((t - t0) / dt)
             value = value + dy * s
             rate = rate + dy * ds / dt
             accel = accel + dy * dds / dt**2
