@@ -295,9 +295,10 @@ def physics_gates(
     bound = diagnostics.get("cop_bound_active_samples")
     fallback = diagnostics.get("cop_fallback_samples")
     either = None if bound is None and fallback is None else (bound or 0) + (fallback or 0)
-    # Informational: the angular-momentum COP outside the sole says how noisy the rate of
-    # angular momentum is; the method then takes the sole's nearest point and leans on the
-    # foot point (grf.cop_prior_sd_m), so it warns but never fails.
+    # Informational: the angular-momentum method's COP outside the sole says how far the rate
+    # of angular momentum pulls it; the method then takes the sole's nearest point and leans
+    # on the foot point (grf.cop_offset_prior_sd_m, grf.cop_prior_sd_m), so it warns but
+    # never fails.
     rows.append(
         fraction_gate(
             case_id,
