@@ -423,11 +423,11 @@ def test_angular_momentum_falls_back_to_foot_point_under_low_vertical_force():
     assert table["cop_fallback"].all()
     assert info["cop_fallback_samples"] == n
     assert not table["cop_bound_active"].any()
-    # Foot point, heel to toe linearly over the contact (fractions 0 and 1); no free moment.
-    frac = (t - t[0]) / (t[-1] - t[0])
-    heel, toe = FOOT_LOCAL["heel"][0], FOOT_LOCAL["toe"][0]
-    assert_allclose(table["cop_x_m"], heel + frac * (toe - heel), atol=EXACT)
-    assert_allclose(table["cop_y_m"], 0.0, atol=EXACT)
+    # The foot point; the contact lasts to the record's end (no take-off to roll toward), so
+    # the foot point is where the flat sole at rest bears: its points' centroid. No free moment.
+    centroid = np.mean([xy[0] for xy in FOOT_LOCAL.values()])
+    assert_allclose(table["cop_x_m"], centroid, atol=EXACT)
+    assert_allclose(table["cop_y_m"], np.mean([xy[1] for xy in FOOT_LOCAL.values()]), atol=EXACT)
     assert_allclose(table["free_moment_Nm"], 0.0, atol=0)
 
 

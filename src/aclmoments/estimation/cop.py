@@ -46,6 +46,29 @@ def cop_foot_point(
     return cop
 
 
+def hold_open_contacts(
+    cop: np.ndarray,
+    contact: np.ndarray,
+    sole_points: dict[str, np.ndarray],
+    ground_m: np.ndarray,
+    dt_s: float,
+) -> np.ndarray:
+    """The foot-point COP (N, 3) with each contact that runs to the record's end replaced by
+    the sole-weighted COP (:func:`cop_sole_weighted`): its take-off is not in the record, so
+    the heel-to-toe progression, which ends at take-off, has no end to run to (a landing that
+    ends standing would otherwise roll its COP to the toe by the last sample); where the foot
+    bears is then what its sole points' heights and speeds say."""
+    n = len(contact)
+    open_runs = [(a, b) for a, b in intervals(contact) if b == n]
+    if not open_runs:
+        return cop
+    out = np.array(cop, float, copy=True)
+    weighted = cop_sole_weighted(contact, sole_points, ground_m, dt_s)
+    for a, b in open_runs:
+        out[a:b] = weighted[a:b]
+    return out
+
+
 def cop_sole_weighted(
     contact: np.ndarray,
     sole_points: dict[str, np.ndarray],

@@ -128,6 +128,7 @@ from .cop import (  # noqa: F401 (the COP methods' names, importable from here)
     flight_hdot_noise,
     flight_hdot_noise_axes,
     fuse_cop,
+    hold_open_contacts,
     runs_within,
 )
 from .force_sharing import (  # noqa: F401 (the force sharing's names, importable from here)
@@ -324,25 +325,22 @@ def _foot_point_cops(
     settings: GrfSettings,
 ) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
     """Each foot's COP (N, 3), m, of ``cop_method: foot_point`` (:func:`cop_foot_point`), or of
-    ``sole_weighted`` (:func:`cop_sole_weighted`), and the height (N,) of each contact's
-    ground (:func:`contact_ground_heights`), m, by side."""
+    ``sole_weighted`` (:func:`cop_sole_weighted`), a contact open at the record's end
+    sole-weighted unless ``foot_point`` was chosen (:func:`hold_open_contacts`; the prior of
+    the other methods), and the height (N,) of each
+    contact's ground (:func:`contact_ground_heights`), m, by side."""
     lowest = {s: lowest_sole_height(sole[s]) for s in SIDES}
     floor = {s: contact_ground_heights(contact[s], lowest[s]) for s in SIDES}
+    fractions = (settings.cop_start_fraction, settings.cop_end_fraction)
     cop = {
-        s: cop_foot_point(
-            time_s,
-            contact[s],
-            sole[s]["heel"],
-            sole[s]["toe"],
-            floor[s],
-            settings.cop_start_fraction,
-            settings.cop_end_fraction,
-        )
+        s: cop_foot_point(time_s, contact[s], sole[s]["heel"], sole[s]["toe"], floor[s], *fractions)
         for s in SIDES
     }
+    dt = float(np.median(np.diff(time_s)))
     if settings.cop_method == "sole_weighted":
-        dt = float(np.median(np.diff(time_s)))
         cop = {s: cop_sole_weighted(contact[s], sole[s], floor[s], dt) for s in SIDES}
+    if settings.cop_method != "foot_point":  # the paper's method as it is, when chosen
+        cop = {s: hold_open_contacts(cop[s], contact[s], sole[s], floor[s], dt) for s in SIDES}
     return cop, floor
 
 
