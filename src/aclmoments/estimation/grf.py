@@ -339,7 +339,8 @@ def _foot_point_cops(
     dt = float(np.median(np.diff(time_s)))
     if settings.cop_method == "sole_weighted":
         cop = {s: cop_sole_weighted(contact[s], sole[s], floor[s], dt) for s in SIDES}
-    if settings.cop_method != "foot_point":  # the paper's method as it is, when chosen
+    # foot_point: the paper's method as it is, when chosen; sole_weighted: already so.
+    if settings.cop_method not in ("foot_point", "sole_weighted"):
         cop = {s: hold_open_contacts(cop[s], contact[s], sole[s], floor[s], dt) for s in SIDES}
     return cop, floor
 

@@ -242,7 +242,11 @@ def transfer_widening(
     ``target`` of its errors over ``window_s`` (:func:`needed_widening`);
     the largest of these, at least 1 (the band is never narrowed), and each design's. 1 with
     fewer than two designs (nothing to transfer between)."""
-    grid, curves, designs = _wide_designs(residuals)
+    return _transfer_widening(*_wide_designs(residuals), window_s, pool_s, target, band)
+
+
+def _transfer_widening(grid, curves, designs, window_s, pool_s, target, band):
+    """:func:`transfer_widening` of the curves (D, G) on ``grid`` of the ``designs`` (D,)."""
     per_design = {}
     if len(set(designs)) < 2:
         return 1.0, per_design
@@ -279,8 +283,8 @@ def leave_one_design_out_coverage(
             if held.all():
                 continue
             if widening == "transfer":
-                factor, _ = transfer_widening(
-                    sub[sub["design"] != design], window_s, pool_s, target, band
+                factor, _ = _transfer_widening(
+                    grid, curves[~held], designs[~held], window_s, pool_s, target, band
                 )
             else:
                 factor = float(widening)

@@ -85,21 +85,28 @@ def _calibrated_limits(band: pd.DataFrame | None, column: str):
             band[hi_col].to_numpy(float))  # fmt: skip
 
 
+def _window_limits(band: pd.DataFrame | None, column: str, window_s):
+    """The calibrated 5 and 95 % limits of ``column`` (:func:`_calibrated_limits`) at the
+    samples of ``window_s`` (s after IC) where both are known, or None without any."""
+    limits = _calibrated_limits(band, column)
+    if limits is None:
+        return None
+    t, lo, hi = limits
+    mask = window_mask(t, *window_s)
+    ok = mask & np.isfinite(lo) & np.isfinite(hi)
+    return (lo[ok], hi[ok]) if ok.any() else None
+
+
 def sign_resolved_fraction(band: pd.DataFrame | None, column: str, window_s) -> float:
     """The fraction of the samples of ``window_s`` (s after IC) at which the calibrated 5-95 %
     band of ``column`` (:func:`_calibrated_limits`) lies on one side of zero: where it
     straddles zero, the estimator's own error at this input quality could flip the moment's
     sign. NaN without calibrated bands."""
-    limits = _calibrated_limits(band, column)
+    limits = _window_limits(band, column, window_s)
     if limits is None:
         return float("nan")
-    t, lo, hi = limits
-    mask = window_mask(t, *window_s)
-    lo, hi = lo[mask], hi[mask]
-    ok = np.isfinite(lo) & np.isfinite(hi)
-    if not ok.any():
-        return float("nan")
-    return float(np.mean((lo[ok] > 0.0) | (hi[ok] < 0.0)))
+    lo, hi = limits
+    return float(np.mean((lo > 0.0) | (hi < 0.0)))
 
 
 def peak_sign_resolved(band: pd.DataFrame | None, column: str, window_s, sign: float) -> float:
@@ -111,18 +118,13 @@ def peak_sign_resolved(band: pd.DataFrame | None, column: str, window_s, sign: f
     inside the band has its peak of the other sign, even if the band keeps to one side of
     zero at the estimate's peak: the truth's largest sample may fall at another instant. NaN
     without calibrated bands in the window."""
-    limits = _calibrated_limits(band, column)
+    limits = _window_limits(band, column, window_s)
     if limits is None:
         return float("nan")
-    t, lo, hi = limits
-    mask = window_mask(t, *window_s)
-    lo, hi = lo[mask], hi[mask]
-    ok = np.isfinite(lo) & np.isfinite(hi)
-    if not ok.any():
-        return float("nan")
+    lo, hi = limits
     if sign < 0:  # the same test on the mirrored band
         lo, hi = -hi, -lo
-    surely, possibly_other = float(np.max(lo[ok])), max(0.0, float(-np.min(lo[ok])))
+    surely, possibly_other = float(np.max(lo)), max(0.0, float(-np.min(lo)))
     return float(surely > 0.0 and surely > possibly_other)
 
 
