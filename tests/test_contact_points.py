@@ -137,6 +137,58 @@ def test_a_stance_cannot_end_while_the_foot_stays_on_the_ground_and_the_other_is
     assert allowed[:100].all() and not allowed[100:250].any() and allowed[250:-1].all()
 
 
+def _with_height(sole, z):
+    """The sole points of one foot (``_feet``) with their heights shifted by ``z`` (N,)."""
+    return {p: np.column_stack([v[:, :2], v[:, 2] + z]) for p, v in sole.items()}
+
+
+def test_a_planted_foot_whose_track_drifts_up_as_the_other_lands_keeps_its_stance():
+    # The planted foot's track drifts up 9 cm over 0.3 s (a video track's planted foot: out
+    # of the band about the trial's ground by 0.3 s) while the other foot is down from 0.2
+    # s. Drifting 3 cm per 0.1 s it never rises a band's height (6 cm) above where it stood
+    # over the 0.1 s before: no end while the other foot is down. The same foot lifting 10
+    # cm in 0.1 s from 0.35 s leaves the ground: the ends up to 0.1 s before it has risen a
+    # band's height above where it stood (at 0.365 s) may end the stance.
+    n = 500
+    sole = _feet(n, (0.0, 0.2), (0.0, -0.1))["right"]
+    settings = plain_grf(takeoff_rise_s=0.1)
+    other = np.zeros(n, bool)
+    other[200:] = True
+    i = np.arange(n)
+    drift = 0.09 * np.clip((i - 100) / 300, 0.0, 1.0)
+    allowed = takeoff_candidates(_with_height(sole, drift), other, 0.0, DT, settings)
+    assert allowed[:100].all() and not allowed[100:-1].any()
+    lift = drift + np.where(i >= 350, np.minimum((i - 350) * 0.001, 0.1), 0.0)
+    allowed = takeoff_candidates(_with_height(sole, lift), other, 0.0, DT, settings)
+    assert not allowed[100:250].any() and allowed[270:350].all()
+
+
+def test_a_foot_that_drops_out_of_detection_without_lifting_has_not_taken_off():
+    # The foot's detected contact has a gap at 0.30-0.33 s (a video track's speed noise), the
+    # other foot in the air. Its track scatters by 1 cm (SD 0.7 cm) while down and never
+    # rises above that before it is detected down again: no end before the gap. At lab
+    # scatter (1 mm) a 2 cm lift in the gap is a lift-off: ends before it may end the stance.
+    # With no later contact (detected off to the end of the record) every end may (the
+    # record can end before the foot clears anything).
+    n = 500
+    sole = _feet(n, (0.0, 0.2), (0.0, -0.1))["right"]
+    settings = plain_grf(takeoff_rise_s=0.1)
+    other = np.zeros(n, bool)
+    own = np.ones(n, bool)
+    own[300:330] = False
+    i = np.arange(n)
+    scatter = 0.01 * (1.0 + np.sin(2 * np.pi * i / 37.0))
+    allowed = takeoff_candidates(_with_height(sole, scatter), other, 0.0, DT, settings, own)
+    assert not allowed[:299].any() and allowed[330:-1].all()
+    lab = 0.001 * (1.0 + np.sin(2 * np.pi * i / 37.0))
+    lab[300:330] += 0.02 * np.sin(np.pi * (i[300:330] - 300) / 30.0)
+    allowed = takeoff_candidates(_with_height(sole, lab), other, 0.0, DT, settings, own)
+    assert allowed[200:305].all()
+    own[300:] = False
+    allowed = takeoff_candidates(_with_height(sole, scatter), other, 0.0, DT, settings, own)
+    assert allowed[:-1].all()
+
+
 def _stick_landing(t, t0=0.1, tau=0.05, v0=-1.5):
     """A landing that ends standing: the COM falls onto the foot at ``v0`` and comes to rest
     as a critically damped mass, with the vertical force rising from zero at contact."""

@@ -86,11 +86,48 @@ def _fit_loads(
 
 
 def in_contact_band(
-    sole_points: dict[str, np.ndarray], ground_m: float, settings: GrfSettings
+    sole_points: dict[str, np.ndarray],
+    ground_m: float,
+    settings: GrfSettings,
+    level_m: float | np.ndarray = 0.0,
 ) -> np.ndarray:
     """Where (N,) bool the foot's lowest sole point (``sole_points[point]`` (N, 3), m) is
-    inside the contact band: less than ``height_threshold_m`` above ``ground_m``."""
-    return (lowest_sole_height(sole_points) - ground_m) < settings.height_threshold_m
+    inside the contact band: less than ``height_threshold_m`` above ``ground_m``, or less
+    than that above where the foot stood, ``level_m`` (m above ``ground_m``, a number or
+    (N,): :func:`standing_level`).
+
+    The ground is set once for the trial (near IC, or from the whole track); a video track's
+    planted foot drifts centimetres above it over a long stance (to 9 cm in the video stick
+    landings of the validation draws, with the foot at rest), which is not a lift-off."""
+    height = lowest_sole_height(sole_points) - ground_m
+    threshold = settings.height_threshold_m
+    return (height < threshold) | (height - level_m < threshold)
+
+
+def band_after_end(
+    sole_points: dict[str, np.ndarray],
+    ground_m: float,
+    settings: GrfSettings,
+    dt_s: float,
+    end: int,
+) -> np.ndarray:
+    """The contact band (N,) bool of :func:`in_contact_band` about where the foot stood over
+    the ``takeoff_rise_s`` before the sample ``end`` (a stance's force-and-height end)."""
+    level = standing_level(sole_points, ground_m, settings.takeoff_rise_s, dt_s)
+    return in_contact_band(sole_points, ground_m, settings, level[min(int(end), len(level) - 1)])
+
+
+def standing_level(
+    sole_points: dict[str, np.ndarray], ground_m: float, window_s: float, dt_s: float
+) -> np.ndarray:
+    """Where the foot stood before each sample (N,), m above ``ground_m``: the median height
+    of its lowest sole point (``sole_points[point]`` (N, 3), m) over the ``window_s`` before
+    the sample (the first sample's height before the record), at least 0 (the ground)."""
+    height = lowest_sole_height(sole_points) - ground_m
+    window = max(1, int(round(window_s / dt_s)))
+    padded = np.concatenate([np.full(window, height[0]), height])
+    before = np.lib.stride_tricks.sliding_window_view(padded, window)[: len(height)]
+    return np.maximum(np.median(before, axis=1), 0.0)
 
 
 def _first_from(mask: np.ndarray, i: int) -> int:
@@ -133,29 +170,77 @@ def takeoff_candidates(
     ground_m: float,
     dt_s: float,
     settings: GrfSettings,
+    own_contact: np.ndarray | None = None,
 ) -> np.ndarray:
-    """Where (N,) bool the injured foot's stance may end: where the other foot
-    (``other_contact`` (N,) bool) stays off the ground for ``takeoff_rise_s`` after the
-    candidate (the COM is then ballistic after a take-off for long enough that the fit sees
-    it), and elsewhere only if the injured foot's lowest sole point (``sole_points[point]``
-    (N, 3)) leaves the contact band (``height_threshold_m`` above ``ground_m``) within
-    ``takeoff_rise_s`` after the candidate. A foot that stays on the ground stays in stance,
-    whatever the other foot does: with both feet down the COM path cannot tell which foot
-    carries the load, so a stance is never handed over at the other foot's touchdown."""
-    lowest = lowest_sole_height(sole_points)
-    above = (lowest - ground_m) >= settings.height_threshold_m
-    n = len(lowest)
+    """Where (N,) bool the injured foot's stance may end. A take-off lifts the foot: where
+    the foot is detected down again later (``own_contact`` (N,) bool), it must leave the
+    contact band after the candidate before that, the band taken about where the foot stood
+    over the ``takeoff_rise_s`` before the candidate (:func:`in_contact_band`,
+    :func:`standing_level`; its lowest sole point from ``sole_points[point]`` (N, 3)). A
+    track whose foot dips out of the contact detection and back while it stays at the height
+    it stood at has not taken off, however well a short ballistic stretch fits a video COM's
+    noise. (Without a later contact the record may end before the foot clears the band after
+    a take-off: no such condition.) Where the other foot (``other_contact``
+    (N,) bool) comes down within ``takeoff_rise_s`` after the candidate, the foot must leave
+    the band within that time: a foot that stays on the ground stays in stance, whatever the
+    other foot does; with both feet down the COM path cannot tell which foot carries the
+    load, so a stance is never handed over at the other foot's touchdown."""
+    height = lowest_sole_height(sole_points) - ground_m
+    n = len(height)
+    # Out of the band about the candidate's level: above threshold + level (level >= 0).
+    lift = settings.height_threshold_m + standing_level(
+        sole_points, ground_m, settings.takeoff_rise_s, dt_s
+    )
     rise = max(1, int(round(settings.takeoff_rise_s / dt_s)))
     idx = np.arange(n)
     ahead = np.minimum(idx + rise + 1, n)
+    count = np.concatenate([[0], np.cumsum(np.asarray(other_contact, bool))])
+    other_lands = count[ahead] - count[idx] > 0
+    padded = np.concatenate([height, np.full(rise, -np.inf)])
+    peak_soon = np.lib.stride_tricks.sliding_window_view(padded[1:], rise).max(axis=1)
+    starts = np.zeros(n, bool)
+    if own_contact is not None:
+        starts[[a for a, _ in intervals(np.asarray(own_contact, bool)) if a > 0]] = True
+    # A later contact: the foot must have risen above where it stood before it, by more than
+    # its track's scatter while down (to the record's end the track may end before the foot
+    # clears anything after a take-off).
+    later = np.cumsum(starts[::-1])[::-1] - starts > 0
+    clear = lift - settings.height_threshold_m + lift_clearance(height, own_contact)
+    lifts_first = ~later | (peak_before_next_start(height, starts) >= clear)
+    return lifts_first & (~other_lands | (peak_soon >= lift))
 
-    def any_within(mask: np.ndarray, start: np.ndarray) -> np.ndarray:
-        count = np.concatenate([[0], np.cumsum(mask)])
-        return count[ahead] - count[np.minimum(start, n)] > 0
 
-    leaves = any_within(above, idx + 1)
-    other_lands = any_within(np.asarray(other_contact, bool), idx)
-    return ~other_lands | leaves
+#: A foot has lifted off where it rises this many robust SDs of its height while detected
+#: down above where it stood ...
+LIFT_NOISE_SDS = 3.0
+#: ... and at least this much (m): a lab track's scatter is a millimetre or two.
+MIN_LIFT_M = 0.01
+
+
+def lift_clearance(height_m: np.ndarray, contact: np.ndarray | None) -> float:
+    """How far (m) a foot must rise above where it stood to have left the ground: LIFT_NOISE_SDS
+    robust SDs (1.4826 x the median absolute deviation) of its sole height ``height_m`` (N,)
+    over its detected contact ``contact`` (N,) bool, at least MIN_LIFT_M (1-2 mm at lab
+    quality, about 1 cm for a video track's planted foot in the validation draws)."""
+    if contact is None or not np.any(contact):
+        return MIN_LIFT_M
+    down = np.asarray(height_m, float)[np.asarray(contact, bool)]
+    spread = 1.4826 * float(np.median(np.abs(down - np.median(down))))
+    return max(MIN_LIFT_M, LIFT_NOISE_SDS * spread)
+
+
+def peak_before_next_start(height_m: np.ndarray, starts: np.ndarray) -> np.ndarray:
+    """For each sample ``i`` (N,), the largest ``height_m`` (N,) over the samples after it and
+    before the first sample after it where ``starts`` (N,) bool holds (or the record's end);
+    -inf where there are none."""
+    n = len(height_m)
+    out = np.full(n, -np.inf)
+    # Segments [a, b) between starts: sample i of a segment looks at (i, b).
+    bounds = [0, *np.flatnonzero(starts).tolist(), n]
+    for a, b in zip(bounds[:-1], bounds[1:], strict=True):
+        if b - a > 1:
+            out[a : b - 1] = np.maximum.accumulate(height_m[a + 1 : b][::-1])[::-1]
+    return out
 
 
 def _search_takeoff(
@@ -183,7 +268,7 @@ def _search_takeoff(
     first = i0 + max(1, int(round(settings.min_contact_s / dt)))
     n = len(time_s)
     gap = int(round(NEXT_STEP_GAP_S / dt))
-    band = in_contact_band(sole[injured_side], info["ground_height_m"], settings)
+    band = band_after_end(sole[injured_side], info["ground_height_m"], settings, dt, i1)
     end = min(i1, n)
     # The search ends where the injured foot's next step begins: a detected contact that
     # starts more than NEXT_STEP_GAP_S after the force-and-height end, after the foot has
@@ -201,7 +286,12 @@ def _search_takeoff(
         if a < last:
             between[a:b] = True
     allowed = takeoff_candidates(
-        sole[injured_side], contact[other], info["ground_height_m"], dt, settings
+        sole[injured_side],
+        contact[other],
+        info["ground_height_m"],
+        dt,
+        settings,
+        contact[injured_side],
     )
     i_end, takeoff = consistent_takeoff(
         time_s,
@@ -257,26 +347,23 @@ def consistent_total(
     # With takeoff "force", a stance that the force and height rule runs to the end of
     # the record (the filtered force is biased toward body weight at the record's end,
     # so the rule cannot see a take-off in a short tail) ends where the fit does.
-    open_end = bool(info.get("stance_indices")) and info["stance_indices"][1] >= len(time_s)
+    stance = info.get("stance_indices")
+    open_end = bool(stance) and stance[1] >= len(time_s)
+    ground_m = info["ground_height_m"]
+    band = band_after_end(sole[injured_side], ground_m, settings, dt, stance[1]) if stance else None
     searched = (
         contact_end_s is None
         and bool(info.get("stance_rule"))
         and (
             settings.takeoff == "fit"
             or open_end
-            or force_end_disputed(
-                contact,
-                injured_side,
-                info,
-                in_contact_band(sole[injured_side], info["ground_height_m"], settings),
-            )
+            or force_end_disputed(contact, injured_side, info, band)
         )
     )
     if searched:
         _search_takeoff(
             time_s, pos, mass_kg, contact, info, injured_side, settings, raw_com, dt, sole
         )
-    ground_m = info["ground_height_m"]
     total, fit = _fit_loads(time_s, pos, mass_kg, sole, contact, ground_m, settings, raw_com)
     refine = contact_end_s is None and info.get("stance_rule") and not searched
     if refine and settings.takeoff == "force":
