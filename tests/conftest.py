@@ -14,7 +14,6 @@ it."""
 import os
 import signal
 import subprocess
-import sys
 import threading
 from pathlib import Path
 
@@ -32,8 +31,14 @@ from repo_copy import (  # noqa: E402
     setup_full,
     setup_smoke,
 )
-from solve_truths import SOLVED_DESIGNS  # noqa: E402
 
+#: Fixture -> setup of its copy. The runs go one after another in this order, and so do the
+#: tests that need them (after all others).
+SETUPS = {
+    "built": setup_smoke,
+    "built_full": setup_full,
+    "doubled_frame_time": setup_doubled_frame_time,
+}
 #: Niceness of the background runs (the tests beside them come first).
 NICENESS = 10
 
@@ -91,65 +96,12 @@ class BackgroundRun:
             self.proc.wait(timeout=60)
 
 
-class BackgroundTruths:
-    """The ground-truth designs of SOLVED_DESIGNS solved and pickled in the background
-    (``solve_truths.py``): 20-35 s of one core that the tests would otherwise wait for, run
-    on the core a build leaves idle."""
-
-    def __init__(self, dest: Path):
-        self.dest = dest
-        self.log = dest / "solve.log"
-        self.proc = None
-        self.error = None
-        self.started = threading.Event()
-
-    def start(self) -> None:
-        try:
-            script = Path(__file__).with_name("solve_truths.py")
-            with open(self.log, "w") as log:
-                self.proc = subprocess.Popen(
-                    ["nice", "-n", str(NICENESS), sys.executable, str(script), str(self.dest),
-                     *SOLVED_DESIGNS],
-                    stdout=log,
-                    stderr=subprocess.STDOUT,
-                    process_group=0,
-                )  # fmt: skip
-        except Exception as exc:
-            self.error = exc
-        finally:
-            self.started.set()
-
-    def result(self) -> Path:
-        """The directory of ``<design>.pkl``, once every design is solved."""
-        self.started.wait()
-        if self.error is not None:
-            raise self.error
-        if self.proc.wait(timeout=1800) != 0:
-            raise AssertionError(f"solving {SOLVED_DESIGNS} failed:\n{self.log.read_text()}")
-        return self.dest
-
-    def stop(self) -> None:
-        if self.proc is not None and self.proc.poll() is None:
-            os.killpg(self.proc.pid, signal.SIGTERM)
-            self.proc.wait(timeout=60)
-
-
-#: Fixture -> its background job (given a fresh directory). The jobs go one after another in
-#: this order, and so do the tests that need them (after all others): a truth solve after the
-#: builds, on the core the build's tests leave idle.
-SETUPS = {
-    "built": lambda dest: BackgroundRun(dest, setup_smoke),
-    "built_full": lambda dest: BackgroundRun(dest, setup_full),
-    "doubled_frame_time": lambda dest: BackgroundRun(dest, setup_doubled_frame_time),
-    "solved_truths": BackgroundTruths,
-}
-
-RUNS: dict[str, BackgroundRun | BackgroundTruths] = {}
+RUNS: dict[str, BackgroundRun] = {}
 STOPPING = threading.Event()
 STARTING = threading.Lock()
 
 
-def _in_turn(runs: list[BackgroundRun | BackgroundTruths]) -> None:
+def _in_turn(runs: list[BackgroundRun]) -> None:
     """Start each run when the one before has finished (the two cores go to one run)."""
     for run in runs:
         with STARTING:
@@ -183,7 +135,7 @@ def pytest_collection_modifyitems(session, config, items):
     factory = config._tmp_path_factory  # the tmp_path_factory fixture's (pytest_configure)
     for name in order:
         if any(order.index(name) in needs for needs in last.values()):
-            RUNS[name] = SETUPS[name](factory.mktemp(name))
+            RUNS[name] = BackgroundRun(factory.mktemp(name), SETUPS[name])
     if RUNS:
         threading.Thread(target=_in_turn, args=(list(RUNS.values()),), daemon=True).start()
 
@@ -197,7 +149,7 @@ def pytest_sessionfinish(session):
 
 def _run(request, name: str) -> Path:
     if name not in RUNS:  # requested dynamically by a test the collection did not see
-        RUNS[name] = SETUPS[name](request.config._tmp_path_factory.mktemp(name))
+        RUNS[name] = BackgroundRun(request.config._tmp_path_factory.mktemp(name), SETUPS[name])
         RUNS[name].start()
     return RUNS[name].result()
 
@@ -221,13 +173,6 @@ def doubled_frame_time(request) -> Path:
     """The sample case alone with its Frame Time doubled, built to its quality gates and
     figures (``repo_copy.setup_doubled_frame_time``)."""
     return _run(request, "doubled_frame_time")
-
-
-@pytest.fixture(scope="session")
-def solved_truths(request) -> Path:
-    """A directory of ``<design>.pkl``: the :class:`~aclmoments.groundtruth.truth.Truth` of
-    each design of SOLVED_DESIGNS, solved in the background (``solve_truths.py``)."""
-    return _run(request, "solved_truths")
 
 
 @pytest.fixture(

@@ -3,37 +3,41 @@ laws exactly: checked from each truth's table and model by routes of their own (
 inverse dynamics with both feet's loads, the project's COM module, MuJoCo's mj_inverse), not
 from the generator's numbers.
 
-The designs are solved once per session in the background (``solved_truths`` of conftest.py,
-``solve_truths.py``: 3-11 s each on one core), and these tests run after all others."""
+The designs are solved once per module (about 10-30 s each on one core)."""
 
-import pickle
 from functools import cache
+from pathlib import Path
 
 import mujoco
 import numpy as np
 import pytest
-from solve_truths import SOLVED_DESIGNS
+import yaml
 
 from aclmoments import conventions as cv
 from aclmoments.groundtruth.design import load_designs
 from aclmoments.groundtruth.feet import Pitch
+from aclmoments.groundtruth.generate import configured_design
 from aclmoments.groundtruth.plate import truth_foot_loads
-from aclmoments.groundtruth.truth import realism_checks, truth_table
+from aclmoments.groundtruth.truth import make_truth, realism_checks, truth_table
 from aclmoments.physics.bodymodel import FOOT_BREADTH_PER_HEIGHT
 from aclmoments.physics.com import com_kinematics, state_arrays
 from aclmoments.physics.engines import load_model_text, pinocchio_body_joints
 from aclmoments.physics.inverse_dynamics import pinocchio_inverse_dynamics, root_residual_wrench
 from aclmoments.physics.loads import FootLoads
 
+REPO = Path(__file__).resolve().parents[1]
+
 G = 9.81
-NEW_DESIGNS = SOLVED_DESIGNS
+NEW_DESIGNS = ("stick_landing", "bilateral_drop", "other_foot_midstance", "heel_strike_cut",
+               "forefoot_landing")  # fmt: skip
 #: Designs whose other foot touches the ground.
 DOUBLE = ("stick_landing", "bilateral_drop", "other_foot_midstance")
 
 
 @cache
-def _solved(directory, name):
-    truth = pickle.loads((directory / f"{name}.pkl").read_bytes())
+def _solved(name):
+    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())["groundtruth"]
+    truth = make_truth(configured_design(load_designs()[name], config))
     table = truth_table(truth)
     mj, pm, cmap = load_model_text(truth.body.mjcf)
     q, v, a = state_arrays(table)
@@ -42,8 +46,8 @@ def _solved(directory, name):
 
 
 @pytest.fixture(scope="module", params=NEW_DESIGNS)
-def solved(request, solved_truths):
-    return _solved(solved_truths, request.param)
+def solved(request):
+    return _solved(request.param)
 
 
 def _loads(table) -> FootLoads:
@@ -261,13 +265,13 @@ def test_new_truths_pass_their_realism_checks(solved):
     assert not failed, failed
 
 
-def test_knee_abduction_moments_span_acl_risk_magnitudes(solved_truths):
+def test_knee_abduction_moments_span_acl_risk_magnitudes():
     """Across the new designs the peak external knee abduction moment over 0-150 ms after IC
     is 0.3-1.5 N m/kg (the largest above 0.6), the largest frontal-plane magnitude (adduction
     included) reaches 1 N m/kg, and in at least two designs the moment changes sign."""
     peaks, magnitudes, changes = [], [], 0
     for name in NEW_DESIGNS:
-        s = _solved(solved_truths, name)
+        s = _solved(name)
         t = s["table"]
         tt = t["time_s"].to_numpy() - s["truth"].motion.ic_s
         w = (tt >= 0.0) & (tt <= 0.15)
