@@ -173,14 +173,34 @@ def _wide(sub: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:
 
 
 def pooled_error_percentiles(grid, curves, percentiles, pool_s: float) -> np.ndarray:
-    """Percentiles (P, G) of the error ``curves`` (D, G) at each ``grid`` time, pooling every
-    curve's values within ``pool_s`` of it; NaN where fewer than two values are known."""
-    out = np.full((len(percentiles), len(grid)), np.nan)
-    for j, tj in enumerate(grid):
-        values = curves[:, np.abs(grid - tj) <= pool_s + 1e-9]
-        values = values[np.isfinite(values)]
-        if values.size >= 2:
-            out[:, j] = np.percentile(values, percentiles)
+    """Percentiles (P, G) of the error ``curves`` (D, G) at each ``grid`` time (sorted),
+    pooling every curve's values within ``pool_s`` of it; NaN where fewer than two values are
+    known. NumPy's default (linear) percentile of each pool, all pools in one sort: the pool
+    of a grid time is a contiguous range of grid columns."""
+    grid = np.asarray(grid, float)
+    curves = np.asarray(curves, float)
+    g = len(grid)
+    first = np.searchsorted(grid, grid - pool_s - 1e-9, side="left")
+    stop = np.searchsorted(grid, grid + pool_s + 1e-9, side="right")
+    width = int(np.max(stop - first)) if g else 0
+    # Each pool's columns (G, width), padded with a column of NaN past its end.
+    cols = first[:, None] + np.arange(width)[None, :]
+    padded = np.concatenate([curves, np.full((len(curves), 1), np.nan)], axis=1)
+    pools = padded[:, np.where(cols < stop[:, None], cols, g)]  # (D, G, width)
+    values = np.sort(np.moveaxis(pools, 0, 1).reshape(g, -1), axis=1)  # NaN sort last
+    known = np.isfinite(values).sum(axis=1)
+    out = np.full((len(percentiles), g), np.nan)
+    rows = np.flatnonzero(known >= 2)
+    if rows.size == 0:
+        return out
+    for k, q in enumerate(percentiles):
+        position = (known[rows] - 1) * (float(q) / 100.0)
+        low = np.floor(position).astype(int)
+        high = np.minimum(low + 1, known[rows] - 1)
+        frac = position - low
+        a, b = values[rows, low], values[rows, high]
+        # NumPy's linear interpolation (its _lerp): exact at both ends of the step.
+        out[k, rows] = np.where(frac >= 0.5, b - (b - a) * (1.0 - frac), a + (b - a) * frac)
     return out
 
 
