@@ -285,6 +285,9 @@ def _search_takeoff(
     for a, b in runs:
         if a < last:
             between[a:b] = True
+    # How far the foot must rise to have taken off where it is detected down again later.
+    height = lowest_sole_height(sole[injured_side]) - info["ground_height_m"]
+    clearance = lift_clearance(height, contact[injured_side])
     allowed = takeoff_candidates(
         sole[injured_side],
         contact[other],
@@ -323,6 +326,7 @@ def _search_takeoff(
         + ("" if settings.takeoff == "fit" else ", where force and height did not end it")
     )
     info.update(takeoff)
+    info["takeoff_lift_clearance_m"] = clearance
     info["contact_intervals_s"][injured_side] = interval_times(time_s, contact[injured_side])
 
 
