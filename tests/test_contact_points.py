@@ -118,12 +118,19 @@ def test_availability_is_relative_to_the_lowest_point_in_contact():
     assert_allclose(a[:, 1], [1.0, np.exp(-1.0), 0.0])
 
 
-def test_a_stance_cannot_end_while_the_foot_stays_on_the_ground_and_the_other_is_down():
-    n = 400
+def _take_off_setup(n, other_down_from=None):
+    """The right foot's sole points (``_feet``, flat on the ground), the settings
+    (``takeoff_rise_s`` 0.1 s) and the other foot's contact (N,) bool, down from sample
+    ``other_down_from`` on (never with None)."""
     sole = _feet(n, (0.0, 0.2), (0.0, -0.1))["right"]
-    settings = plain_grf(takeoff_rise_s=0.1)
     other = np.zeros(n, bool)
-    other[200:] = True
+    if other_down_from is not None:
+        other[other_down_from:] = True
+    return sole, plain_grf(takeoff_rise_s=0.1), other
+
+
+def test_a_stance_cannot_end_while_the_foot_stays_on_the_ground_and_the_other_is_down():
+    sole, settings, other = _take_off_setup(400, 200)
     allowed = takeoff_candidates(sole, other, 0.0, DT, settings)
     # Nor within takeoff_rise_s (100 samples) before the other foot's touchdown: a stance is
     # never handed over to the other foot as it lands.
@@ -150,10 +157,7 @@ def test_a_planted_foot_whose_track_drifts_up_as_the_other_lands_keeps_its_stanc
     # cm in 0.1 s from 0.35 s leaves the ground: the ends up to 0.1 s before it has risen a
     # band's height above where it stood (at 0.365 s) may end the stance.
     n = 500
-    sole = _feet(n, (0.0, 0.2), (0.0, -0.1))["right"]
-    settings = plain_grf(takeoff_rise_s=0.1)
-    other = np.zeros(n, bool)
-    other[200:] = True
+    sole, settings, other = _take_off_setup(n, 200)
     i = np.arange(n)
     drift = 0.09 * np.clip((i - 100) / 300, 0.0, 1.0)
     allowed = takeoff_candidates(_with_height(sole, drift), other, 0.0, DT, settings)
@@ -171,9 +175,7 @@ def test_a_foot_that_drops_out_of_detection_without_lifting_has_not_taken_off():
     # With no later contact (detected off to the end of the record) every end may (the
     # record can end before the foot clears anything).
     n = 500
-    sole = _feet(n, (0.0, 0.2), (0.0, -0.1))["right"]
-    settings = plain_grf(takeoff_rise_s=0.1)
-    other = np.zeros(n, bool)
+    sole, settings, other = _take_off_setup(n)
     own = np.ones(n, bool)
     own[300:330] = False
     i = np.arange(n)
