@@ -424,10 +424,10 @@ def test_angular_momentum_falls_back_to_foot_point_under_low_vertical_force():
     assert info["cop_fallback_samples"] == n
     assert not table["cop_bound_active"].any()
     # The foot point; the contact lasts to the record's end (no take-off to roll toward), so
-    # the foot point is where the flat sole at rest bears: its points' centroid. No free moment.
-    centroid = np.mean([xy[0] for xy in FOOT_LOCAL.values()])
-    assert_allclose(table["cop_x_m"], centroid, atol=EXACT)
-    assert_allclose(table["cop_y_m"], np.mean([xy[1] for xy in FOOT_LOCAL.values()]), atol=EXACT)
+    # the foot point is held at mid-sole, halfway from heel to toe. No free moment.
+    mid = 0.5 * (np.array(FOOT_LOCAL["heel"]) + np.array(FOOT_LOCAL["toe"]))
+    assert_allclose(table["cop_x_m"], mid[0], atol=EXACT)
+    assert_allclose(table["cop_y_m"], mid[1], atol=EXACT)
     assert_allclose(table["free_moment_Nm"], 0.0, atol=0)
 
 

@@ -347,9 +347,10 @@ def test_a_contact_open_at_the_record_end_does_not_roll_to_the_toe():
     # Two flat-foot contacts of the right foot: one that ends with a take-off (0.1-0.3 s) and
     # one that lasts to the last sample (0.5-1.0 s, a landing that ends standing). The
     # heel-to-toe progression is kept where the take-off is seen; the open contact, whose
-    # take-off the record does not hold, bears where its sole points say (flat and at rest:
-    # their centroid), not at the toe by the last sample.
-    from aclmoments.estimation.cop import cop_foot_point, cop_sole_weighted, hold_open_contacts
+    # take-off the record does not hold, bears at mid-sole, not at the toe by the last
+    # sample, whatever a video track's scatter does to its sole points' heights.
+    from aclmoments.estimation.cop import OPEN_CONTACT_COP_FRACTION as HOLD
+    from aclmoments.estimation.cop import cop_foot_point, hold_open_contacts
 
     t = np.arange(0.0, 1.0, DT)
     n = len(t)
@@ -357,15 +358,21 @@ def test_a_contact_open_at_the_record_end_does_not_roll_to_the_toe():
     sole = _feet(n, (0.0, 0.12), (0.0, -0.12), z_right=np.where(contact, 0.0, 0.2))["right"]
     ground = np.zeros(n)
     rolled = cop_foot_point(t, contact, sole["heel"], sole["toe"], ground, 0.0, 1.0)
-    held = hold_open_contacts(rolled, contact, sole, ground, DT)
+    held = hold_open_contacts(rolled, contact, sole, ground)
     assert_allclose(held[contact & (t < 0.5)], rolled[contact & (t < 0.5)])
-    weighted = cop_sole_weighted(contact, sole, ground, DT)
-    assert_allclose(held[t >= 0.5], weighted[t >= 0.5])
-    assert_allclose(held[-1, :2], np.mean([p[-1, :2] for p in sole.values()], axis=0))
-    assert_allclose(rolled[-1, :2], sole["toe"][-1, :2])  # what the progression did
+    mid = sole["heel"] + HOLD * (sole["toe"] - sole["heel"])
+    assert_allclose(held[t >= 0.5, :2], mid[t >= 0.5, :2])
+    assert_allclose(held[t >= 0.5, 2], 0.0)
+    assert HOLD == 0.5 and rolled[-1, 0] > held[-1, 0] + 0.05  # the progression's toe
+    # Scatter of 1 cm on the sole points' heights (a video track): the same hold.
+    rng = np.random.default_rng(3)
+    noisy = {p: v + np.column_stack([np.zeros((n, 2)), rng.normal(0, 0.01, n)])
+             for p, v in sole.items()}  # fmt: skip
+    assert_allclose(hold_open_contacts(rolled, contact, noisy, ground)[t >= 0.5, :2],
+                    held[t >= 0.5, :2], atol=1e-12)  # fmt: skip
     # No contact open at the end: the progression as it is.
     closed = contact & (t < 0.9)
-    assert hold_open_contacts(rolled, closed, sole, ground, DT) is rolled
+    assert hold_open_contacts(rolled, closed, sole, ground) is rolled
 
 
 def test_the_free_moment_is_bounded_by_the_sole_and_flagged():

@@ -101,6 +101,12 @@ def gcv_smoothing(model, chain, targets: np.ndarray, grid) -> tuple:
 GCV_GRID = np.logspace(-9, 0, 37)
 #: Fewest pose frames of COM in flight for a noise estimate of ``smoothing: discrepancy``.
 MIN_FLIGHT_FRAMES = 8
+#: A take-off shows where the COM falls from the supported path by this many times its
+#: noise ...
+TAKEOFF_EVIDENCE_SDS = 3.0
+#: ... and with at least this many pose frames after it (a ballistic path, position and
+#: velocity per axis, fitted to fewer leaves nothing to score).
+MIN_FRAMES_AFTER_TAKEOFF = 3
 #: Flight frames this close to a loaded interval are left out of the noise estimate.
 FLIGHT_MARGIN_FRAMES = 2
 
@@ -350,6 +356,24 @@ def _bounded_vertical(model, chain, target, lam):
     return u, model.predict(u)
 
 
+def takeoff_evidence_s(t, fit_t, targets, other_loaded, i0, last_end) -> float:
+    """How long (s) the record must run on after a take-off for the COM path to show it: in
+    that time a ballistic COM falls ``g tau^2 / 2`` below one held by the ground, which must
+    exceed TAKEOFF_EVIDENCE_SDS times the COM noise of the pose frames measured in flight
+    (:func:`flight_noise_m`), and the time must hold MIN_FRAMES_AFTER_TAKEOFF frames. A
+    candidate end closer to the record's end cannot be told from a stance that lasts to it
+    (the fit barely sees the last force of either). ``t`` (N,), ``fit_t`` (K,): times from
+    the first sample; ``targets`` (K, 3): the COM less the fall under gravity; the stance
+    ``[i0, last_end)`` and ``other_loaded`` (N,) bool the loaded samples."""
+    loaded = np.asarray(other_loaded, bool).copy()
+    loaded[i0:last_end] = True
+    loaded_fit = np.interp(fit_t, t, loaded.astype(float)) > 0
+    noise, _ = flight_noise_m(fit_t, targets, loaded_fit)
+    frame_s = float(np.median(np.diff(fit_t))) if len(fit_t) > 1 else 0.0
+    fall_s = np.sqrt(2.0 * TAKEOFF_EVIDENCE_SDS * noise / G_M_S2) if noise is not None else 0.0
+    return max(float(fall_s), MIN_FRAMES_AFTER_TAKEOFF * frame_s)
+
+
 def consistent_takeoff(
     time_s: np.ndarray,
     com_m: np.ndarray,
@@ -392,6 +416,8 @@ def consistent_takeoff(
     candidates = list(range(min(first_end, last_end), last_end, step))
     if allowed is not None:
         candidates = [c for c in candidates if allowed[c]]
+    evidence_s = takeoff_evidence_s(t, fit_t, targets, other_loaded, i0, last_end)
+    candidates = [c for c in candidates if t[-1] - t[min(c, n - 1)] >= evidence_s]
     candidates.append(last_end)
     grid = GCV_GRID if isinstance(smoothing, str) else np.array([float(smoothing)])
     scores = {}

@@ -325,8 +325,8 @@ def _foot_point_cops(
     settings: GrfSettings,
 ) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
     """Each foot's COP (N, 3), m, of ``cop_method: foot_point`` (:func:`cop_foot_point`), or of
-    ``sole_weighted`` (:func:`cop_sole_weighted`), a contact open at the record's end
-    sole-weighted unless ``foot_point`` was chosen (:func:`hold_open_contacts`; the prior of
+    ``sole_weighted`` (:func:`cop_sole_weighted`), a contact open at the record's end held
+    at mid-sole unless ``foot_point`` was chosen (:func:`hold_open_contacts`; the prior of
     the other methods), and the height (N,) of each
     contact's ground (:func:`contact_ground_heights`), m, by side."""
     lowest = {s: lowest_sole_height(sole[s]) for s in SIDES}
@@ -341,7 +341,7 @@ def _foot_point_cops(
         cop = {s: cop_sole_weighted(contact[s], sole[s], floor[s], dt) for s in SIDES}
     # foot_point: the paper's method as it is, when chosen; sole_weighted: already so.
     if settings.cop_method not in ("foot_point", "sole_weighted"):
-        cop = {s: hold_open_contacts(cop[s], contact[s], sole[s], floor[s], dt) for s in SIDES}
+        cop = {s: hold_open_contacts(cop[s], contact[s], sole[s], floor[s]) for s in SIDES}
     return cop, floor
 
 
