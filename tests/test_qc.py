@@ -269,6 +269,23 @@ def test_peak_grf_beyond_10_bw_fails():
     assert physics(grf=grf_table(8.0))["peak_grf"]["status"] == "warn"
 
 
+def test_a_stance_loaded_at_the_record_end_warns_unless_the_body_is_at_rest():
+    # The fit's last force is its extrapolation: a record that ends with the right foot
+    # carrying 2 BW warns; one that ends standing (1 BW), or in flight, passes.
+    def ending(last_bw):
+        table = grf_table()
+        table.loc[40:, "right_contact"] = True
+        table.loc[40:, "grf_z_BW"] = last_bw
+        return table
+
+    gate = "stance_at_record_end"
+    loaded = physics(grf=ending(2.0))[gate]
+    assert loaded["status"] == "warn" and loaded["value"] == pytest.approx(1.0)
+    assert "not at rest" in loaded["message"]
+    assert physics(grf=ending(1.0))[gate]["status"] == "pass"
+    assert physics()[gate]["status"] == "pass"  # ends in flight
+
+
 def test_absurd_residual_moment_fails():
     rows = physics(residuals={**RESIDUALS, "residual_m_rms_Nm": 219034.0})
     assert rows["root_residual_moment"]["status"] == "fail"

@@ -87,6 +87,17 @@ COLUMNS = (
     "message",
 )
 
+#: A stance loaded at the record's end (vertical force above END_LOADED_BW at the last sample):
+#: the force of its last samples barely moves the COM positions the fit explains, so there it
+#: is the fit's extrapolation. The mean |F_z - BW| over the last END_REST_WINDOW_S beyond
+#: END_REST_WARN_BW warns: the body is not at rest, or the estimate does not say so (the
+#: truth of the stick landing, standing: 0.00-0.02 BW; its lab estimates 0.07-0.36, video
+#: 0.25-0.80; the real running trial cut mid-stance at 0.50-0.60 s: 1.1-2.3 BW, its vertical
+#: GRF RMS error 39-88 % BW against 22 % on the whole stance).
+END_LOADED_BW = 0.05
+END_REST_WINDOW_S = 0.05
+END_REST_WARN_BW = 0.25
+
 #: Leg (hip-knee-ankle) length over stature, de Leva (1996) male means (862.5 / 1741 mm).
 LEG_PER_STATURE = (422.2 + 440.3) / 1741.0
 HEIGHT_WARN = 0.15

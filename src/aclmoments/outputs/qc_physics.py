@@ -12,6 +12,9 @@ import pandas as pd
 
 from ..conventions import G_M_S2
 from .qc import (
+    END_LOADED_BW,
+    END_REST_WARN_BW,
+    END_REST_WINDOW_S,
     FLIGHT_ACC_FAIL_M_S2,
     FLIGHT_ACC_WARN_M_S2,
     FLIGHT_FORCE_FAIL_BW,
@@ -167,6 +170,36 @@ def peak_grf_gate(cid: str, grf: pd.DataFrame) -> dict:
     )
 
 
+def record_end_gate(cid: str, grf: pd.DataFrame) -> dict:
+    """Whether a stance lasts to the record's last sample with the body not at rest there
+    (warn; never fail): the fitted force of those samples is then the fit's extrapolation."""
+    cols = ["time_s", "grf_z_BW", "left_contact", "right_contact"]
+    if not all(c in grf for c in cols) or not len(grf):
+        return _na(cid, "stance_at_record_end", "BW", f"grf.parquet lacks one of {cols}")
+    down = bool(grf["left_contact"].iloc[-1]) or bool(grf["right_contact"].iloc[-1])
+    if not down or float(grf["grf_z_BW"].iloc[-1]) <= END_LOADED_BW:
+        return gate_row(cid, "physics", "stance_at_record_end", "pass", unit="BW",
+                        message="no foot carries the body at the record's end")  # fmt: skip
+    t = grf["time_s"].to_numpy(float)
+    last = t >= t[-1] - END_REST_WINDOW_S - 1e-9
+    off = float(np.mean(np.abs(grf["grf_z_BW"].to_numpy(float)[last] - 1.0)))
+    at_rest = off <= END_REST_WARN_BW
+    message = (
+        f"the record ends in a stance; mean |F_z - BW| {off:.2g} BW over its last "
+        f"{END_REST_WINDOW_S * 1000:.0f} ms"
+        + (
+            ""
+            if at_rest
+            else ": the body is not at rest, so the last force is the fit's extrapolation, "
+            "not what the COM path shows (record to standing, or read the loads before the end)"
+        )
+    )
+    return gate_row(
+        cid, "physics", "stance_at_record_end", "pass" if at_rest else "warn", off,
+        warn_at=END_REST_WARN_BW, fail_at=math.inf, unit="BW", message=message,
+    )  # fmt: skip
+
+
 def residual_gates(cid: str, residuals: dict | None) -> list[dict]:
     """Root residual force and moment against Hicks et al. (2015)."""
     rows = []
@@ -290,6 +323,7 @@ def physics_gates(
     rows += [dict(r) for r in diagnostics.get("consistency_gates") or []]
     rows += flight_gates(case_id, diagnostics)
     rows.append(peak_grf_gate(case_id, grf))
+    rows.append(record_end_gate(case_id, grf))
     rows += residual_gates(case_id, (ne_meta or {}).get("residuals"))
     rows.append(tracking_gate(case_id, (sim_meta or {}).get("tracking_rms")))
     bound = diagnostics.get("cop_bound_active_samples")
