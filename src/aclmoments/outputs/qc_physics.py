@@ -176,7 +176,7 @@ def record_end_gate(cid: str, grf: pd.DataFrame) -> dict:
     cols = ["time_s", "grf_z_BW", "left_contact", "right_contact"]
     if not all(c in grf for c in cols) or not len(grf):
         return _na(cid, "stance_at_record_end", "BW", f"grf.parquet lacks one of {cols}")
-    down = bool(grf["left_contact"].iloc[-1]) or bool(grf["right_contact"].iloc[-1])
+    down = [side for side in ("left", "right") if bool(grf[f"{side}_contact"].iloc[-1])]
     if not down or float(grf["grf_z_BW"].iloc[-1]) <= END_LOADED_BW:
         return gate_row(cid, "physics", "stance_at_record_end", "pass", unit="BW",
                         message="no foot carries the body at the record's end")  # fmt: skip
@@ -185,7 +185,8 @@ def record_end_gate(cid: str, grf: pd.DataFrame) -> dict:
     off = float(np.mean(np.abs(grf["grf_z_BW"].to_numpy(float)[last] - 1.0)))
     at_rest = off <= END_REST_WARN_BW
     message = (
-        f"the record ends in a stance; mean |F_z - BW| {off:.2g} BW over its last "
+        f"the record ends in a stance ({' and '.join(down)} foot down); mean |F_z - BW| "
+        f"{off:.2g} BW over its last "
         f"{END_REST_WINDOW_S * 1000:.0f} ms"
         + (
             ""
