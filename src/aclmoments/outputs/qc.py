@@ -91,8 +91,8 @@ COLUMNS = (
 #: the force of its last samples barely moves the COM positions the fit explains, so there it
 #: is the fit's extrapolation. The mean |F_z - BW| over the last END_REST_WINDOW_S beyond
 #: END_REST_WARN_BW warns: the body is not at rest, or the estimate does not say so (the
-#: truth of the stick landing, standing: 0.00-0.02 BW; its lab estimates 0.07-0.36, video
-#: 0.25-0.80; the real running trial cut mid-stance at 0.50-0.60 s: 1.1-2.3 BW, its vertical
+#: truth of the stick landing, standing: 0.00-0.02 BW; its lab estimates 0.03-0.21, video
+#: 0.25-0.66; the real running trial cut mid-stance at 0.50-0.60 s: 1.1-2.3 BW, its vertical
 #: GRF RMS error 39-88 % BW against 22 % on the whole stance).
 END_LOADED_BW = 0.05
 END_REST_WINDOW_S = 0.05
