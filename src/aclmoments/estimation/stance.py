@@ -187,10 +187,9 @@ def takeoff_candidates(
     load, so a stance is never handed over at the other foot's touchdown."""
     height = lowest_sole_height(sole_points) - ground_m
     n = len(height)
+    level = standing_level(sole_points, ground_m, settings.takeoff_rise_s, dt_s)
     # Out of the band about the candidate's level: above threshold + level (level >= 0).
-    lift = settings.height_threshold_m + standing_level(
-        sole_points, ground_m, settings.takeoff_rise_s, dt_s
-    )
+    lift = settings.height_threshold_m + level
     rise = max(1, int(round(settings.takeoff_rise_s / dt_s)))
     idx = np.arange(n)
     ahead = np.minimum(idx + rise + 1, n)
@@ -205,7 +204,7 @@ def takeoff_candidates(
     # its track's scatter while down (to the record's end the track may end before the foot
     # clears anything after a take-off).
     later = np.cumsum(starts[::-1])[::-1] - starts > 0
-    clear = lift - settings.height_threshold_m + lift_clearance(height, own_contact)
+    clear = level + lift_clearance(height, own_contact)
     lifts_first = ~later | (peak_before_next_start(height, starts) >= clear)
     return lifts_first & (~other_lands | (peak_soon >= lift))
 
@@ -220,8 +219,9 @@ MIN_LIFT_M = 0.01
 def lift_clearance(height_m: np.ndarray, contact: np.ndarray | None) -> float:
     """How far (m) a foot must rise above where it stood to have left the ground: LIFT_NOISE_SDS
     robust SDs (1.4826 x the median absolute deviation) of its sole height ``height_m`` (N,)
-    over its detected contact ``contact`` (N,) bool, at least MIN_LIFT_M (1-2 mm at lab
-    quality, about 1 cm for a video track's planted foot in the validation draws)."""
+    over its detected contact ``contact`` (N,) bool, at least MIN_LIFT_M (that scatter is
+    1-2 mm at lab quality, about 1 cm for a video track's planted foot in the validation
+    draws)."""
     if contact is None or not np.any(contact):
         return MIN_LIFT_M
     down = np.asarray(height_m, float)[np.asarray(contact, bool)]
