@@ -53,6 +53,8 @@ Heading frame (for reporting ground reaction forces)
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 SIDES = ("left", "right")
@@ -241,8 +243,29 @@ def axis_rotation(axis: np.ndarray, angle_rad: np.ndarray) -> np.ndarray:
 
 
 def elementary_rotation(axis: str, angle_rad: np.ndarray) -> np.ndarray:
-    """Rotation about the coordinate axis 'x', 'y' or 'z': (..., 3, 3)."""
+    """Rotation about the coordinate axis 'x', 'y' or 'z': (..., 3, 3). A single angle takes
+    :func:`_elementary_rotation_scalar` (the same arithmetic, without NumPy's per-call cost
+    on a 3 x 3 result: a ground-truth solve builds tens of thousands of them)."""
+    if np.ndim(angle_rad) == 0:
+        return _elementary_rotation_scalar(axis, float(angle_rad))
     return axis_rotation(np.eye(3)["xyz".index(axis)], angle_rad)
+
+
+def _elementary_rotation_scalar(axis: str, angle_rad: float) -> np.ndarray:
+    """:func:`axis_rotation` of a coordinate axis by one angle, term by term as it computes
+    ``I + sin K + (1 - cos) K K``: the diagonal entries in the plane of rotation are
+    ``1 - (1 - cos)``, the others ``+-sin``, 0 and 1, so the result is the same to the bit."""
+    c, s = math.cos(angle_rad), math.sin(angle_rad)
+    d = 1.0 - (1.0 - c)
+    if axis == "z":
+        rows = ((d, -s, 0.0), (s, d, 0.0), (0.0, 0.0, 1.0))
+    elif axis == "y":
+        rows = ((d, 0.0, s), (0.0, 1.0, 0.0), (-s, 0.0, d))
+    elif axis == "x":
+        rows = ((1.0, 0.0, 0.0), (0.0, d, -s), (0.0, s, d))
+    else:
+        raise ValueError(f"unknown axis {axis!r} (x, y or z)")
+    return np.array(rows)
 
 
 def cardan_yxz(rotation: np.ndarray) -> np.ndarray:

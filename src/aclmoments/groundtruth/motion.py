@@ -152,12 +152,26 @@ class Targets:
     design: Design
     stance: Stance
     paths: tuple[FootPath, ...]
+    #: The last time :meth:`com` was asked for and its answer: the solver asks for the COM
+    #: at one time once for its own equations and once per solved foot's path.
+    _last_com: list = field(default_factory=list, init=False, repr=False, compare=False)
 
     @property
     def sole(self) -> Sole:
         return self.paths[0].contact.sole
 
     def com(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The designed COM's position, velocity and acceleration (world) at ``t`` (read-only
+        arrays: the last answer is kept for the next call at the same time)."""
+        if self._last_com and self._last_com[0] == t:
+            return self._last_com[1]
+        out = self._com(t)
+        for x in out:
+            x.flags.writeable = False
+        self._last_com[:] = [t, out]
+        return out
+
+    def _com(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         s = self.stance
         if t <= s.ic_s:
             c, v, _ = s.com(s.ic_s)
