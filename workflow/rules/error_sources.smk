@@ -47,13 +47,19 @@ rule validation_error_sources:
     floor quoted from the validation comes from this table (part of the validation target;
     snakemake --cores 2 validation_error_sources builds it alone)."""
     input:
-        kinematics=per_case("results/{case}/kinematics.parquet", VALIDATION_CASES.index),
-        grf=per_case("results/{case}/grf.parquet", VALIDATION_CASES.index),
-        model=per_case("results/{case}/model.xml", VALIDATION_CASES.index),
-        newton_euler=per_case(
+        kinematics=lambda wildcards: per_case(
+            "results/{case}/kinematics.parquet", VALIDATION_CASES.index
+        ),
+        grf=lambda wildcards: per_case(
+            "results/{case}/grf.parquet", VALIDATION_CASES.index
+        ),
+        model=lambda wildcards: per_case(
+            "results/{case}/model.xml", VALIDATION_CASES.index
+        ),
+        newton_euler=lambda wildcards: per_case(
             "results/{case}/newton_euler.parquet", VALIDATION_CASES.index
         ),
-        truth=[
+        truth=lambda wildcards: [
             f"results/validation/{d}/truth.parquet" for d in VALIDATION_CASES["design"]
         ],
     output:

@@ -49,13 +49,19 @@ rule validation_table:
     """Every draw scored against its truth (accuracy_draws) and the mean and SD over draws
     per design, quality and metric (accuracy)."""
     input:
-        grf=per_case("results/{case}/grf.parquet", VALIDATION_CASES.index),
-        newton_euler=per_case(
+        grf=lambda wildcards: per_case(
+            "results/{case}/grf.parquet", VALIDATION_CASES.index
+        ),
+        newton_euler=lambda wildcards: per_case(
             "results/{case}/newton_euler.parquet", VALIDATION_CASES.index
         ),
-        simulation=per_case("results/{case}/simulation.parquet", VALIDATION_CASES.index),
-        kinematics=per_case("results/{case}/kinematics.parquet", VALIDATION_CASES.index),
-        truth=[
+        simulation=lambda wildcards: per_case(
+            "results/{case}/simulation.parquet", VALIDATION_CASES.index
+        ),
+        kinematics=lambda wildcards: per_case(
+            "results/{case}/kinematics.parquet", VALIDATION_CASES.index
+        ),
+        truth=lambda wildcards: [
             f"results/validation/{d}/truth.parquet" for d in VALIDATION_CASES["design"]
         ],
     output:
@@ -96,10 +102,10 @@ rule estimator_residuals:
     moments (inverse dynamics) minus the truth's, in % BW x height against time after the
     given IC, for the calibrated uncertainty bands."""
     input:
-        newton_euler=per_case(
+        newton_euler=lambda wildcards: per_case(
             "results/{case}/newton_euler.parquet", VALIDATION_CASES.index
         ),
-        truth=[
+        truth=lambda wildcards: [
             f"results/validation/{d}/truth.parquet" for d in VALIDATION_CASES["design"]
         ],
     output:
