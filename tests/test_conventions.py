@@ -95,3 +95,22 @@ def test_minimal_rotation():
         assert_allclose(r @ axis, axis, atol=1e-12)
     with pytest.raises(ValueError, match="opposite"):
         cv.minimal_rotation([0, 0, 1], [0, 0, -1])
+
+
+def test_a_single_angle_rotation_is_the_array_rotation_to_the_bit():
+    """The single-angle path of ``elementary_rotation`` (the ground-truth solver's) equals
+    ``axis_rotation`` of the same axis bit for bit, and the array path of the same angles;
+    it is a proper rotation by the angle about that axis."""
+    angles = np.random.default_rng(5).uniform(-7.0, 7.0, 500)
+    for k, axis in enumerate("xyz"):
+        stacked = cv.elementary_rotation(axis, angles)
+        for i, angle in enumerate(angles):
+            single = cv.elementary_rotation(axis, float(angle))
+            assert np.array_equal(single, cv.axis_rotation(np.eye(3)[k], angle))
+            assert np.array_equal(single, stacked[i])
+        r = cv.elementary_rotation(axis, 0.3)
+        np.testing.assert_allclose(r @ r.T, np.eye(3), atol=1e-15)
+        np.testing.assert_allclose(r @ np.eye(3)[k], np.eye(3)[k], atol=0)
+        assert np.trace(r) == pytest.approx(1.0 + 2.0 * np.cos(0.3), abs=1e-15)
+    with pytest.raises(ValueError, match="axis"):
+        cv.elementary_rotation("w", 0.1)
