@@ -336,8 +336,8 @@ def _foot_point_cops(
         s: cop_foot_point(time_s, contact[s], sole[s]["heel"], sole[s]["toe"], floor[s], *fractions)
         for s in SIDES
     }
-    dt = float(np.median(np.diff(time_s)))
     if settings.cop_method == "sole_weighted":
+        dt = float(np.median(np.diff(time_s)))
         cop = {s: cop_sole_weighted(contact[s], sole[s], floor[s], dt) for s in SIDES}
     # foot_point: the paper's method as it is, when chosen; sole_weighted: already so.
     if settings.cop_method not in ("foot_point", "sole_weighted"):

@@ -108,13 +108,15 @@ def band_after_end(
     sole_points: dict[str, np.ndarray],
     ground_m: float,
     settings: GrfSettings,
-    dt_s: float,
+    level_m: np.ndarray,
     end: int,
 ) -> np.ndarray:
-    """The contact band (N,) bool of :func:`in_contact_band` about where the foot stood over
-    the ``takeoff_rise_s`` before the sample ``end`` (a stance's force-and-height end)."""
-    level = standing_level(sole_points, ground_m, settings.takeoff_rise_s, dt_s)
-    return in_contact_band(sole_points, ground_m, settings, level[min(int(end), len(level) - 1)])
+    """The contact band (N,) bool of :func:`in_contact_band` about where the foot stood
+    (``level_m`` (N,), :func:`standing_level` over ``takeoff_rise_s``) before the sample
+    ``end`` (a stance's force-and-height end)."""
+    return in_contact_band(
+        sole_points, ground_m, settings, level_m[min(int(end), len(level_m) - 1)]
+    )
 
 
 def standing_level(
@@ -171,6 +173,9 @@ def takeoff_candidates(
     dt_s: float,
     settings: GrfSettings,
     own_contact: np.ndarray | None = None,
+    *,
+    level_m: np.ndarray | None = None,
+    clearance_m: float | None = None,
 ) -> np.ndarray:
     """Where (N,) bool the injured foot's stance may end. A take-off lifts the foot: where
     the foot is detected down again later (``own_contact`` (N,) bool), it must leave the
@@ -184,10 +189,16 @@ def takeoff_candidates(
     (N,) bool) comes down within ``takeoff_rise_s`` after the candidate, the foot must leave
     the band within that time: a foot that stays on the ground stays in stance, whatever the
     other foot does; with both feet down the COM path cannot tell which foot carries the
-    load, so a stance is never handed over at the other foot's touchdown."""
+    load, so a stance is never handed over at the other foot's touchdown. ``level_m`` (N,)
+    and ``clearance_m``: the :func:`standing_level` over ``takeoff_rise_s`` and the
+    :func:`lift_clearance` of ``own_contact`` where the caller has them already."""
     height = lowest_sole_height(sole_points) - ground_m
     n = len(height)
-    level = standing_level(sole_points, ground_m, settings.takeoff_rise_s, dt_s)
+    level = (
+        standing_level(sole_points, ground_m, settings.takeoff_rise_s, dt_s)
+        if level_m is None
+        else level_m
+    )
     # Out of the band about the candidate's level: above threshold + level (level >= 0).
     lift = settings.height_threshold_m + level
     rise = max(1, int(round(settings.takeoff_rise_s / dt_s)))
@@ -204,7 +215,7 @@ def takeoff_candidates(
     # its track's scatter while down (to the record's end the track may end before the foot
     # clears anything after a take-off).
     later = np.cumsum(starts[::-1])[::-1] - starts > 0
-    clear = level + lift_clearance(height, own_contact)
+    clear = level + (lift_clearance(height, own_contact) if clearance_m is None else clearance_m)
     lifts_first = ~later | (peak_before_next_start(height, starts) >= clear)
     return lifts_first & (~other_lands | (peak_soon >= lift))
 
@@ -254,12 +265,14 @@ def _search_takeoff(
     raw_com: tuple[np.ndarray, np.ndarray] | None,
     dt: float,
     sole: dict[str, dict[str, np.ndarray]],
+    level_m: np.ndarray,
 ) -> None:
     """End the injured foot's stance where the laws of motion put it: the COM (``pos``
     (N, 3), m; fitted on ``raw_com`` where given) is ballistic after take-off
     (:func:`consistent_takeoff`); the force and height rule only bounds the search from
     below, and while the other foot is down only a candidate after which the injured foot
-    leaves the ground may end it (:func:`takeoff_candidates`; ``sole`` its sole points).
+    leaves the ground may end it (:func:`takeoff_candidates`; ``sole`` its sole points,
+    ``level_m`` (N,) where the injured foot stood: :func:`standing_level`).
     Updates ``contact[injured_side]`` (N,) bool and the stance entries of ``info``
     (``stance_indices``, ``contact_end_source``, ``stance_rule``, the take-off diagnostics,
     ``contact_intervals_s``) in place."""
@@ -268,7 +281,7 @@ def _search_takeoff(
     first = i0 + max(1, int(round(settings.min_contact_s / dt)))
     n = len(time_s)
     gap = int(round(NEXT_STEP_GAP_S / dt))
-    band = band_after_end(sole[injured_side], info["ground_height_m"], settings, dt, i1)
+    band = band_after_end(sole[injured_side], info["ground_height_m"], settings, level_m, i1)
     end = min(i1, n)
     # The search ends where the injured foot's next step begins: a detected contact that
     # starts more than NEXT_STEP_GAP_S after the force-and-height end, after the foot has
@@ -295,6 +308,8 @@ def _search_takeoff(
         dt,
         settings,
         contact[injured_side],
+        level_m=level_m,
+        clearance_m=clearance,
     )
     i_end, takeoff = consistent_takeoff(
         time_s,
@@ -354,20 +369,31 @@ def consistent_total(
     stance = info.get("stance_indices")
     open_end = bool(stance) and stance[1] >= len(time_s)
     ground_m = info["ground_height_m"]
-    band = band_after_end(sole[injured_side], ground_m, settings, dt, stance[1]) if stance else None
-    searched = (
-        contact_end_s is None
-        and bool(info.get("stance_rule"))
-        and (
-            settings.takeoff == "fit"
-            or open_end
-            or force_end_disputed(contact, injured_side, info, band)
+    ruled = contact_end_s is None and bool(info.get("stance_rule"))
+    # Where the injured foot stood: the dispute's band and the search's candidates (once).
+    level = (
+        standing_level(sole[injured_side], ground_m, settings.takeoff_rise_s, dt)
+        if ruled and stance
+        else None
+    )
+    searched = ruled and (
+        settings.takeoff == "fit"
+        or open_end
+        or (
+            level is not None
+            and force_end_disputed(
+                contact,
+                injured_side,
+                info,
+                band_after_end(sole[injured_side], ground_m, settings, level, stance[1]),
+            )
         )
     )
     if searched:
         _search_takeoff(
-            time_s, pos, mass_kg, contact, info, injured_side, settings, raw_com, dt, sole
-        )
+            time_s, pos, mass_kg, contact, info, injured_side, settings, raw_com, dt, sole,
+            level,
+        )  # fmt: skip
     total, fit = _fit_loads(time_s, pos, mass_kg, sole, contact, ground_m, settings, raw_com)
     refine = contact_end_s is None and info.get("stance_rule") and not searched
     if refine and settings.takeoff == "force":
