@@ -133,6 +133,56 @@ def test_exact_kinematics_truth_body_and_true_loads_give_no_error(shipped):
             )
 
 
+def test_exact_kinematics_with_true_loads_are_not_filtered_against_a_filtered_case(shipped):
+    """A case whose kinematics were low-passed (a Butterworth bandwidth) still gives the exact
+    kinematics' variant unfiltered loads: through the truth body with true loads its moments
+    are the truth's (round-off), where loads filtered against unfiltered coordinates would
+    leave the mismatch artefact of the bandwidth step (several N m at the impact)."""
+    est = perturbed(shipped["loads"], shipped["case"].injured_side)
+    rows, moments = case_variants(
+        shipped["model"],
+        shipped["kinematics"],
+        BUTTERWORTH,
+        est,
+        shipped["truth"],
+        shipped["case"],
+        plain_grf(),
+        variants=("exact_kinematics_true_loads",),
+    )
+    for joint in ("knee", "ankle"):
+        assert rows[0][f"{joint}_rms_error_pct_BW_h"] < 1e-6, joint
+    side = shipped["case"].injured_side
+    for coord, _ in cv.JOINT_HINGES[f"{side}_knee"]:
+        np.testing.assert_allclose(
+            moments["exact_kinematics_true_loads"][f"{coord}_Nm"],
+            shipped["truth"][f"{coord}_Nm"],
+            atol=1e-6,
+        )
+
+
+def test_the_rate_of_angular_momentum_of_exact_kinematics_is_zero_in_flight(shipped):
+    """Through the truth's own body the exact kinematics' rate of angular momentum about the
+    COM vanishes in flight (the truth conserves it: below 1e-4 N m, the grid's interpolation)
+    and is the truth's over the stance; the estimated kinematics carry their error into it."""
+    est = perturbed(shipped["loads"], shipped["case"].injured_side)
+    # A pose error: the lumbar flexion off by 1 deg at 5 Hz, its derivatives alike.
+    kin = shipped["kinematics"].copy()
+    w, amp = 2 * np.pi * 5.0, np.radians(1.0)
+    phase = w * kin["time_s"].to_numpy()
+    kin["lumbar_flexion_rad"] += amp * np.sin(phase)
+    kin["lumbar_flexion_rad_s"] += amp * w * np.cos(phase)
+    kin["lumbar_flexion_rad_s2"] -= amp * w**2 * np.sin(phase)
+    rows, _ = case_variants(
+        shipped["model"], kin, NO_FILTER, est, shipped["truth"], shipped["case"], plain_grf(),
+        variants=("estimate", "exact_kinematics_true_loads"),
+    )  # fmt: skip
+    by = {row["variant"]: row for row in rows}
+    exact = by["exact_kinematics_true_loads"]
+    assert exact["flight_hdot_noise_Nm"] < 1e-4
+    assert exact["stance_hdot_rms_Nm"] > 1.0
+    assert by["estimate"]["flight_hdot_noise_Nm"] > 1.0
+
+
 def test_true_loads_have_no_load_error_through_the_load_filter(shipped):
     """Loads are scored as given, before the bandwidth step."""
     est = perturbed(shipped["loads"], shipped["case"].injured_side)

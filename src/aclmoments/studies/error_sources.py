@@ -27,18 +27,27 @@ Variants (:data:`VARIANTS`):
   them: the
   estimator's error without pose noise.
 
-The loads of every variant go through the pipeline's bandwidth step
+The loads of the variants with the case's kinematics go through the pipeline's bandwidth step
 (:func:`aclmoments.physics.loads.matched_load_table` at
 :func:`aclmoments.physics.loads.load_bandwidth` of the
 case's kinematics) before :func:`aclmoments.physics.inverse_dynamics.joint_moments_table`, as in the
-dynamics rule. The exact-kinematics variants therefore pair filtered loads with unfiltered
-coordinates, as the pipeline would on perfect input.
+dynamics rule: loads and kinematics of one bandwidth (Kristianslund et al. 2012). The
+exact-kinematics variants keep the truth's full bandwidth in their coordinates, so their loads
+are not filtered either (:data:`EXACT_BANDWIDTH`): filtered loads against unfiltered
+coordinates would add the mismatch artefact that the bandwidth step exists to prevent (on the
+lab validation draws it was about two thirds of what the floor showed before, knee / ankle
+1.14 / 1.04 against 0.51 / 0.55 % BW x height without it; the truth body itself, with exact
+kinematics and true loads, gives zero).
 
 Scoring is :func:`aclmoments.studies.validation.draw_metrics` of the variant's loads (as given,
 before
 the bandwidth step, as grf.parquet is scored) and moments against the truth, with the knee and
 ankle moment RMS errors pooled over the three axes (:func:`aclmoments.studies.validation.
 pooled_moment_rms`, % BW x height, against the raw and the low-passed truth).
+
+Each row also holds what the rate of angular momentum of the variant's kinematics (through the
+analysis body) can tell the COP (:func:`angular_momentum_rate_metrics`): its error where the
+truth is in flight and its RMS over the truth's stance.
 
 Truth loads are resampled as wrenches: each foot's force and its moment about the world origin
 (``{side}_plate_moment_{x,y,z}_Nm``) are interpolated linearly and turned back into a COP on the
@@ -83,11 +92,13 @@ VARIANTS = {
     "true_cop": "COP and free moment true where the truth's foot is loaded; estimated force "
     "and kinematics",
     "true_force": "force true; estimated COP, free moment and kinematics",
-    "exact_kinematics_true_loads": "exact coordinates through the analysis body, true loads "
-    "(the body-parameter floor)",
+    "exact_kinematics_true_loads": "exact coordinates through the analysis body, true loads, "
+    "neither filtered (the body-parameter floor)",
     "exact_kinematics_estimated_loads": "exact coordinates through the analysis body, loads "
     "estimated from them by the project's estimator",
 }
+#: The load bandwidth of the exact-kinematics variants: none, as their coordinates have none.
+EXACT_BANDWIDTH = {"method": "none", "reason": "exact kinematics: the coordinates are not filtered"}
 #: The truth defines its COP above this vertical force (body weights): "loaded".
 LOADED_FZ_BW = 0.05
 #: Metrics of the Markdown table: column, header, scale.
@@ -296,6 +307,34 @@ def score(
     return metrics
 
 
+def angular_momentum_rate_metrics(
+    model, kinematics: pd.DataFrame, true_loads: pd.DataFrame, body_weight_N: float
+) -> dict:
+    """What the rate of angular momentum about the COM of ``kinematics`` through ``model``
+    can tell the COP: ``flight_hdot_noise_Nm``, its horizontal components' robust SD where
+    the truth is in flight (where the true rate is zero: the kinematics' error alone,
+    :func:`aclmoments.estimation.cop.flight_hdot_noise`), and ``stance_hdot_rms_Nm``, their
+    RMS where the truth's vertical force is above :data:`LOADED_FZ_BW` body weights (for exact
+    kinematics, the signal an angular-momentum COP reads). ``true_loads``: the truth's loads on
+    the kinematics' grid (:func:`truth_loads_on`). NaN where the truth has no such samples."""
+    from ..estimation.cop import flight_hdot_noise
+
+    body = Body.of_model(*model)
+    time_s = kinematics["time_s"].to_numpy(float)
+    com, _ = com_and_sole(body, time_s, *state_arrays(kinematics))
+    hdot = com[[f"angular_momentum_rate_{a}_Nm" for a in "xyz"]].to_numpy(float)
+    fz = sum(true_loads[f"{s}_grf_z_N"].to_numpy(float) for s in SIDES)
+    flight = np.all([true_loads[f"{s}_grf_z_N"].to_numpy(float) <= 0.0 for s in SIDES], axis=0)
+    stance = fz > LOADED_FZ_BW * body_weight_N
+    noise = flight_hdot_noise(hdot, flight)
+    return {
+        "flight_hdot_noise_Nm": np.nan if noise is None else noise,
+        "stance_hdot_rms_Nm": float(np.sqrt(np.mean(hdot[stance, :2] ** 2)))
+        if stance.any()
+        else np.nan,
+    }
+
+
 def case_variants(
     model,
     kinematics: pd.DataFrame,
@@ -317,11 +356,12 @@ def case_variants(
     time_s = kinematics["time_s"].to_numpy(float)
     true_loads = truth_loads_on(truth, time_s)
     exact = None
-    rows, moments = [], {}
+    rows, moments, rates = [], {}, {}
     for variant in variants:
+        band = bandwidth
         if variant.startswith("exact_kinematics"):
             exact = truth_kinematics_on(truth, time_s) if exact is None else exact
-            kin = exact
+            kin, band = exact, EXACT_BANDWIDTH
             if variant == "exact_kinematics_true_loads":
                 loads = true_loads
             elif variant == "exact_kinematics_estimated_loads":
@@ -331,8 +371,11 @@ def case_variants(
         else:
             kin = kinematics
             loads = swapped_loads(grf, true_loads, variant, weight)
-        table = inverse_dynamics(model, kin, loads, bandwidth, weight, tolerance)
+        table = inverse_dynamics(model, kin, loads, band, weight, tolerance)
         moments[variant] = table
+        which = "exact" if kin is exact else "estimated"
+        if which not in rates:
+            rates[which] = angular_momentum_rate_metrics(model, kin, true_loads, weight)
         rows.append(
             {
                 "case_id": case.case_id,
@@ -340,6 +383,7 @@ def case_variants(
                 "swapped": VARIANTS[variant],
                 "cutoff_hz": cutoff if cutoff is not None else np.nan,
                 **score(loads, table, truth, case, cutoff),
+                **rates[which],
             }
         )
     return rows, moments
@@ -351,8 +395,10 @@ def caption() -> str:
     return (
         "Error sources of the ground-truth cases: each variant replaces one input of the "
         "inverse dynamics by its true value and is scored against the truth like the "
-        f"validation draws. Variants: {swaps}. Every variant's loads get the kinematics' "
-        "bandwidth before inverse dynamics, as in the pipeline. Columns: peak vertical GRF "
+        f"validation draws. Variants: {swaps}. The loads of the variants with the estimated "
+        "kinematics get the kinematics' bandwidth before inverse dynamics, as in the "
+        "pipeline; those with exact kinematics are not filtered, as their coordinates are "
+        "not (loads and kinematics of one bandwidth). Columns: peak vertical GRF "
         "error (% of the true peak), vertical GRF RMS error over the truth's stance (% BW), "
         "horizontal COP RMS error where the truth's Fz > 0.1 BW (mm), knee and ankle moment "
         "RMS error over 0-150 ms after IC pooled over the three axes (% BW x height), "
