@@ -88,11 +88,15 @@ def test_lint_and_formatting():
 
 
 @pytest.fixture(scope="module")
-def default_plans() -> dict[str, str]:
+def default_plans(tmp_path_factory) -> dict[str, str]:
     """What ``snakemake -n --forceall`` plans for the shipped configuration (every case), for
-    the default target and for ``validation``."""
+    the default target and for ``validation`` (with one draw per design and quality: the
+    same rules as the default 200, planned in a fraction of the time)."""
     dry_run = [*SNAKEMAKE, "-n", "--forceall", "--cores", "2"]
-    default, validation = run_all([(dry_run, REPO), ([*dry_run, "validation"], REPO)])
+    one_draw = tmp_path_factory.mktemp("plans") / "one_draw.yaml"
+    one_draw.write_text("validation: {draws: 1}\n")
+    validation = [*dry_run, "validation", "--configfile", "config/config.yaml", str(one_draw)]
+    default, validation = run_all([(dry_run, REPO), (validation, REPO)])
     return {"default": default.stdout, "validation": validation.stdout}
 
 
