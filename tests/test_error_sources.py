@@ -373,13 +373,16 @@ def test_the_real_plate_error_sources_go_through_the_pipelines_own_chain():
 
     result = run_case("bmc_running", REPO / "config/config.yaml", simulate=False)
     tables, stages, body = result.tables, result.stage_tables, result.body
-    case = {"case_id": "bmc_running", "injured_side": "left", "height_m": result.row["height_m"]}
+    case = {"case_id": "bmc_running", "injured_side": "left", "height_m": result.row["height_m"],
+            "contact_end_s": None, "cop_method": None}  # fmt: skip
+    grf_config = yaml.safe_load((REPO / "config/config.yaml").read_text())["grf"]
     table = mes.measured_error_sources_table(
         [case],
         [{"model": (body.mj, body.pm, body.cmap),
           "kinematics": (tables["kinematics"], stages["kinematics"].meta),
-          **{k: tables[k] for k in ("grf", "grf_estimated", "newton_euler")}}],
-        tolerance=1e-6,
+          **{k: tables[k] for k in ("grf", "grf_estimated", "newton_euler", "com")},
+          "grf_estimated_meta": stages["grf_estimated"].meta}],
+        tolerance=1e-6, grf_params=[grf_config],
     )  # fmt: skip
     assert table.extra["reference_vs_newton_euler_max_abs_Nm"]["bmc_running"] < 1e-9
     rows = table.data.set_index("variant")
@@ -399,3 +402,11 @@ def test_the_real_plate_error_sources_go_through_the_pipelines_own_chain():
     # force it does not fall.
     ankle = rows["ankle_dorsiflexion_rms_difference_pct_BW_h"]
     assert ankle["measured_cop"] < 0.3 * ankle["estimate"] < ankle["measured_force"]
+    # The estimator recovers the plate's force from the COM path that force drives (a known
+    # answer: 3.6 % BW RMS with the weight chosen by cross-validation), not from the pose's
+    # COM with any weight of these (20-24 % BW): the pose's COM holds the vertical force.
+    vertical = rows["vertical_grf_rms_difference_BW"]
+    assert vertical["plate_com_gcv"] < 0.06
+    assert min(vertical[["pose_com", "pose_com_gcv", "estimate"]]) > 2.5 * vertical["plate_com_gcv"]
+    # With the configured weight the fit smooths the plate's own path about as much.
+    assert vertical["plate_com"] > 0.15

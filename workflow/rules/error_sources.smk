@@ -109,6 +109,7 @@ rule measured_error_sources:
         grf_estimated=per_case("results/{case}/grf_estimated.parquet", MEASURED_CASES),
         model=per_case("results/{case}/model.xml", MEASURED_CASES),
         newton_euler=per_case("results/{case}/newton_euler.parquet", MEASURED_CASES),
+        com=per_case("results/{case}/com.parquet", MEASURED_CASES),
     output:
         table="results/tables/measured_error_sources.parquet",
         csv=report(
@@ -126,7 +127,10 @@ rule measured_error_sources:
         "../envs/aclmoments.yaml"
     params:
         code=code("measured_error_sources.py"),
-        cases=all_case_fields(MEASURED_CASES, "injured_side", "height_m"),
+        cases=all_case_fields(
+            MEASURED_CASES, "injured_side", "height_m", "contact_end_s", "cop_method"
+        ),
+        grf=all_grf_params(MEASURED_CASES),
         engine_tolerance=config["newton_euler"]["engine_tolerance"],
     script:
         "../scripts/measured_error_sources.py"

@@ -16,15 +16,18 @@ p, inp, out = sm.params, sm.input, sm.output
 def per_case():
     """The tables of one case at a time."""
     for k in range(len(p.cases)):
-        yield {
+        tables = {
             "model": engines.load_model(inp.model[k]),
             "kinematics": io.read_table(inp.kinematics[k]),
-            **{key: io.read_table(inp[key][k])[0]
-               for key in ("grf", "grf_estimated", "newton_euler")},
-        }  # fmt: skip
+            **{key: io.read_table(inp[key][k])[0] for key in ("grf", "newton_euler", "com")},
+        }
+        estimated, meta = io.read_table(inp.grf_estimated[k])
+        yield tables | {"grf_estimated": estimated, "grf_estimated_meta": meta}
 
 
-table = measured_error_sources_table(p.cases, per_case(), tolerance=p.engine_tolerance)
+table = measured_error_sources_table(
+    p.cases, per_case(), tolerance=p.engine_tolerance, grf_params=p.grf
+)
 write(table, out.table, case_id=None, code=p.code)
 io.write_text_atomic(table.data.to_csv(index=False, float_format="%.6g"), out.csv)
 io.write_text_atomic(markdown(table.data), out.md)

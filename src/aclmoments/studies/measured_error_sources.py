@@ -15,6 +15,17 @@ Variants (:data:`VARIANTS`): ``estimate`` (nothing swapped), ``measured_cop`` (t
 and free moment where the plate loads the foot, the estimated force), ``measured_force`` (the
 plate's force, the estimated COP and free moment).
 
+The COM variants (:data:`COM_VARIANTS`) take the estimator's input apart instead of its output:
+the project's estimator (:func:`aclmoments.pipeline.loads.estimate_grf`, the case's own
+settings and the IC the pipeline's estimate used) run again on the analysis grid, on the pose's
+COM (``pose_com``) or on the COM path that the plate's force drives (``plate_com``:
+com.parquet's ``load_com_*``, from the state nearest the pose's COM), with the configured
+roughness weight or with the weight chosen by generalised cross-validation (``_gcv``). Their
+difference is what the pose's COM costs against what the estimator itself does with a COM
+whose only error is the plate's: on ``bmc_running`` the configured weight costs about as much
+from the plate's COM path as from the pose's, and cross-validation recovers the plate's force
+from its own path, which it cannot from the pose's.
+
 Scores (:func:`case_rows`): per knee and ankle axis of the injured leg the RMS difference of
 the variant's moments from the plate-load moments over :data:`MOMENT_WINDOW_S` after the
 plate's stance start (N m and % BW x height), pooled over each joint's three axes; the
@@ -50,6 +61,21 @@ VARIANTS = {
     ),
     "measured_force": ("true_force", "the plate's force; the estimated COP and free moment"),
 }
+#: COM variant -> (the COM it fits, the roughness weight, caption).
+COM_VARIANTS = {
+    "pose_com": ("pose", None, "the estimator run again on the pose's COM (analysis grid)"),
+    "pose_com_gcv": (
+        "pose",
+        "gcv",
+        "the same with the roughness weight chosen by generalised cross-validation",
+    ),
+    "plate_com": ("plate", None, "the estimator on the COM path the plate's force drives"),
+    "plate_com_gcv": (
+        "plate",
+        "gcv",
+        "the same with the roughness weight chosen by generalised cross-validation",
+    ),
+}
 #: The moments are scored over this window after the plate's stance start (s): the window
 #: of ACL injury and of the estimator's targets.
 MOMENT_WINDOW_S = (0.0, 0.15)
@@ -58,6 +84,45 @@ MOMENT_WINDOW_S = (0.0, 0.15)
 def _rms(x: np.ndarray) -> float:
     x = np.asarray(x, float)
     return float(np.sqrt(np.mean(x**2))) if x.size else float("nan")
+
+
+def com_variant_loads(
+    model,
+    kinematics: pd.DataFrame,
+    com: pd.DataFrame,
+    case: dict,
+    settings,
+    ic_time_s: float | None,
+) -> dict[str, pd.DataFrame]:
+    """The loads of every COM variant (:data:`COM_VARIANTS`) of one case: the project's
+    estimator on the pose's COM of ``kinematics`` through ``model``, or on the plate-driven
+    COM path ``load_com_*`` of ``com`` (com.parquet; its own derivatives), on the analysis grid
+    (no raw pose frames), with ``settings`` (:class:`aclmoments.estimation.grf.GrfSettings`)
+    or their roughness weight chosen by generalised cross-validation, from ``ic_time_s``."""
+    from dataclasses import replace
+
+    from ..physics.com import state_arrays
+    from ..pipeline.body import Body, com_and_sole
+    from ..pipeline.loads import estimate_grf
+
+    body = Body.of_model(*model)
+    time_s = kinematics["time_s"].to_numpy(float)
+    pose_com, sole = com_and_sole(body, time_s, *state_arrays(kinematics))
+    if not np.allclose(com["time_s"].to_numpy(float), time_s, atol=1e-9):
+        raise ValueError(f"case {case['case_id']}: com.parquet is not on the kinematics' grid")
+    plate_com = pose_com.copy()
+    for a in "xyz":
+        for unit in ("m", "m_s", "m_s2"):
+            plate_com[f"com_{a}_{unit}"] = com[f"load_com_{a}_{unit}"].to_numpy(float)
+    paths = {"pose": pose_com, "plate": plate_com}
+    out = {}
+    for name, (path, weight, _) in COM_VARIANTS.items():
+        chosen = settings if weight is None else replace(settings, consistent_smoothing=weight)
+        out[name], _ = estimate_grf(
+            time_s, paths[path], sole, body.mass_kg, str(case["injured_side"]), chosen,
+            ic_time_s=ic_time_s, contact_end_s=case.get("contact_end_s"), raw_com=None,
+        )  # fmt: skip
+    return out
 
 
 def case_rows(
@@ -69,11 +134,14 @@ def case_rows(
     estimated: pd.DataFrame,
     *,
     tolerance: float,
+    com_variants: dict[str, pd.DataFrame] | None = None,
 ) -> tuple[list[dict], float]:
     """One row per variant of one case (``case``: case_id, injured_side, height_m), and the
     largest difference (N m) of the plate-load moments recomputed here from the estimate's
     own chain's reference: the variants' loads through the bandwidth of ``kinematics_meta``
-    and the inverse dynamics of ``model`` (:func:`aclmoments.physics.engines.load_model`)."""
+    and the inverse dynamics of ``model`` (:func:`aclmoments.physics.engines.load_model`).
+    ``com_variants``: the loads of the COM variants (:func:`com_variant_loads`), scored like
+    the estimate."""
     side = str(case["injured_side"])
     weight = float(sum(model[0].body_mass)) * G_M_S2
     bw_height = weight * float(case["height_m"])
@@ -93,8 +161,12 @@ def case_rows(
     on_plate = (t >= stance[0]) & (t <= stance[1])
     loaded = plate[f"{side}_grf_z_N"].to_numpy(float) > COP_MIN_FZ_BW * weight
     rows = []
-    for name, (swap, text) in VARIANTS.items():
-        loads = swapped_loads(matched, plate, swap, weight)
+    variants = [(name, swap, text, matched) for name, (swap, text) in VARIANTS.items()]
+    for name, loads in (com_variants or {}).items():
+        own = load_columns(matched_load_table(loads, bandwidth, weight))
+        variants.append((name, "estimate", COM_VARIANTS[name][2], own))
+    for name, swap, text, base in variants:
+        loads = swapped_loads(base, plate, swap, weight)
         moments = inverse_dynamics(model, kinematics, loads, as_is, weight, tolerance)
         row = {"case_id": case["case_id"], "variant": name, "swapped": text}
         dz = loads[f"{side}_grf_z_N"].to_numpy(float) - plate[f"{side}_grf_z_N"].to_numpy(float)
@@ -120,7 +192,10 @@ def case_rows(
 
 def caption() -> str:
     """The caption of the table."""
-    swaps = "; ".join(f"{name}: {text}" for name, (_, text) in VARIANTS.items())
+    swaps = "; ".join(
+        [f"{name}: {text}" for name, (_, text) in VARIANTS.items()]
+        + [f"{name}: {text}" for name, (_, _, text) in COM_VARIANTS.items()]
+    )
     return (
         "Error sources on real force plates: the Newton's-law estimate of each case with a "
         "measured force, with one part of it swapped for the plate's, through the pipeline's "
@@ -151,17 +226,32 @@ def markdown(table: pd.DataFrame) -> str:
     return variants_markdown(table, SUMMARY, caption())
 
 
-def measured_error_sources_table(cases: list[dict], per_case, *, tolerance: float) -> StageTable:
+def measured_error_sources_table(
+    cases: list[dict], per_case, *, tolerance: float, grf_params: list[dict] | None = None
+) -> StageTable:
     """measured_error_sources.parquet: the variants (:func:`case_rows`) of every case with a
     measured force. ``per_case``: each case's ``model``, ``kinematics`` (table, metadata),
-    ``grf`` (the plate's loads) and ``grf_estimated`` tables. The metadata records per case the
-    largest difference of the plate-load moments recomputed here from newton_euler.parquet."""
+    ``grf`` (the plate's loads) and ``grf_estimated`` tables, and for the COM variants
+    (with ``grf_params``, each case's ``grf`` rule parameters) ``com`` (com.parquet) and
+    ``grf_estimated_meta`` (whose diagnostics hold the IC the estimate used). The metadata
+    records per case the largest difference of the plate-load moments recomputed here from
+    newton_euler.parquet."""
+    from ..estimation.grf import GrfSettings
+
     rows, reproduction = [], {}
-    for case, tables in zip(cases, per_case, strict=True):
+    grf_params = [None] * len(cases) if grf_params is None else grf_params
+    for case, grf_config, tables in zip(cases, grf_params, per_case, strict=True):
         kin, kin_meta = tables["kinematics"]
+        com_variants = None
+        if grf_config is not None:
+            settings = GrfSettings.from_config(grf_config, case.get("cop_method"))
+            ic = (tables["grf_estimated_meta"].get("diagnostics") or {}).get("ic_time_s")
+            com_variants = com_variant_loads(
+                tables["model"], kin, tables["com"], case, settings, ic
+            )
         case_table, reference = case_rows(
             case, tables["model"], kin, kin_meta, tables["grf"], tables["grf_estimated"],
-            tolerance=tolerance,
+            tolerance=tolerance, com_variants=com_variants,
         )  # fmt: skip
         rows += case_table
         published = tables["newton_euler"]
@@ -171,6 +261,7 @@ def measured_error_sources_table(cases: list[dict], per_case, *, tolerance: floa
         log.info("case %s: plate-load moments recomputed vs newton_euler.parquet: max |diff| "
                  "%.3g N m", case["case_id"], reproduction[case["case_id"]])  # fmt: skip
     extra = {"caption": caption(), "reference_vs_newton_euler_max_abs_Nm": reproduction}
+    params = {"cases": cases, "grf": grf_params}
     return StageTable(
-        pd.DataFrame(rows), "measured_error_sources", "", {"cases": cases}, extra, allow_nan=True
+        pd.DataFrame(rows), "measured_error_sources", "", params, extra, allow_nan=True
     )
