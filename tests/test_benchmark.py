@@ -92,6 +92,11 @@ def test_startup_times_of_an_empty_job_exceed_a_bare_interpreter():
     # The preamble and the script's imports (pandas, pyarrow) cost more than a bare interpreter.
     assert times.loc["qc_table.py", "s"] > times.loc["python -c pass", "s"] > 0.0
     assert times.loc["python -c pass", "overhead_s"] == 0.0
+    # The preamble alone imports part of Snakemake: more than a bare interpreter, and its
+    # CPU less than the script's, which imports it too.
+    preamble = times.loc["Snakemake's preamble alone"]
+    assert preamble["s"] > times.loc["python -c pass", "s"]
+    assert preamble["cpu_s"] < times.loc["qc_table.py", "cpu_s"]
 
 
 def test_the_long_trial_rows_and_their_targets_in_the_report():

@@ -319,6 +319,8 @@ PREAMBLE = (
     "import pickle; from snakemake.logging import logger; "
     "from snakemake.iocontainers import Snakemake; import snakemake.io"
 )
+#: The row of :func:`startup_times` that runs the preamble alone.
+PREAMBLE_JOB = "Snakemake's preamble alone"
 #: The per-case stage jobs (``workflow/scripts``) whose empty start-up is timed against the
 #: target, and the figure job, timed beside them (it imports matplotlib besides).
 STAGE_SCRIPTS = (
@@ -331,13 +333,15 @@ FIGURE_SCRIPT = "case_figures.py"
 def startup_times(repo: Path, scripts: tuple[str, ...], repeats: int) -> pd.DataFrame:
     """Start-up of an empty job of each script (best of ``repeats``): a Python process that
     runs Snakemake's script preamble and imports the package modules the script imports, then
-    exits, against ``python -c pass``. One row per script (and one for ``python -c pass``)
-    with its wall seconds, its overhead over ``python -c pass`` and its CPU (user + system)
-    seconds, which other processes on a shared machine disturb less."""
+    exits, against ``python -c pass``. One row per script (and one for ``python -c pass`` and
+    one for :data:`PREAMBLE_JOB`, the preamble alone: what Snakemake's own imports cost every
+    job, which no script can save) with its wall seconds, its overhead over ``python -c pass``
+    and its CPU (user + system) seconds, which other processes on a shared machine disturb
+    less."""
     from ..fingerprint import script_modules
 
     env = {**os.environ, "PYTHONPATH": str(repo / "src")}
-    codes = {"python -c pass": "pass"}
+    codes = {"python -c pass": "pass", PREAMBLE_JOB: PREAMBLE}
     for script in scripts:
         modules = script_modules(repo / "workflow" / "scripts" / script)
         codes[script] = "; ".join([PREAMBLE, *(f"import {m}" for m in modules)])
@@ -605,7 +609,8 @@ def report(t: Timings, limits: dict, *, cores: int, sample: str, repeats: int) -
         "",
         "A Python process that runs Snakemake's script preamble and imports the package "
         "modules of the job's script, then exits: wall seconds, overhead over "
-        "`python -c pass`, CPU seconds.",
+        "`python -c pass`, CPU seconds. The preamble alone (its imports of Snakemake) is what "
+        "every script job pays before the project's own imports.",
         "",
         _markdown(t.startup),
         "",
