@@ -106,20 +106,20 @@ def test_resampled_truth_loads_keep_the_wrench(shipped):
     np.testing.assert_allclose(table.cop_m[side][on, 2], 0.0)
 
 
+def _perturbed_variants(shipped, kinematics_meta, *variants):
+    """:func:`case_variants` of the shipped truth with the perturbed loads as the estimate."""
+    est = perturbed(shipped["loads"], shipped["case"].injured_side)
+    return case_variants(
+        shipped["model"], shipped["kinematics"], kinematics_meta, est, shipped["truth"],
+        shipped["case"], plain_grf(), variants=variants,
+    )  # fmt: skip
+
+
 def test_exact_kinematics_truth_body_and_true_loads_give_no_error(shipped):
     """The true loads on the exact kinematics through the truth body give zero load error
     and, without a load filter, the truth's joint moments (round-off)."""
-    est = perturbed(shipped["loads"], shipped["case"].injured_side)
-    rows, moments = case_variants(
-        shipped["model"],
-        shipped["kinematics"],
-        NO_FILTER,
-        est,
-        shipped["truth"],
-        shipped["case"],
-        plain_grf(),
-        variants=("true_loads", "exact_kinematics_true_loads"),
-    )
+    rows, moments = _perturbed_variants(shipped, NO_FILTER, "true_loads",
+                                        "exact_kinematics_true_loads")  # fmt: skip
     for row in rows:
         for metric in LOAD_METRICS:
             assert abs(row[metric]) < 1e-9, (row["variant"], metric, row[metric])
@@ -138,17 +138,7 @@ def test_exact_kinematics_with_true_loads_are_not_filtered_against_a_filtered_ca
     kinematics' variant unfiltered loads: through the truth body with true loads its moments
     are the truth's (round-off), where loads filtered against unfiltered coordinates would
     leave the mismatch artefact of the bandwidth step (several N m at the impact)."""
-    est = perturbed(shipped["loads"], shipped["case"].injured_side)
-    rows, moments = case_variants(
-        shipped["model"],
-        shipped["kinematics"],
-        BUTTERWORTH,
-        est,
-        shipped["truth"],
-        shipped["case"],
-        plain_grf(),
-        variants=("exact_kinematics_true_loads",),
-    )
+    rows, moments = _perturbed_variants(shipped, BUTTERWORTH, "exact_kinematics_true_loads")
     for joint in ("knee", "ankle"):
         assert rows[0][f"{joint}_rms_error_pct_BW_h"] < 1e-6, joint
     side = shipped["case"].injured_side
