@@ -361,6 +361,15 @@ def test_case_bands_peaks_and_table1_from_the_batches(batches):
     )
     assert calibrated["peaks"].meta["peak_sign_not_resolved"] == sorted(set(expected_unresolved))
     assert tables["peaks"].data["peak_sign_resolved"].isna().all()
+    # A case whose chain applies a measured force gets no calibrated band from the load
+    # estimator's error curves, and says why.
+    measured = ub.case_bands(
+        case, [(draws.data, draws.meta)], [summary.data], (shares["draws"].data, {"cost": {}}),
+        residuals, quality="video", design="L1", measured_loads=True,
+    )  # fmt: skip
+    assert unc.cv.calibrated_column(col, 50) not in measured["bands"].data
+    assert measured["bands"].meta["calibration"].startswith("none: the chain applies")
+    assert measured["peaks"].data["peak_sign_resolved"].isna().all()
 
 
 def test_the_sign_of_a_moment_is_resolved_where_its_calibrated_band_excludes_zero():

@@ -274,6 +274,8 @@ def all_outputs(wildcards):
     ]
     if UNCERTAINTY.get("calibration_file"):
         outputs.append("results/tables/calibration_check.md")
+        if MEASURED_CASES:
+            outputs.append("results/tables/calibration_on_plates.md")
     if TRUTH_CASES:
         outputs.append("results/tables/accuracy_cases.md")
         outputs.append("results/tables/accuracy_shipped.md")

@@ -65,6 +65,7 @@ rule uncertainty:
         case=case_params("injured_side", "height_m"),
         quality=lambda w: case_quality(w.case),
         design=lambda w: case_design(w.case),
+        measured_loads=lambda w: w.case in MEASURED_CASES,
         calibration={
             k: UNCERTAINTY[k]
             for k in (
@@ -104,6 +105,50 @@ rule calibration_check:
         widening=UNCERTAINTY["calibration_widening"],
     script:
         "../scripts/calibration_check.py"
+
+
+rule calibration_on_plates:
+    """The calibrated bands of the Newton's-law estimate of every case with a measured force
+    against the moments of the plate's loads: the bands' check on real data."""
+    input:
+        **calibration_input(),
+        newton_euler=per_case("results/{case}/newton_euler.parquet", MEASURED_CASES),
+        newton_euler_estimated=per_case(
+            "results/{case}/newton_euler_estimated.parquet", MEASURED_CASES
+        ),
+        grf=per_case("results/{case}/grf.parquet", MEASURED_CASES),
+        grf_estimated=per_case("results/{case}/grf_estimated.parquet", MEASURED_CASES),
+        model=per_case("results/{case}/model.xml", MEASURED_CASES),
+        kinematics=per_case("results/{case}/kinematics.parquet", MEASURED_CASES),
+    output:
+        **table_set(
+            "calibration_on_plates",
+            "calibration_on_plates",
+            "Uncertainty",
+            "calibrated bands on force plates",
+        ),
+    log:
+        "logs/calibration_on_plates/all.log",
+    benchmark:
+        "benchmarks/calibration_on_plates/all.tsv"
+    conda:
+        "../envs/aclmoments.yaml"
+    params:
+        code=code("calibration_on_plates.py"),
+        cases=all_case_fields(MEASURED_CASES, "injured_side", "height_m"),
+        qualities=[case_quality(c) for c in MEASURED_CASES],
+        conventions=config["conventions"],
+        calibration={
+            k: UNCERTAINTY[k]
+            for k in (
+                "calibration_pool_s",
+                "calibration_widening",
+                "coverage_window_s",
+                "coverage_target",
+            )
+        },
+    script:
+        "../scripts/calibration_on_plates.py"
 
 
 rule uncertainty_tables:

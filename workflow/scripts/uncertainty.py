@@ -25,5 +25,6 @@ tables = ub.case_bands(
     design=p.design,
     settings=cal.BandCalibration.from_config(p.calibration),
     calibration_file=calibration,
+    measured_loads=p.measured_loads,
 )
 write_all(tables, sm.output, case_id=p.case["case_id"], code=p.code)

@@ -497,6 +497,7 @@ def case_bands(
     design: str | None = None,
     settings: cal.BandCalibration | None = None,
     calibration_file: str | None = None,
+    measured_loads: bool = False,
 ) -> dict[str, StageTable]:
     """The tables of one case from its batches of draws (:func:`aclmoments.studies.uncertainty.
     run_batch`: ``batches`` the (draws table, metadata) of each all-source batch, the first
@@ -504,7 +505,9 @@ def case_bands(
     batch): the bands (``bands``: :func:`bands`, calibrated with ``residuals`` when given,
     see :func:`calibrated`, made as ``settings`` says, by default the pooled percentiles not
     widened), the peaks with intervals and shares (``peaks``) and Table 1 with intervals
-    (``table1``)."""
+    (``table1``). ``measured_loads``: the case's chain applies a measured force, so the
+    error curves, which are the Newton's-law estimator's, do not apply to it: no calibrated
+    bands (its estimate's are checked against the plate in ``calibration_on_plates``)."""
     tables, metas = zip(*batches, strict=True)
     draws = pd.concat([t[t["source"] == "all"] for t in tables], ignore_index=True)
     draws = draws.sort_values(["time_s", "draw"], kind="stable").reset_index(drop=True)
@@ -517,7 +520,10 @@ def case_bands(
     tag = cv.moment_tag(meta["moment_convention"])
     band = bands(draws.drop(columns="source"), nominal)
     calibration = {"calibration": "none (uncertainty.calibration_file is null)"}
-    if residuals is not None:
+    if residuals is not None and measured_loads:
+        calibration = {"calibration": "none: the chain applies the measured force, and the "
+                       "error curves are the load estimator's"}  # fmt: skip
+    elif residuals is not None:
         band, calibration = calibrated(
             band, nominal, case, tag, residuals, quality=quality, design=design,
             settings=settings or cal.BandCalibration(),
