@@ -30,7 +30,7 @@ def _residuals(spread_pct_BWh: float) -> pd.DataFrame:
     """Error curves of two designs, four draws each, constant in time: -s, -s/3, s/3, s."""
     rows = []
     for axis in (c.removeprefix(f"{SIDE}_") for c in leg_coordinates(SIDE)):
-        for d, design in enumerate(("a", "b")):
+        for design in ("a", "b"):
             for k, level in enumerate((-1.0, -1 / 3, 1 / 3, 1.0)):
                 for tt in np.arange(-0.1, 0.35, 0.005):
                     rows.append({"quality": "lab", "design": design, "axis": axis,
