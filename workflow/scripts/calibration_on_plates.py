@@ -2,7 +2,10 @@
 estimate of every case with a measured force against the plate-load moments
 (aclmoments.studies.plate_calibration)."""
 
+import logging
+
 import mujoco
+import pandas as pd
 
 from aclmoments import runlog
 from aclmoments.conventions import G_M_S2, moment_tag
@@ -14,6 +17,7 @@ from aclmoments.studies import plate_calibration as pc
 
 sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])
+log = logging.getLogger("aclmoments.calibration_on_plates")
 p, inp, out = sm.params, sm.input, sm.output
 residuals, _ = io.read_table(inp.calibration)
 settings = cal.BandCalibration.from_config(p.calibration)
@@ -32,15 +36,20 @@ for k, case in enumerate(p.cases):
     angles = io.read_table(inp.kinematics[k])[0]
     moments = [pc.published_leg_moments(table, side, p.conventions, angles, mass, height)
                for table in (estimate, plate)]  # fmt: skip
+    ic, ic_source = diagnostics.get("ic_time_s"), "the estimate's IC"
+    if ic is None:
+        ic, ic_source = float(stance[0]), "the plate's stance start: the estimate found no IC"
+        log.warning("case %s: %s", case["case_id"], ic_source)
+    first = len(rows)
     rows += pc.plate_coverage_rows(
         case, *moments,
         tag=moment_tag(p.conventions["moment_convention"]),
-        ic_time_s=float(diagnostics["ic_time_s"]), stance_start_s=float(stance[0]),
+        ic_time_s=ic, stance_start_s=float(stance[0]),
         bw_height_Nm=mass * G_M_S2 * height, residuals=residuals,
         quality=p.qualities[k], settings=settings,
     )  # fmt: skip
-import pandas as pd  # noqa: E402
-
+    for row in rows[first:]:
+        row["band_timed_from"] = ic_source
 table = pd.DataFrame(rows)
 target = float(p.calibration["coverage_target"])
 meta = {"caption": pc.caption(target), "calibration_file": inp.calibration}
