@@ -14,6 +14,7 @@ from aclmoments.formats import io
 from aclmoments.pipeline.tables import StageTable, write
 from aclmoments.studies import calibration as cal
 from aclmoments.studies import plate_calibration as pc
+from aclmoments.studies.accuracy import published_truth
 
 sm = snakemake  # noqa: F821
 runlog.configure(sm.log[0])
@@ -34,7 +35,7 @@ for k, case in enumerate(p.cases):
     mass = float(sum(mujoco.MjModel.from_xml_path(inp.model[k]).body_mass))
     side, height = case["injured_side"], float(case["height_m"])
     angles = io.read_table(inp.kinematics[k])[0]
-    moments = [pc.published_leg_moments(table, side, p.conventions, angles, mass, height)
+    moments = [published_truth(table, side, p.conventions, mass, height, angles=angles)
                for table in (estimate, plate)]  # fmt: skip
     ic, ic_source = diagnostics.get("ic_time_s"), "the estimate's IC"
     if ic is None:

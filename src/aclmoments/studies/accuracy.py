@@ -40,15 +40,19 @@ def truth_ic_time_s(truth: pd.DataFrame, side: str) -> float:
     return float(truth["time_s"].iloc[runs[0][0]])
 
 
-def published_truth(truth: pd.DataFrame, side: str, conventions: dict, mass_kg: float, height_m):
-    """The truth's knee and ankle moments of ``side`` in the published convention, with
-    ``time_s``."""
+def published_truth(
+    truth: pd.DataFrame, side: str, conventions: dict, mass_kg: float, height_m, angles=None
+):
+    """The knee and ankle moments of ``side`` of ``truth`` (hinge moments ``{coord}_Nm``: a
+    truth, or newton_euler.parquet) in the published convention, with ``time_s``;
+    ``angles``: the coordinates on the same rows (for the distal frame; default ``truth``'s
+    own)."""
     published = cv.publish_moments(
         truth,
         (f"{side}_knee", f"{side}_ankle"),
         convention=conventions["moment_convention"],
         frame=conventions["moment_frame"],
-        angles=truth,
+        angles=truth if angles is None else angles,
         body_mass_kg=float(mass_kg),
         height_m=float(height_m),
     )

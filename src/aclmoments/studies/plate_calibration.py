@@ -29,25 +29,6 @@ WINDOW_S = (0.0, 0.15)
 BAND = (5, 95)
 
 
-def published_leg_moments(
-    table: pd.DataFrame,
-    side: str,
-    conventions: dict,
-    angles: pd.DataFrame,
-    body_mass_kg: float,
-    height_m: float,
-) -> pd.DataFrame:
-    """The knee and ankle moments of ``side`` of ``table`` (hinge moments ``{coord}_Nm``, as
-    newton_euler.parquet holds them) in the published convention (config ``conventions``),
-    with ``time_s``; ``angles``: the kinematics on the same rows (for the distal frame)."""
-    moments = cv.publish_moments(
-        table, (f"{side}_knee", f"{side}_ankle"), convention=conventions["moment_convention"],
-        frame=conventions["moment_frame"], angles=angles, body_mass_kg=body_mass_kg,
-        height_m=height_m,
-    )  # fmt: skip
-    return moments.assign(time_s=table["time_s"].to_numpy(float))
-
-
 def plate_coverage_rows(
     case: dict,
     estimated: pd.DataFrame,
@@ -89,6 +70,7 @@ def plate_coverage_rows(
         y = measured[col].to_numpy(float)[window]
         err = estimated[col].to_numpy(float)[window] - y
         ok = np.isfinite(lo) & np.isfinite(hi) & np.isfinite(y)
+        width = float(np.mean(hi[ok] - lo[ok])) if ok.any() else np.nan
         rows.append({
             "case_id": case["case_id"],
             "axis": axis,
@@ -96,9 +78,8 @@ def plate_coverage_rows(
             "samples": int(ok.sum()),
             "coverage": float(np.mean((y[ok] >= lo[ok]) & (y[ok] <= hi[ok]))) if ok.any()
             else np.nan,
-            "band_width_Nm": float(np.mean(hi[ok] - lo[ok])) if ok.any() else np.nan,
-            "band_width_pct_BWh": 100.0 * float(np.mean(hi[ok] - lo[ok])) / bw_height_Nm
-            if ok.any() else np.nan,
+            "band_width_Nm": width,
+            "band_width_pct_BWh": 100.0 * width / bw_height_Nm,
             "estimate_rms_error_pct_BWh": 100.0 * float(np.sqrt(np.mean(err**2))) / bw_height_Nm,
             "estimate_mean_bias_pct_BWh": 100.0 * float(np.mean(err)) / bw_height_Nm,
             "widening": info["calibration_widening"].get(axis, np.nan),
