@@ -365,6 +365,55 @@ def test_the_discrepancy_weight_leaves_the_residual_at_the_flight_noise():
         consistent_grf(t, pos, MASS, everywhere, 0.005, "discrepancy", t[frames], raw)
 
 
+def test_a_configured_weight_is_scored_against_the_flight_noise():
+    # The same landing with a configured weight: the diagnostics give the fit's residual over
+    # the COM noise that flight measures. The lightest weight leaves the residual at the noise
+    # (ratio about 0.9); heavier ones leave roughness the force does not follow (the ratio
+    # rises with the weight). A COM error locked to the stance (a 6 mm wave over the contact,
+    # as the rigid-segment COM of a skin-marker pose carries) is invisible to the score: the
+    # flight noise is unchanged and a light weight fits the wave as force (ratio unchanged,
+    # force error up). That is why the score is recorded and no default is chosen by it.
+    from test_grf_priors import impact_landing
+
+    from aclmoments.estimation.consistent_fit import consistent_grf
+
+    t = np.arange(0.0, 0.45, DT)
+    pos, fz, on = impact_landing(t)
+    frames = slice(None, None, 5)
+    raw = pos[frames] + np.random.default_rng(5).normal(0.0, 0.001, pos[frames].shape)
+    loaded = np.flatnonzero(on[frames])
+    phase = np.linspace(0.0, np.pi, len(loaded))
+    locked = raw.copy()
+    locked[loaded, 2] += 0.006 * np.sin(phase) * np.sin(3 * phase)
+
+    def fit(weight, com):
+        force, info = consistent_grf(t, pos, MASS, on, 0.005, weight, t[frames], com)
+        return info, np.sqrt(np.mean((force[:, 2] - fz)[on] ** 2)) / BW
+
+    ratios = []
+    for weight in (1e-9, 1e-4, 1e-2):
+        info, _ = fit(weight, raw)
+        assert info["consistent_smoothing_source"] == "configured"
+        assert info["consistent_flight_noise_m"] == pytest.approx(0.001, rel=0.25)
+        noise = info["consistent_flight_noise_m"]
+        assert info["consistent_fit_rms_to_flight_noise"] == pytest.approx(
+            info["consistent_fit_rms_m"] / noise
+        )
+        ratios.append(info["consistent_fit_rms_to_flight_noise"])
+    assert 0.6 < ratios[0] < 1.2
+    assert ratios[0] < ratios[1] < ratios[2]
+    (clean, clean_err), (wave, wave_err) = fit(1e-9, raw), fit(1e-9, locked)
+    assert wave["consistent_flight_noise_m"] == pytest.approx(clean["consistent_flight_noise_m"])
+    assert wave["consistent_fit_rms_to_flight_noise"] == pytest.approx(
+        clean["consistent_fit_rms_to_flight_noise"], rel=0.05
+    )
+    assert wave_err > clean_err + 0.1
+    # Without flight frames there is no noise to score against.
+    _, none = consistent_grf(t, pos, MASS, np.ones(len(t), bool), 0.005, 1e-2, t[frames], raw)
+    assert none["consistent_flight_noise_m"] is None
+    assert none["consistent_fit_rms_to_flight_noise"] is None
+
+
 def test_momentum_consistency_is_zero_for_a_force_and_com_that_obey_newton():
     from aclmoments.estimation.grf import momentum_consistency
 

@@ -215,7 +215,11 @@ def consistent_grf(
     the largest weight whose fit leaves residuals at the COM noise measured in flight
     (:func:`flight_noise_m`, :func:`discrepancy_smoothing`; ``smoothing_fallback`` where the
     record has too little flight, else an error). By construction the
-    momentum change over a contact equals its impulse. Returns the force and diagnostics.
+    momentum change over a contact equals its impulse. Returns the force and diagnostics:
+    the weight and its source, and its score against the data whatever chose it, the fit's
+    residual RMS ``consistent_fit_rms_m`` over the COM noise measured in flight
+    (``consistent_flight_noise_m``; ``consistent_fit_rms_to_flight_noise``, None without
+    enough flight).
     """
     t, fit_t, pos = _fit_samples(time_s, com_m, fit_time_s, fit_com_m)
     n = len(t)
@@ -260,12 +264,18 @@ def consistent_grf(
         force[:, axis] = model.grid_force @ u[2:, axis] * bw
         start_m[axis], start_m_s[axis] = float(u[0, axis]), float(u[1, axis])
         rms[axis] = float(np.sqrt(np.mean((fitted[:, axis] - targets[:, axis]) ** 2)))
+    fit_rms = float(np.sqrt(np.mean(np.square(rms))))
+    noise = extra.get("consistent_flight_noise_m")
     return force, {
         "consistent_knots": int(model.n_free),
         "consistent_fit_samples": int(k_fit),
         "consistent_smoothing": weight,
         "consistent_smoothing_source": source,
-        "consistent_fit_rms_m": float(np.sqrt(np.mean(np.square(rms)))),
+        "consistent_fit_rms_m": fit_rms,
+        # The weight's score against the data: the fit's residual over the COM noise that
+        # flight measures (about 1 where the residual is that noise; above it, a roughness the
+        # force did not follow: too heavy a weight, or a COM error locked to the stance).
+        "consistent_fit_rms_to_flight_noise": fit_rms / noise if noise else None,
         "consistent_start_com_m": start_m,
         "consistent_start_com_m_s": start_m_s,
         **extra,
@@ -278,13 +288,13 @@ def _choose_weight(model, chain, targets, smoothing, fallback, fit_t, loaded_fit
     discrepancy principle (:func:`discrepancy_smoothing`, ``fallback`` where the record has
     too little flight to measure the noise; ``loaded_fit`` (K,) bool at the frames)."""
     k_fit = len(fit_t)
-    if smoothing == "gcv":
-        lam, _ = gcv_smoothing(model, chain, targets, GCV_GRID * k_fit)
-        return lam / k_fit, "generalised cross-validation", {}
-    if smoothing != "discrepancy":
-        return float(smoothing), "configured", {}
     noise, frames = flight_noise_m(fit_t, targets, loaded_fit)
     extra = {"consistent_flight_noise_m": noise, "consistent_flight_frames": int(frames)}
+    if smoothing == "gcv":
+        lam, _ = gcv_smoothing(model, chain, targets, GCV_GRID * k_fit)
+        return lam / k_fit, "generalised cross-validation", extra
+    if smoothing != "discrepancy":
+        return float(smoothing), "configured", extra
     if noise is not None:
         lam, rms = discrepancy_smoothing(model, chain, targets, GCV_GRID * k_fit, noise)
         weight = lam / k_fit

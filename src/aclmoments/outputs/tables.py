@@ -168,6 +168,11 @@ def grf_quality_row(case: dict, diagnostics: dict) -> dict:
         "friction_clipped_samples",
         "friction_mu",
         "grf_estimator",
+        "consistent_smoothing",
+        "consistent_smoothing_source",
+        "consistent_fit_rms_m",
+        "consistent_flight_noise_m",
+        "consistent_fit_rms_to_flight_noise",
         "contact_end_source",
         "cop_method",
         "free_moment_source",
@@ -257,7 +262,10 @@ CAPTIONS = {
     "of IC: suspect) and the friction-clipped samples; truth_* columns: the known values of "
     "synthetic cases; paper_* columns: the paper's Table 1 for the cases matched to L1-L3.",
     "grf_quality": "GRF quality: kinematic error M (a_com - g) in true flight, the "
-    "estimator, how the stance ended, and flags (friction cone, COP, free moment).",
+    "estimator, the consistent fit's roughness weight, its source and its score (the fit's "
+    "residual RMS over the COM noise measured in flight: near 1 where the residual is that "
+    "noise; empty without enough flight), how the stance ended, and flags (friction cone, "
+    "COP, free moment).",
     "residuals": "Root residual wrench of the inverse dynamics over ground contact (peak and "
     "RMS of its norm; thresholds 5 % of the peak GRF and 1 % of COM height times the peak "
     "GRF), and the largest difference between the Pinocchio and MuJoCo joint moments.",
