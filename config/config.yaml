@@ -55,6 +55,7 @@ grf:
   cop_method: angular_momentum # angular_momentum | foot_point | sole_weighted (a case may choose its own)
   cop_start_fraction: 0.0    # foot_point: COP at contact start, heel (0) to toe (1)
   cop_end_fraction: 1.0      # foot_point: COP at contact end
+  forefoot_lift_m: 0.03      # the other methods' prior: a contact begun with the heel this much up is borne on the forefoot to heel-down (m; 0: off)
   min_vertical_force_bw: 0.1 # angular_momentum: fall back to foot_point below this force (BW)
   free_moment_limit_m: 0.01  # angular_momentum: |free moment| <= this x F_z (m); clipped samples are flagged
   cop_prior_sd_m: 0.1        # angular_momentum with cop_offset_order null: SD of the foot-point COP prior (m); 0: the angular-momentum COP alone
@@ -80,7 +81,7 @@ grf:
   friction_mu: 1.0           # friction cone |F_h| <= mu F_z; clipped samples are flagged
   ic_peak_window_s: 0.02     # tables flag peaks this close to IC (s)
   by_quality:                # overrides per input quality (cases sheet column quality)
-    video: {lean_weight: 1.0e-2} # noisier pose: more trust in the lean prior (config/README.md)
+    video: {lean_weight: 1.0e-2, forefoot_lift_m: 0.04} # noisier pose: more trust in the lean prior, a higher forefoot trigger (config/README.md)
 
 qc:
   strict: false              # true: stop the run at the first failed quality gate (README, "Quality gates")

@@ -375,6 +375,82 @@ def test_a_contact_open_at_the_record_end_does_not_roll_to_the_toe():
     assert hold_open_contacts(rolled, closed, sole, ground) is rolled
 
 
+def test_a_landing_on_the_forefoot_bears_there_until_the_heel_comes_down():
+    # A right-foot contact at 0.1-0.4 s that begins with the heel 5 cm up (the forefoot and
+    # the toe on the ground) and lowers it linearly to flat by 0.14 s: the prior COP is under
+    # the forefoot points while the heel is more than FOREFOOT_HANDOVER_M up, hands over to
+    # mid-sole as the heel comes down, and rolls from mid-sole to the toe by the contact's
+    # last sample (the heel never struck: no start at the heel). A heel strike (the forefoot
+    # 5 cm up at contact), a flat contact with 5 mm scatter and a lift below the trigger are
+    # left as they are; so is a forefoot landing's contact open at the record's end after
+    # heel-down (held at mid-sole).
+    from aclmoments.estimation.cop import (
+        FOREFOOT_HANDOVER_M,
+        FOREFOOT_POINTS,
+        cop_foot_point,
+        cop_forefoot_first,
+        hold_open_contacts,
+        progression_prior,
+    )
+    from aclmoments.estimation.cop import OPEN_CONTACT_COP_FRACTION as MID
+
+    t = np.arange(0.0, 0.5, DT)
+    n = len(t)
+    contact = (t >= 0.1) & (t < 0.4)
+    lift = np.where(contact, np.clip(0.05 * (0.14 - t) / 0.04, 0.0, 0.05), 0.0)
+    sole = _feet(n, (0.0, 0.12), (0.0, -0.12))["right"]
+    ground = np.zeros(n)
+
+    def lifted(points, dz, base=sole):
+        return {p: v + np.column_stack([np.zeros((n, 2)), dz if p in points else 0 * dz])
+                for p, v in base.items()}  # fmt: skip
+
+    def first(cop, feet, on=contact, lift_m=0.03):
+        return cop_forefoot_first(cop, on, feet, ground, lift_m, t, 1.0)
+
+    forefoot = lifted(("heel",), lift)
+    rolled = cop_foot_point(t, contact, sole["heel"], sole["toe"], ground, 0.0, 1.0)
+    got = first(rolled, forefoot)
+    ball = np.mean([sole[p] for p in FOREFOOT_POINTS], axis=0)  # all three on the ground
+    heel, toe = sole["heel"], sole["toe"]
+    up = contact & (lift > FOREFOOT_HANDOVER_M)
+    handing = contact & (lift > 0) & ~up
+    down = contact & (lift <= 0)
+    assert up[np.flatnonzero(contact)[0]] and 35 <= up.sum() <= 37  # 36 ms at 1 kHz
+    assert 2 <= handing.sum() <= 5  # the last 5 mm of the heel's 5 cm over 40 ms
+    assert_allclose(got[up], ball[up], atol=1e-12)
+    k = np.flatnonzero(down)
+    s = (t[k] - t[k[0]]) / (t[k[-1]] - t[k[0]])
+    frac = (MID + (1.0 - MID) * s)[:, None]
+    assert_allclose(got[k], heel[k] + frac * (toe[k] - heel[k]), atol=1e-12)
+    mid = heel + MID * (toe - heel)
+    p = (lift[handing] / FOREFOOT_HANDOVER_M)[:, None]
+    assert_allclose(got[handing], p * ball[handing] + (1 - p) * mid[handing], atol=1e-12)
+    assert_allclose(got[~contact], rolled[~contact])
+    assert rolled[up, 0].max() < ball[up, 0].min() - 0.1  # the progression starts at the heel
+    # The toe alone on the ground (the ball of the foot 2 cm up too): the COP is near the toe.
+    toe_first = lifted(("forefoot_medial", "forefoot_lateral"), 0.02 * (lift > 0), forefoot)
+    tip = first(rolled, toe_first)
+    start = np.flatnonzero(contact)[:10]
+    assert np.all(tip[start, 0] > ball[start, 0] + 0.02)
+    # Heel strike, a flat foot with scatter, a lift below the trigger: the progression.
+    rng = np.random.default_rng(4)
+    scatter = {p: v + np.column_stack([np.zeros((n, 2)), rng.normal(0, 0.005, n)])
+               for p, v in sole.items()}  # fmt: skip
+    for other in (lifted(FOREFOOT_POINTS, lift), scatter, lifted(("heel",), 0.5 * lift)):
+        assert_allclose(first(rolled, other), rolled)
+    # A contact open at the record's end: on the forefoot, then the given mid-sole hold.
+    open_end = t >= 0.1
+    held = hold_open_contacts(rolled, open_end, forefoot, ground)
+    got_open = first(held, forefoot, open_end)
+    assert_allclose(got_open[up], ball[up], atol=1e-12)
+    assert_allclose(got_open[open_end & (lift <= 0)], held[open_end & (lift <= 0)])
+    # The prior chain: with the trigger 0 only the open-contact hold.
+    assert_allclose(progression_prior(rolled, contact, forefoot, ground, 0.0, t, 1.0),
+                    hold_open_contacts(rolled, contact, forefoot, ground))  # fmt: skip
+    assert_allclose(progression_prior(rolled, contact, forefoot, ground, 0.03, t, 1.0), got)
+
+
 def test_the_free_moment_is_bounded_by_the_sole_and_flagged():
     n = 60
     t = np.arange(n) * DT

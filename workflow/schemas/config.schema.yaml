@@ -215,6 +215,11 @@ properties:
         minimum: 0
         maximum: 1
         default: 1.0
+      forefoot_lift_m:
+        type: number
+        description: the prior COP progression of the angular_momentum and contact_points methods, a contact that begins with the heel at least this much above its flat posture (heel over forefoot height, less its median over the contact) is borne on the forefoot until the heel comes down (m); 0 turns this off.
+        minimum: 0
+        default: 0.03
       min_vertical_force_bw:
         type: number
         description: angular_momentum method, below this vertical force (body weights) fall back to foot_point.
@@ -287,7 +292,7 @@ properties:
         description: Overrides of grf keys per input quality (the cases sheet's quality column), e.g. video - {lean_weight - 0.01}.
         additionalProperties:
           type: object
-        default: {video: {lean_weight: 1.0e-2}}
+        default: {video: {lean_weight: 1.0e-2, forefoot_lift_m: 0.04}}
       cop_prior_sd_m:
         type: number
         description: angular_momentum method with cop_offset_order null, SD of the foot-point COP as a prior (m); the COP is the precision-weighted mean of the foot point and the angular-momentum COP, whose SD is the flight noise of the rate of angular momentum over F_z (0 - the angular-momentum COP alone).

@@ -79,6 +79,98 @@ def hold_open_contacts(
     return out
 
 
+#: The forefoot's sole points: where a landing on the ball of the foot bears until the heel
+#: comes down.
+FOREFOOT_POINTS = ("forefoot_medial", "forefoot_lateral", "toe")
+#: Height scale (m) of the forefoot points' weights in :func:`cop_forefoot_first`: a point this
+#: far above the contact's ground bears e times less (that of :func:`cop_sole_weighted`).
+FOREFOOT_HEIGHT_SCALE_M = 0.01
+#: Heel lift (m) over which :func:`cop_forefoot_first` hands the COP from the forefoot back to
+#: the progression as the heel comes down: a few millimetres, the lab pose's noise.
+FOREFOOT_HANDOVER_M = 0.005
+
+
+def cop_forefoot_first(
+    cop: np.ndarray,
+    contact: np.ndarray,
+    sole_points: dict[str, np.ndarray],
+    ground_m: np.ndarray,
+    lift_m: float,
+    time_s: np.ndarray,
+    end_fraction: float,
+) -> np.ndarray:
+    """The foot-point COP (N, 3) with each contact that begins on the forefoot borne there
+    until the heel comes down, then rolling from mid-sole.
+
+    The heel's lift is the height of the heel point over the mean of the two forefoot points,
+    less its median over the contact (the foot's flat posture on this pose, whatever the
+    model's sole geometry). A contact begins on the forefoot when its first sample's lift is
+    at least ``lift_m`` (the heel clearly up: a pose's flat landing stays within a centimetre
+    or so). Until the first sample where the lift is back to zero (the heel down) the COP is
+    ``p c_f + (1 - p) c_m`` with ``p = clip(lift / FOREFOOT_HANDOVER_M, 0, 1)``, ``c_f`` the
+    forefoot points (:data:`FOREFOOT_POINTS`) weighted by ``exp(-h / FOREFOOT_HEIGHT_SCALE_M)``,
+    ``h`` their height above the contact's ground ``ground_m`` (N,) (the ball of the foot or
+    the toes, whichever the pose has on the ground), and ``c_m`` the mid-sole point
+    (:data:`OPEN_CONTACT_COP_FRACTION` of the heel-to-toe line, where a flat foot bears).
+    From the heel's coming down the COP rolls from mid-sole to ``end_fraction`` of the line
+    at the contact's last sample (time ``time_s`` (N,)); a contact open at the record's end
+    keeps the given COP (:func:`hold_open_contacts`: mid-sole). The heel never struck, so the
+    progression's start at the heel does not apply. A heel strike or a flat landing is left as
+    it is; a heel lifted later in the contact (push-off) is the progression's own. On the
+    forefoot landings of the validation draws the progression alone starts at the heel, 13-16
+    cm behind the truth's COP over the first 30 ms after IC."""
+    out = np.array(cop, float, copy=True)
+    ground = np.asarray(ground_m, float)
+    t = np.asarray(time_s, float)
+    heel = np.asarray(sole_points["heel"], float)
+    toe = np.asarray(sole_points["toe"], float)
+    fore = np.stack([np.asarray(sole_points[p], float) for p in FOREFOOT_POINTS])  # (3, N, 3)
+    for a, b in intervals(contact):
+        lift = heel[a:b, 2] - 0.5 * (fore[0, a:b, 2] + fore[1, a:b, 2])
+        lift = lift - np.median(lift)
+        if lift[0] < lift_m:
+            continue
+        down = np.flatnonzero(lift <= 0.0)
+        k = a + (int(down[0]) if down.size else b - a)
+        frac = np.full(b - a, OPEN_CONTACT_COP_FRACTION)
+        if b < len(contact) and k < b - 1:  # rolls from mid-sole to the end of the line
+            s = (t[k:b] - t[k]) / (t[b - 1] - t[k])
+            frac[k - a :] += (end_fraction - OPEN_CONTACT_COP_FRACTION) * s
+        path = heel[a:b] + frac[:, None] * (toe[a:b] - heel[a:b])
+        path[:, 2] = ground[a:b]
+        if b < len(contact):
+            out[a:b] = path
+        h = np.clip(fore[:, a:k, 2] - ground[None, a:k], 0.0, None)
+        w = np.exp(-h / FOREFOOT_HEIGHT_SCALE_M)
+        on_fore = (w[:, :, None] * fore[:, a:k]).sum(axis=0) / w.sum(axis=0)[:, None]
+        on_fore[:, 2] = ground[a:k]
+        p = np.clip(lift[: k - a] / FOREFOOT_HANDOVER_M, 0.0, 1.0)[:, None]
+        out[a:k] = p * on_fore + (1.0 - p) * path[: k - a]
+    return out
+
+
+def progression_prior(
+    cop: np.ndarray,
+    contact: np.ndarray,
+    sole_points: dict[str, np.ndarray],
+    ground_m: np.ndarray,
+    forefoot_lift_m: float | None,
+    time_s: np.ndarray,
+    end_fraction: float,
+) -> np.ndarray:
+    """The foot-point progression ``cop`` (N, 3) as the prior of the other COP methods: a
+    contact open at the record's end held at mid-sole (:func:`hold_open_contacts`), a contact
+    that begins on the forefoot borne there until the heel comes down and rolling from
+    mid-sole to ``end_fraction`` after it (:func:`cop_forefoot_first`, times ``time_s``;
+    ``forefoot_lift_m`` None or 0: not)."""
+    out = hold_open_contacts(cop, contact, sole_points, ground_m)
+    if forefoot_lift_m:
+        out = cop_forefoot_first(
+            out, contact, sole_points, ground_m, forefoot_lift_m, time_s, end_fraction
+        )
+    return out
+
+
 def cop_sole_weighted(
     contact: np.ndarray,
     sole_points: dict[str, np.ndarray],

@@ -57,7 +57,9 @@ Centre of pressure and free moment (per case)
     reaches during that contact interval.
     ``foot_point``: the COP moves from a point of the heel-to-toe line at
     ``cop_start_fraction`` to one at ``cop_end_fraction`` (0 = heel, 1 = toe), linearly in time
-    over each contact interval; no free moment.
+    over each contact interval; no free moment. As the prior of the other methods a contact
+    open at the record's end bears at mid-sole and one begun with the heel ``forefoot_lift_m``
+    up on the forefoot until the heel is down (:func:`progression_prior`).
     ``angular_momentum`` (the workflow's default): in single support the COP on the ground
     plane and the free moment solve ``dH_G/dt = (r_cop - r_G) x F + T e_z`` (three equations,
     three unknowns); when the vertical force is below ``min_vertical_force_bw`` body weights
@@ -128,7 +130,7 @@ from .cop import (  # noqa: F401 (the COP methods' names, importable from here)
     flight_hdot_noise,
     flight_hdot_noise_axes,
     fuse_cop,
-    hold_open_contacts,
+    progression_prior,
     runs_within,
 )
 from .force_sharing import (  # noqa: F401 (the force sharing's names, importable from here)
@@ -324,11 +326,9 @@ def _foot_point_cops(
     sole: dict[str, dict[str, np.ndarray]],
     settings: GrfSettings,
 ) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
-    """Each foot's COP (N, 3), m, of ``cop_method: foot_point`` (:func:`cop_foot_point`), or of
-    ``sole_weighted`` (:func:`cop_sole_weighted`), a contact open at the record's end held
-    at mid-sole unless ``foot_point`` was chosen (:func:`hold_open_contacts`; the prior of
-    the other methods), and the height (N,) of each
-    contact's ground (:func:`contact_ground_heights`), m, by side."""
+    """Each foot's COP (N, 3), m, of ``cop_method: foot_point`` or ``sole_weighted``, else the
+    progression as the other methods' prior (:func:`progression_prior`), and the height (N,)
+    of each contact's ground (:func:`contact_ground_heights`), m, by side."""
     lowest = {s: lowest_sole_height(sole[s]) for s in SIDES}
     floor = {s: contact_ground_heights(contact[s], lowest[s]) for s in SIDES}
     fractions = (settings.cop_start_fraction, settings.cop_end_fraction)
@@ -341,7 +341,8 @@ def _foot_point_cops(
         cop = {s: cop_sole_weighted(contact[s], sole[s], floor[s], dt) for s in SIDES}
     # foot_point: the paper's method as it is, when chosen; sole_weighted: already so.
     if settings.cop_method not in ("foot_point", "sole_weighted"):
-        cop = {s: hold_open_contacts(cop[s], contact[s], sole[s], floor[s]) for s in SIDES}
+        lift = (settings.forefoot_lift_m, time_s, settings.cop_end_fraction)
+        cop = {s: progression_prior(cop[s], contact[s], sole[s], floor[s], *lift) for s in SIDES}
     return cop, floor
 
 

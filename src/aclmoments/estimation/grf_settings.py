@@ -23,6 +23,7 @@ class GrfSettings:
     cop_method: str | None
     cop_start_fraction: float | None
     cop_end_fraction: float | None
+    forefoot_lift_m: float | None
     min_vertical_force_bw: float | None
     stance_end_force_bw: float | None
     stance_rise_m: float | None

@@ -132,9 +132,11 @@ def grf_params(config: dict, row) -> dict:
     if method in ("sole_weighted", "contact_points"):
         drop.add("cop_prior_sd_m")
         if not split_prior:  # the split's COP prior is the foot point's progression
-            drop |= {"cop_start_fraction", "cop_end_fraction"}
+            drop |= {"cop_start_fraction", "cop_end_fraction", "forefoot_lift_m"}
     elif method == "foot_point":
         drop.add("cop_prior_sd_m")
+    if method in ("sole_weighted", "foot_point"):  # the progression as the paper has it
+        drop.add("forefoot_lift_m")
     if grf["estimator"] != "consistent":
         drop.update(CONSISTENT_GRF_KEYS)
     if grf.get("consistent_smoothing") != "discrepancy":
