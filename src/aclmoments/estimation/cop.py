@@ -85,8 +85,8 @@ FOREFOOT_POINTS = ("forefoot_medial", "forefoot_lateral", "toe")
 #: Height scale (m) of the forefoot points' weights in :func:`cop_forefoot_first`: a point this
 #: far above the contact's ground bears e times less (that of :func:`cop_sole_weighted`).
 FOREFOOT_HEIGHT_SCALE_M = 0.01
-#: Heel lift (m) over which :func:`cop_forefoot_first` hands the COP from the forefoot back to
-#: the progression as the heel comes down: a few millimetres, the lab pose's noise.
+#: Heel lift (m) over which :func:`cop_forefoot_first` hands the COP from the forefoot to
+#: mid-sole as the heel comes down: a few millimetres, the lab pose's noise.
 FOREFOOT_HANDOVER_M = 0.005
 
 
