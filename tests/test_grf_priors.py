@@ -389,6 +389,7 @@ def test_a_landing_on_the_forefoot_bears_there_until_the_heel_comes_down():
         FOREFOOT_POINTS,
         cop_foot_point,
         cop_forefoot_first,
+        forefoot_landing_times,
         hold_open_contacts,
         progression_prior,
     )
@@ -449,6 +450,14 @@ def test_a_landing_on_the_forefoot_bears_there_until_the_heel_comes_down():
     assert_allclose(progression_prior(rolled, contact, forefoot, ground, 0.0, t, 1.0),
                     hold_open_contacts(rolled, contact, forefoot, ground))  # fmt: skip
     assert_allclose(progression_prior(rolled, contact, forefoot, ground, 0.03, t, 1.0), got)
+    # The GRF metadata says which contacts were held on the forefoot, and till when.
+    feet = {"right": forefoot, "left": lifted(FOREFOOT_POINTS, lift)}
+    on = {"right": contact, "left": contact}
+    times = forefoot_landing_times(t, on, feet, plain_grf(cop_method="angular_momentum"))
+    assert list(times) == ["right"] and len(times["right"]) == 1
+    assert times["right"][0] == pytest.approx([0.1, 0.14], abs=1.5 * DT)
+    assert forefoot_landing_times(t, on, feet, plain_grf()) == {}  # foot_point: the paper's
+    assert forefoot_landing_times(t, on, feet, plain_grf(forefoot_lift_m=0.0)) == {}
 
 
 def test_the_free_moment_is_bounded_by_the_sole_and_flagged():

@@ -90,6 +90,29 @@ FOREFOOT_HEIGHT_SCALE_M = 0.01
 FOREFOOT_HANDOVER_M = 0.005
 
 
+def forefoot_landings(
+    contact: np.ndarray, sole_points: dict[str, np.ndarray], lift_m: float
+) -> list[tuple[int, int, int, np.ndarray]]:
+    """The contacts of one foot (``contact`` (N,) bool) that begin on the forefoot, as
+    :func:`cop_forefoot_first` finds them: ``(start, stop, heel_down, lift)`` with the
+    contact's sample range ``start:stop``, the first sample of the heel down (``stop`` if it
+    never comes down) and the heel's lift (m) over the contact (the heel point's height over
+    the mean of the two forefoot points, less its median over the contact)."""
+    heel_z = np.asarray(sole_points["heel"], float)[:, 2]
+    fore_z = 0.5 * (
+        np.asarray(sole_points["forefoot_medial"], float)[:, 2]
+        + np.asarray(sole_points["forefoot_lateral"], float)[:, 2]
+    )
+    out = []
+    for a, b in intervals(contact):
+        lift = heel_z[a:b] - fore_z[a:b]
+        lift = lift - np.median(lift)
+        if lift[0] >= lift_m:
+            down = np.flatnonzero(lift <= 0.0)
+            out.append((a, b, a + (int(down[0]) if down.size else b - a), lift))
+    return out
+
+
 def cop_forefoot_first(
     cop: np.ndarray,
     contact: np.ndarray,
@@ -125,13 +148,7 @@ def cop_forefoot_first(
     heel = np.asarray(sole_points["heel"], float)
     toe = np.asarray(sole_points["toe"], float)
     fore = np.stack([np.asarray(sole_points[p], float) for p in FOREFOOT_POINTS])  # (3, N, 3)
-    for a, b in intervals(contact):
-        lift = heel[a:b, 2] - 0.5 * (fore[0, a:b, 2] + fore[1, a:b, 2])
-        lift = lift - np.median(lift)
-        if lift[0] < lift_m:
-            continue
-        down = np.flatnonzero(lift <= 0.0)
-        k = a + (int(down[0]) if down.size else b - a)
+    for a, b, k, lift in forefoot_landings(contact, sole_points, lift_m):
         frac = np.full(b - a, OPEN_CONTACT_COP_FRACTION)
         if b < len(contact) and k < b - 1:  # rolls from mid-sole to the end of the line
             s = (t[k:b] - t[k]) / (t[b - 1] - t[k])
@@ -146,6 +163,29 @@ def cop_forefoot_first(
         on_fore[:, 2] = ground[a:k]
         p = np.clip(lift[: k - a] / FOREFOOT_HANDOVER_M, 0.0, 1.0)[:, None]
         out[a:k] = p * on_fore + (1.0 - p) * path[: k - a]
+    return out
+
+
+def forefoot_landing_times(
+    time_s: np.ndarray,
+    contact: dict[str, np.ndarray],
+    sole: dict[str, dict[str, np.ndarray]],
+    settings,
+) -> dict[str, list]:
+    """By side, ``[start, heel_down]`` (s) of each contact that begins on the forefoot
+    (:func:`forefoot_landings`; ``heel_down`` None where the heel never comes down): where
+    the prior COP was held on the forefoot. Empty where ``settings`` (``GrfSettings``) has no
+    ``forefoot_lift_m`` or a COP method that keeps the progression as it is (``foot_point``,
+    ``sole_weighted``)."""
+    lift_m = settings.forefoot_lift_m
+    if not lift_m or settings.cop_method in ("foot_point", "sole_weighted"):
+        return {}
+    t = np.asarray(time_s, float)
+    out = {}
+    for side, on in contact.items():
+        runs = forefoot_landings(on, sole[side], lift_m)
+        if runs:
+            out[side] = [[float(t[a]), float(t[k]) if k < b else None] for a, b, k, _ in runs]
     return out
 
 

@@ -129,6 +129,7 @@ from .cop import (  # noqa: F401 (the COP methods' names, importable from here)
     fit_cop_offset,
     flight_hdot_noise,
     flight_hdot_noise_axes,
+    forefoot_landing_times,
     fuse_cop,
     progression_prior,
     runs_within,
@@ -428,9 +429,8 @@ def _cops_and_free_moments(
     ``info["flight_hdot_noise_Nm"]`` when the COP prior is on), and the flags (N,) bool
     ``cop_bound_active``, ``cop_fallback`` and ``free_moment_clipped``."""
     free = {s: np.zeros(len(time_s)) for s in SIDES}
-    bound = np.zeros(len(time_s), bool)
-    fallback = np.zeros(len(time_s), bool)
-    free_clipped = np.zeros(len(time_s), bool)
+    bound, fallback, free_clipped = (np.zeros(len(time_s), bool) for _ in range(3))
+    info["forefoot_landings_s"] = forefoot_landing_times(time_s, contact, sole, settings)
     if settings.cop_method == "contact_points":  # solved with the split over the sole points
         cop = {s: np.zeros((len(time_s), 3)) for s in SIDES}
         return cop, free, bound, fallback, free_clipped
