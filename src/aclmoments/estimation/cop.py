@@ -140,8 +140,8 @@ def cop_forefoot_first(
     keeps the given COP (:func:`hold_open_contacts`: mid-sole). The heel never struck, so the
     progression's start at the heel does not apply. A heel strike or a flat landing is left as
     it is; a heel lifted later in the contact (push-off) is the progression's own. On the
-    forefoot landings of the validation draws the progression alone starts at the heel, 13-16
-    cm behind the truth's COP over the first 30 ms after IC."""
+    forefoot landings of the validation draws the progression alone starts at the heel, the
+    foot's heel-to-forefoot length behind the truth's COP until the heel comes down."""
     out = np.array(cop, float, copy=True)
     ground = np.asarray(ground_m, float)
     t = np.asarray(time_s, float)
